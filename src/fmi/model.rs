@@ -275,3 +275,28 @@ pub trait FmuModel: Clone + Send + Serialize + DeserializeOwned + 'static {
         Err("directional derivatives are not provided by this model".into())
     }
 }
+
+/// Declares a model's variables once: a `const` value reference per variable (its index) and the
+/// `static` table of [`Var`]s that everything else derives from.
+///
+/// ```ignore
+/// declare_variables! {
+///     pub static VARIABLES;
+///     K = Var::parameter("k", 1.0, "N/m", "spring constant"),
+///     X = Var::state_output("x", "m", "position"),
+///     DER_X = Var::derivative("der(x)", X, "m/s", "velocity"),
+/// }
+/// ```
+#[macro_export]
+macro_rules! declare_variables {
+    ($vis:vis static $table:ident; $( $name:ident = $decl:expr ),* $(,)?) => {
+        #[allow(non_camel_case_types, clippy::upper_case_acronyms, dead_code)]
+        #[repr(usize)]
+        enum __VarIndex { $($name),* }
+        $(
+            #[allow(dead_code)]
+            $vis const $name: usize = __VarIndex::$name as usize;
+        )*
+        $vis static $table: &[$crate::fmi::Var] = &[ $($decl),* ];
+    };
+}

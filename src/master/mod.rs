@@ -1,1 +1,9 @@
-//! master
+//! The co-simulation master: loads FMU zips through the `fmi` crate, wires them by name or from
+//! an SSP file, runs the papers' scenarios and writes CSV, plots and summaries.
+
+pub mod fmu;
+pub mod plot;
+pub mod record;
+pub mod signal;
+pub mod summary;
+pub mod system;

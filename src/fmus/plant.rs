@@ -1,0 +1,280 @@
+//! BallbotPlant: the 10-state planar ballbot of eq. 2-7 as an FMU (Model Exchange and Co-Simulation).
+//!
+//! Only the variable declaration and the glue from FMI values to `model::*` live here; the equations
+//! are in `model::dynamics`. Co-Simulation integrates with classic RK4 at sub-steps no longer than
+//! `cs_max_step` (default 1 ms) with the inputs held over the communication step.
+
+use nalgebra::{SVector, Vector3};
+use serde::{Deserialize, Serialize};
+
+use crate::declare_variables;
+use crate::fmi::{FmuModel, ModelInfo, ModelResult, Values, Var};
+use crate::model::dynamics::derivatives;
+use crate::model::jacobian::jacobians;
+use crate::model::kinematics::{wheel_angles, wheel_jacobian_inv, wheel_speeds};
+use crate::model::params::Params;
+use crate::model::state::{idx, Inputs, State, N_INPUTS, N_STATES};
+use crate::sim::rk4_step;
+
+const RAD: &str = "rad";
+const RATE: &str = "rad/s";
+
+declare_variables! {
+    pub static VARIABLES;
+    // Parameters (Tables 3 and 4, Pham's friction terms), names fixed by the interface contract.
+    ALPHA = Var::parameter("alpha", 0.7853981633974483, RAD, "omni-wheel zenith angle").display("deg").min(0.0).max(1.5707963267948966),
+    BETA = Var::parameter("beta", 2.0943951023931953, RAD, "spacing of the motors, wheel 1 on the x axis").display("deg"),
+    G = Var::parameter("g", 9.82, "m/s2", "gravity").min(0.0),
+    R_K = Var::parameter("r_k", 0.115, "m", "ball radius").min(0.0),
+    R_W = Var::parameter("r_w", 0.050, "m", "omni-wheel radius").min(0.0),
+    M_K = Var::parameter("M_k", 0.426, "kg", "ball mass").min(0.0),
+    M_B = Var::parameter("M_b", 2.160, "kg", "body mass").min(0.0),
+    J_K = Var::parameter("J_k", 0.01, "kg.m2", "ball inertia").min(0.0),
+    J_B = Var::parameter("J_b", 0.07, "kg.m2", "body inertia about x and y").min(0.0),
+    J_W = Var::parameter("J_w", 0.43, "kg.m2", "(identified) virtual wheel inertia").min(0.0),
+    G_X = Var::parameter("G_x", 8.44, "kg.m2", "acceleration-to-torque constant of the yz-plane, eq. 4").min(0.0),
+    G_Y = Var::parameter("G_y", 8.44, "kg.m2", "acceleration-to-torque constant of the xz-plane, eq. 4").min(0.0),
+    G_Z = Var::parameter("G_z", 2.12, "kg.m2", "acceleration-to-torque constant of the xy-plane").min(0.0),
+    Q_Z = Var::parameter("Q_z", 1.0009433962264151, "1/(kg.m2)", "xy-plane input factor of eq. 3 (Q_z*G_z = 2.122 as in the paper's state-space matrix)").min(0.0),
+    B_VK = Var::parameter("B_vk", 6.85, "N.s/m", "viscous friction ball-ground").min(0.0),
+    L = Var::parameter("l", 0.19, "m", "centre of mass height above the ball centre").min(0.0),
+    B_R = Var::parameter("b_r", 0.0, "N.m.s/rad", "viscous friction ball-body (Pham)").min(0.0),
+    D_K = Var::parameter("d_k", 0.0, "N", "Coulomb friction ball-ground (Pham)").min(0.0),
+    D_R = Var::parameter("d_r", 0.0, "N.m", "Coulomb friction ball-body (Pham)").min(0.0),
+    COULOMB_SPEED = Var::parameter("coulomb_speed", 1e-3, "", "velocity scale of the tanh regularization of sign() in the Coulomb terms (m/s or rad/s)").min(0.0),
+    CS_MAX_STEP = Var::parameter("cs_max_step", 1e-3, "s", "Co-Simulation: longest internal RK4 sub-step").min(0.0),
+    // Inputs.
+    PSI_DDOT_1 = Var::input("psi_ddot_1", "rad/s2", "omni-wheel 1 angular acceleration command"),
+    PSI_DDOT_2 = Var::input("psi_ddot_2", "rad/s2", "omni-wheel 2 angular acceleration command"),
+    PSI_DDOT_3 = Var::input("psi_ddot_3", "rad/s2", "omni-wheel 3 angular acceleration command"),
+    TAU_1 = Var::input("tau_1", "N.m", "motor 1 torque"),
+    TAU_2 = Var::input("tau_2", "N.m", "motor 2 torque"),
+    TAU_3 = Var::input("tau_3", "N.m", "motor 3 torque"),
+    F_X = Var::input("F_x", "N", "horizontal push force on the body's centre of mass, x direction"),
+    F_Y = Var::input("F_y", "N", "horizontal push force on the body's centre of mass, y direction"),
+    T_Z = Var::input("T_z", "N.m", "yaw disturbance torque"),
+    // States, in the order of model::state::idx, so the FMI state vector is the model's state.
+    THETA_X = Var::state_output("theta_x", RAD, "body tilt about the x axis (yz-plane)").display("deg").nominal(0.1),
+    OMEGA_X = Var::state_output("omega_x", RATE, "body rate about the x axis").nominal(1.0),
+    Y_K = Var::state_output("y_k", "m", "ball position along y").nominal(1.0),
+    V_Y = Var::state_output("v_y", "m/s", "ball velocity along y").nominal(1.0),
+    THETA_Y = Var::state_output("theta_y", RAD, "body tilt about the y axis (xz-plane)").display("deg").nominal(0.1),
+    OMEGA_Y = Var::state_output("omega_y", RATE, "body rate about the y axis").nominal(1.0),
+    X_K = Var::state_output("x_k", "m", "ball position along x").nominal(1.0),
+    V_X = Var::state_output("v_x", "m/s", "ball velocity along x").nominal(1.0),
+    THETA_Z = Var::state_output("theta_z", RAD, "body heading (xy-plane)").display("deg").nominal(1.0),
+    OMEGA_Z = Var::state_output("omega_z", RATE, "body yaw rate").nominal(1.0),
+    // Encoders: functions of the states (wheel angles integrate from 0 at the initial state).
+    PSI_1 = Var::output("psi_1", RAD, "omni-wheel 1 angle (encoder)").depends(&[THETA_X, Y_K, THETA_Y, X_K, THETA_Z]),
+    PSI_2 = Var::output("psi_2", RAD, "omni-wheel 2 angle (encoder)").depends(&[THETA_X, Y_K, THETA_Y, X_K, THETA_Z]),
+    PSI_3 = Var::output("psi_3", RAD, "omni-wheel 3 angle (encoder)").depends(&[THETA_X, Y_K, THETA_Y, X_K, THETA_Z]),
+    PSI_DOT_1 = Var::output("psi_dot_1", RATE, "omni-wheel 1 speed").depends(&[OMEGA_X, V_Y, OMEGA_Y, V_X, OMEGA_Z]),
+    PSI_DOT_2 = Var::output("psi_dot_2", RATE, "omni-wheel 2 speed").depends(&[OMEGA_X, V_Y, OMEGA_Y, V_X, OMEGA_Z]),
+    PSI_DOT_3 = Var::output("psi_dot_3", RATE, "omni-wheel 3 speed").depends(&[OMEGA_X, V_Y, OMEGA_Y, V_X, OMEGA_Z]),
+    ENERGY = Var::output("energy", "J", "total mechanical energy (kinetic + potential), a diagnostic").depends(&[THETA_X, OMEGA_X, V_Y, THETA_Y, OMEGA_Y, V_X, OMEGA_Z]),
+    // Derivatives of the states (Model Exchange).
+    DER_THETA_X = Var::derivative("der(theta_x)", THETA_X, RATE, "d theta_x / dt"),
+    DER_OMEGA_X = Var::derivative("der(omega_x)", OMEGA_X, "rad/s2", "d omega_x / dt"),
+    DER_Y_K = Var::derivative("der(y_k)", Y_K, "m/s", "d y_k / dt"),
+    DER_V_Y = Var::derivative("der(v_y)", V_Y, "m/s2", "d v_y / dt"),
+    DER_THETA_Y = Var::derivative("der(theta_y)", THETA_Y, RATE, "d theta_y / dt"),
+    DER_OMEGA_Y = Var::derivative("der(omega_y)", OMEGA_Y, "rad/s2", "d omega_y / dt"),
+    DER_X_K = Var::derivative("der(x_k)", X_K, "m/s", "d x_k / dt"),
+    DER_V_X = Var::derivative("der(v_x)", V_X, "m/s2", "d v_x / dt"),
+    DER_THETA_Z = Var::derivative("der(theta_z)", THETA_Z, RATE, "d theta_z / dt"),
+    DER_OMEGA_Z = Var::derivative("der(omega_z)", OMEGA_Z, "rad/s2", "d omega_z / dt"),
+}
+
+/// Value references of the states, in model state order.
+const STATES: [usize; N_STATES] = [THETA_X, OMEGA_X, Y_K, V_Y, THETA_Y, OMEGA_Y, X_K, V_X, THETA_Z, OMEGA_Z];
+/// Value references of the derivatives, in model state order.
+const DERIVATIVES: [usize; N_STATES] = [
+    DER_THETA_X, DER_OMEGA_X, DER_Y_K, DER_V_Y, DER_THETA_Y, DER_OMEGA_Y, DER_X_K, DER_V_X, DER_THETA_Z, DER_OMEGA_Z,
+];
+/// Value references of the inputs, in model input-vector order.
+const INPUTS: [usize; N_INPUTS] = [PSI_DDOT_1, PSI_DDOT_2, PSI_DDOT_3, TAU_1, TAU_2, TAU_3, F_X, F_Y, T_Z];
+
+/// Reads the parameter set from the FMI values (the names map one to one onto `Params`).
+pub fn params_from_values(v: &Values) -> Params {
+    Params {
+        alpha: v[ALPHA],
+        beta: v[BETA],
+        g: v[G],
+        r_k: v[R_K],
+        r_w: v[R_W],
+        m_k: v[M_K],
+        m_b: v[M_B],
+        j_k: v[J_K],
+        j_b: v[J_B],
+        j_w: v[J_W],
+        g_x: v[G_X],
+        g_y: v[G_Y],
+        g_z: v[G_Z],
+        q_z: v[Q_Z],
+        b_vk: v[B_VK],
+        l: v[L],
+        b_r: v[B_R],
+        d_k: v[D_K],
+        d_r: v[D_R],
+        coulomb_speed: v[COULOMB_SPEED],
+    }
+}
+
+fn state_from_values(v: &Values) -> State {
+    State::from_fn(|i, _| v[STATES[i]])
+}
+
+fn inputs_from_values(v: &Values) -> Inputs {
+    Inputs::from_vector(&SVector::<f64, N_INPUTS>::from_fn(|i, _| v[INPUTS[i]]))
+}
+
+/// Internal state of the plant instance: the parameters fixed at initialization and the initial
+/// state from which the encoder angles count.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct BallbotPlant {
+    params: Params,
+    x0: State,
+}
+
+impl BallbotPlant {
+    /// Writes derivatives and outputs for the state `x` and inputs `u`.
+    fn write_outputs(&self, v: &mut Values, x: &State, u: &Inputs) {
+        let dx = derivatives(&self.params, x, u);
+        for i in 0..N_STATES {
+            v[DERIVATIVES[i]] = dx[i];
+        }
+        let psi = wheel_angles(&self.params, x, &self.x0);
+        let psi_dot = wheel_speeds(&self.params, x);
+        for i in 0..3 {
+            v[PSI_1 + i] = psi[i];
+            v[PSI_DOT_1 + i] = psi_dot[i];
+        }
+        v[ENERGY] = crate::model::dynamics::energy(&self.params, x);
+    }
+
+    /// Linear functional of [x; u] (19 entries) that a value reference represents, if it is one the
+    /// directional derivative supports: a state, an input, a derivative or an encoder output.
+    fn row(&self, vr: usize, a: &nalgebra::SMatrix<f64, 10, 10>, b: &nalgebra::SMatrix<f64, 10, 9>) -> Option<SVector<f64, 19>> {
+        let mut row = SVector::<f64, 19>::zeros();
+        if let Some(i) = STATES.iter().position(|&s| s == vr) {
+            row[i] = 1.0;
+        } else if let Some(i) = INPUTS.iter().position(|&s| s == vr) {
+            row[N_STATES + i] = 1.0;
+        } else if let Some(i) = DERIVATIVES.iter().position(|&s| s == vr) {
+            for j in 0..N_STATES {
+                row[j] = a[(i, j)];
+            }
+            for j in 0..N_INPUTS {
+                row[N_STATES + j] = b[(i, j)];
+            }
+        } else if (PSI_1..=PSI_DOT_3).contains(&vr) {
+            // Encoder angles and speeds are linear in the states: psi_r = J^-1 psi_v with
+            // psi_v = [(y - r_k th_x)/r_w, (x - r_k th_y)/r_w, r_k/r_w th_z] (and likewise for rates).
+            let p = &self.params;
+            let jinv = wheel_jacobian_inv(p.alpha, p.beta);
+            let (wheel, rates) = if vr >= PSI_DOT_1 { (vr - PSI_DOT_1, true) } else { (vr - PSI_1, false) };
+            let (th_x, pos_y, th_y, pos_x, th_z) = if rates {
+                (idx::OMEGA_X, idx::V_Y, idx::OMEGA_Y, idx::V_X, idx::OMEGA_Z)
+            } else {
+                (idx::THETA_X, idx::Y_K, idx::THETA_Y, idx::X_K, idx::THETA_Z)
+            };
+            let k: Vector3<f64> = jinv.row(wheel).transpose();
+            row[pos_y] += k[0] / p.r_w;
+            row[th_x] -= k[0] * p.r_k / p.r_w;
+            row[pos_x] += k[1] / p.r_w;
+            row[th_y] -= k[1] * p.r_k / p.r_w;
+            row[th_z] += k[2] * p.r_k / p.r_w;
+        } else {
+            return None;
+        }
+        Some(row)
+    }
+}
+
+impl FmuModel for BallbotPlant {
+    const INFO: ModelInfo = ModelInfo {
+        name: "BallbotPlant",
+        description: "Planar ballbot on three omni-wheels (Abdelrahim et al., IEEE Access 2025, eq. 2-7) with \
+                      Pham et al.'s Coulomb friction and torque input",
+        version: env!("CARGO_PKG_VERSION"),
+        model_exchange: true,
+        co_simulation: true,
+        event_indicators: 0,
+        directional_derivatives: true,
+        variable_step: true,
+        default_experiment: (0.0, 10.0, 1e-6, 1e-3),
+        variables: VARIABLES,
+    };
+
+    fn new() -> Self {
+        BallbotPlant { params: Params::default(), x0: State::zeros() }
+    }
+
+    fn validate(v: &Values) -> ModelResult {
+        params_from_values(v).validate().map_err(|e| e.to_string())?;
+        if !(v[CS_MAX_STEP] > 0.0 && v[CS_MAX_STEP].is_finite()) {
+            return Err(format!("parameter cs_max_step = {}: must be positive and finite", v[CS_MAX_STEP]));
+        }
+        Ok(())
+    }
+
+    fn initialize(&mut self, v: &mut Values, _t: f64) -> ModelResult {
+        self.params = params_from_values(v);
+        self.x0 = state_from_values(v);
+        let (x, u) = (self.x0, inputs_from_values(v));
+        self.write_outputs(v, &x, &u);
+        Ok(())
+    }
+
+    fn evaluate(&mut self, v: &mut Values, _t: f64) {
+        let (x, u) = (state_from_values(v), inputs_from_values(v));
+        self.write_outputs(v, &x, &u);
+    }
+
+    fn do_step(&mut self, v: &mut Values, t: f64, h: f64) -> ModelResult {
+        let u = inputs_from_values(v);
+        let mut x = state_from_values(v);
+        // Integer sub-step count, so sub-step times are t + k*dt without accumulated drift.
+        let n = (h / v[CS_MAX_STEP]).ceil().max(1.0) as usize;
+        let dt = h / n as f64;
+        let p = self.params;
+        for k in 0..n {
+            x = rk4_step(|_, x| derivatives(&p, x, &u), t + k as f64 * dt, &x, dt);
+        }
+        if let Some(i) = (0..N_STATES).find(|&i| !x[i].is_finite()) {
+            return Err(format!("state {} became non-finite at t = {}", VARIABLES[STATES[i]].name, t + h));
+        }
+        for i in 0..N_STATES {
+            v[STATES[i]] = x[i];
+        }
+        self.write_outputs(v, &x, &u);
+        Ok(())
+    }
+
+    fn directional_derivative(
+        &mut self,
+        v: &Values,
+        unknowns: &[usize],
+        knowns: &[usize],
+        dv_known: &[f64],
+        dv_unknown: &mut [f64],
+    ) -> ModelResult {
+        let (x, u) = (state_from_values(v), inputs_from_values(v));
+        let (a, b) = jacobians(&self.params, &x, &u);
+        let mut dz = SVector::<f64, 19>::zeros();
+        for (&k, &dk) in knowns.iter().zip(dv_known) {
+            let row = self
+                .row(k, &a, &b)
+                .filter(|r| r.iter().filter(|&&c| c != 0.0).count() == 1 && (STATES.contains(&k) || INPUTS.contains(&k)))
+                .ok_or_else(|| format!("{} is not a state or input of BallbotPlant", VARIABLES[k].name))?;
+            dz += row * dk;
+        }
+        for (&un, out) in unknowns.iter().zip(dv_unknown.iter_mut()) {
+            let row = self
+                .row(un, &a, &b)
+                .ok_or_else(|| format!("no directional derivative for {}", VARIABLES[un].name))?;
+            *out = row.dot(&dz);
+        }
+        Ok(())
+    }
+}

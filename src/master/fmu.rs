@@ -1,0 +1,210 @@
+//! One FMU loaded through the `fmi` crate: its variables by name and a CS or ME instance.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use fmi::fmi2::import::Fmi2Import;
+use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS, InstanceME, ModelExchange};
+use fmi::schema::fmi2::{Causality, ScalarVariableElement};
+use fmi::traits::{FmiImport, FmiInstance};
+
+/// Scalar type of a variable as the master needs it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Kind {
+    Real,
+    Integer,
+    Boolean,
+    Other,
+}
+
+/// What the master knows of one model variable.
+#[derive(Clone, Debug)]
+pub struct VarInfo {
+    pub name: String,
+    pub vr: u32,
+    pub causality: Causality,
+    pub kind: Kind,
+    pub start: Option<f64>,
+}
+
+/// An FMU archive, unpacked, with its variable table.
+pub struct LoadedFmu {
+    pub path: PathBuf,
+    pub import: Fmi2Import,
+    pub model_name: String,
+    pub variables: BTreeMap<String, VarInfo>,
+}
+
+impl LoadedFmu {
+    pub fn load(path: &Path) -> Result<LoadedFmu, String> {
+        let import: Fmi2Import =
+            fmi::import::from_path(path).map_err(|e| format!("cannot load FMU {}: {e}", path.display()))?;
+        let md = import.model_description();
+        let mut variables = BTreeMap::new();
+        for sv in &md.model_variables.variables {
+            let (kind, start) = match &sv.elem {
+                ScalarVariableElement::Real(r) => (Kind::Real, r.start),
+                ScalarVariableElement::Integer(i) => (Kind::Integer, i.start.map(f64::from)),
+                ScalarVariableElement::Boolean(b) => (Kind::Boolean, b.start.map(|b| if b { 1.0 } else { 0.0 })),
+                _ => (Kind::Other, None),
+            };
+            variables.insert(
+                sv.name.clone(),
+                VarInfo { name: sv.name.clone(), vr: sv.value_reference, causality: sv.causality.clone(), kind, start },
+            );
+        }
+        Ok(LoadedFmu { path: path.to_path_buf(), model_name: md.model_name.clone(), import, variables })
+    }
+
+    pub fn var(&self, name: &str) -> Result<&VarInfo, String> {
+        self.variables
+            .get(name)
+            .ok_or_else(|| format!("{} has no variable named {name:?}", self.model_name))
+    }
+
+    pub fn names_with(&self, causality: Causality) -> Vec<String> {
+        self.variables.values().filter(|v| v.causality == causality).map(|v| v.name.clone()).collect()
+    }
+
+    pub fn supports_me(&self) -> bool {
+        self.import.model_description().model_exchange.is_some()
+    }
+
+    pub fn supports_cs(&self) -> bool {
+        self.import.model_description().co_simulation.is_some()
+    }
+
+    /// Number of continuous states (derivative entries in ModelStructure).
+    pub fn n_states(&self) -> usize {
+        self.import.model_description().model_structure.derivatives.unknowns.len()
+    }
+
+    pub fn instantiate(&self, name: &str, me: bool) -> Result<Instance, String> {
+        let err = |e: fmi::Error| format!("cannot instantiate {}: {e}", self.model_name);
+        Ok(if me {
+            Instance::Me(self.import.instantiate_me(name, false, true).map_err(err)?)
+        } else {
+            Instance::Cs(self.import.instantiate_cs(name, false, true).map_err(err)?)
+        })
+    }
+}
+
+/// A CS or ME instance with the calls the master makes on either.
+pub enum Instance {
+    Cs(InstanceCS),
+    Me(InstanceME),
+}
+
+fn check<T>(what: &str, r: Result<T, fmi::fmi2::Fmi2Error>) -> Result<T, String> {
+    r.map_err(|e| format!("{what} failed: {e:?}"))
+}
+
+impl Instance {
+    pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), String> {
+        check("fmi2SetReal", match self {
+            Instance::Cs(i) => i.set_real(vrs, values),
+            Instance::Me(i) => i.set_real(vrs, values),
+        })
+        .map(|_| ())
+    }
+
+    pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Result<(), String> {
+        check("fmi2SetInteger", match self {
+            Instance::Cs(i) => i.set_integer(vrs, values),
+            Instance::Me(i) => i.set_integer(vrs, values),
+        })
+        .map(|_| ())
+    }
+
+    pub fn set_boolean(&mut self, vrs: &[u32], values: &[i32]) -> Result<(), String> {
+        check("fmi2SetBoolean", match self {
+            Instance::Cs(i) => i.set_boolean(vrs, values),
+            Instance::Me(i) => i.set_boolean(vrs, values),
+        })
+        .map(|_| ())
+    }
+
+    pub fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Result<(), String> {
+        check("fmi2GetReal", match self {
+            Instance::Cs(i) => i.get_real(vrs, values),
+            Instance::Me(i) => i.get_real(vrs, values),
+        })
+        .map(|_| ())
+    }
+
+    pub fn enter_initialization(&mut self, start: f64, stop: f64) -> Result<(), String> {
+        check("fmi2SetupExperiment/fmi2EnterInitializationMode", match self {
+            Instance::Cs(i) => FmiInstance::enter_initialization_mode(i, None, start, Some(stop)),
+            Instance::Me(i) => FmiInstance::enter_initialization_mode(i, None, start, Some(stop)),
+        })
+        .map(|_| ())
+    }
+
+    pub fn exit_initialization(&mut self) -> Result<(), String> {
+        check("fmi2ExitInitializationMode", match self {
+            Instance::Cs(i) => FmiInstance::exit_initialization_mode(i),
+            Instance::Me(i) => FmiInstance::exit_initialization_mode(i),
+        })
+        .map(|_| ())
+    }
+
+    pub fn do_step(&mut self, t: f64, h: f64) -> Result<(), String> {
+        match self {
+            Instance::Cs(i) => check("fmi2DoStep", i.do_step(t, h, true)).map(|_| ()),
+            Instance::Me(_) => Err("fmi2DoStep called on a Model Exchange instance".into()),
+        }
+    }
+
+    pub fn me(&mut self) -> Option<&mut InstanceME> {
+        match self {
+            Instance::Me(i) => Some(i),
+            Instance::Cs(_) => None,
+        }
+    }
+
+    pub fn terminate(&mut self) -> Result<(), String> {
+        check("fmi2Terminate", match self {
+            Instance::Cs(i) => FmiInstance::terminate(i),
+            Instance::Me(i) => FmiInstance::terminate(i),
+        })
+        .map(|_| ())
+    }
+}
+
+/// Event-mode handshake of an ME instance after initialization, until the discrete states settle.
+pub fn me_settle_events(i: &mut InstanceME) -> Result<(), String> {
+    let mut flags = fmi::EventFlags::default();
+    loop {
+        flags.reset();
+        check("fmi2NewDiscreteStates", i.new_discrete_states(&mut flags))?;
+        if !flags.discrete_states_need_update {
+            break;
+        }
+    }
+    check("fmi2EnterContinuousTimeMode", i.enter_continuous_time_mode()).map(|_| ())
+}
+
+pub fn me_set_time(i: &mut InstanceME, t: f64) -> Result<(), String> {
+    check("fmi2SetTime", i.set_time(t)).map(|_| ())
+}
+
+pub fn me_set_states(i: &mut InstanceME, x: &[f64]) -> Result<(), String> {
+    check("fmi2SetContinuousStates", i.set_continuous_states(x)).map(|_| ())
+}
+
+pub fn me_get_states(i: &mut InstanceME, x: &mut [f64]) -> Result<(), String> {
+    check("fmi2GetContinuousStates", i.get_continuous_states(x)).map(|_| ())
+}
+
+pub fn me_derivatives(i: &mut InstanceME, dx: &mut [f64]) -> Result<(), String> {
+    check("fmi2GetDerivatives", i.get_derivatives(dx)).map(|_| ())
+}
+
+pub fn me_completed_step(i: &mut InstanceME) -> Result<bool, String> {
+    let (mut enter, mut term) = (false, false);
+    check("fmi2CompletedIntegratorStep", i.completed_integrator_step(true, &mut enter, &mut term))?;
+    if term {
+        return Err("the FMU requested termination".into());
+    }
+    Ok(enter)
+}

@@ -1,0 +1,83 @@
+//! A four-panel SVG plot of a recording: tilt, position, heading and wheel speeds.
+
+use std::path::Path;
+
+use plotters::prelude::*;
+
+use super::record::Recording;
+
+/// One panel: a title, a y label and (column, scale, legend) curves.
+struct Panel<'a> {
+    title: &'a str,
+    y_label: &'a str,
+    curves: Vec<(&'a str, f64, &'a str)>,
+}
+
+const DEG: f64 = 180.0 / std::f64::consts::PI;
+
+/// Writes `path` (SVG) with the standard panels; curves whose column is missing are skipped.
+pub fn plot_scenario(rec: &Recording, title: &str, path: &Path) -> Result<(), String> {
+    let panels = [
+        Panel { title: "tilt", y_label: "deg", curves: vec![("theta_x", DEG, "theta_x"), ("theta_y", DEG, "theta_y")] },
+        Panel {
+            title: "ball position",
+            y_label: "m",
+            curves: vec![("x_k", 1.0, "x_k"), ("y_k", 1.0, "y_k"), ("x_ref", 1.0, "x_ref"), ("y_ref", 1.0, "y_ref")],
+        },
+        Panel { title: "heading", y_label: "deg", curves: vec![("theta_z", DEG, "theta_z"), ("theta_z_ref", DEG, "theta_z_ref")] },
+        Panel {
+            title: "wheel speeds",
+            y_label: "rad/s",
+            curves: vec![("psi_dot_1", 1.0, "psi_dot_1"), ("psi_dot_2", 1.0, "psi_dot_2"), ("psi_dot_3", 1.0, "psi_dot_3")],
+        },
+    ];
+    if let Some(dir) = path.parent() {
+        std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+    }
+    let err = |e: &dyn std::fmt::Display| format!("plotting {}: {e}", path.display());
+    let root = SVGBackend::new(path, (1000, 760)).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| err(&e))?;
+    let root = root.titled(title, ("sans-serif", 20)).map_err(|e| err(&e))?;
+    let time = rec.time();
+    let t_end = time.last().copied().unwrap_or(1.0).max(1e-9);
+    let colors = [BLUE, RED, GREEN, MAGENTA];
+    for (area, panel) in root.split_evenly((2, 2)).iter().zip(panels.iter()) {
+        let curves: Vec<(Vec<f64>, &str)> = panel
+            .curves
+            .iter()
+            .filter_map(|(col, scale, legend)| rec.column(col).ok().map(|v| (v.iter().map(|x| x * scale).collect(), *legend)))
+            .collect();
+        let (mut lo, mut hi) = curves
+            .iter()
+            .flat_map(|(v, _)| v.iter())
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)));
+        if !lo.is_finite() {
+            (lo, hi) = (-1.0, 1.0);
+        }
+        let pad = ((hi - lo) * 0.08).max(1e-6);
+        let mut chart = ChartBuilder::on(area)
+            .caption(panel.title, ("sans-serif", 16))
+            .margin(8)
+            .x_label_area_size(30)
+            .y_label_area_size(50)
+            .build_cartesian_2d(0.0..t_end, (lo - pad)..(hi + pad))
+            .map_err(|e| err(&e))?;
+        chart.configure_mesh().x_desc("time [s]").y_desc(panel.y_label).draw().map_err(|e| err(&e))?;
+        for (k, (v, legend)) in curves.iter().enumerate() {
+            let color = colors[k % colors.len()];
+            chart
+                .draw_series(LineSeries::new(time.iter().copied().zip(v.iter().copied()), color.stroke_width(2)))
+                .map_err(|e| err(&e))?
+                .label(*legend)
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], color.stroke_width(2)));
+        }
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .draw()
+            .map_err(|e| err(&e))?;
+    }
+    root.present().map_err(|e| err(&e))?;
+    Ok(())
+}

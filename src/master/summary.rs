@@ -1,0 +1,88 @@
+//! Scenario summaries: peak tilt, settling time, final position and heading errors.
+
+use super::record::Recording;
+
+const DEG: f64 = 180.0 / std::f64::consts::PI;
+
+/// Bands that define "settled" (documented in the README's scenario table).
+pub const TILT_BAND_DEG: f64 = 0.5;
+pub const POSITION_BAND_M: f64 = 0.02;
+pub const HEADING_BAND_DEG: f64 = 0.5;
+
+/// The numbers printed for each scenario.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Summary {
+    pub scenario: String,
+    /// max |theta_x|, |theta_y| over the run [deg].
+    pub peak_tilt_deg: f64,
+    /// Last time any error was outside its band (tilt 0.5 deg, position 2 cm, heading 0.5 deg),
+    /// or `None` if it still is at the end.
+    pub settling_time_s: Option<f64>,
+    /// Distance of the ball from its final target at the end [m].
+    pub final_position_error_m: f64,
+    /// |theta_z - theta_z_ref| at the end [deg].
+    pub final_heading_error_deg: f64,
+    /// max |psi_dot_i| [rad/s].
+    pub peak_wheel_speed: f64,
+}
+
+fn col_or_zero(rec: &Recording, name: &str) -> Vec<f64> {
+    rec.column(name).unwrap_or_else(|_| vec![0.0; rec.rows.len()])
+}
+
+/// Computes the summary. The position target is the final value of x_ref/y_ref (0 if absent), the
+/// heading target that of theta_z_ref.
+pub fn summarize(scenario: &str, rec: &Recording) -> Result<Summary, String> {
+    let t = rec.time();
+    let th_x = rec.column("theta_x")?;
+    let th_y = rec.column("theta_y")?;
+    let th_z = rec.column("theta_z")?;
+    let x = rec.column("x_k")?;
+    let y = rec.column("y_k")?;
+    let x_ref = col_or_zero(rec, "x_ref");
+    let y_ref = col_or_zero(rec, "y_ref");
+    let z_ref = col_or_zero(rec, "theta_z_ref");
+    let n = t.len();
+    if n == 0 {
+        return Err("empty recording".into());
+    }
+    let (xt, yt, zt) = (x_ref[n - 1], y_ref[n - 1], z_ref[n - 1]);
+    let peak_tilt_deg = th_x.iter().chain(&th_y).fold(0.0_f64, |m, v| m.max(v.abs())) * DEG;
+    let outside = |k: usize| {
+        th_x[k].abs().max(th_y[k].abs()) * DEG > TILT_BAND_DEG
+            || ((x[k] - xt).hypot(y[k] - yt)) > POSITION_BAND_M
+            || (th_z[k] - zt).abs() * DEG > HEADING_BAND_DEG
+    };
+    let settling_time_s = match (0..n).rev().find(|&k| outside(k)) {
+        None => Some(0.0),
+        Some(k) if k == n - 1 => None,
+        Some(k) => Some(t[k + 1]),
+    };
+    let peak_wheel_speed = ["psi_dot_1", "psi_dot_2", "psi_dot_3"]
+        .iter()
+        .flat_map(|c| col_or_zero(rec, c))
+        .fold(0.0_f64, |m, v| m.max(v.abs()));
+    Ok(Summary {
+        scenario: scenario.to_string(),
+        peak_tilt_deg,
+        settling_time_s,
+        final_position_error_m: (x[n - 1] - xt).hypot(y[n - 1] - yt),
+        final_heading_error_deg: (th_z[n - 1] - zt).abs() * DEG,
+        peak_wheel_speed,
+    })
+}
+
+/// A Markdown table of summaries.
+pub fn markdown_table(rows: &[Summary]) -> String {
+    let mut s = String::from(
+        "| scenario | peak tilt [deg] | settling time [s] | final position error [m] | final heading error [deg] | peak wheel speed [rad/s] |\n|---|---|---|---|---|---|\n",
+    );
+    for r in rows {
+        let settle = r.settling_time_s.map_or("not settled".to_string(), |v| format!("{v:.2}"));
+        s.push_str(&format!(
+            "| {} | {:.3} | {} | {:.4} | {:.3} | {:.2} |\n",
+            r.scenario, r.peak_tilt_deg, settle, r.final_position_error_m, r.final_heading_error_deg, r.peak_wheel_speed
+        ));
+    }
+    s
+}

@@ -1,0 +1,390 @@
+//! The co-simulation master: FMUs wired by matching names (or by an SSP file), stepped at a fixed
+//! base step with every FMU's own rate respected.
+//!
+//! Stepping is Gauss-Seidel in the order the components are listed: at a communication point `t`
+//! each component that is due reads the newest outputs of the others, then steps over its own
+//! period. Listing the controllers before the plant gives the sampled-data loop of the papers'
+//! Simulink models (controller samples at `t`, zero-order hold until its next sample). A component
+//! with a `sample_period` parameter steps with that period; the others step at the base step.
+//! A Model Exchange component is integrated by the master with classic RK4 sub-steps between
+//! communication points; its inputs change only at communication points, which are the
+//! controllers' time events.
+
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+
+use fmi::schema::fmi2::Causality;
+
+use super::fmu::{self, Instance, Kind, LoadedFmu};
+use super::record::Recording;
+use super::signal::Signal;
+
+/// How one component of the system is set up.
+#[derive(Clone, Debug)]
+pub struct ComponentSpec {
+    pub name: String,
+    pub fmu: PathBuf,
+    /// Run as Model Exchange (integrated by the master) instead of Co-Simulation.
+    pub model_exchange: bool,
+    /// Start values (parameters, initial states) by variable name.
+    pub start: BTreeMap<String, f64>,
+}
+
+impl ComponentSpec {
+    pub fn new(name: &str, fmu: PathBuf) -> ComponentSpec {
+        ComponentSpec { name: name.into(), fmu, model_exchange: false, start: BTreeMap::new() }
+    }
+
+    pub fn with(mut self, var: &str, value: f64) -> ComponentSpec {
+        self.start.insert(var.into(), value);
+        self
+    }
+}
+
+/// An explicit connection `from_component.from_var -> to_component.to_var` (as in an SSP file).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Connection {
+    pub from: (String, String),
+    pub to: (String, String),
+}
+
+/// The whole experiment: components, wiring, external signals and timing.
+#[derive(Clone, Debug)]
+pub struct SystemSpec {
+    pub components: Vec<ComponentSpec>,
+    /// `None`: wire by matching names (an input takes the one output of that name).
+    pub connections: Option<Vec<Connection>>,
+    /// Signals on unconnected inputs, by input name (applied to every component with that input).
+    pub signals: BTreeMap<String, Signal>,
+    pub base_step: f64,
+    pub stop_time: f64,
+    /// Record every n-th communication point.
+    pub record_every: usize,
+    /// RK4 sub-steps per base step for Model Exchange components.
+    pub me_substeps: usize,
+}
+
+struct Link {
+    from: usize,
+    from_vr: u32,
+    to_vr: u32,
+}
+
+struct Component {
+    name: String,
+    fmu: LoadedFmu,
+    inst: Instance,
+    every: usize,
+    links: Vec<Link>,
+    externals: Vec<(u32, Signal)>,
+    outputs: Vec<(String, u32)>,
+    out_values: Vec<f64>,
+    states: Vec<f64>,
+}
+
+/// A loaded, wired and initialized system, ready to run.
+pub struct System {
+    comps: Vec<Component>,
+    spec: SystemSpec,
+}
+
+fn sample_period(fmu: &LoadedFmu, spec: &ComponentSpec) -> Option<f64> {
+    let v = fmu.variables.get("sample_period")?;
+    if v.causality != Causality::Parameter {
+        return None;
+    }
+    spec.start.get("sample_period").copied().or(v.start)
+}
+
+impl System {
+    /// Loads, wires and initializes every component.
+    pub fn new(spec: SystemSpec) -> Result<System, String> {
+        if !(spec.base_step > 0.0 && spec.base_step.is_finite()) {
+            return Err(format!("base step {} must be positive", spec.base_step));
+        }
+        if !(spec.stop_time > 0.0 && spec.stop_time.is_finite()) {
+            return Err(format!("stop time {} must be positive", spec.stop_time));
+        }
+        let mut comps = Vec::new();
+        for cs in &spec.components {
+            let fmu = LoadedFmu::load(&cs.fmu)?;
+            if cs.model_exchange && !fmu.supports_me() {
+                return Err(format!("{} ({}) does not support Model Exchange", cs.name, fmu.model_name));
+            }
+            if !cs.model_exchange && !fmu.supports_cs() {
+                return Err(format!("{} ({}) does not support Co-Simulation", cs.name, fmu.model_name));
+            }
+            let every = match sample_period(&fmu, cs) {
+                Some(p) if !cs.model_exchange => {
+                    let n = (p / spec.base_step).round();
+                    if n < 1.0 || ((n * spec.base_step - p).abs() > 1e-9 * p.max(1.0)) {
+                        return Err(format!(
+                            "{}: sample_period {p} s is not a whole multiple of the base step {} s",
+                            cs.name, spec.base_step
+                        ));
+                    }
+                    n as usize
+                }
+                _ => 1,
+            };
+            let inst = fmu.instantiate(&cs.name, cs.model_exchange)?;
+            let outputs: Vec<(String, u32)> = fmu
+                .variables
+                .values()
+                .filter(|v| v.causality == Causality::Output && v.kind == Kind::Real)
+                .map(|v| (v.name.clone(), v.vr))
+                .collect();
+            let n_out = outputs.len();
+            let n_states = if cs.model_exchange { fmu.n_states() } else { 0 };
+            comps.push(Component {
+                name: cs.name.clone(),
+                fmu,
+                inst,
+                every,
+                links: Vec::new(),
+                externals: Vec::new(),
+                outputs,
+                out_values: vec![0.0; n_out],
+                states: vec![0.0; n_states],
+            });
+        }
+        let mut sys = System { comps, spec };
+        sys.wire()?;
+        sys.initialize()?;
+        Ok(sys)
+    }
+
+    fn find(&self, name: &str) -> Result<usize, String> {
+        self.comps
+            .iter()
+            .position(|c| c.name == name)
+            .ok_or_else(|| format!("no component named {name:?}"))
+    }
+
+    fn wire(&mut self) -> Result<(), String> {
+        let mut links: Vec<(usize, Link)> = Vec::new();
+        let mut externals: Vec<(usize, u32, Signal)> = Vec::new();
+        for (ci, c) in self.comps.iter().enumerate() {
+            for input in c.fmu.names_with(Causality::Input) {
+                let to_vr = c.fmu.var(&input)?.vr;
+                let source = match &self.spec.connections {
+                    Some(conns) => match conns.iter().find(|k| k.to.0 == c.name && k.to.1 == input) {
+                        Some(k) => {
+                            let from = self.find(&k.from.0)?;
+                            Some((from, self.comps[from].fmu.var(&k.from.1)?.vr))
+                        }
+                        None => None,
+                    },
+                    None => {
+                        let sources: Vec<usize> = (0..self.comps.len())
+                            .filter(|&o| o != ci && self.comps[o].outputs.iter().any(|(n, _)| *n == input))
+                            .collect();
+                        match sources.as_slice() {
+                            [] => None,
+                            [o] => Some((*o, self.comps[*o].fmu.var(&input)?.vr)),
+                            many => {
+                                let names: Vec<&str> = many.iter().map(|&o| self.comps[o].name.as_str()).collect();
+                                return Err(format!(
+                                    "input {}.{input} is ambiguous: outputs of that name in {}",
+                                    c.name,
+                                    names.join(", ")
+                                ));
+                            }
+                        }
+                    }
+                };
+                match source {
+                    Some((from, from_vr)) => links.push((ci, Link { from, from_vr, to_vr })),
+                    None => {
+                        if let Some(s) = self.spec.signals.get(&input) {
+                            externals.push((ci, to_vr, s.clone()));
+                        }
+                    }
+                }
+            }
+        }
+        for k in self.spec.signals.keys() {
+            let used = self.comps.iter().any(|c| c.fmu.variables.get(k).is_some_and(|v| v.causality == Causality::Input));
+            if !used {
+                return Err(format!("signal {k:?} names no input of any component"));
+            }
+        }
+        for (ci, l) in links {
+            self.comps[ci].links.push(l);
+        }
+        for (ci, vr, s) in externals {
+            self.comps[ci].externals.push((vr, s));
+        }
+        Ok(())
+    }
+
+    fn initialize(&mut self) -> Result<(), String> {
+        let stop = self.spec.stop_time;
+        for (c, cs) in self.comps.iter_mut().zip(&self.spec.components) {
+            c.inst.enter_initialization(0.0, stop).map_err(|e| format!("{}: {e}", c.name))?;
+            for (name, &value) in &cs.start {
+                let v = c.fmu.var(name)?;
+                let r = match v.kind {
+                    Kind::Real => c.inst.set_real(&[v.vr], &[value]),
+                    Kind::Integer => c.inst.set_integer(&[v.vr], &[value.round() as i32]),
+                    Kind::Boolean => c.inst.set_boolean(&[v.vr], &[(value != 0.0) as i32]),
+                    Kind::Other => Err(format!("{name} has a type the master cannot set")),
+                };
+                r.map_err(|e| format!("{}: setting {name} = {value}: {e}", c.name))?;
+            }
+        }
+        // Inputs at t = 0 before leaving initialization: externals first, then one pass of links in
+        // component order (the outputs of FMUs listed earlier are known once they exited init).
+        for i in 0..self.comps.len() {
+            self.apply_inputs(i, 0.0)?;
+            let c = &mut self.comps[i];
+            c.inst.exit_initialization().map_err(|e| format!("{}: {e}", c.name))?;
+            if let Some(me) = c.inst.me() {
+                fmu::me_settle_events(me).map_err(|e| format!("{}: {e}", c.name))?;
+                fmu::me_get_states(me, &mut c.states).map_err(|e| format!("{}: {e}", c.name))?;
+            }
+            Self::read_outputs(c)?;
+        }
+        Ok(())
+    }
+
+    fn read_outputs(c: &mut Component) -> Result<(), String> {
+        let vrs: Vec<u32> = c.outputs.iter().map(|o| o.1).collect();
+        c.inst.get_real(&vrs, &mut c.out_values).map_err(|e| format!("{}: {e}", c.name))?;
+        if let Some(k) = c.out_values.iter().position(|v| !v.is_finite()) {
+            return Err(format!("{}: output {} is not finite ({})", c.name, c.outputs[k].0, c.out_values[k]));
+        }
+        Ok(())
+    }
+
+    fn output_value(&self, comp: usize, vr: u32) -> f64 {
+        let c = &self.comps[comp];
+        let k = c.outputs.iter().position(|o| o.1 == vr).expect("link source is an output");
+        c.out_values[k]
+    }
+
+    fn apply_inputs(&mut self, i: usize, t: f64) -> Result<(), String> {
+        let mut vrs = Vec::new();
+        let mut vals = Vec::new();
+        for l in &self.comps[i].links {
+            vrs.push(l.to_vr);
+            vals.push(self.output_value(l.from, l.from_vr));
+        }
+        for (vr, s) in &self.comps[i].externals {
+            vrs.push(*vr);
+            vals.push(s.at(t));
+        }
+        if vrs.is_empty() {
+            return Ok(());
+        }
+        let c = &mut self.comps[i];
+        c.inst.set_real(&vrs, &vals).map_err(|e| format!("{} at t = {t}: {e}", c.name))
+    }
+
+    /// Integrates an ME component from `t` over `h` with RK4 sub-steps (inputs held).
+    fn me_step(c: &mut Component, t: f64, h: f64, substeps: usize) -> Result<(), String> {
+        let n = c.states.len();
+        let me = c.inst.me().expect("ME component");
+        let dt = h / substeps as f64;
+        let mut x = c.states.clone();
+        let (mut k1, mut k2, mut k3, mut k4, mut xs) = (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        let mut f = |tt: f64, x: &[f64], dx: &mut [f64]| -> Result<(), String> {
+            fmu::me_set_time(me, tt)?;
+            fmu::me_set_states(me, x)?;
+            fmu::me_derivatives(me, dx)
+        };
+        for k in 0..substeps {
+            let t0 = t + k as f64 * dt;
+            f(t0, &x, &mut k1)?;
+            for j in 0..n {
+                xs[j] = x[j] + 0.5 * dt * k1[j];
+            }
+            f(t0 + 0.5 * dt, &xs, &mut k2)?;
+            for j in 0..n {
+                xs[j] = x[j] + 0.5 * dt * k2[j];
+            }
+            f(t0 + 0.5 * dt, &xs, &mut k3)?;
+            for j in 0..n {
+                xs[j] = x[j] + dt * k3[j];
+            }
+            f(t0 + dt, &xs, &mut k4)?;
+            for j in 0..n {
+                x[j] += dt / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
+            }
+        }
+        fmu::me_set_time(me, t + h)?;
+        fmu::me_set_states(me, &x)?;
+        fmu::me_completed_step(me)?;
+        c.states = x;
+        Ok(())
+    }
+
+    /// Column names of the recording: each output once, prefixed by its component where two
+    /// components have an output of the same name.
+    fn columns(&self) -> Vec<String> {
+        let mut count: BTreeMap<&str, usize> = BTreeMap::new();
+        for c in &self.comps {
+            for (n, _) in &c.outputs {
+                *count.entry(n).or_default() += 1;
+            }
+        }
+        let mut cols = Vec::new();
+        for c in &self.comps {
+            for (n, _) in &c.outputs {
+                cols.push(if count[n.as_str()] > 1 { format!("{}.{n}", c.name) } else { n.clone() });
+            }
+        }
+        for k in self.spec.signals.keys() {
+            cols.push(k.clone());
+        }
+        cols
+    }
+
+    fn row(&self, t: f64) -> Vec<f64> {
+        let mut r = vec![t];
+        for c in &self.comps {
+            r.extend_from_slice(&c.out_values);
+        }
+        for s in self.spec.signals.values() {
+            r.push(s.at(t));
+        }
+        r
+    }
+
+    /// Runs to the stop time and returns the recording.
+    pub fn run(&mut self) -> Result<Recording, String> {
+        let h = self.spec.base_step;
+        let steps = (self.spec.stop_time / h).round() as usize;
+        let mut rec = Recording::new(self.columns());
+        rec.push(self.row(0.0));
+        for n in 0..steps {
+            // Integer step counting: t = n*h, never accumulated.
+            let t = n as f64 * h;
+            for i in 0..self.comps.len() {
+                let every = self.comps[i].every;
+                if n % every != 0 {
+                    continue;
+                }
+                self.apply_inputs(i, t)?;
+                let substeps = self.spec.me_substeps.max(1);
+                let c = &mut self.comps[i];
+                let hi = every as f64 * h;
+                if c.inst.me().is_some() {
+                    Self::me_step(c, t, hi, substeps).map_err(|e| format!("{} at t = {t}: {e}", c.name))?;
+                } else {
+                    c.inst.do_step(t, hi).map_err(|e| format!("{} at t = {t}: {e}", c.name))?;
+                }
+                // Gauss-Seidel: components later in the list see these outputs at once. A sampled
+                // controller's outputs after its step are its held output for [t, t + period).
+                Self::read_outputs(c)?;
+            }
+            if (n + 1) % self.spec.record_every.max(1) == 0 {
+                rec.push(self.row((n + 1) as f64 * h));
+            }
+        }
+        for c in &mut self.comps {
+            c.inst.terminate().map_err(|e| format!("{}: {e}", c.name))?;
+        }
+        Ok(rec)
+    }
+}
