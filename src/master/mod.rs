@@ -4,6 +4,7 @@
 pub mod fmu;
 pub mod plot;
 pub mod record;
+pub mod scenarios;
 pub mod signal;
 pub mod summary;
 pub mod system;

@@ -1,0 +1,123 @@
+//! `ballbot`: run the papers' scenarios through the FMUs, list them, or simulate an SSP file.
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+use ballbot_fmu::master::plot::plot_scenario;
+use ballbot_fmu::master::scenarios::{self, FmuSet, RunOptions, Scenario};
+use ballbot_fmu::master::summary::{markdown_table, Summary};
+
+#[derive(Parser)]
+#[command(name = "ballbot", version, about = "Co-simulation master for the ballbot FMUs")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(clap::Args, Clone)]
+struct LoopArgs {
+    /// Directory holding BallbotPlant.fmu, SpeedLoops.fmu and BalanceController.fmu.
+    #[arg(long, default_value = "target/fmu")]
+    fmu_dir: PathBuf,
+    /// Use this controller FMU instead of BalanceController.fmu (wired by variable names; the
+    /// scenario's controller parameters are then not set).
+    #[arg(long)]
+    controller: Option<PathBuf>,
+    /// Integrate the plant as Model Exchange in the master (RK4 at the base step) instead of
+    /// stepping its Co-Simulation interface.
+    #[arg(long)]
+    plant_me: bool,
+    /// Base communication step [s].
+    #[arg(long, default_value_t = 1e-3)]
+    step: f64,
+    /// Output directory for CSV and SVG files.
+    #[arg(long, default_value = "out")]
+    out: PathBuf,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// List the scenarios.
+    List,
+    /// Run one scenario (or `all`).
+    Scenario {
+        /// Scenario name, or `all`.
+        name: String,
+        #[command(flatten)]
+        args: LoopArgs,
+    },
+    /// Run every scenario and write out/summary.md (the README's main job).
+    Demo {
+        #[command(flatten)]
+        args: LoopArgs,
+    },
+}
+
+fn fmu_set(args: &LoopArgs) -> FmuSet {
+    let mut set = FmuSet::in_dir(&args.fmu_dir);
+    if let Some(c) = &args.controller {
+        set.controller = c.clone();
+    }
+    set
+}
+
+fn run_one(s: &Scenario, args: &LoopArgs) -> Result<Summary, String> {
+    let mut s = s.clone();
+    if args.controller.is_some() {
+        s.controller.clear();
+    }
+    let opts = RunOptions { plant_me: args.plant_me, base_step: args.step, ..RunOptions::default() };
+    let (rec, summary) = scenarios::run(&s, &fmu_set(args), &opts)?;
+    let csv = args.out.join(format!("{}.csv", s.name));
+    let svg = args.out.join(format!("{}.svg", s.name));
+    rec.write_csv(&csv)?;
+    plot_scenario(&rec, &format!("{}: {} ({})", s.name, s.description, s.source), &svg)?;
+    println!(
+        "{:<20} peak tilt {:7.3} deg  settling {:>11}  final position error {:.4} m  heading error {:.3} deg   -> {}",
+        s.name,
+        summary.peak_tilt_deg,
+        summary.settling_time_s.map_or("not settled".into(), |t| format!("{t:.2} s")),
+        summary.final_position_error_m,
+        summary.final_heading_error_deg,
+        csv.display()
+    );
+    Ok(summary)
+}
+
+fn run_many(list: &[Scenario], args: &LoopArgs) -> Result<Vec<Summary>, String> {
+    list.iter().map(|s| run_one(s, args)).collect()
+}
+
+fn write_summary(rows: &[Summary], out: &Path) -> Result<(), String> {
+    let table = markdown_table(rows);
+    let path = out.join("summary.md");
+    std::fs::write(&path, &table).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+    println!("\n{table}\nwritten: {}", path.display());
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::List => {
+            for s in scenarios::all() {
+                println!("{:<20} {:<26} {}", s.name, s.source, s.description);
+            }
+            Ok(())
+        }
+        Command::Scenario { name, args } => {
+            let list = if name == "all" { Ok(scenarios::all()) } else { scenarios::by_name(&name).map(|s| vec![s]) };
+            list.and_then(|l| run_many(&l, &args)).and_then(|rows| if rows.len() > 1 { write_summary(&rows, &args.out) } else { Ok(()) })
+        }
+        Command::Demo { args } => run_many(&scenarios::all(), &args).and_then(|rows| write_summary(&rows, &args.out)),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("ballbot: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
