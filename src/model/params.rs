@@ -1,0 +1,357 @@
+//! The physical parameter set of the ballbot (Abdelrahim et al. Tables 3 and 4, Pham friction terms),
+//! with validation and TOML/JSON persistence.
+
+use serde::{Deserialize, Serialize};
+use std::fmt;
+use std::path::Path;
+
+/// Physical parameters, all SI (angles in rad).
+///
+/// Field names follow `docs/interface.md` in lower case (`m_k` is the FMU's `M_k`).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Params {
+    /// Omni-wheel zenith angle [rad], in (0, pi/2).
+    pub alpha: f64,
+    /// Azimuth spacing of the motors [rad], wheel 1 on the x axis, in (0, pi).
+    pub beta: f64,
+    /// Gravity [m/s2].
+    pub g: f64,
+    /// Ball radius [m].
+    pub r_k: f64,
+    /// Omni-wheel radius [m].
+    pub r_w: f64,
+    /// Ball mass [kg].
+    pub m_k: f64,
+    /// Body mass [kg].
+    pub m_b: f64,
+    /// Ball inertia [kg m2].
+    pub j_k: f64,
+    /// Body inertia about x and y [kg m2].
+    pub j_b: f64,
+    /// Identified virtual wheel inertia [kg m2].
+    pub j_w: f64,
+    /// Acceleration-to-torque constant of the yz-plane, eq. 4 [kg m2].
+    pub g_x: f64,
+    /// Acceleration-to-torque constant of the xz-plane [kg m2].
+    pub g_y: f64,
+    /// Acceleration-to-torque constant of the xy-plane [kg m2].
+    pub g_z: f64,
+    /// Input factor of the heading plane, eq. 3 [1/(kg m2)]; default makes Q_z G_z = 2.122.
+    pub q_z: f64,
+    /// Viscous friction ball-ground [N s/m].
+    pub b_vk: f64,
+    /// Height of the body's centre of mass above the ball centre [m].
+    pub l: f64,
+    /// Viscous friction ball-body [N m s/rad] (Pham).
+    pub b_r: f64,
+    /// Coulomb friction ball-ground [N] (Pham).
+    pub d_k: f64,
+    /// Coulomb friction ball-body [N m] (Pham).
+    pub d_r: f64,
+    /// Velocity scale of the regularized sign(): sign(v) is replaced by tanh(v / coulomb_speed)
+    /// [m/s for the ball, rad/s for the body]. See docs/MODEL.md.
+    pub coulomb_speed: f64,
+}
+
+impl Default for Params {
+    fn default() -> Self {
+        Params {
+            alpha: std::f64::consts::FRAC_PI_4,
+            beta: 2.0 * std::f64::consts::FRAC_PI_3,
+            g: 9.82,
+            r_k: 0.115,
+            r_w: 0.050,
+            m_k: 0.426,
+            m_b: 2.160,
+            j_k: 0.01,
+            j_b: 0.07,
+            j_w: 0.43,
+            g_x: 8.44,
+            g_y: 8.44,
+            g_z: 2.12,
+            q_z: 1.0009433962264151,
+            b_vk: 6.85,
+            l: 0.19,
+            b_r: 0.0,
+            d_k: 0.0,
+            d_r: 0.0,
+            coulomb_speed: 0.01,
+        }
+    }
+}
+
+/// What is wrong with a parameter set or a parameter file.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ParamError {
+    /// A field has a non-physical value.
+    Invalid {
+        field: &'static str,
+        value: f64,
+        reason: &'static str,
+    },
+    /// A file or string could not be parsed (message from the parser).
+    Parse {
+        format: &'static str,
+        message: String,
+    },
+    /// A file could not be read or written.
+    Io { path: String, message: String },
+}
+
+impl fmt::Display for ParamError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ParamError::Invalid {
+                field,
+                value,
+                reason,
+            } => write!(f, "parameter {field} = {value}: {reason}"),
+            ParamError::Parse { format, message } => {
+                write!(f, "cannot parse {format} parameters: {message}")
+            }
+            ParamError::Io { path, message } => write!(f, "parameter file {path}: {message}"),
+        }
+    }
+}
+
+impl std::error::Error for ParamError {}
+
+impl Params {
+    /// All fields with their names, in declaration order (used by validation and tools).
+    pub fn fields(&self) -> [(&'static str, f64); 20] {
+        [
+            ("alpha", self.alpha),
+            ("beta", self.beta),
+            ("g", self.g),
+            ("r_k", self.r_k),
+            ("r_w", self.r_w),
+            ("m_k", self.m_k),
+            ("m_b", self.m_b),
+            ("j_k", self.j_k),
+            ("j_b", self.j_b),
+            ("j_w", self.j_w),
+            ("g_x", self.g_x),
+            ("g_y", self.g_y),
+            ("g_z", self.g_z),
+            ("q_z", self.q_z),
+            ("b_vk", self.b_vk),
+            ("l", self.l),
+            ("b_r", self.b_r),
+            ("d_k", self.d_k),
+            ("d_r", self.d_r),
+            ("coulomb_speed", self.coulomb_speed),
+        ]
+    }
+
+    /// Rejects non-finite values, non-positive masses, radii, inertias, gains and lengths,
+    /// negative friction, alpha outside (0, 90 deg) and beta outside (0, 180 deg) (where the
+    /// three wheel directions stop spanning space and J^-1 is singular).
+    pub fn validate(&self) -> Result<(), ParamError> {
+        let bad = |field, value, reason| {
+            Err(ParamError::Invalid {
+                field,
+                value,
+                reason,
+            })
+        };
+        for (name, v) in self.fields() {
+            if !v.is_finite() {
+                return bad(name, v, "must be finite");
+            }
+        }
+        let positive = [
+            ("g", self.g),
+            ("r_k", self.r_k),
+            ("r_w", self.r_w),
+            ("m_k", self.m_k),
+            ("m_b", self.m_b),
+            ("j_k", self.j_k),
+            ("j_b", self.j_b),
+            ("j_w", self.j_w),
+            ("g_x", self.g_x),
+            ("g_y", self.g_y),
+            ("g_z", self.g_z),
+            ("q_z", self.q_z),
+            ("l", self.l),
+            ("coulomb_speed", self.coulomb_speed),
+        ];
+        for (name, v) in positive {
+            if v <= 0.0 {
+                return bad(name, v, "must be positive");
+            }
+        }
+        let friction = [
+            ("b_vk", self.b_vk),
+            ("b_r", self.b_r),
+            ("d_k", self.d_k),
+            ("d_r", self.d_r),
+        ];
+        for (name, v) in friction {
+            if v < 0.0 {
+                return bad(name, v, "friction must not be negative");
+            }
+        }
+        if self.alpha <= 0.0 || self.alpha >= std::f64::consts::FRAC_PI_2 {
+            return bad("alpha", self.alpha, "must lie in (0, pi/2) rad");
+        }
+        if self.beta <= 0.0 || self.beta >= std::f64::consts::PI {
+            return bad("beta", self.beta, "must lie in (0, pi) rad");
+        }
+        Ok(())
+    }
+
+    /// Parses TOML (missing fields take their defaults, unknown fields are errors) and validates.
+    pub fn from_toml_str(s: &str) -> Result<Self, ParamError> {
+        let p: Params = toml::from_str(s).map_err(|e| ParamError::Parse {
+            format: "TOML",
+            message: e.to_string(),
+        })?;
+        p.validate()?;
+        Ok(p)
+    }
+
+    /// All fields as TOML.
+    pub fn to_toml_string(&self) -> String {
+        // A struct of plain f64 fields always serializes.
+        toml::to_string(self).unwrap_or_default()
+    }
+
+    /// Parses JSON (missing fields take their defaults, unknown fields are errors) and validates.
+    pub fn from_json_str(s: &str) -> Result<Self, ParamError> {
+        let p: Params = serde_json::from_str(s).map_err(|e| ParamError::Parse {
+            format: "JSON",
+            message: e.to_string(),
+        })?;
+        p.validate()?;
+        Ok(p)
+    }
+
+    /// All fields as pretty JSON (non-finite values, which validation rejects, become null).
+    pub fn to_json_string(&self) -> String {
+        serde_json::to_string_pretty(self).unwrap_or_default()
+    }
+
+    /// Loads a `.json` file as JSON and anything else as TOML.
+    pub fn load(path: impl AsRef<Path>) -> Result<Self, ParamError> {
+        let path = path.as_ref();
+        let text = std::fs::read_to_string(path).map_err(|e| ParamError::Io {
+            path: path.display().to_string(),
+            message: e.to_string(),
+        })?;
+        if is_json(path) {
+            Self::from_json_str(&text)
+        } else {
+            Self::from_toml_str(&text)
+        }
+    }
+
+    /// Saves as JSON for a `.json` path and as TOML otherwise. Invalid sets are refused.
+    pub fn save(&self, path: impl AsRef<Path>) -> Result<(), ParamError> {
+        self.validate()?;
+        let path = path.as_ref();
+        let text = if is_json(path) {
+            self.to_json_string()
+        } else {
+            self.to_toml_string()
+        };
+        std::fs::write(path, text).map_err(|e| ParamError::Io {
+            path: path.display().to_string(),
+            message: e.to_string(),
+        })
+    }
+}
+
+fn is_json(path: &Path) -> bool {
+    path.extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("json"))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defaults_are_valid_and_match_tables() {
+        let p = Params::default();
+        p.validate().unwrap();
+        assert!((p.q_z * p.g_z - 2.122).abs() < 1e-12);
+        assert!((p.alpha.to_degrees() - 45.0).abs() < 1e-12);
+        assert!((p.beta.to_degrees() - 120.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn invalid_values_name_field_and_value() {
+        let p = Params {
+            r_k: -0.1,
+            ..Params::default()
+        };
+        let e = p.validate().unwrap_err();
+        assert_eq!(e.to_string(), "parameter r_k = -0.1: must be positive");
+        let p = Params {
+            j_w: f64::NAN,
+            ..Params::default()
+        };
+        assert!(p.validate().unwrap_err().to_string().contains("j_w"));
+        let p = Params {
+            d_k: -1.0,
+            ..Params::default()
+        };
+        assert!(p.validate().unwrap_err().to_string().contains("d_k = -1"));
+        let p = Params {
+            alpha: std::f64::consts::FRAC_PI_2,
+            ..Params::default()
+        };
+        assert!(p.validate().unwrap_err().to_string().contains("alpha"));
+        let p = Params {
+            beta: std::f64::consts::PI,
+            ..Params::default()
+        };
+        assert!(p.validate().unwrap_err().to_string().contains("beta"));
+        let p = Params {
+            m_b: 0.0,
+            ..Params::default()
+        };
+        assert!(p.validate().unwrap_err().to_string().contains("m_b = 0"));
+    }
+
+    #[test]
+    fn toml_and_json_round_trip() {
+        let p = Params {
+            d_k: 0.3,
+            l: 0.21,
+            ..Params::default()
+        };
+        assert_eq!(Params::from_toml_str(&p.to_toml_string()).unwrap(), p);
+        assert_eq!(Params::from_json_str(&p.to_json_string()).unwrap(), p);
+    }
+
+    #[test]
+    fn partial_files_default_and_unknown_fields_fail() {
+        let p = Params::from_toml_str("l = 0.2\n").unwrap();
+        assert_eq!(p.l, 0.2);
+        assert_eq!(p.m_b, Params::default().m_b);
+        let e = Params::from_toml_str("lenght = 0.2\n").unwrap_err();
+        assert!(e.to_string().contains("lenght"), "{e}");
+        let e = Params::from_json_str("{\"r_w\": -1}").unwrap_err();
+        assert!(e.to_string().contains("r_w = -1"), "{e}");
+    }
+
+    #[test]
+    fn load_and_save_by_extension() {
+        let dir = std::env::temp_dir().join(format!("ballbot-params-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let p = Params {
+            b_r: 0.05,
+            ..Params::default()
+        };
+        for name in ["p.toml", "p.json"] {
+            let path = dir.join(name);
+            p.save(&path).unwrap();
+            assert_eq!(Params::load(&path).unwrap(), p);
+        }
+        let e = Params::load(dir.join("missing.toml")).unwrap_err();
+        assert!(matches!(e, ParamError::Io { .. }));
+        std::fs::remove_dir_all(&dir).ok();
+    }
+}
