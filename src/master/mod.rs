@@ -6,5 +6,6 @@ pub mod plot;
 pub mod record;
 pub mod scenarios;
 pub mod signal;
+pub mod ssp;
 pub mod summary;
 pub mod system;

@@ -233,6 +233,7 @@ pub fn system_spec(s: &Scenario, fmus: &FmuSet, opts: &RunOptions) -> SystemSpec
         stop_time: s.stop_time,
         record_every: opts.record_every,
         me_substeps: 1,
+        ordering: Default::default(),
     }
 }
 

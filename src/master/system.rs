@@ -48,6 +48,17 @@ pub struct Connection {
     pub to: (String, String),
 }
 
+/// How components exchange values within a communication step.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Ordering {
+    /// In list order, each component sees the outputs of those stepped before it (no added delay).
+    #[default]
+    GaussSeidel,
+    /// Every component steps at every base step on the outputs of the previous communication point
+    /// (one base step of delay per connection), the algorithm of FMPy's `simulate_ssp`.
+    Jacobi,
+}
+
 /// The whole experiment: components, wiring, external signals and timing.
 #[derive(Clone, Debug)]
 pub struct SystemSpec {
@@ -62,6 +73,7 @@ pub struct SystemSpec {
     pub record_every: usize,
     /// RK4 sub-steps per base step for Model Exchange components.
     pub me_substeps: usize,
+    pub ordering: Ordering,
 }
 
 struct Link {
@@ -115,7 +127,7 @@ impl System {
                 return Err(format!("{} ({}) does not support Co-Simulation", cs.name, fmu.model_name));
             }
             let every = match sample_period(&fmu, cs) {
-                Some(p) if !cs.model_exchange => {
+                Some(p) if !cs.model_exchange && spec.ordering == Ordering::GaussSeidel => {
                     let n = (p / spec.base_step).round();
                     if n < 1.0 || ((n * spec.base_step - p).abs() > 1e-9 * p.max(1.0)) {
                         return Err(format!(
@@ -360,6 +372,8 @@ impl System {
         for n in 0..steps {
             // Integer step counting: t = n*h, never accumulated.
             let t = n as f64 * h;
+            let jacobi = self.spec.ordering == Ordering::Jacobi;
+            let mut stepped = Vec::new();
             for i in 0..self.comps.len() {
                 let every = self.comps[i].every;
                 if n % every != 0 {
@@ -374,9 +388,17 @@ impl System {
                 } else {
                     c.inst.do_step(t, hi).map_err(|e| format!("{} at t = {t}: {e}", c.name))?;
                 }
-                // Gauss-Seidel: components later in the list see these outputs at once. A sampled
-                // controller's outputs after its step are its held output for [t, t + period).
-                Self::read_outputs(c)?;
+                if jacobi {
+                    stepped.push(i);
+                } else {
+                    // Gauss-Seidel: components later in the list see these outputs at once. A
+                    // sampled controller's outputs after its step are its held output for
+                    // [t, t + period).
+                    Self::read_outputs(c)?;
+                }
+            }
+            for i in stepped {
+                Self::read_outputs(&mut self.comps[i])?;
             }
             if (n + 1) % self.spec.record_every.max(1) == 0 {
                 rec.push(self.row((n + 1) as f64 * h));
