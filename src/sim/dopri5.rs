@@ -92,10 +92,10 @@ impl Dopri5 {
         if !(self.atol.is_finite() && self.atol > 0.0) {
             return bad("atol", self.atol);
         }
-        if !(self.h_min >= 0.0) {
+        if self.h_min.is_nan() || self.h_min < 0.0 {
             return bad("h_min", self.h_min);
         }
-        if !(self.h_max > 0.0) {
+        if self.h_max.is_nan() || self.h_max <= 0.0 {
             return bad("h_max", self.h_max);
         }
         if !(self.h_init >= 0.0 && self.h_init.is_finite()) {
