@@ -263,11 +263,13 @@ impl FmuModel for BallbotPlant {
         let (a, b) = jacobians(&self.params, &x, &u);
         let mut dz = SVector::<f64, 19>::zeros();
         for (&k, &dk) in knowns.iter().zip(dv_known) {
-            let row = self
-                .row(k, &a, &b)
-                .filter(|r| r.iter().filter(|&&c| c != 0.0).count() == 1 && (STATES.contains(&k) || INPUTS.contains(&k)))
+            // Knowns are states or inputs: seed their entry of [x; u].
+            let j = STATES
+                .iter()
+                .position(|&s| s == k)
+                .or_else(|| INPUTS.iter().position(|&s| s == k).map(|i| N_STATES + i))
                 .ok_or_else(|| format!("{} is not a state or input of BallbotPlant", VARIABLES[k].name))?;
-            dz += row * dk;
+            dz[j] += dk;
         }
         for (&un, out) in unknowns.iter().zip(dv_unknown.iter_mut()) {
             let row = self
