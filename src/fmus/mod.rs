@@ -1,6 +1,7 @@
 //! The FMUs of the project and the registry fmu-build and the validation tests iterate.
 
 pub mod oscillator;
+pub mod balance_controller;
 pub mod plant;
 pub mod sampled;
 pub mod speed_loops;
@@ -32,6 +33,11 @@ pub static ALL: &[Fmu] = &[Fmu::of::<oscillator::Oscillator>("Oscillator").with_
         inputs: &[("psi_dot_ref_1", Signal::Step { time: 0.1, before: 0.0, after: 10.0 }), ("psi_dot_ref_2", Signal::Sine { offset: 0.0, amplitude: 3.0, freq_hz: 2.0 })],
         stop_time: 0.5,
         ..TestSpec::default_for(&speed_loops::SpeedLoops::INFO)
+    }),
+    Fmu::of::<balance_controller::BalanceController>("BalanceController").with_test(TestSpec {
+        inputs: &[("theta_x", Signal::Sine { offset: 0.0, amplitude: 0.03, freq_hz: 1.0 }), ("y_ref", Signal::Step { time: 0.2, before: 0.0, after: 0.5 })],
+        stop_time: 1.0,
+        ..TestSpec::default_for(&balance_controller::BalanceController::INFO)
     }),
 ];
 

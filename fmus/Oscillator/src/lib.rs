@@ -1,0 +1,1 @@
+ballbot_fmu::export_fmu!(ballbot_fmu::fmus::oscillator::Oscillator);
