@@ -6,7 +6,7 @@
 //! `[theta, omega, pos, vel]` (eq. 20) and return that plane's virtual wheel acceleration
 //! psi_ddot [rad/s2], the input of eq. 5/6. The xz-plane uses the same laws as the yz-plane.
 
-// pub mod double_loop;
+pub mod double_loop;
 pub mod estimator;
 pub mod heading;
 pub mod lqr;
