@@ -11,7 +11,7 @@ pub mod estimator;
 pub mod heading;
 pub mod lqr;
 pub mod pd;
-// pub mod sensors;
+pub mod sensors;
 pub mod speed_loop;
 pub mod state_feedback;
 pub mod two_loop;
