@@ -56,14 +56,24 @@ fn balances_on_the_exact_estimate_as_on_the_true_state() {
 
 #[test]
 fn balances_on_the_paper_estimate_with_an_offset() {
-    // Eq. 10-11 ignore the tilt: position and velocity are off by r_k theta and r_k omega. The
-    // loop still balances; it settles where the estimate (not the true position) is zero, which
-    // for an upright robot at rest is the same place.
+    // Eq. 10-11 ignore the tilt: the position estimate is y - r_k (theta - theta_0). The loop
+    // balances and brings the estimate to 0, so upright at rest the ball ends r_k theta_0 behind
+    // its start (4 mm for 2 deg).
     let tr = run(false, SensorConfig::default(), 8.0);
     for i in [idx::THETA_X, idx::THETA_Y] {
         assert!(tr.max_abs_after(i, 4.0).to_degrees() < 0.05);
     }
-    assert!(tr.last()[idx::Y_K].abs() < 0.01);
+    let r_k = Params::default().r_k;
+    let y_end = tr.last()[idx::Y_K];
+    assert!(
+        (y_end + r_k * 2f64.to_radians()).abs() < 1e-3,
+        "y_k = {y_end}"
+    );
+    let x_end = tr.last()[idx::X_K];
+    assert!(
+        (x_end - r_k * 1f64.to_radians()).abs() < 1e-3,
+        "x_k = {x_end}"
+    );
 }
 
 #[test]
