@@ -3,9 +3,13 @@
 //! speed loops at 1 ms turn them into wheel accelerations for the plant. Shows why the measured
 //! speed must not be fed back hard in the identified model (docs/CONTROL.md, "Speed loops").
 
+use ballbot_fmu::control::double_loop::DoubleLoop;
 use ballbot_fmu::control::lqr::c2d;
+use ballbot_fmu::control::pd::PdController;
 use ballbot_fmu::control::speed_loop::SpeedLoop;
 use ballbot_fmu::control::state_feedback::{StateFeedback, PAPER_K};
+use ballbot_fmu::control::two_loop::TwoLoop;
+use ballbot_fmu::control::Plane;
 use ballbot_fmu::model::dynamics::Plant;
 use ballbot_fmu::model::kinematics::{wheel_jacobian_inv, wheel_speeds};
 use ballbot_fmu::model::linear::{eigenvalues, vertical_plane};
@@ -100,41 +104,66 @@ fn measured_speed_feedback_destabilizes_the_balance_loop() {
     assert_eq!(SpeedLoop::default().k_meas, 0.0);
 }
 
-/// The whole chain from a 2 deg tilt in both planes with correction gain `k_meas`.
-fn chain(k_meas: f64, seconds: f64) -> Trajectory<10, Vector3<f64>> {
+/// The whole chain from `x0` with correction gain `k_meas` and the balance law `law` (state ->
+/// virtual accelerations, called every 8 ms).
+fn chain(
+    k_meas: f64,
+    x0: &State,
+    seconds: f64,
+    mut law: impl FnMut(&State) -> Vector3<f64>,
+) -> Trajectory<10, Vector3<f64>> {
     let p = Params::default();
     let plant = Plant::new(&p);
     let jinv = wheel_jacobian_inv(p.alpha, p.beta);
-    let lqr = StateFeedback::default();
     let mut loops = [0; 3].map(|_| SpeedLoop::new(TS_FAST, 0.005, 2000.0, 100.0, k_meas).unwrap());
     let mut v_ref = Vector3::zeros(); // integrated virtual speeds (Fig. 12)
-    let mut x0 = State::zeros();
-    x0[idx::THETA_X] = 2f64.to_radians();
-    x0[idx::THETA_Y] = 2f64.to_radians();
     simulate_sampled(
         |_, x, psi_ddot: &Vector3<f64>| {
             plant.derivatives(x, &Inputs::wheel_accelerations(*psi_ddot))
         },
         |k, _, x| {
             if k % RATIO == 0 {
-                let yz = [x[idx::THETA_X], x[idx::OMEGA_X], x[idx::Y_K], x[idx::V_Y]];
-                let xz = [x[idx::THETA_Y], x[idx::OMEGA_Y], x[idx::X_K], x[idx::V_X]];
-                let a_v = Vector3::new(lqr.update(&yz, &[0.0; 4]), lqr.update(&xz, &[0.0; 4]), 0.0);
-                v_ref += a_v * (RATIO as f64 * TS_FAST);
+                v_ref += law(x) * (RATIO as f64 * TS_FAST);
             }
             let refs = jinv * v_ref;
             let meas = wheel_speeds(&p, x);
             Vector3::from_fn(|i, _| loops[i].update(refs[i], meas[i]))
         },
-        &x0,
+        x0,
         &SampledConfig::for_duration(TS_FAST, seconds, 1),
     )
     .expect("simulation runs")
 }
 
+fn yz(x: &State) -> [f64; 4] {
+    [x[idx::THETA_X], x[idx::OMEGA_X], x[idx::Y_K], x[idx::V_Y]]
+}
+
+fn xz(x: &State) -> [f64; 4] {
+    [x[idx::THETA_Y], x[idx::OMEGA_Y], x[idx::X_K], x[idx::V_X]]
+}
+
+fn tilted() -> State {
+    let mut x0 = State::zeros();
+    x0[idx::THETA_X] = 2f64.to_radians();
+    x0[idx::THETA_Y] = 2f64.to_radians();
+    x0
+}
+
+fn lqr_chain(k_meas: f64, seconds: f64) -> Trajectory<10, Vector3<f64>> {
+    let lqr = StateFeedback::default();
+    chain(k_meas, &tilted(), seconds, |x| {
+        Vector3::new(
+            lqr.update(&yz(x), &[0.0; 4]),
+            lqr.update(&xz(x), &[0.0; 4]),
+            0.0,
+        )
+    })
+}
+
 #[test]
 fn the_chain_balances_with_the_default_speed_loops() {
-    let tr = chain(0.0, 6.0);
+    let tr = lqr_chain(0.0, 6.0);
     for i in [idx::THETA_X, idx::THETA_Y] {
         let late = tr.max_abs_after(i, 3.0).to_degrees();
         assert!(late < 0.05, "tilt {i}: {late} deg after 3 s");
@@ -146,7 +175,39 @@ fn the_chain_balances_with_the_default_speed_loops() {
 
 #[test]
 fn a_tight_measured_speed_loop_makes_it_fall() {
-    let tr = chain(5.0, 8.0);
+    let tr = lqr_chain(5.0, 8.0);
     let peak = tr.max_abs_after(idx::THETA_X, 0.0).to_degrees();
     assert!(peak > 20.0, "peak tilt {peak} deg");
+}
+
+#[test]
+fn pd_and_double_loop_also_balance_through_the_speed_loops() {
+    let (mut px, mut py) = (PdController::default(), PdController::default());
+    let tr = chain(0.0, &tilted(), 5.0, |x| {
+        Vector3::new(
+            px.update(0.0, x[idx::THETA_X]),
+            py.update(0.0, x[idx::THETA_Y]),
+            0.0,
+        )
+    });
+    assert!(tr.max_abs_after(idx::THETA_X, 3.0).to_degrees() < 0.05);
+
+    let p = Params::default();
+    let mut dy = DoubleLoop::for_params(&p, Plane::Yz, 0.008).unwrap();
+    let mut dx = DoubleLoop::for_params(&p, Plane::Xz, 0.008).unwrap();
+    let tr = chain(0.0, &tilted(), 6.0, |x| {
+        Vector3::new(dy.update(0.0, &yz(x)), dx.update(0.0, &xz(x)), 0.0)
+    });
+    assert!(tr.max_abs_after(idx::THETA_Y, 3.0).to_degrees() < 0.05);
+    assert!(tr.last()[idx::X_K].abs() < 0.01);
+}
+
+#[test]
+fn two_loop_transfer_through_the_speed_loops() {
+    let (mut ty, mut tx) = (TwoLoop::default(), TwoLoop::default());
+    let tr = chain(0.0, &State::zeros(), 5.0, |x| {
+        Vector3::new(ty.update(0.5, &yz(x)), tx.update(0.0, &xz(x)), 0.0)
+    });
+    let y5 = tr.last()[idx::Y_K];
+    assert!((y5 - 0.5).abs() < 0.02, "y(5 s) = {y5}");
 }
