@@ -1,1 +1,72 @@
-fn main() {}
+//! `cargo run --release -p fmu-build [-- --check] [--validate]`: build, package and check every
+//! FMU of the project (see docs/FMI.md).
+
+use clap::Parser;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(about = "Builds target/fmu/<modelIdentifier>.fmu for every FMU of ballbot-fmu")]
+struct Args {
+    /// Fail if a checked-in modelDescription/<id>.xml differs from the generated one.
+    #[arg(long)]
+    check: bool,
+    /// Run FMPy's validate_fmu on the packaged FMUs.
+    #[arg(long)]
+    validate: bool,
+    /// Package the libraries already built, without running cargo build.
+    #[arg(long)]
+    no_compile: bool,
+    /// Build the libraries in the dev profile instead of release.
+    #[arg(long)]
+    debug: bool,
+    /// Output directory (default: $FMU_DIR, else <target>/fmu).
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Only these FMUs (modelIdentifier); default all.
+    names: Vec<String>,
+}
+
+fn main() -> ExitCode {
+    let args = Args::parse();
+    let all = ballbot_fmu::fmus::all();
+    let fmus: Vec<_> = if args.names.is_empty() {
+        all.to_vec()
+    } else {
+        let mut picked = Vec::new();
+        for n in &args.names {
+            match all.iter().find(|f| f.info.name == n) {
+                Some(f) => picked.push(*f),
+                None => {
+                    let known: Vec<_> = all.iter().map(|f| f.info.name).collect();
+                    eprintln!("fmu-build: no FMU named {n} (known: {})", known.join(", "));
+                    return ExitCode::FAILURE;
+                }
+            }
+        }
+        picked
+    };
+    let opts = fmu_build::Options {
+        check: args.check,
+        compile: !args.no_compile,
+        release: !args.debug,
+        out_dir: args.out.unwrap_or_else(fmu_build::fmu_dir),
+    };
+    let paths = match fmu_build::build_all(&fmus, &opts) {
+        Ok(p) => p,
+        Err(e) => {
+            eprintln!("fmu-build: {e}");
+            return ExitCode::FAILURE;
+        }
+    };
+    for p in &paths {
+        println!("{}", p.display());
+    }
+    if args.validate {
+        if let Err(e) = fmu_build::validate(&paths) {
+            eprintln!("fmu-build: {e}");
+            return ExitCode::FAILURE;
+        }
+    }
+    ExitCode::SUCCESS
+}

@@ -1,3 +1,24 @@
 //! The generic FMI 2.0 export layer. It knows nothing of ballbots.
+//!
+//! A model implements [`FmuModel`] (model.rs) and its cdylib crate says `export_fmu!(Type);`.
+//! See docs/FMI.md.
+#![deny(unsafe_op_in_unsafe_fn)]
+
+pub mod access;
+pub mod cs;
+pub mod entry;
+pub mod export;
+pub mod ffi;
+pub mod fsm;
+pub mod instance;
+pub mod logging;
+pub mod me;
 pub mod model;
+pub mod registry;
+pub mod snapshot;
+pub mod units;
+pub mod uri;
+pub mod xml;
+
 pub use model::*;
+pub use registry::{Fmu, Signal, Table, TestSpec};

@@ -71,7 +71,12 @@ pub struct Var {
 }
 
 impl Var {
-    const fn base(name: &'static str, ty: VarType, causality: Causality, variability: Variability) -> Var {
+    const fn base(
+        name: &'static str,
+        ty: VarType,
+        causality: Causality,
+        variability: Variability,
+    ) -> Var {
         Var {
             name,
             ty,
@@ -91,71 +96,141 @@ impl Var {
     }
 
     /// A fixed Real parameter (set before initialization only).
-    pub const fn parameter(name: &'static str, start: f64, unit: &'static str, description: &'static str) -> Var {
-        Var::base(name, VarType::Real, Causality::Parameter, Variability::Fixed)
-            .initial(Initial::Exact)
-            .start(start)
-            .unit(unit)
-            .describe(description)
+    pub const fn parameter(
+        name: &'static str,
+        start: f64,
+        unit: &'static str,
+        description: &'static str,
+    ) -> Var {
+        Var::base(
+            name,
+            VarType::Real,
+            Causality::Parameter,
+            Variability::Fixed,
+        )
+        .initial(Initial::Exact)
+        .start(start)
+        .unit(unit)
+        .describe(description)
     }
 
     /// A fixed Integer parameter.
     pub const fn int_parameter(name: &'static str, start: i32, description: &'static str) -> Var {
-        Var::base(name, VarType::Integer, Causality::Parameter, Variability::Fixed)
-            .initial(Initial::Exact)
-            .start(start as f64)
-            .describe(description)
+        Var::base(
+            name,
+            VarType::Integer,
+            Causality::Parameter,
+            Variability::Fixed,
+        )
+        .initial(Initial::Exact)
+        .start(start as f64)
+        .describe(description)
     }
 
     /// A fixed Boolean parameter.
     pub const fn bool_parameter(name: &'static str, start: bool, description: &'static str) -> Var {
-        Var::base(name, VarType::Boolean, Causality::Parameter, Variability::Fixed)
-            .initial(Initial::Exact)
-            .start(if start { 1.0 } else { 0.0 })
-            .describe(description)
+        Var::base(
+            name,
+            VarType::Boolean,
+            Causality::Parameter,
+            Variability::Fixed,
+        )
+        .initial(Initial::Exact)
+        .start(if start { 1.0 } else { 0.0 })
+        .describe(description)
     }
 
     /// A continuous Real input (start value 0 unless changed with `.start`).
     pub const fn input(name: &'static str, unit: &'static str, description: &'static str) -> Var {
-        Var::base(name, VarType::Real, Causality::Input, Variability::Continuous)
-            .unit(unit)
-            .describe(description)
+        Var::base(
+            name,
+            VarType::Real,
+            Causality::Input,
+            Variability::Continuous,
+        )
+        .unit(unit)
+        .describe(description)
     }
 
     /// A Real output that is a continuous state: `initial="exact"`, start settable before init.
-    pub const fn state_output(name: &'static str, unit: &'static str, description: &'static str) -> Var {
-        Var::base(name, VarType::Real, Causality::Output, Variability::Continuous)
-            .initial(Initial::Exact)
-            .unit(unit)
-            .describe(description)
+    pub const fn state_output(
+        name: &'static str,
+        unit: &'static str,
+        description: &'static str,
+    ) -> Var {
+        Var::base(
+            name,
+            VarType::Real,
+            Causality::Output,
+            Variability::Continuous,
+        )
+        .initial(Initial::Exact)
+        .unit(unit)
+        .describe(description)
     }
 
     /// A continuous Real output computed from states and inputs (`initial="calculated"`).
     pub const fn output(name: &'static str, unit: &'static str, description: &'static str) -> Var {
-        Var::base(name, VarType::Real, Causality::Output, Variability::Continuous)
-            .initial(Initial::Calculated)
-            .unit(unit)
-            .describe(description)
+        Var::base(
+            name,
+            VarType::Real,
+            Causality::Output,
+            Variability::Continuous,
+        )
+        .initial(Initial::Calculated)
+        .unit(unit)
+        .describe(description)
     }
 
     /// A discrete Real output of a sampled controller (`initial="calculated"`).
-    pub const fn discrete_output(name: &'static str, unit: &'static str, description: &'static str) -> Var {
-        Var::base(name, VarType::Real, Causality::Output, Variability::Discrete)
-            .initial(Initial::Calculated)
-            .unit(unit)
-            .describe(description)
+    pub const fn discrete_output(
+        name: &'static str,
+        unit: &'static str,
+        description: &'static str,
+    ) -> Var {
+        Var::base(
+            name,
+            VarType::Real,
+            Causality::Output,
+            Variability::Discrete,
+        )
+        .initial(Initial::Calculated)
+        .unit(unit)
+        .describe(description)
+    }
+
+    /// A discrete Integer output (e.g. a counter of a sampled model), `initial="calculated"`.
+    pub const fn int_output(name: &'static str, description: &'static str) -> Var {
+        Var::base(
+            name,
+            VarType::Integer,
+            Causality::Output,
+            Variability::Discrete,
+        )
+        .initial(Initial::Calculated)
+        .describe(description)
     }
 
     /// A local continuous Real (e.g. the derivative of a state), `initial="calculated"`.
     pub const fn local(name: &'static str, unit: &'static str, description: &'static str) -> Var {
-        Var::base(name, VarType::Real, Causality::Local, Variability::Continuous)
-            .initial(Initial::Calculated)
-            .unit(unit)
-            .describe(description)
+        Var::base(
+            name,
+            VarType::Real,
+            Causality::Local,
+            Variability::Continuous,
+        )
+        .initial(Initial::Calculated)
+        .unit(unit)
+        .describe(description)
     }
 
     /// The derivative of the state declared at index `state` (a local, continuous, calculated Real).
-    pub const fn derivative(name: &'static str, state: usize, unit: &'static str, description: &'static str) -> Var {
+    pub const fn derivative(
+        name: &'static str,
+        state: usize,
+        unit: &'static str,
+        description: &'static str,
+    ) -> Var {
         let mut v = Var::local(name, unit, description);
         v.derivative_of = Some(state);
         v

@@ -33,19 +33,47 @@ const STATE_AND_INPUT: &[usize] = &[vr::X, vr::V, vr::U];
 pub static VARS: [Var; 16] = [
     Var::parameter("m", 1.0, "kg", "Mass").min(1e-9),
     Var::parameter("k", 4.0, "N/m", "Spring stiffness").min(0.0),
-    Var::parameter("c", 0.4, "N.s/m", "Viscous damping coefficient (tunable)").min(0.0).tunable(),
+    Var::parameter("c", 0.4, "N.s/m", "Viscous damping coefficient (tunable)")
+        .min(0.0)
+        .tunable(),
     Var::bool_parameter("damped", true, "Whether the damper is connected"),
-    Var::int_parameter("substeps", 10, "RK4 steps per communication step (Co-Simulation)").min(1.0).max(100000.0),
-    Var::parameter("sample_period", 0.1, "s", "Period of the sampled output x_sampled"),
-    Var::parameter("lever", 0.5, "m", "Length of the lever whose angle theta is reported"),
+    Var::int_parameter(
+        "substeps",
+        10,
+        "RK4 steps per communication step (Co-Simulation)",
+    )
+    .min(1.0)
+    .max(100000.0),
+    Var::parameter(
+        "sample_period",
+        0.1,
+        "s",
+        "Period of the sampled output x_sampled",
+    ),
+    Var::parameter(
+        "lever",
+        0.5,
+        "m",
+        "Length of the lever whose angle theta is reported",
+    ),
     Var::input("u", "N", "Force on the mass"),
-    Var::state_output("x", "m", "Position of the mass").start(1.0).nominal(1.0).depends(&[]),
+    Var::state_output("x", "m", "Position of the mass")
+        .start(1.0)
+        .nominal(1.0)
+        .depends(&[]),
     Var::state_output("v", "m/s", "Velocity of the mass").depends(&[]),
     Var::derivative("der_x", vr::X, "m/s", "Derivative of x").depends(&[vr::V]),
     Var::derivative("der_v", vr::V, "m/s2", "Derivative of v").depends(STATE_AND_INPUT),
     Var::output("a", "m/s2", "Acceleration of the mass").depends(STATE_AND_INPUT),
-    Var::output("theta", "rad", "Angle atan(x/lever) of the lever").display("deg").depends(&[vr::X]),
-    Var::discrete_output("x_sampled", "m", "x sampled every sample_period (zero-order hold)").depends(&[vr::X]),
+    Var::output("theta", "rad", "Angle atan(x/lever) of the lever")
+        .display("deg")
+        .depends(&[vr::X]),
+    Var::discrete_output(
+        "x_sampled",
+        "m",
+        "x sampled every sample_period (zero-order hold)",
+    )
+    .depends(&[vr::X]),
     Var::int_output("crossings", "Number of zero crossings of x so far").depends(&[vr::X]),
 ];
 
@@ -140,7 +168,10 @@ impl FmuModel for Oscillator {
             }
         }
         if v[vr::SUBSTEPS] < 1.0 {
-            return Err(format!("parameter substeps = {} must be >= 1", v[vr::SUBSTEPS]));
+            return Err(format!(
+                "parameter substeps = {} must be >= 1",
+                v[vr::SUBSTEPS]
+            ));
         }
         Ok(())
     }

@@ -1,0 +1,319 @@
+//! Which variable may be set in which state (the footnotes of the FMI 2.0.4 state tables), the
+//! standard's default `initial`, and the checks on the declaration itself.
+
+use super::fsm::State;
+use super::model::{Causality, Initial, ModelInfo, Var, VarType, Variability};
+
+/// The `initial` a variable effectively has: the declared one, or the standard's default for
+/// its causality and variability (FMI 2.0.4 section 2.2.7). `None` for inputs and independent.
+pub fn effective_initial(v: &Var) -> Option<Initial> {
+    if v.initial.is_some() {
+        return v.initial;
+    }
+    match (v.causality, v.variability) {
+        (Causality::Input, _) | (Causality::Independent, _) => None,
+        (_, Variability::Constant) => Some(Initial::Exact),
+        (Causality::Parameter, _) => Some(Initial::Exact),
+        (Causality::CalculatedParameter, _) => Some(Initial::Calculated),
+        (Causality::Output | Causality::Local, _) => Some(Initial::Calculated),
+    }
+}
+
+pub fn causality_name(c: Causality) -> &'static str {
+    match c {
+        Causality::Parameter => "parameter",
+        Causality::CalculatedParameter => "calculatedParameter",
+        Causality::Input => "input",
+        Causality::Output => "output",
+        Causality::Local => "local",
+        Causality::Independent => "independent",
+    }
+}
+
+pub fn variability_name(v: Variability) -> &'static str {
+    match v {
+        Variability::Constant => "constant",
+        Variability::Fixed => "fixed",
+        Variability::Tunable => "tunable",
+        Variability::Discrete => "discrete",
+        Variability::Continuous => "continuous",
+    }
+}
+
+pub fn initial_name(i: Initial) -> &'static str {
+    match i {
+        Initial::Exact => "exact",
+        Initial::Approx => "approx",
+        Initial::Calculated => "calculated",
+    }
+}
+
+pub fn type_name(t: VarType) -> &'static str {
+    match t {
+        VarType::Real => "Real",
+        VarType::Integer => "Integer",
+        VarType::Boolean => "Boolean",
+    }
+}
+
+/// `Err(reason)` if the standard forbids setting `v` in state `s`.
+pub fn check_settable(v: &Var, s: State) -> Result<(), String> {
+    if v.variability == Variability::Constant {
+        return Err("it is a constant".into());
+    }
+    if v.causality == Causality::Independent {
+        return Err("it is the independent variable (use fmi2SetTime)".into());
+    }
+    let input = v.causality == Causality::Input;
+    let tunable_parameter =
+        v.causality == Causality::Parameter && v.variability == Variability::Tunable;
+    let init = effective_initial(v);
+    let ok = match s {
+        State::Instantiated => input || matches!(init, Some(Initial::Exact | Initial::Approx)),
+        State::InitializationMode => input || init == Some(Initial::Exact),
+        State::EventMode | State::StepComplete => input || tunable_parameter,
+        State::ContinuousTimeMode => input && v.variability == Variability::Continuous,
+        _ => false,
+    };
+    if ok {
+        return Ok(());
+    }
+    let allowed = match s {
+        State::Instantiated => "only inputs and variables with initial=\"exact\" or \"approx\"",
+        State::InitializationMode => "only inputs and variables with initial=\"exact\"",
+        State::EventMode | State::StepComplete => "only inputs and tunable parameters",
+        State::ContinuousTimeMode => "only continuous inputs",
+        _ => "nothing",
+    };
+    Err(format!(
+        "it is a {} {} variable and in state {} {allowed} may be set",
+        variability_name(v.variability),
+        causality_name(v.causality),
+        s.name()
+    ))
+}
+
+/// The continuous states of Model Exchange: (state vr, derivative vr), in declaration order of
+/// the derivatives.
+pub fn continuous_states(info: &ModelInfo) -> Vec<(usize, usize)> {
+    info.variables
+        .iter()
+        .enumerate()
+        .filter_map(|(d, v)| v.derivative_of.map(|s| (s, d)))
+        .collect()
+}
+
+/// Check a declaration for mistakes the XML schema or the layer would trip over. The message
+/// names the variable.
+pub fn check_declaration(info: &ModelInfo) -> Result<(), String> {
+    let vars = info.variables;
+    if info.name.is_empty()
+        || !info
+            .name
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '_')
+    {
+        return Err(format!(
+            "model name \"{}\" must be a non-empty C identifier",
+            info.name
+        ));
+    }
+    if !info.model_exchange && !info.co_simulation {
+        return Err(format!(
+            "{} supports neither Model Exchange nor Co-Simulation",
+            info.name
+        ));
+    }
+    if vars.len() > u32::MAX as usize {
+        return Err("too many variables".into());
+    }
+    let mut names = std::collections::HashSet::new();
+    for (vr, v) in vars.iter().enumerate() {
+        let who = format!("variable \"{}\" (value reference {vr})", v.name);
+        if v.name.is_empty() || v.name.trim() != v.name {
+            return Err(format!("{who}: empty name or surrounding blanks"));
+        }
+        if !names.insert(v.name) {
+            return Err(format!("{who}: name declared twice"));
+        }
+        if !v.start.is_finite() {
+            return Err(format!("{who}: start value {} is not finite", v.start));
+        }
+        if v.ty != VarType::Real && v.start.fract() != 0.0 {
+            return Err(format!(
+                "{who}: {} start {} is not an integer",
+                type_name(v.ty),
+                v.start
+            ));
+        }
+        if v.ty == VarType::Boolean && v.start != 0.0 && v.start != 1.0 {
+            return Err(format!("{who}: Boolean start must be 0 or 1"));
+        }
+        if v.ty != VarType::Real
+            && (v.unit.is_some() || v.display_unit.is_some() || v.nominal.is_some())
+        {
+            return Err(format!(
+                "{who}: unit, displayUnit and nominal are for Real variables only"
+            ));
+        }
+        if v.display_unit.is_some() && v.unit.is_none() {
+            return Err(format!("{who}: a displayUnit needs a unit"));
+        }
+        if let (Some(lo), Some(hi)) = (v.min, v.max) {
+            if lo > hi {
+                return Err(format!("{who}: min {lo} > max {hi}"));
+            }
+        }
+        if effective_initial(v) != Some(Initial::Calculated) {
+            if v.min.is_some_and(|m| v.start < m) || v.max.is_some_and(|m| v.start > m) {
+                return Err(format!("{who}: start {} outside [min, max]", v.start));
+            }
+        }
+        if v.nominal.is_some_and(|n| !(n.is_finite() && n > 0.0)) {
+            return Err(format!("{who}: nominal must be finite and > 0"));
+        }
+        check_combination(v).map_err(|e| format!("{who}: {e}"))?;
+        if let Some(s) = v.derivative_of {
+            let Some(state) = vars.get(s) else {
+                return Err(format!(
+                    "{who}: derivative_of refers to unknown value reference {s}"
+                ));
+            };
+            if v.ty != VarType::Real
+                || state.ty != VarType::Real
+                || state.variability != Variability::Continuous
+            {
+                return Err(format!(
+                    "{who}: a derivative and its state must be continuous Reals"
+                ));
+            }
+            if vars.iter().filter(|w| w.derivative_of == Some(s)).count() > 1 {
+                return Err(format!(
+                    "{who}: state \"{}\" has more than one derivative",
+                    state.name
+                ));
+            }
+        }
+        if let Some(deps) = v.depends_on {
+            for &d in deps {
+                let Some(dv) = vars.get(d) else {
+                    return Err(format!(
+                        "{who}: depends_on refers to unknown value reference {d}"
+                    ));
+                };
+                let known = dv.causality == Causality::Input
+                    || vars.iter().any(|w| w.derivative_of == Some(d));
+                if !known {
+                    return Err(format!(
+                        "{who}: depends_on lists \"{}\", which is neither an input nor a continuous state",
+                        dv.name
+                    ));
+                }
+            }
+        }
+    }
+    let (t0, t1, tol, h) = info.default_experiment;
+    if !(t0.is_finite() && t1.is_finite() && t1 > t0 && tol > 0.0 && h > 0.0) {
+        return Err(format!(
+            "{}: default experiment {:?} is not sensible",
+            info.name, info.default_experiment
+        ));
+    }
+    Ok(())
+}
+
+/// The causality/variability/initial combinations FMI 2.0.4 section 2.2.7 allows.
+fn check_combination(v: &Var) -> Result<(), String> {
+    use Causality as C;
+    use Variability as V;
+    let bad = match (v.causality, v.variability) {
+        (C::Parameter | C::CalculatedParameter, V::Constant | V::Discrete | V::Continuous) => true,
+        (C::Input | C::Output, V::Fixed | V::Tunable) => true,
+        (C::Input, V::Constant) => true,
+        (C::Independent, v2) => v2 != V::Continuous,
+        _ => false,
+    };
+    if bad {
+        return Err(format!(
+            "causality {} with variability {} is not allowed",
+            causality_name(v.causality),
+            variability_name(v.variability)
+        ));
+    }
+    if v.ty != VarType::Real && v.variability == V::Continuous {
+        return Err(format!(
+            "a {} variable cannot be continuous",
+            type_name(v.ty)
+        ));
+    }
+    match (v.causality, v.initial) {
+        (C::Input | C::Independent, Some(_)) => {
+            Err("inputs and the independent variable have no initial".into())
+        }
+        (C::Parameter, Some(i)) if i != Initial::Exact => {
+            Err("a parameter must have initial=\"exact\"".into())
+        }
+        (C::CalculatedParameter, Some(Initial::Exact)) => {
+            Err("a calculated parameter cannot have initial=\"exact\"".into())
+        }
+        (_, Some(i)) if v.variability == V::Constant && i != Initial::Exact => {
+            Err("a constant must have initial=\"exact\"".into())
+        }
+        _ => Ok(()),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn parameter_set_only_before_init_unless_tunable() {
+        let p = Var::parameter("k", 1.0, "N/m", "stiffness");
+        assert!(check_settable(&p, State::Instantiated).is_ok());
+        assert!(check_settable(&p, State::InitializationMode).is_ok());
+        let e = check_settable(&p, State::StepComplete).unwrap_err();
+        assert!(e.contains("fixed parameter"), "{e}");
+        assert!(check_settable(&p.tunable(), State::EventMode).is_ok());
+        assert!(check_settable(&p.tunable(), State::ContinuousTimeMode).is_err());
+    }
+
+    #[test]
+    fn calculated_output_never_settable() {
+        let y = Var::output("y", "m", "out");
+        for s in [
+            State::Instantiated,
+            State::InitializationMode,
+            State::EventMode,
+            State::StepComplete,
+        ] {
+            assert!(check_settable(&y, s).is_err(), "{s:?}");
+        }
+    }
+
+    #[test]
+    fn input_settable_everywhere_until_terminated() {
+        let u = Var::input("u", "N", "force");
+        for s in [
+            State::Instantiated,
+            State::InitializationMode,
+            State::EventMode,
+            State::ContinuousTimeMode,
+            State::StepComplete,
+        ] {
+            assert!(check_settable(&u, s).is_ok(), "{s:?}");
+        }
+        assert!(check_settable(&u, State::Terminated).is_err());
+    }
+
+    #[test]
+    fn bad_combinations_are_named() {
+        let mut p = Var::parameter("k", 1.0, "", "");
+        p.variability = Variability::Continuous;
+        assert!(check_combination(&p)
+            .unwrap_err()
+            .contains("parameter with variability continuous"));
+        let i = Var::int_parameter("n", 1, "").initial(Initial::Approx);
+        assert!(check_combination(&i).is_err());
+    }
+}

@@ -1,0 +1,132 @@
+//! The Co-Simulation functions of an instance: fmi2DoStep and the status queries.
+#![allow(non_upper_case_globals)]
+
+use super::ffi::{
+    fmi2DoStepStatus, fmi2LastSuccessfulTime, fmi2PendingStatus, fmi2Status, fmi2StatusKind,
+    fmi2Terminated,
+};
+use super::fsm::Func;
+use super::instance::{discard, error, Answer, Instance};
+use super::model::{FmuModel, VarType};
+
+/// Relative tolerance for "currentCommunicationPoint equals the instance's time".
+pub const TIME_RTOL: f64 = 1e-9;
+
+/// Whether two times agree within [`TIME_RTOL`] (relative to max(1, |t|)).
+pub fn same_time(a: f64, b: f64) -> bool {
+    (a - b).abs() <= TIME_RTOL * a.abs().max(b.abs()).max(1.0)
+}
+
+fn kind_name(kind: fmi2StatusKind) -> String {
+    match kind {
+        fmi2DoStepStatus => "fmi2DoStepStatus".into(),
+        fmi2PendingStatus => "fmi2PendingStatus".into(),
+        fmi2LastSuccessfulTime => "fmi2LastSuccessfulTime".into(),
+        fmi2Terminated => "fmi2Terminated".into(),
+        k => format!("unknown status kind {k}"),
+    }
+}
+
+impl<M: FmuModel> Instance<M> {
+    pub fn do_step(&mut self, t: f64, h: f64) -> Answer {
+        let f = Func::DoStep;
+        if !(h > 0.0 && h.is_finite()) {
+            return Err(error(format!(
+                "{}: communicationStepSize = {h} must be > 0 and finite",
+                f.name()
+            )));
+        }
+        if !same_time(t, self.core.time) {
+            return Err(error(format!(
+                "{}: currentCommunicationPoint = {t} differs from the instance's time {}",
+                f.name(),
+                self.core.time
+            )));
+        }
+        if !M::INFO.variable_step {
+            if let Some(h0) = self.core.last_step {
+                if !same_time(h, h0) {
+                    return Err(error(format!(
+                        "{}: communicationStepSize = {h} differs from the previous {h0}, and {} cannot \
+                         handle a variable communication step size",
+                        f.name(),
+                        M::INFO.name
+                    )));
+                }
+            }
+        }
+        let c = &mut self.core;
+        c.model
+            .do_step(&mut c.values, t, h)
+            .map_err(|e| error(format!("{}: {e}", f.name())))?;
+        if let Some((x, v)) = c
+            .values
+            .iter()
+            .zip(M::INFO.variables)
+            .find(|(x, v)| v.ty == VarType::Real && !x.is_finite())
+        {
+            return Err(error(format!(
+                "{}: \"{}\" became {x} in the step from t = {t} to {}",
+                f.name(),
+                v.name,
+                t + h
+            )));
+        }
+        c.time = t + h;
+        c.last_successful_time = c.time;
+        c.last_step = Some(h);
+        Ok(())
+    }
+
+    pub fn get_status(&self, kind: fmi2StatusKind) -> Answer<fmi2Status> {
+        match kind {
+            // Steps are synchronous: the last one, if it returned at all, returned fmi2OK.
+            fmi2DoStepStatus => Ok(fmi2Status::fmi2OK),
+            k => Err(discard(format!(
+                "fmi2GetStatus: {} has no fmi2Status value",
+                kind_name(k)
+            ))),
+        }
+    }
+
+    pub fn get_real_status(&self, kind: fmi2StatusKind) -> Answer<f64> {
+        match kind {
+            fmi2LastSuccessfulTime => Ok(self.core.last_successful_time),
+            k => Err(discard(format!(
+                "fmi2GetRealStatus: {} has no Real value",
+                kind_name(k)
+            ))),
+        }
+    }
+
+    pub fn get_integer_status(&self, kind: fmi2StatusKind) -> Answer<i32> {
+        Err(discard(format!(
+            "fmi2GetIntegerStatus: {} has no Integer value",
+            kind_name(kind)
+        )))
+    }
+
+    pub fn get_boolean_status(&self, kind: fmi2StatusKind) -> Answer<bool> {
+        match kind {
+            // The model never asks to stop the simulation.
+            fmi2Terminated => Ok(false),
+            k => Err(discard(format!(
+                "fmi2GetBooleanStatus: {} has no Boolean value",
+                kind_name(k)
+            ))),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::same_time;
+
+    #[test]
+    fn time_tolerance_is_relative() {
+        assert!(same_time(1000.0, 1000.0 + 1e-7));
+        assert!(!same_time(1000.0, 1000.0 + 1e-5));
+        assert!(same_time(0.0, 1e-10));
+        assert!(!same_time(0.0, 1e-8));
+    }
+}

@@ -1,0 +1,376 @@
+//! One FMU instance and the safe, generic implementation of the common FMI 2.0 functions.
+//! The C entry points (entry.rs) only turn pointers into slices and call these.
+
+use super::access::{check_settable, continuous_states, type_name};
+use super::ffi::fmi2Status;
+use super::fsm::{Func, State};
+use super::logging::{Category, Logger};
+use super::model::{Causality, FmuModel, VarType, Variability};
+use serde::{Deserialize, Serialize};
+use std::path::PathBuf;
+
+/// A non-OK answer of an FMI function: its status and the message to log.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Reply {
+    pub status: fmi2Status,
+    pub message: String,
+}
+
+/// What the implementation functions return: `Ok` is fmi2OK.
+pub type Answer<T = ()> = Result<T, Reply>;
+
+/// An fmi2Error answer.
+pub fn error(message: impl Into<String>) -> Reply {
+    Reply {
+        status: fmi2Status::fmi2Error,
+        message: message.into(),
+    }
+}
+
+/// An fmi2Discard answer.
+pub fn discard(message: impl Into<String>) -> Reply {
+    Reply {
+        status: fmi2Status::fmi2Discard,
+        message: message.into(),
+    }
+}
+
+/// Everything an FMU state (fmi2GetFMUstate) captures: the state machine, time, all values and
+/// the model's internal state.
+#[derive(Clone, Serialize, Deserialize)]
+pub struct Core<M> {
+    pub state: State,
+    pub time: f64,
+    pub values: Vec<f64>,
+    pub model: M,
+    /// States, inputs, parameters or time changed since the last `evaluate` (Model Exchange).
+    pub dirty: bool,
+    pub start_time: f64,
+    pub stop_time: Option<f64>,
+    pub tolerance: Option<f64>,
+    /// Co-Simulation: the previous communication step size (for fixed-step models).
+    pub last_step: Option<f64>,
+    /// Model Exchange: the next time event the model announced.
+    pub next_event: Option<f64>,
+    /// Co-Simulation: fmi2LastSuccessfulTime.
+    pub last_successful_time: f64,
+}
+
+impl<M: FmuModel> Core<M> {
+    /// The state right after fmi2Instantiate (and fmi2Reset).
+    pub fn fresh() -> Core<M> {
+        Core {
+            state: State::Instantiated,
+            time: 0.0,
+            values: M::INFO.variables.iter().map(|v| v.start).collect(),
+            model: M::new(),
+            dirty: true,
+            start_time: 0.0,
+            stop_time: None,
+            tolerance: None,
+            last_step: None,
+            next_event: None,
+            last_successful_time: 0.0,
+        }
+    }
+}
+
+/// One instance. Owned by the importer through the `fmi2Component` pointer.
+pub struct Instance<M: FmuModel> {
+    pub logger: Logger,
+    pub guid: String,
+    pub co_simulation: bool,
+    /// The decoded fmuResourceLocation, if one was given.
+    pub resource_dir: Option<PathBuf>,
+    /// (state vr, derivative vr) of the continuous states.
+    pub states: Vec<(usize, usize)>,
+    pub core: Core<M>,
+}
+
+impl<M: FmuModel> Instance<M> {
+    pub fn new(
+        logger: Logger,
+        guid: String,
+        co_simulation: bool,
+        resource_dir: Option<PathBuf>,
+    ) -> Instance<M> {
+        Instance {
+            logger,
+            guid,
+            co_simulation,
+            resource_dir,
+            states: continuous_states(&M::INFO),
+            core: Core::fresh(),
+        }
+    }
+
+    /// Refuse a call that the state machine does not allow here.
+    pub fn check_call(&self, f: Func) -> Answer {
+        let s = self.core.state;
+        if !f.applies_to(self.co_simulation) {
+            let kind = if self.co_simulation {
+                "Co-Simulation"
+            } else {
+                "Model Exchange"
+            };
+            return Err(error(format!(
+                "{}: not a function of {kind} (illegal call sequence in state {})",
+                f.name(),
+                s.name()
+            )));
+        }
+        if !f.allowed().contains(s) {
+            return Err(error(format!(
+                "{}: illegal call sequence in state {}",
+                f.name(),
+                s.name()
+            )));
+        }
+        Ok(())
+    }
+
+    /// Log a non-OK answer and move the state machine as the standard says: fmi2Error puts the
+    /// instance into Error, fmi2Fatal into Fatal.
+    pub fn finish(&mut self, f: Func, reply: Reply) -> fmi2Status {
+        let msg = if reply.message.starts_with("fmi2") {
+            reply.message
+        } else {
+            format!("{}: {}", f.name(), reply.message)
+        };
+        self.logger
+            .log(reply.status, Category::for_status(reply.status), &msg);
+        match reply.status {
+            fmi2Status::fmi2Error if self.core.state != State::Fatal => {
+                self.core.state = State::Error
+            }
+            fmi2Status::fmi2Fatal => self.core.state = State::Fatal,
+            _ => {}
+        }
+        reply.status
+    }
+
+    pub fn log_event(&self, message: &str) {
+        self.logger
+            .log(fmi2Status::fmi2OK, Category::Events, message);
+    }
+
+    fn is_me(&self) -> bool {
+        !self.co_simulation
+    }
+
+    /// Model Exchange: recompute derivatives and outputs if anything they depend on changed.
+    pub fn refresh(&mut self) {
+        let live = matches!(
+            self.core.state,
+            State::InitializationMode | State::EventMode | State::ContinuousTimeMode
+        );
+        if self.is_me() && self.core.dirty && live {
+            let c = &mut self.core;
+            c.model.evaluate(&mut c.values, c.time);
+            c.dirty = false;
+        }
+    }
+
+    fn var_of(&self, vr: u32, ty: VarType, f: Func) -> Answer<usize> {
+        let vars = M::INFO.variables;
+        let i = vr as usize;
+        let Some(v) = vars.get(i) else {
+            return Err(error(format!(
+                "{}: unknown value reference {vr} ({} has value references 0..{})",
+                f.name(),
+                M::INFO.name,
+                vars.len().saturating_sub(1)
+            )));
+        };
+        if v.ty != ty {
+            return Err(error(format!(
+                "{}: \"{}\" (value reference {vr}) is a {} variable, not {}",
+                f.name(),
+                v.name,
+                type_name(v.ty),
+                type_name(ty)
+            )));
+        }
+        Ok(i)
+    }
+
+    /// fmi2GetReal / GetInteger / GetBoolean: the values as f64.
+    pub fn get(
+        &mut self,
+        f: Func,
+        ty: VarType,
+        vrs: &[u32],
+        mut out: impl FnMut(usize, f64),
+    ) -> Answer {
+        let idx: Vec<usize> = vrs
+            .iter()
+            .map(|&vr| self.var_of(vr, ty, f))
+            .collect::<Answer<_>>()?;
+        self.refresh();
+        for (k, i) in idx.into_iter().enumerate() {
+            out(k, self.core.values[i]);
+        }
+        Ok(())
+    }
+
+    /// fmi2SetReal / SetInteger / SetBoolean: all-or-nothing, each value checked first.
+    pub fn set(&mut self, f: Func, ty: VarType, vrs: &[u32], vals: &[f64]) -> Answer {
+        let vars = M::INFO.variables;
+        let state = self.core.state;
+        let mut idx = Vec::with_capacity(vrs.len());
+        let mut retune = false;
+        for (&vr, &x) in vrs.iter().zip(vals) {
+            let i = self.var_of(vr, ty, f)?;
+            let v = &vars[i];
+            check_settable(v, state)
+                .map_err(|why| error(format!("{}: cannot set \"{}\": {why}", f.name(), v.name)))?;
+            if !x.is_finite() {
+                return Err(error(format!(
+                    "{}: value {x} for \"{}\" is not finite",
+                    f.name(),
+                    v.name
+                )));
+            }
+            if v.min.is_some_and(|m| x < m) || v.max.is_some_and(|m| x > m) {
+                return Err(error(format!(
+                    "{}: value {x} for \"{}\" is outside its range [{}, {}]",
+                    f.name(),
+                    v.name,
+                    v.min.unwrap_or(f64::NEG_INFINITY),
+                    v.max.unwrap_or(f64::INFINITY)
+                )));
+            }
+            retune |= v.causality == Causality::Parameter
+                && v.variability == Variability::Tunable
+                && matches!(state, State::EventMode | State::StepComplete);
+            idx.push(i);
+        }
+        let before = retune.then(|| self.core.values.clone());
+        for (i, &x) in idx.iter().zip(vals) {
+            self.core.values[*i] = x;
+        }
+        if let Some(before) = before {
+            // A tunable parameter changed after initialization: the model must accept it now.
+            if let Err(e) = M::validate(&self.core.values) {
+                self.core.values = before;
+                return Err(error(format!("{}: {e}", f.name())));
+            }
+        }
+        self.core.dirty = true;
+        Ok(())
+    }
+
+    pub fn setup_experiment(
+        &mut self,
+        tolerance: Option<f64>,
+        start: f64,
+        stop: Option<f64>,
+    ) -> Answer {
+        if !start.is_finite() {
+            return Err(error(format!("startTime {start} is not finite")));
+        }
+        if let Some(t1) = stop {
+            if !(t1 >= start) {
+                return Err(error(format!("stopTime {t1} is before startTime {start}")));
+            }
+        }
+        if tolerance.is_some_and(|t| !(t > 0.0)) {
+            return Err(error("tolerance must be > 0"));
+        }
+        let c = &mut self.core;
+        c.start_time = start;
+        c.time = start;
+        c.last_successful_time = start;
+        c.stop_time = stop;
+        c.tolerance = tolerance;
+        c.dirty = true;
+        Ok(())
+    }
+
+    pub fn enter_initialization_mode(&mut self) -> Answer {
+        self.core.state = State::InitializationMode;
+        self.log_event(&format!(
+            "enter initialization mode at t = {}",
+            self.core.time
+        ));
+        Ok(())
+    }
+
+    pub fn exit_initialization_mode(&mut self) -> Answer {
+        M::validate(&self.core.values).map_err(error)?;
+        let c = &mut self.core;
+        c.model.initialize(&mut c.values, c.time).map_err(error)?;
+        if let Some((i, v)) = c
+            .values
+            .iter()
+            .zip(M::INFO.variables)
+            .enumerate()
+            .find(|(_, (x, _))| !x.is_finite())
+            .map(|(i, (_, v))| (i, v))
+        {
+            return Err(error(format!(
+                "initialization gave the non-finite value {} for \"{}\"",
+                c.values[i], v.name
+            )));
+        }
+        c.dirty = true;
+        c.last_successful_time = c.time;
+        c.state = if self.co_simulation {
+            State::StepComplete
+        } else {
+            State::EventMode
+        };
+        self.log_event(&format!("initialized at t = {}", self.core.time));
+        Ok(())
+    }
+
+    pub fn terminate(&mut self) -> Answer {
+        self.core.state = State::Terminated;
+        self.log_event(&format!("terminated at t = {}", self.core.time));
+        Ok(())
+    }
+
+    pub fn reset(&mut self) -> Answer {
+        self.core = Core::fresh();
+        self.log_event("reset");
+        Ok(())
+    }
+
+    /// fmi2GetDirectionalDerivative.
+    pub fn directional_derivative(
+        &mut self,
+        unknowns: &[u32],
+        knowns: &[u32],
+        dv_known: &[f64],
+        dv_unknown: &mut [f64],
+    ) -> Answer {
+        let f = Func::GetDirectionalDerivative;
+        if !M::INFO.directional_derivatives {
+            return Err(error(format!(
+                "{}: not supported by {} (providesDirectionalDerivative=\"false\")",
+                f.name(),
+                M::INFO.name
+            )));
+        }
+        let u: Vec<usize> = unknowns
+            .iter()
+            .map(|&vr| self.var_of(vr, VarType::Real, f))
+            .collect::<Answer<_>>()?;
+        let k: Vec<usize> = knowns
+            .iter()
+            .map(|&vr| self.var_of(vr, VarType::Real, f))
+            .collect::<Answer<_>>()?;
+        if let Some((j, x)) = dv_known.iter().enumerate().find(|(_, x)| !x.is_finite()) {
+            return Err(error(format!(
+                "{}: seed {x} for \"{}\" is not finite",
+                f.name(),
+                M::INFO.variables[k[j]].name
+            )));
+        }
+        self.refresh();
+        let c = &mut self.core;
+        c.model
+            .directional_derivative(&c.values, &u, &k, dv_known, dv_unknown)
+            .map_err(|e| error(format!("{}: {e}", f.name())))
+    }
+}

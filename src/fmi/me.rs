@@ -1,0 +1,156 @@
+//! The Model Exchange functions of an instance: continuous states, derivatives, event
+//! indicators, time events.
+
+use super::ffi::{fmi2EventInfo, fmi2False, fmi2True};
+use super::fsm::{Func, State};
+use super::instance::{error, Answer, Instance};
+use super::model::FmuModel;
+
+impl<M: FmuModel> Instance<M> {
+    fn check_nx(&self, f: Func, n: usize) -> Answer {
+        if n != self.states.len() {
+            return Err(error(format!(
+                "{}: nx = {n}, but {} has {} continuous states",
+                f.name(),
+                M::INFO.name,
+                self.states.len()
+            )));
+        }
+        Ok(())
+    }
+
+    pub fn set_time(&mut self, t: f64) -> Answer {
+        if !t.is_finite() {
+            return Err(error(format!("time {t} is not finite")));
+        }
+        self.core.time = t;
+        self.core.dirty = true;
+        Ok(())
+    }
+
+    pub fn enter_event_mode(&mut self) -> Answer {
+        self.core.state = State::EventMode;
+        self.log_event(&format!("enter event mode at t = {}", self.core.time));
+        Ok(())
+    }
+
+    pub fn enter_continuous_time_mode(&mut self) -> Answer {
+        self.core.state = State::ContinuousTimeMode;
+        Ok(())
+    }
+
+    /// fmi2NewDiscreteStates: one call of the model's event update.
+    pub fn new_discrete_states(&mut self, info: &mut fmi2EventInfo) -> Answer {
+        let before: Vec<f64> = self
+            .states
+            .iter()
+            .map(|&(s, _)| self.core.values[s])
+            .collect();
+        let c = &mut self.core;
+        let t = c.time;
+        let next = c.model.event_update(&mut c.values, t).map_err(error)?;
+        if let Some(te) = next {
+            if !(te > t) || !te.is_finite() {
+                return Err(error(format!(
+                    "{} announced its next time event at {te}, which is not after the current time {t}",
+                    M::INFO.name
+                )));
+            }
+        }
+        c.next_event = next;
+        c.dirty = true;
+        let changed = self
+            .states
+            .iter()
+            .zip(&before)
+            .any(|(&(s, _), &b)| c.values[s].to_bits() != b.to_bits());
+        *info = fmi2EventInfo {
+            newDiscreteStatesNeeded: fmi2False,
+            terminateSimulation: fmi2False,
+            nominalsOfContinuousStatesChanged: fmi2False,
+            valuesOfContinuousStatesChanged: if changed { fmi2True } else { fmi2False },
+            nextEventTimeDefined: if next.is_some() { fmi2True } else { fmi2False },
+            nextEventTime: next.unwrap_or(0.0),
+        };
+        self.log_event(&format!(
+            "event update at t = {t}; next time event {}",
+            next.map_or("none".to_string(), |te| format!("at t = {te}"))
+        ));
+        Ok(())
+    }
+
+    /// fmi2CompletedIntegratorStep: this layer has no step events, so never asks for event mode.
+    pub fn completed_integrator_step(&mut self) -> Answer<(bool, bool)> {
+        Ok((false, false))
+    }
+
+    pub fn set_continuous_states(&mut self, x: &[f64]) -> Answer {
+        let f = Func::SetContinuousStates;
+        self.check_nx(f, x.len())?;
+        for (&(s, _), &xi) in self.states.iter().zip(x) {
+            if !xi.is_finite() {
+                return Err(error(format!(
+                    "{}: value {xi} for state \"{}\" is not finite",
+                    f.name(),
+                    M::INFO.variables[s].name
+                )));
+            }
+        }
+        for (&(s, _), &xi) in self.states.iter().zip(x) {
+            self.core.values[s] = xi;
+        }
+        self.core.dirty = true;
+        Ok(())
+    }
+
+    pub fn get_continuous_states(&mut self, x: &mut [f64]) -> Answer {
+        self.check_nx(Func::GetContinuousStates, x.len())?;
+        for (&(s, _), xi) in self.states.iter().zip(x) {
+            *xi = self.core.values[s];
+        }
+        Ok(())
+    }
+
+    pub fn get_nominals(&mut self, x: &mut [f64]) -> Answer {
+        self.check_nx(Func::GetNominalsOfContinuousStates, x.len())?;
+        for (&(s, _), xi) in self.states.iter().zip(x) {
+            *xi = M::INFO.variables[s].nominal.unwrap_or(1.0);
+        }
+        Ok(())
+    }
+
+    pub fn get_derivatives(&mut self, dx: &mut [f64]) -> Answer {
+        let f = Func::GetDerivatives;
+        self.check_nx(f, dx.len())?;
+        self.refresh();
+        for (&(_, d), dxi) in self.states.iter().zip(dx) {
+            let x = self.core.values[d];
+            if !x.is_finite() {
+                return Err(error(format!(
+                    "{}: derivative \"{}\" is {x} at t = {}",
+                    f.name(),
+                    M::INFO.variables[d].name,
+                    self.core.time
+                )));
+            }
+            *dxi = x;
+        }
+        Ok(())
+    }
+
+    pub fn get_event_indicators(&mut self, z: &mut [f64]) -> Answer {
+        let f = Func::GetEventIndicators;
+        let n = M::INFO.event_indicators;
+        if z.len() != n {
+            return Err(error(format!(
+                "{}: ni = {}, but {} has {n} event indicators",
+                f.name(),
+                z.len(),
+                M::INFO.name
+            )));
+        }
+        self.refresh();
+        self.core.model.event_indicators(&self.core.values, z);
+        Ok(())
+    }
+}

@@ -1,0 +1,154 @@
+//! FMU states: fmi2GetFMUstate/SetFMUstate/FreeFMUstate and their byte format.
+//!
+//! Byte format, version 1 (all integers little-endian):
+//!
+//! | bytes | content |
+//! |---|---|
+//! | 8 | magic `RSFMI2ST` |
+//! | 2 | format version (1) |
+//! | 2 | GUID length g |
+//! | g | GUID of the FMU (UTF-8) |
+//! | 8 | payload length p |
+//! | p | payload: postcard encoding of the instance's [`Core`] (state machine, time, values, model) |
+//! | 4 | CRC-32 (IEEE) of all bytes before it |
+
+use super::fsm::State;
+use super::instance::{error, Answer, Core, Instance};
+use super::model::FmuModel;
+
+pub const MAGIC: &[u8; 8] = b"RSFMI2ST";
+pub const FORMAT_VERSION: u16 = 1;
+
+/// What an `fmi2FMUstate` points to. The tag (from the GUID) lets fmi2SetFMUstate reject a
+/// pointer that another FMU handed out.
+#[repr(C)]
+pub struct StateBox<M> {
+    pub tag: u64,
+    pub core: Core<M>,
+}
+
+/// The tag of an FMU's states: the first 8 bytes of a CRC-based digest of the GUID.
+pub fn tag_of(guid: &str) -> u64 {
+    let a = crc32fast::hash(guid.as_bytes()) as u64;
+    let b = crc32fast::hash(&[guid.as_bytes(), b"#state"].concat()) as u64;
+    (a << 32) | b | 1
+}
+
+impl<M: FmuModel> Instance<M> {
+    pub fn state_tag(&self) -> u64 {
+        tag_of(&self.guid)
+    }
+
+    /// A copy of the current state.
+    pub fn snapshot(&self) -> StateBox<M> {
+        StateBox {
+            tag: self.state_tag(),
+            core: self.core.clone(),
+        }
+    }
+
+    /// Restore a state taken from an instance of this FMU.
+    pub fn restore(&mut self, s: &StateBox<M>) -> Answer {
+        self.check_restorable(&s.core)?;
+        self.core = s.core.clone();
+        self.log_event(&format!("FMU state restored at t = {}", self.core.time));
+        Ok(())
+    }
+
+    fn check_restorable(&self, core: &Core<M>) -> Answer {
+        if !core.state.belongs_to(self.co_simulation)
+            || matches!(core.state, State::StartAndEnd | State::Fatal)
+        {
+            let kind = if self.co_simulation {
+                "Co-Simulation"
+            } else {
+                "Model Exchange"
+            };
+            return Err(error(format!(
+                "the FMU state is in state {}, which a {kind} instance cannot take",
+                core.state.name()
+            )));
+        }
+        if core.values.len() != M::INFO.variables.len() {
+            return Err(error(format!(
+                "the FMU state holds {} values, {} has {} variables",
+                core.values.len(),
+                M::INFO.name,
+                M::INFO.variables.len()
+            )));
+        }
+        Ok(())
+    }
+
+    /// Encode a state in the byte format above.
+    pub fn serialize_state(&self, s: &StateBox<M>) -> Answer<Vec<u8>> {
+        let payload = postcard::to_allocvec(&s.core)
+            .map_err(|e| error(format!("cannot encode the FMU state: {e}")))?;
+        let g = self.guid.as_bytes();
+        let mut out = Vec::with_capacity(24 + g.len() + payload.len());
+        out.extend_from_slice(MAGIC);
+        out.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
+        out.extend_from_slice(&(g.len() as u16).to_le_bytes());
+        out.extend_from_slice(g);
+        out.extend_from_slice(&(payload.len() as u64).to_le_bytes());
+        out.extend_from_slice(&payload);
+        let crc = crc32fast::hash(&out);
+        out.extend_from_slice(&crc.to_le_bytes());
+        Ok(out)
+    }
+
+    /// Decode bytes from [`Instance::serialize_state`]; every way they can be wrong is an error.
+    pub fn deserialize_state(&self, bytes: &[u8]) -> Answer<StateBox<M>> {
+        let n = bytes.len();
+        let short = || error(format!("serialized FMU state too short ({n} bytes)"));
+        if n < 12 {
+            return Err(short());
+        }
+        if &bytes[..8] != MAGIC {
+            return Err(error(
+                "the bytes are not a serialized FMU state of this FMI layer (bad magic)",
+            ));
+        }
+        let version = u16::from_le_bytes([bytes[8], bytes[9]]);
+        if version != FORMAT_VERSION {
+            return Err(error(format!(
+                "serialized FMU state has format version {version}, this FMU reads version {FORMAT_VERSION}"
+            )));
+        }
+        let g = u16::from_le_bytes([bytes[10], bytes[11]]) as usize;
+        let head = 12 + g + 8;
+        if n < head + 4 {
+            return Err(short());
+        }
+        let p = u64::from_le_bytes(bytes[12 + g..head].try_into().map_err(|_| short())?);
+        let total = (head as u64).checked_add(p).and_then(|x| x.checked_add(4));
+        if total != Some(n as u64) {
+            return Err(error(format!(
+                "serialized FMU state has the wrong size: {n} bytes given, the header says {}",
+                total.map_or("more than 2^64".to_string(), |t| t.to_string())
+            )));
+        }
+        let body = n - 4;
+        let crc = u32::from_le_bytes(bytes[body..].try_into().map_err(|_| short())?);
+        if crc32fast::hash(&bytes[..body]) != crc {
+            return Err(error(
+                "serialized FMU state is corrupted (checksum mismatch)",
+            ));
+        }
+        let guid = String::from_utf8_lossy(&bytes[12..12 + g]);
+        if guid != self.guid {
+            return Err(error(format!(
+                "serialized FMU state belongs to another FMU (GUID {guid}, this is {} with GUID {})",
+                M::INFO.name,
+                self.guid
+            )));
+        }
+        let core: Core<M> = postcard::from_bytes(&bytes[head..body])
+            .map_err(|e| error(format!("serialized FMU state cannot be decoded: {e}")))?;
+        self.check_restorable(&core)?;
+        Ok(StateBox {
+            tag: self.state_tag(),
+            core,
+        })
+    }
+}
