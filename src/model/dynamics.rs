@@ -36,6 +36,16 @@ pub fn smooth_sign_slope(s: f64, scale: f64) -> f64 {
     (1.0 - t * t) / scale
 }
 
+/// Coulomb force d sgn(s), regularized; skips the tanh when the coefficient is zero (the default).
+#[inline]
+fn coulomb(d: f64, s: f64, scale: f64) -> f64 {
+    if d == 0.0 {
+        0.0
+    } else {
+        d * smooth_sign(s, scale)
+    }
+}
+
 /// Parameters with the trigonometry and matrix inverses of the kinematics done once. Cheap to copy;
 /// use it in loops instead of the free functions, which rebuild it on every call.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -101,8 +111,8 @@ impl Plant {
     fn plane_forces(&self, th: f64, om: f64, v: f64, tau: f64, force: f64) -> (Vector2<f64>, f64) {
         let p = &self.p;
         let (s, c) = th.sin_cos();
-        let d_ball = p.b_vk * v + p.d_k * smooth_sign(v, p.coulomb_speed);
-        let d_body = p.b_r * om + p.d_r * smooth_sign(om, p.coulomb_speed);
+        let d_ball = p.b_vk * v + coulomb(p.d_k, v, p.coulomb_speed);
+        let d_body = p.b_r * om + coulomb(p.d_r, om, p.coulomb_speed);
         let r = Vector2::new(
             tau / p.r_w + self.mbl * s * om * om - d_ball + force,
             -p.r_k / p.r_w * tau + self.mbl * p.g * s - d_body + force * p.l * c,
