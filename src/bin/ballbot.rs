@@ -7,10 +7,16 @@ use clap::{Parser, Subcommand};
 
 use ballbot_fmu::master::plot::plot_scenario;
 use ballbot_fmu::master::scenarios::{self, FmuSet, RunOptions, Scenario};
+use ballbot_fmu::master::ssp;
 use ballbot_fmu::master::summary::{markdown_table, Summary};
+use ballbot_fmu::master::system::{Ordering, System};
 
 #[derive(Parser)]
-#[command(name = "ballbot", version, about = "Co-simulation master for the ballbot FMUs")]
+#[command(
+    name = "ballbot",
+    version,
+    about = "Co-simulation master for the ballbot FMUs"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -53,6 +59,29 @@ enum Command {
         #[command(flatten)]
         args: LoopArgs,
     },
+    /// Write a scenario's three-FMU loop as an SSP 1.0 file (for FMPy's simulate_ssp or other
+    /// SSP tools). References x_ref, y_ref, theta_z_ref become system inputs.
+    ExportSsp {
+        /// Scenario whose start values go into the parameter bindings.
+        scenario: String,
+        /// The .ssp file to write.
+        output: PathBuf,
+        #[command(flatten)]
+        args: LoopArgs,
+    },
+    /// Simulate an SSP file in our master (components in file order, Gauss-Seidel or Jacobi).
+    Ssp {
+        /// The .ssp file.
+        file: PathBuf,
+        /// Stop time [s] (default: the SSD's DefaultExperiment, else 10 s).
+        #[arg(long)]
+        stop: Option<f64>,
+        /// Jacobi ordering (FMPy's simulate_ssp algorithm) instead of Gauss-Seidel.
+        #[arg(long)]
+        jacobi: bool,
+        #[command(flatten)]
+        args: LoopArgs,
+    },
 }
 
 fn fmu_set(args: &LoopArgs) -> FmuSet {
@@ -68,12 +97,20 @@ fn run_one(s: &Scenario, args: &LoopArgs) -> Result<Summary, String> {
     if args.controller.is_some() {
         s.controller.clear();
     }
-    let opts = RunOptions { plant_me: args.plant_me, base_step: args.step, ..RunOptions::default() };
+    let opts = RunOptions {
+        plant_me: args.plant_me,
+        base_step: args.step,
+        ..RunOptions::default()
+    };
     let (rec, summary) = scenarios::run(&s, &fmu_set(args), &opts)?;
     let csv = args.out.join(format!("{}.csv", s.name));
     let svg = args.out.join(format!("{}.svg", s.name));
     rec.write_csv(&csv)?;
-    plot_scenario(&rec, &format!("{}: {} ({})", s.name, s.description, s.source), &svg)?;
+    plot_scenario(
+        &rec,
+        &format!("{}: {} ({})", s.name, s.description, s.source),
+        &svg,
+    )?;
     println!(
         "{:<20} peak tilt {:7.3} deg  settling {:>11}  final position error {:.4} m  heading error {:.3} deg   -> {}",
         s.name,
@@ -98,6 +135,24 @@ fn write_summary(rows: &[Summary], out: &Path) -> Result<(), String> {
     Ok(())
 }
 
+fn run_ssp(file: &Path, stop: Option<f64>, jacobi: bool, args: &LoopArgs) -> Result<(), String> {
+    let mut sys = ssp::read_ssp(file, args.step)?;
+    if let Some(t) = stop {
+        sys.spec.stop_time = t;
+    }
+    if jacobi {
+        sys.spec.ordering = Ordering::Jacobi;
+    }
+    let rec = System::new(sys.spec.clone())?.run()?;
+    let stem = file
+        .file_stem()
+        .map_or("ssp".into(), |s| s.to_string_lossy().into_owned());
+    let csv = args.out.join(format!("{stem}.csv"));
+    rec.write_csv(&csv)?;
+    println!("written: {}", csv.display());
+    Ok(())
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
@@ -108,10 +163,38 @@ fn main() -> ExitCode {
             Ok(())
         }
         Command::Scenario { name, args } => {
-            let list = if name == "all" { Ok(scenarios::all()) } else { scenarios::by_name(&name).map(|s| vec![s]) };
-            list.and_then(|l| run_many(&l, &args)).and_then(|rows| if rows.len() > 1 { write_summary(&rows, &args.out) } else { Ok(()) })
+            let list = if name == "all" {
+                Ok(scenarios::all())
+            } else {
+                scenarios::by_name(&name).map(|s| vec![s])
+            };
+            list.and_then(|l| run_many(&l, &args)).and_then(|rows| {
+                if rows.len() > 1 {
+                    write_summary(&rows, &args.out)
+                } else {
+                    Ok(())
+                }
+            })
         }
-        Command::Demo { args } => run_many(&scenarios::all(), &args).and_then(|rows| write_summary(&rows, &args.out)),
+        Command::Demo { args } => {
+            run_many(&scenarios::all(), &args).and_then(|rows| write_summary(&rows, &args.out))
+        }
+        Command::ExportSsp {
+            scenario,
+            output,
+            args,
+        } => scenarios::by_name(&scenario).and_then(|s| {
+            let spec = scenarios::system_spec(&s, &fmu_set(&args), &RunOptions::default());
+            ssp::write_ssp(&spec, &["x_ref", "y_ref", "theta_z_ref"], &output)?;
+            println!("written: {}", output.display());
+            Ok(())
+        }),
+        Command::Ssp {
+            file,
+            stop,
+            jacobi,
+            args,
+        } => run_ssp(&file, stop, jacobi, &args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -10,9 +10,11 @@ use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 
 use super::sampled::SampleClock;
+use crate::control::double_loop::{design, DoubleLoop, DoubleLoopParams};
 use crate::control::estimator::{plane_state, Estimator, Measurements};
 use crate::control::heading::HeadingController;
 use crate::control::pd::PdController;
+use crate::control::sensors::{SensorConfig, SensorModel};
 use crate::control::state_feedback::StateFeedback;
 use crate::control::two_loop::TwoLoop;
 use crate::control::Plane;
@@ -25,8 +27,24 @@ const RAD: &str = "rad";
 const ACC: &str = "rad/s2";
 /// Inputs every output depends on (all measurements and references).
 const ALL_INPUTS: &[usize] = &[
-    THETA_X, THETA_Y, THETA_Z, OMEGA_X, OMEGA_Y, OMEGA_Z, PSI_1, PSI_2, PSI_3, PSI_DOT_1, PSI_DOT_2, PSI_DOT_3, X_REF, Y_REF,
-    THETA_Z_REF, EXCITATION_X, EXCITATION_Y, EXCITATION_Z,
+    THETA_X,
+    THETA_Y,
+    THETA_Z,
+    OMEGA_X,
+    OMEGA_Y,
+    OMEGA_Z,
+    PSI_1,
+    PSI_2,
+    PSI_3,
+    PSI_DOT_1,
+    PSI_DOT_2,
+    PSI_DOT_3,
+    X_REF,
+    Y_REF,
+    THETA_Z_REF,
+    EXCITATION_X,
+    EXCITATION_Y,
+    EXCITATION_Z,
 ];
 
 declare_variables! {
@@ -61,6 +79,24 @@ declare_variables! {
     // Heading LQR (section V-D), every mode.
     HD_K_THETA = Var::parameter("hd_K_theta", 1.2910, "rad/s2/rad", "heading LQR gain on theta_z"),
     HD_K_OMEGA = Var::parameter("hd_K_omega", 1.4318, "rad/s", "heading LQR gain on omega_z"),
+    // Mode 4: Pham's double loop, designed at initialization for the controller's model (the
+    // paper's Table 3/4 values with the geometry above) by Pham eq. 34-48.
+    DL_XI = Var::parameter("dl_xi", 0.2, "1", "double loop: damping ratio of the inner velocity loop (Pham eq. 34)").min(0.0),
+    DL_OMEGA_N = Var::parameter("dl_omega_n", 2.5, "rad/s", "double loop: natural frequency of the inner velocity loop").min(0.0),
+    DL_Q_POS = Var::parameter("dl_Q_pos", 10.0, "1", "double loop: outer LQR weight on the position").min(0.0),
+    DL_Q_THETA = Var::parameter("dl_Q_theta", 2.0, "1", "double loop: outer LQR weight on the tilt").min(0.0),
+    DL_Q_VEL = Var::parameter("dl_Q_vel", 10.0, "1", "double loop: outer LQR weight on the velocity").min(0.0),
+    DL_Q_OMEGA = Var::parameter("dl_Q_omega", 2.0, "1", "double loop: outer LQR weight on the tilt rate").min(0.0),
+    DL_Q_INT = Var::parameter("dl_Q_int", 4.0, "1", "double loop: outer LQR weight on the integral state x5").min(0.0),
+    DL_R = Var::parameter("dl_R", 4.0, "1", "double loop: outer LQR input weight").min(0.0),
+    DL_RAMP_SPEED = Var::parameter("dl_ramp_speed", 0.0, "m/s", "double loop: ramp the position reference at this speed (0: step)").min(0.0),
+    // Optional sensor realism (all off by default), applied to the measurement inputs.
+    IMU_THETA_NOISE = Var::parameter("imu_theta_noise", 0.0, RAD, "standard deviation of the IMU tilt noise").display("deg").min(0.0),
+    IMU_OMEGA_NOISE = Var::parameter("imu_omega_noise", 0.0, "rad/s", "standard deviation of the gyro noise").min(0.0),
+    NOISE_SEED = Var::int_parameter("noise_seed", 1, "seed of the sensor noise generator").min(0.0),
+    ENCODER_COUNTS = Var::parameter("encoder_counts", 0.0, "1", "encoder counts per wheel revolution (0: ideal)").min(0.0),
+    COMPLEMENTARY_N = Var::parameter("complementary_N", 0.0, "s", "time constant of the complementary filter of eq. 1 (0: off, the IMU angle is used)").min(0.0),
+    SPEED_AVERAGE = Var::bool_parameter("speed_average", false, "window-3 moving average on the measured wheel speeds"),
     U_MAX = Var::parameter("u_max", 1000.0, ACC, "saturation of each virtual wheel acceleration command").min(0.0),
     // Measurements (from the plant) and references.
     THETA_X = Var::input("theta_x", RAD, "measured tilt about x (IMU)").display("deg"),
@@ -122,6 +158,9 @@ struct Law {
     lqr: StateFeedback,
     two_loop: [TwoLoop; 2],
     heading: HeadingController,
+    /// Designed only in mode 4.
+    double_loop: Option<[DoubleLoop; 2]>,
+    sensors: SensorModel,
     j: Matrix3<f64>,
     j_inv: Matrix3<f64>,
     u_max: f64,
@@ -137,7 +176,13 @@ fn err(e: impl std::fmt::Display) -> String {
 /// The controller's geometry as a parameter set (the rest at the paper's values; only the
 /// kinematics use it).
 fn geometry(v: &Values) -> Params {
-    Params { alpha: v[ALPHA], beta: v[BETA], r_k: v[R_K], r_w: v[R_W], ..Params::default() }
+    Params {
+        alpha: v[ALPHA],
+        beta: v[BETA],
+        r_k: v[R_K],
+        r_w: v[R_W],
+        ..Params::default()
+    }
 }
 
 const PLANES: [Plane; 2] = [Plane::Yz, Plane::Xz];
@@ -149,11 +194,17 @@ impl Law {
             2 => Mode::Lqr,
             3 => Mode::TwoLoop,
             4 => Mode::DoubleLoop,
-            m => return Err(format!("parameter mode = {m}: must be 1 (PD), 2 (LQR), 3 (two-loop) or 4 (double-loop)")),
+            m => {
+                return Err(format!(
+                "parameter mode = {m}: must be 1 (PD), 2 (LQR), 3 (two-loop) or 4 (double-loop)"
+            ))
+            }
         };
         let ts = v[SAMPLE_PERIOD];
         if !(ts > 0.0 && ts.is_finite()) {
-            return Err(format!("parameter sample_period = {ts}: must be positive and finite"));
+            return Err(format!(
+                "parameter sample_period = {ts}: must be positive and finite"
+            ));
         }
         let p = geometry(v);
         p.validate().map_err(err)?;
@@ -161,8 +212,13 @@ impl Law {
             return Err(format!("parameter u_max = {}: must be positive", v[U_MAX]));
         }
         let pd = PdController::new(v[PD_KP], v[PD_KD], v[PD_N], ts).map_err(err)?;
-        let lqr = StateFeedback::new([v[LQR_K_THETA], v[LQR_K_OMEGA], v[LQR_K_POS], v[LQR_K_VEL]]).map_err(err)?;
-        let tau = if v[TL_LOWPASS] != 0.0 { v[TL_LOWPASS_T] } else { 0.0 };
+        let lqr = StateFeedback::new([v[LQR_K_THETA], v[LQR_K_OMEGA], v[LQR_K_POS], v[LQR_K_VEL]])
+            .map_err(err)?;
+        let tau = if v[TL_LOWPASS] != 0.0 {
+            v[TL_LOWPASS_T]
+        } else {
+            0.0
+        };
         let tl = TwoLoop::new(
             [v[TL_K_THETA], v[TL_K_OMEGA], v[TL_K_POS], v[TL_K_VEL]],
             v[TL_KP],
@@ -173,9 +229,43 @@ impl Law {
         )
         .map_err(err)?;
         let heading = HeadingController::new([v[HD_K_THETA], v[HD_K_OMEGA]]).map_err(err)?;
-        if mode == Mode::DoubleLoop {
-            return Err("parameter mode = 4 (double-loop): not available in this build".into());
-        }
+        let double_loop = if mode == Mode::DoubleLoop {
+            let settings = DoubleLoopParams {
+                xi: v[DL_XI],
+                omega_n: v[DL_OMEGA_N],
+                q: [
+                    v[DL_Q_POS],
+                    v[DL_Q_THETA],
+                    v[DL_Q_VEL],
+                    v[DL_Q_OMEGA],
+                    v[DL_Q_INT],
+                ],
+                r: v[DL_R],
+            };
+            let make = |plane| -> ModelResult<DoubleLoop> {
+                DoubleLoop::new(
+                    design(&p, plane, &settings).map_err(err)?,
+                    ts,
+                    v[DL_RAMP_SPEED],
+                )
+                .map_err(err)
+            };
+            Some([make(Plane::Yz)?, make(Plane::Xz)?])
+        } else {
+            None
+        };
+        let sensors = SensorModel::new(
+            SensorConfig {
+                theta_noise_std: v[IMU_THETA_NOISE],
+                omega_noise_std: v[IMU_OMEGA_NOISE],
+                seed: v[NOISE_SEED] as u64,
+                counts_per_rev: v[ENCODER_COUNTS],
+                complementary_n: v[COMPLEMENTARY_N],
+                speed_average: v[SPEED_AVERAGE] != 0.0,
+            },
+            ts,
+        )
+        .map_err(err)?;
         Ok(Law {
             ts,
             mode,
@@ -184,6 +274,8 @@ impl Law {
             lqr,
             two_loop: [tl.clone(), tl],
             heading,
+            double_loop,
+            sensors,
             j: wheel_jacobian(p.alpha, p.beta),
             j_inv: wheel_jacobian_inv(p.alpha, p.beta),
             u_max: v[U_MAX],
@@ -194,12 +286,13 @@ impl Law {
 
     /// One controller sample with the inputs in `v`.
     fn sample(&mut self, v: &mut Values) {
-        let m = Measurements {
+        let truth = Measurements {
             theta: [v[THETA_X], v[THETA_Y], v[THETA_Z]],
             omega: [v[OMEGA_X], v[OMEGA_Y], v[OMEGA_Z]],
             psi: [v[PSI_1], v[PSI_2], v[PSI_3]],
             psi_dot: [v[PSI_DOT_1], v[PSI_DOT_2], v[PSI_DOT_3]],
         };
+        let m = self.sensors.apply(&truth);
         if !self.primed {
             // Start integrating from the wheels' actual virtual speeds (0 for a robot at rest).
             self.v_cmd = self.j * Vector3::from(m.psi_dot);
@@ -214,9 +307,16 @@ impl Law {
                 Mode::Pd => self.pd[k].update(0.0, xp[0]),
                 Mode::Lqr => self.lqr.update(&xp, &[0.0, 0.0, refs[k], 0.0]),
                 Mode::TwoLoop => self.two_loop[k].update(refs[k], &xp),
-                Mode::DoubleLoop => 0.0,
+                Mode::DoubleLoop => match &mut self.double_loop {
+                    Some(dl) => dl[k].update(refs[k], &xp),
+                    None => 0.0,
+                },
             };
-            v[THETA_X_REF + k] = if self.mode == Mode::TwoLoop { self.two_loop[k].tilt_ref() } else { 0.0 };
+            v[THETA_X_REF + k] = if self.mode == Mode::TwoLoop {
+                self.two_loop[k].tilt_ref()
+            } else {
+                0.0
+            };
         }
         u[2] = self.heading.update(v[THETA_Z_REF], m.theta[2], m.omega[2]);
         let excitation = Vector3::new(v[EXCITATION_X], v[EXCITATION_Y], v[EXCITATION_Z]);
@@ -253,7 +353,10 @@ impl FmuModel for BalanceController {
     fn new() -> Self {
         let v: Vec<f64> = VARIABLES.iter().map(|var| var.start).collect();
         let law = Law::from_values(&v).expect("defaults are valid");
-        BalanceController { clock: SampleClock::new(0.0, law.ts), law }
+        BalanceController {
+            clock: SampleClock::new(0.0, law.ts),
+            law,
+        }
     }
 
     fn validate(v: &Values) -> ModelResult {
@@ -262,7 +365,10 @@ impl FmuModel for BalanceController {
 
     fn initialize(&mut self, v: &mut Values, t: f64) -> ModelResult {
         let law = Law::from_values(v)?;
-        *self = BalanceController { clock: SampleClock::new(t, law.ts), law };
+        *self = BalanceController {
+            clock: SampleClock::new(t, law.ts),
+            law,
+        };
         for vr in PSI_DOT_REF_1..=THETA_Y_REF {
             v[vr] = 0.0;
         }

@@ -37,23 +37,36 @@ pub struct LoadedFmu {
 
 impl LoadedFmu {
     pub fn load(path: &Path) -> Result<LoadedFmu, String> {
-        let import: Fmi2Import =
-            fmi::import::from_path(path).map_err(|e| format!("cannot load FMU {}: {e}", path.display()))?;
+        let import: Fmi2Import = fmi::import::from_path(path)
+            .map_err(|e| format!("cannot load FMU {}: {e}", path.display()))?;
         let md = import.model_description();
         let mut variables = BTreeMap::new();
         for sv in &md.model_variables.variables {
             let (kind, start) = match &sv.elem {
                 ScalarVariableElement::Real(r) => (Kind::Real, r.start),
                 ScalarVariableElement::Integer(i) => (Kind::Integer, i.start.map(f64::from)),
-                ScalarVariableElement::Boolean(b) => (Kind::Boolean, b.start.map(|b| if b { 1.0 } else { 0.0 })),
+                ScalarVariableElement::Boolean(b) => {
+                    (Kind::Boolean, b.start.map(|b| if b { 1.0 } else { 0.0 }))
+                }
                 _ => (Kind::Other, None),
             };
             variables.insert(
                 sv.name.clone(),
-                VarInfo { name: sv.name.clone(), vr: sv.value_reference, causality: sv.causality.clone(), kind, start },
+                VarInfo {
+                    name: sv.name.clone(),
+                    vr: sv.value_reference,
+                    causality: sv.causality.clone(),
+                    kind,
+                    start,
+                },
             );
         }
-        Ok(LoadedFmu { path: path.to_path_buf(), model_name: md.model_name.clone(), import, variables })
+        Ok(LoadedFmu {
+            path: path.to_path_buf(),
+            model_name: md.model_name.clone(),
+            import,
+            variables,
+        })
     }
 
     pub fn var(&self, name: &str) -> Result<&VarInfo, String> {
@@ -63,7 +76,11 @@ impl LoadedFmu {
     }
 
     pub fn names_with(&self, causality: Causality) -> Vec<String> {
-        self.variables.values().filter(|v| v.causality == causality).map(|v| v.name.clone()).collect()
+        self.variables
+            .values()
+            .filter(|v| v.causality == causality)
+            .map(|v| v.name.clone())
+            .collect()
     }
 
     pub fn supports_me(&self) -> bool {
@@ -76,7 +93,12 @@ impl LoadedFmu {
 
     /// Number of continuous states (derivative entries in ModelStructure).
     pub fn n_states(&self) -> usize {
-        self.import.model_description().model_structure.derivatives.unknowns.len()
+        self.import
+            .model_description()
+            .model_structure
+            .derivatives
+            .unknowns
+            .len()
     }
 
     pub fn instantiate(&self, name: &str, me: bool) -> Result<Instance, String> {
@@ -101,50 +123,72 @@ fn check<T>(what: &str, r: Result<T, fmi::fmi2::Fmi2Error>) -> Result<T, String>
 
 impl Instance {
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), String> {
-        check("fmi2SetReal", match self {
-            Instance::Cs(i) => i.set_real(vrs, values),
-            Instance::Me(i) => i.set_real(vrs, values),
-        })
+        check(
+            "fmi2SetReal",
+            match self {
+                Instance::Cs(i) => i.set_real(vrs, values),
+                Instance::Me(i) => i.set_real(vrs, values),
+            },
+        )
         .map(|_| ())
     }
 
     pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Result<(), String> {
-        check("fmi2SetInteger", match self {
-            Instance::Cs(i) => i.set_integer(vrs, values),
-            Instance::Me(i) => i.set_integer(vrs, values),
-        })
+        check(
+            "fmi2SetInteger",
+            match self {
+                Instance::Cs(i) => i.set_integer(vrs, values),
+                Instance::Me(i) => i.set_integer(vrs, values),
+            },
+        )
         .map(|_| ())
     }
 
     pub fn set_boolean(&mut self, vrs: &[u32], values: &[i32]) -> Result<(), String> {
-        check("fmi2SetBoolean", match self {
-            Instance::Cs(i) => i.set_boolean(vrs, values),
-            Instance::Me(i) => i.set_boolean(vrs, values),
-        })
+        check(
+            "fmi2SetBoolean",
+            match self {
+                Instance::Cs(i) => i.set_boolean(vrs, values),
+                Instance::Me(i) => i.set_boolean(vrs, values),
+            },
+        )
         .map(|_| ())
     }
 
     pub fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Result<(), String> {
-        check("fmi2GetReal", match self {
-            Instance::Cs(i) => i.get_real(vrs, values),
-            Instance::Me(i) => i.get_real(vrs, values),
-        })
+        check(
+            "fmi2GetReal",
+            match self {
+                Instance::Cs(i) => i.get_real(vrs, values),
+                Instance::Me(i) => i.get_real(vrs, values),
+            },
+        )
         .map(|_| ())
     }
 
     pub fn enter_initialization(&mut self, start: f64, stop: f64) -> Result<(), String> {
-        check("fmi2SetupExperiment/fmi2EnterInitializationMode", match self {
-            Instance::Cs(i) => FmiInstance::enter_initialization_mode(i, None, start, Some(stop)),
-            Instance::Me(i) => FmiInstance::enter_initialization_mode(i, None, start, Some(stop)),
-        })
+        check(
+            "fmi2SetupExperiment/fmi2EnterInitializationMode",
+            match self {
+                Instance::Cs(i) => {
+                    FmiInstance::enter_initialization_mode(i, None, start, Some(stop))
+                }
+                Instance::Me(i) => {
+                    FmiInstance::enter_initialization_mode(i, None, start, Some(stop))
+                }
+            },
+        )
         .map(|_| ())
     }
 
     pub fn exit_initialization(&mut self) -> Result<(), String> {
-        check("fmi2ExitInitializationMode", match self {
-            Instance::Cs(i) => FmiInstance::exit_initialization_mode(i),
-            Instance::Me(i) => FmiInstance::exit_initialization_mode(i),
-        })
+        check(
+            "fmi2ExitInitializationMode",
+            match self {
+                Instance::Cs(i) => FmiInstance::exit_initialization_mode(i),
+                Instance::Me(i) => FmiInstance::exit_initialization_mode(i),
+            },
+        )
         .map(|_| ())
     }
 
@@ -163,10 +207,13 @@ impl Instance {
     }
 
     pub fn terminate(&mut self) -> Result<(), String> {
-        check("fmi2Terminate", match self {
-            Instance::Cs(i) => FmiInstance::terminate(i),
-            Instance::Me(i) => FmiInstance::terminate(i),
-        })
+        check(
+            "fmi2Terminate",
+            match self {
+                Instance::Cs(i) => FmiInstance::terminate(i),
+                Instance::Me(i) => FmiInstance::terminate(i),
+            },
+        )
         .map(|_| ())
     }
 }
@@ -181,7 +228,11 @@ pub fn me_settle_events(i: &mut InstanceME) -> Result<(), String> {
             break;
         }
     }
-    check("fmi2EnterContinuousTimeMode", i.enter_continuous_time_mode()).map(|_| ())
+    check(
+        "fmi2EnterContinuousTimeMode",
+        i.enter_continuous_time_mode(),
+    )
+    .map(|_| ())
 }
 
 pub fn me_set_time(i: &mut InstanceME, t: f64) -> Result<(), String> {
@@ -202,7 +253,10 @@ pub fn me_derivatives(i: &mut InstanceME, dx: &mut [f64]) -> Result<(), String> 
 
 pub fn me_completed_step(i: &mut InstanceME) -> Result<bool, String> {
     let (mut enter, mut term) = (false, false);
-    check("fmi2CompletedIntegratorStep", i.completed_integrator_step(true, &mut enter, &mut term))?;
+    check(
+        "fmi2CompletedIntegratorStep",
+        i.completed_integrator_step(true, &mut enter, &mut term),
+    )?;
     if term {
         return Err("the FMU requested termination".into());
     }

@@ -18,26 +18,49 @@ const DEG: f64 = 180.0 / std::f64::consts::PI;
 /// Writes `path` (SVG) with the standard panels; curves whose column is missing are skipped.
 pub fn plot_scenario(rec: &Recording, title: &str, path: &Path) -> Result<(), String> {
     let panels = [
-        Panel { title: "tilt", y_label: "deg", curves: vec![("theta_x", DEG, "theta_x"), ("theta_y", DEG, "theta_y")] },
+        Panel {
+            title: "tilt",
+            y_label: "deg",
+            curves: vec![("theta_x", DEG, "theta_x"), ("theta_y", DEG, "theta_y")],
+        },
         Panel {
             title: "ball position",
             y_label: "m",
-            curves: vec![("x_k", 1.0, "x_k"), ("y_k", 1.0, "y_k"), ("x_ref", 1.0, "x_ref"), ("y_ref", 1.0, "y_ref")],
+            curves: vec![
+                ("x_k", 1.0, "x_k"),
+                ("y_k", 1.0, "y_k"),
+                ("x_ref", 1.0, "x_ref"),
+                ("y_ref", 1.0, "y_ref"),
+            ],
         },
-        Panel { title: "heading", y_label: "deg", curves: vec![("theta_z", DEG, "theta_z"), ("theta_z_ref", DEG, "theta_z_ref")] },
+        Panel {
+            title: "heading",
+            y_label: "deg",
+            curves: vec![
+                ("theta_z", DEG, "theta_z"),
+                ("theta_z_ref", DEG, "theta_z_ref"),
+            ],
+        },
         Panel {
             title: "wheel speeds",
             y_label: "rad/s",
-            curves: vec![("psi_dot_1", 1.0, "psi_dot_1"), ("psi_dot_2", 1.0, "psi_dot_2"), ("psi_dot_3", 1.0, "psi_dot_3")],
+            curves: vec![
+                ("psi_dot_1", 1.0, "psi_dot_1"),
+                ("psi_dot_2", 1.0, "psi_dot_2"),
+                ("psi_dot_3", 1.0, "psi_dot_3"),
+            ],
         },
     ];
     if let Some(dir) = path.parent() {
-        std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+        std::fs::create_dir_all(dir)
+            .map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
     }
     let err = |e: &dyn std::fmt::Display| format!("plotting {}: {e}", path.display());
     let root = SVGBackend::new(path, (1000, 760)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| err(&e))?;
-    let root = root.titled(title, ("sans-serif", 20)).map_err(|e| err(&e))?;
+    let root = root
+        .titled(title, ("sans-serif", 20))
+        .map_err(|e| err(&e))?;
     let time = rec.time();
     let t_end = time.last().copied().unwrap_or(1.0).max(1e-9);
     let colors = [BLUE, RED, GREEN, MAGENTA];
@@ -45,12 +68,18 @@ pub fn plot_scenario(rec: &Recording, title: &str, path: &Path) -> Result<(), St
         let curves: Vec<(Vec<f64>, &str)> = panel
             .curves
             .iter()
-            .filter_map(|(col, scale, legend)| rec.column(col).ok().map(|v| (v.iter().map(|x| x * scale).collect(), *legend)))
+            .filter_map(|(col, scale, legend)| {
+                rec.column(col)
+                    .ok()
+                    .map(|v| (v.iter().map(|x| x * scale).collect(), *legend))
+            })
             .collect();
         let (mut lo, mut hi) = curves
             .iter()
             .flat_map(|(v, _)| v.iter())
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)));
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
+                (a.min(x), b.max(x))
+            });
         if !lo.is_finite() {
             (lo, hi) = (-1.0, 1.0);
         }
@@ -62,14 +91,24 @@ pub fn plot_scenario(rec: &Recording, title: &str, path: &Path) -> Result<(), St
             .y_label_area_size(50)
             .build_cartesian_2d(0.0..t_end, (lo - pad)..(hi + pad))
             .map_err(|e| err(&e))?;
-        chart.configure_mesh().x_desc("time [s]").y_desc(panel.y_label).draw().map_err(|e| err(&e))?;
+        chart
+            .configure_mesh()
+            .x_desc("time [s]")
+            .y_desc(panel.y_label)
+            .draw()
+            .map_err(|e| err(&e))?;
         for (k, (v, legend)) in curves.iter().enumerate() {
             let color = colors[k % colors.len()];
             chart
-                .draw_series(LineSeries::new(time.iter().copied().zip(v.iter().copied()), color.stroke_width(2)))
+                .draw_series(LineSeries::new(
+                    time.iter().copied().zip(v.iter().copied()),
+                    color.stroke_width(2),
+                ))
                 .map_err(|e| err(&e))?
                 .label(*legend)
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], color.stroke_width(2)));
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 16, y)], color.stroke_width(2))
+                });
         }
         chart
             .configure_series_labels()

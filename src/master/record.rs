@@ -12,7 +12,10 @@ pub struct Recording {
 
 impl Recording {
     pub fn new(columns: Vec<String>) -> Recording {
-        Recording { columns, rows: Vec::new() }
+        Recording {
+            columns,
+            rows: Vec::new(),
+        }
     }
 
     pub fn push(&mut self, row: Vec<f64>) {
@@ -26,17 +29,21 @@ impl Recording {
 
     /// The column of that name, or an error naming it and what there is.
     pub fn column(&self, name: &str) -> Result<Vec<f64>, String> {
-        let k = self
-            .columns
-            .iter()
-            .position(|c| c == name)
-            .ok_or_else(|| format!("no column {name:?} in the recording (have: {})", self.columns.join(", ")))?;
+        let k = self.columns.iter().position(|c| c == name).ok_or_else(|| {
+            format!(
+                "no column {name:?} in the recording (have: {})",
+                self.columns.join(", ")
+            )
+        })?;
         Ok(self.rows.iter().map(|r| r[k + 1]).collect())
     }
 
     /// Value of a column at the last row.
     pub fn last(&self, name: &str) -> Result<f64, String> {
-        self.column(name)?.last().copied().ok_or_else(|| "empty recording".to_string())
+        self.column(name)?
+            .last()
+            .copied()
+            .ok_or_else(|| "empty recording".to_string())
     }
 
     /// Writes `"time","a","b",...` then one row per sample (the header FMPy writes and reads).
@@ -46,7 +53,10 @@ impl Recording {
             std::fs::create_dir_all(dir).map_err(err)?;
         }
         let mut w = std::io::BufWriter::new(std::fs::File::create(path).map_err(err)?);
-        let header: Vec<String> = std::iter::once("time".to_string()).chain(self.columns.iter().cloned()).map(|c| format!("\"{c}\"")).collect();
+        let header: Vec<String> = std::iter::once("time".to_string())
+            .chain(self.columns.iter().cloned())
+            .map(|c| format!("\"{c}\""))
+            .collect();
         writeln!(w, "{}", header.join(",")).map_err(err)?;
         for r in &self.rows {
             let cells: Vec<String> = r.iter().map(|v| format!("{v}")).collect();
@@ -57,21 +67,38 @@ impl Recording {
 
     /// Reads a CSV written by [`Recording::write_csv`] (or by FMPy).
     pub fn read_csv(path: &Path) -> Result<Recording, String> {
-        let mut r = csv::Reader::from_path(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
-        let headers = r.headers().map_err(|e| format!("{}: {e}", path.display()))?.clone();
+        let mut r = csv::Reader::from_path(path)
+            .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+        let headers = r
+            .headers()
+            .map_err(|e| format!("{}: {e}", path.display()))?
+            .clone();
         if headers.get(0) != Some("time") {
-            return Err(format!("{}: the first column must be \"time\"", path.display()));
+            return Err(format!(
+                "{}: the first column must be \"time\"",
+                path.display()
+            ));
         }
         let mut rec = Recording::new(headers.iter().skip(1).map(String::from).collect());
         for (line, row) in r.records().enumerate() {
             let row = row.map_err(|e| format!("{}: {e}", path.display()))?;
             let vals: Result<Vec<f64>, String> = row
                 .iter()
-                .map(|c| c.trim().parse::<f64>().map_err(|e| format!("{} row {}: {c:?}: {e}", path.display(), line + 2)))
+                .map(|c| {
+                    c.trim()
+                        .parse::<f64>()
+                        .map_err(|e| format!("{} row {}: {c:?}: {e}", path.display(), line + 2))
+                })
                 .collect();
             let vals = vals?;
             if vals.len() != rec.columns.len() + 1 {
-                return Err(format!("{} row {}: {} cells, expected {}", path.display(), line + 2, vals.len(), rec.columns.len() + 1));
+                return Err(format!(
+                    "{} row {}: {} cells, expected {}",
+                    path.display(),
+                    line + 2,
+                    vals.len(),
+                    rec.columns.len() + 1
+                ));
             }
             rec.push(vals);
         }

@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use super::record::Recording;
 use super::signal::Signal;
 use super::summary::{summarize, Summary};
-use super::system::{ComponentSpec, SystemSpec, System};
+use super::system::{ComponentSpec, System, SystemSpec};
 
 const DEG: f64 = std::f64::consts::PI / 180.0;
 
@@ -65,7 +65,11 @@ pub struct RunOptions {
 
 impl Default for RunOptions {
     fn default() -> Self {
-        RunOptions { plant_me: false, base_step: 1e-3, record_every: 8 }
+        RunOptions {
+            plant_me: false,
+            base_step: 1e-3,
+            record_every: 8,
+        }
     }
 }
 
@@ -89,7 +93,11 @@ pub fn all() -> Vec<Scenario> {
     let tilt2 = vec![("theta_x", 2.0 * DEG)];
     let tilt2_both = vec![("theta_x", 2.0 * DEG), ("theta_y", 2.0 * DEG)];
     let lqr = vec![("mode", mode::LQR)];
-    let step = |at: f64, to: f64| Signal::Step { at, before: 0.0, after: to };
+    let step = |at: f64, to: f64| Signal::Step {
+        at,
+        before: 0.0,
+        after: to,
+    };
     vec![
         Scenario {
             name: "balance",
@@ -218,7 +226,11 @@ pub fn by_name(name: &str) -> Result<Scenario, String> {
 
 /// The three-FMU system of a scenario.
 pub fn system_spec(s: &Scenario, fmus: &FmuSet, opts: &RunOptions) -> SystemSpec {
-    let map = |v: &[(&str, f64)]| v.iter().map(|(k, x)| (k.to_string(), *x)).collect::<BTreeMap<_, _>>();
+    let map = |v: &[(&str, f64)]| {
+        v.iter()
+            .map(|(k, x)| (k.to_string(), *x))
+            .collect::<BTreeMap<_, _>>()
+    };
     let mut plant = ComponentSpec::new("plant", fmus.plant.clone());
     plant.model_exchange = opts.plant_me;
     plant.start = map(&s.plant);
@@ -226,9 +238,17 @@ pub fn system_spec(s: &Scenario, fmus: &FmuSet, opts: &RunOptions) -> SystemSpec
     controller.start = map(&s.controller);
     SystemSpec {
         // Controllers first: they sample the plant's outputs at t, then the plant steps.
-        components: vec![controller, ComponentSpec::new("speed_loops", fmus.speed_loops.clone()), plant],
+        components: vec![
+            controller,
+            ComponentSpec::new("speed_loops", fmus.speed_loops.clone()),
+            plant,
+        ],
         connections: None,
-        signals: s.signals.iter().map(|(k, v)| (k.to_string(), v.clone())).collect(),
+        signals: s
+            .signals
+            .iter()
+            .map(|(k, v)| (k.to_string(), v.clone()))
+            .collect(),
         base_step: opts.base_step,
         stop_time: s.stop_time,
         record_every: opts.record_every,
@@ -239,7 +259,8 @@ pub fn system_spec(s: &Scenario, fmus: &FmuSet, opts: &RunOptions) -> SystemSpec
 
 /// Runs a scenario through the FMUs and summarizes it.
 pub fn run(s: &Scenario, fmus: &FmuSet, opts: &RunOptions) -> Result<(Recording, Summary), String> {
-    let mut sys = System::new(system_spec(s, fmus, opts)).map_err(|e| format!("scenario {}: {e}", s.name))?;
+    let mut sys =
+        System::new(system_spec(s, fmus, opts)).map_err(|e| format!("scenario {}: {e}", s.name))?;
     let rec = sys.run().map_err(|e| format!("scenario {}: {e}", s.name))?;
     let summary = summarize(s.name, &rec)?;
     Ok((rec, summary))

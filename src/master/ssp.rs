@@ -34,7 +34,9 @@ fn type_elem(kind: Kind) -> &'static str {
 
 /// The connections that name wiring gives for these components (input <- the one output of that
 /// name in another component), plus the inputs left open.
-fn name_wiring(fmus: &[(String, LoadedFmu)]) -> Result<(Vec<Connection>, Vec<(String, String, Kind)>), String> {
+fn name_wiring(
+    fmus: &[(String, LoadedFmu)],
+) -> Result<(Vec<Connection>, Vec<(String, String, Kind)>), String> {
     let mut conns = Vec::new();
     let mut open = Vec::new();
     for (ci, (cname, f)) in fmus.iter().enumerate() {
@@ -42,12 +44,20 @@ fn name_wiring(fmus: &[(String, LoadedFmu)]) -> Result<(Vec<Connection>, Vec<(St
             let sources: Vec<&String> = fmus
                 .iter()
                 .enumerate()
-                .filter(|(o, (_, g))| *o != ci && g.variables.get(&input).is_some_and(|v| v.causality == Causality::Output))
+                .filter(|(o, (_, g))| {
+                    *o != ci
+                        && g.variables
+                            .get(&input)
+                            .is_some_and(|v| v.causality == Causality::Output)
+                })
                 .map(|(_, (n, _))| n)
                 .collect();
             match sources.as_slice() {
                 [] => open.push((cname.clone(), input.clone(), f.var(&input)?.kind)),
-                [s] => conns.push(Connection { from: ((*s).clone(), input.clone()), to: (cname.clone(), input.clone()) }),
+                [s] => conns.push(Connection {
+                    from: ((*s).clone(), input.clone()),
+                    to: (cname.clone(), input.clone()),
+                }),
                 _ => return Err(format!("input {cname}.{input} has several sources")),
             }
         }
@@ -69,14 +79,20 @@ pub fn write_ssp(spec: &SystemSpec, system_inputs: &[&str], path: &Path) -> Resu
         "<ssd:SystemStructureDescription xmlns:ssc=\"{SSC_NS}\" xmlns:ssd=\"{SSD_NS}\" xmlns:ssv=\"{SSV_NS}\" version=\"1.0\" name=\"BallbotLoop\">\n"
     ));
     x.push_str("  <ssd:System name=\"BallbotLoop\">\n");
-    let sys_in: Vec<&(String, String, Kind)> = open.iter().filter(|(_, n, _)| system_inputs.contains(&n.as_str())).collect();
+    let sys_in: Vec<&(String, String, Kind)> = open
+        .iter()
+        .filter(|(_, n, _)| system_inputs.contains(&n.as_str()))
+        .collect();
     let mut sys_names: Vec<&str> = sys_in.iter().map(|(_, n, _)| n.as_str()).collect();
     sys_names.sort();
     sys_names.dedup();
     if !sys_names.is_empty() {
         x.push_str("    <ssd:Connectors>\n");
         for n in &sys_names {
-            x.push_str(&format!("      <ssd:Connector name=\"{}\" kind=\"input\"><ssc:Real/></ssd:Connector>\n", esc(n)));
+            x.push_str(&format!(
+                "      <ssd:Connector name=\"{}\" kind=\"input\"><ssc:Real/></ssd:Connector>\n",
+                esc(n)
+            ));
         }
         x.push_str("    </ssd:Connectors>\n");
     }
@@ -94,7 +110,11 @@ pub fn write_ssp(spec: &SystemSpec, system_inputs: &[&str], path: &Path) -> Resu
                 Causality::Output => "output",
                 _ => continue,
             };
-            x.push_str(&format!("          <ssd:Connector name=\"{}\" kind=\"{kind}\">{}</ssd:Connector>\n", esc(&v.name), type_elem(v.kind)));
+            x.push_str(&format!(
+                "          <ssd:Connector name=\"{}\" kind=\"{kind}\">{}</ssd:Connector>\n",
+                esc(&v.name),
+                type_elem(v.kind)
+            ));
         }
         x.push_str("        </ssd:Connectors>\n");
         if !c.start.is_empty() {
@@ -107,7 +127,10 @@ pub fn write_ssp(spec: &SystemSpec, system_inputs: &[&str], path: &Path) -> Resu
                     Kind::Boolean => format!("<ssv:Boolean value=\"{}\"/>", *value != 0.0),
                     _ => format!("<ssv:Real value=\"{value:?}\"/>"),
                 };
-                x.push_str(&format!("                  <ssv:Parameter name=\"{}\">{elem}</ssv:Parameter>\n", esc(name)));
+                x.push_str(&format!(
+                    "                  <ssv:Parameter name=\"{}\">{elem}</ssv:Parameter>\n",
+                    esc(name)
+                ));
             }
             x.push_str("                </ssv:Parameters>\n              </ssv:ParameterSet>\n");
             x.push_str("            </ssd:ParameterValues>\n          </ssd:ParameterBinding>\n        </ssd:ParameterBindings>\n");
@@ -144,16 +167,20 @@ pub fn write_ssp(spec: &SystemSpec, system_inputs: &[&str], path: &Path) -> Resu
     }
     let file = std::fs::File::create(path).map_err(|e| err(&e))?;
     let mut zip = zip::ZipWriter::new(file);
-    let opts = zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
-    zip.start_file("SystemStructure.ssd", opts).map_err(|e| err(&e))?;
+    let opts = zip::write::SimpleFileOptions::default()
+        .compression_method(zip::CompressionMethod::Deflated);
+    zip.start_file("SystemStructure.ssd", opts)
+        .map_err(|e| err(&e))?;
     zip.write_all(x.as_bytes()).map_err(|e| err(&e))?;
     let mut written = Vec::new();
     for (c, (_, f)) in spec.components.iter().zip(&fmus) {
         if written.contains(&f.model_name) {
             continue;
         }
-        let bytes = std::fs::read(&c.fmu).map_err(|e| format!("cannot read {}: {e}", c.fmu.display()))?;
-        zip.start_file(format!("resources/{}.fmu", f.model_name), opts).map_err(|e| err(&e))?;
+        let bytes =
+            std::fs::read(&c.fmu).map_err(|e| format!("cannot read {}: {e}", c.fmu.display()))?;
+        zip.start_file(format!("resources/{}.fmu", f.model_name), opts)
+            .map_err(|e| err(&e))?;
         zip.write_all(&bytes).map_err(|e| err(&e))?;
         written.push(f.model_name.clone());
     }
@@ -175,7 +202,11 @@ fn attr(e: &quick_xml::events::BytesStart, key: &str) -> Result<Option<String>, 
     for a in e.attributes() {
         let a = a.map_err(|e| format!("bad XML attribute: {e}"))?;
         if a.key.local_name().as_ref() == key.as_bytes() {
-            return Ok(Some(a.unescape_value().map_err(|e| format!("bad XML attribute: {e}"))?.into_owned()));
+            return Ok(Some(
+                a.unescape_value()
+                    .map_err(|e| format!("bad XML attribute: {e}"))?
+                    .into_owned(),
+            ));
         }
     }
     Ok(None)
@@ -187,7 +218,9 @@ pub fn parse_ssd(xml: &str) -> Result<Ssd, String> {
     let mut ssd = Ssd::default();
     let mut param: Option<String> = None;
     loop {
-        let ev = r.read_event().map_err(|e| format!("SystemStructure.ssd: {e}"))?;
+        let ev = r
+            .read_event()
+            .map_err(|e| format!("SystemStructure.ssd: {e}"))?;
         let (e, _empty) = match &ev {
             Event::Start(e) => (e.clone(), false),
             Event::Empty(e) => (e.clone(), true),
@@ -198,28 +231,39 @@ pub fn parse_ssd(xml: &str) -> Result<Ssd, String> {
         match local.as_str() {
             "Component" => {
                 let name = attr(&e, "name")?.ok_or("ssd:Component without name")?;
-                let source = attr(&e, "source")?.ok_or_else(|| format!("ssd:Component {name} without source"))?;
+                let source = attr(&e, "source")?
+                    .ok_or_else(|| format!("ssd:Component {name} without source"))?;
                 ssd.components.push((name, source, BTreeMap::new()));
             }
             "Parameter" => param = attr(&e, "name")?,
             "Real" | "Integer" | "Boolean" if param.is_some() => {
                 let name = param.take().expect("checked");
-                let raw = attr(&e, "value")?.ok_or_else(|| format!("parameter {name} without value"))?;
+                let raw =
+                    attr(&e, "value")?.ok_or_else(|| format!("parameter {name} without value"))?;
                 let value = match raw.as_str() {
                     "true" => 1.0,
                     "false" => 0.0,
-                    s => s.parse::<f64>().map_err(|e| format!("parameter {name} = {s:?}: {e}"))?,
+                    s => s
+                        .parse::<f64>()
+                        .map_err(|e| format!("parameter {name} = {s:?}: {e}"))?,
                 };
-                let comp = ssd.components.last_mut().ok_or_else(|| format!("parameter {name} outside a component"))?;
+                let comp = ssd
+                    .components
+                    .last_mut()
+                    .ok_or_else(|| format!("parameter {name} outside a component"))?;
                 comp.2.insert(name, value);
             }
             "Connection" => {
                 let start = attr(&e, "startElement")?;
                 let end = attr(&e, "endElement")?;
-                let sc = attr(&e, "startConnector")?.ok_or("ssd:Connection without startConnector")?;
+                let sc =
+                    attr(&e, "startConnector")?.ok_or("ssd:Connection without startConnector")?;
                 let ec = attr(&e, "endConnector")?.ok_or("ssd:Connection without endConnector")?;
                 if let (Some(s), Some(d)) = (start, end) {
-                    ssd.connections.push(Connection { from: (s, sc), to: (d, ec) });
+                    ssd.connections.push(Connection {
+                        from: (s, sc),
+                        to: (d, ec),
+                    });
                 }
             }
             "DefaultExperiment" => {
@@ -248,7 +292,10 @@ pub fn read_ssp(path: &Path, base_step: f64) -> Result<SspSystem, String> {
     let err = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
     let file = std::fs::File::open(path).map_err(|e| err(&e))?;
     let mut zip = zip::ZipArchive::new(file).map_err(|e| err(&e))?;
-    let dir = tempfile::Builder::new().prefix("ballbot-ssp").tempdir().map_err(|e| err(&e))?;
+    let dir = tempfile::Builder::new()
+        .prefix("ballbot-ssp")
+        .tempdir()
+        .map_err(|e| err(&e))?;
     zip.extract(dir.path()).map_err(|e| err(&e))?;
     let mut xml = String::new();
     std::fs::File::open(dir.path().join("SystemStructure.ssd"))
@@ -261,9 +308,17 @@ pub fn read_ssp(path: &Path, base_step: f64) -> Result<SspSystem, String> {
         .map(|(name, source, start)| {
             let fmu: PathBuf = dir.path().join(source);
             if !fmu.is_file() {
-                return Err(format!("{}: component {name} refers to missing {source}", path.display()));
+                return Err(format!(
+                    "{}: component {name} refers to missing {source}",
+                    path.display()
+                ));
             }
-            Ok(ComponentSpec { name: name.clone(), fmu, model_exchange: false, start: start.clone() })
+            Ok(ComponentSpec {
+                name: name.clone(),
+                fmu,
+                model_exchange: false,
+                start: start.clone(),
+            })
         })
         .collect::<Result<Vec<_>, String>>()?;
     let spec = SystemSpec {
@@ -312,6 +367,8 @@ mod tests {
     #[test]
     fn rejects_a_parameter_without_value() {
         let xml = r#"<a:SystemStructureDescription xmlns:a="x"><a:Component name="c" source="s"/><a:Parameter name="k"><a:Real/></a:Parameter></a:SystemStructureDescription>"#;
-        assert!(parse_ssd(xml).unwrap_err().contains("parameter k without value"));
+        assert!(parse_ssd(xml)
+            .unwrap_err()
+            .contains("parameter k without value"));
     }
 }

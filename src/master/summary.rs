@@ -27,7 +27,8 @@ pub struct Summary {
 }
 
 fn col_or_zero(rec: &Recording, name: &str) -> Vec<f64> {
-    rec.column(name).unwrap_or_else(|_| vec![0.0; rec.rows.len()])
+    rec.column(name)
+        .unwrap_or_else(|_| vec![0.0; rec.rows.len()])
 }
 
 /// Computes the summary. The position target is the final value of x_ref/y_ref (0 if absent), the
@@ -47,7 +48,11 @@ pub fn summarize(scenario: &str, rec: &Recording) -> Result<Summary, String> {
         return Err("empty recording".into());
     }
     let (xt, yt, zt) = (x_ref[n - 1], y_ref[n - 1], z_ref[n - 1]);
-    let peak_tilt_deg = th_x.iter().chain(&th_y).fold(0.0_f64, |m, v| m.max(v.abs())) * DEG;
+    let peak_tilt_deg = th_x
+        .iter()
+        .chain(&th_y)
+        .fold(0.0_f64, |m, v| m.max(v.abs()))
+        * DEG;
     let outside = |k: usize| {
         th_x[k].abs().max(th_y[k].abs()) * DEG > TILT_BAND_DEG
             || ((x[k] - xt).hypot(y[k] - yt)) > POSITION_BAND_M
@@ -78,10 +83,17 @@ pub fn markdown_table(rows: &[Summary]) -> String {
         "| scenario | peak tilt [deg] | settling time [s] | final position error [m] | final heading error [deg] | peak wheel speed [rad/s] |\n|---|---|---|---|---|---|\n",
     );
     for r in rows {
-        let settle = r.settling_time_s.map_or("not settled".to_string(), |v| format!("{v:.2}"));
+        let settle = r
+            .settling_time_s
+            .map_or("not settled".to_string(), |v| format!("{v:.2}"));
         s.push_str(&format!(
             "| {} | {:.3} | {} | {:.4} | {:.3} | {:.2} |\n",
-            r.scenario, r.peak_tilt_deg, settle, r.final_position_error_m, r.final_heading_error_deg, r.peak_wheel_speed
+            r.scenario,
+            r.peak_tilt_deg,
+            settle,
+            r.final_position_error_m,
+            r.final_heading_error_deg,
+            r.peak_wheel_speed
         ));
     }
     s

@@ -32,7 +32,12 @@ pub struct ComponentSpec {
 
 impl ComponentSpec {
     pub fn new(name: &str, fmu: PathBuf) -> ComponentSpec {
-        ComponentSpec { name: name.into(), fmu, model_exchange: false, start: BTreeMap::new() }
+        ComponentSpec {
+            name: name.into(),
+            fmu,
+            model_exchange: false,
+            start: BTreeMap::new(),
+        }
     }
 
     pub fn with(mut self, var: &str, value: f64) -> ComponentSpec {
@@ -121,10 +126,16 @@ impl System {
         for cs in &spec.components {
             let fmu = LoadedFmu::load(&cs.fmu)?;
             if cs.model_exchange && !fmu.supports_me() {
-                return Err(format!("{} ({}) does not support Model Exchange", cs.name, fmu.model_name));
+                return Err(format!(
+                    "{} ({}) does not support Model Exchange",
+                    cs.name, fmu.model_name
+                ));
             }
             if !cs.model_exchange && !fmu.supports_cs() {
-                return Err(format!("{} ({}) does not support Co-Simulation", cs.name, fmu.model_name));
+                return Err(format!(
+                    "{} ({}) does not support Co-Simulation",
+                    cs.name, fmu.model_name
+                ));
             }
             let every = match sample_period(&fmu, cs) {
                 Some(p) if !cs.model_exchange && spec.ordering == Ordering::GaussSeidel => {
@@ -180,7 +191,8 @@ impl System {
             for input in c.fmu.names_with(Causality::Input) {
                 let to_vr = c.fmu.var(&input)?.vr;
                 let source = match &self.spec.connections {
-                    Some(conns) => match conns.iter().find(|k| k.to.0 == c.name && k.to.1 == input) {
+                    Some(conns) => match conns.iter().find(|k| k.to.0 == c.name && k.to.1 == input)
+                    {
                         Some(k) => {
                             let from = self.find(&k.from.0)?;
                             Some((from, self.comps[from].fmu.var(&k.from.1)?.vr))
@@ -189,13 +201,16 @@ impl System {
                     },
                     None => {
                         let sources: Vec<usize> = (0..self.comps.len())
-                            .filter(|&o| o != ci && self.comps[o].outputs.iter().any(|(n, _)| *n == input))
+                            .filter(|&o| {
+                                o != ci && self.comps[o].outputs.iter().any(|(n, _)| *n == input)
+                            })
                             .collect();
                         match sources.as_slice() {
                             [] => None,
                             [o] => Some((*o, self.comps[*o].fmu.var(&input)?.vr)),
                             many => {
-                                let names: Vec<&str> = many.iter().map(|&o| self.comps[o].name.as_str()).collect();
+                                let names: Vec<&str> =
+                                    many.iter().map(|&o| self.comps[o].name.as_str()).collect();
                                 return Err(format!(
                                     "input {}.{input} is ambiguous: outputs of that name in {}",
                                     c.name,
@@ -206,7 +221,14 @@ impl System {
                     }
                 };
                 match source {
-                    Some((from, from_vr)) => links.push((ci, Link { from, from_vr, to_vr })),
+                    Some((from, from_vr)) => links.push((
+                        ci,
+                        Link {
+                            from,
+                            from_vr,
+                            to_vr,
+                        },
+                    )),
                     None => {
                         if let Some(s) = self.spec.signals.get(&input) {
                             externals.push((ci, to_vr, s.clone()));
@@ -216,7 +238,12 @@ impl System {
             }
         }
         for k in self.spec.signals.keys() {
-            let used = self.comps.iter().any(|c| c.fmu.variables.get(k).is_some_and(|v| v.causality == Causality::Input));
+            let used = self.comps.iter().any(|c| {
+                c.fmu
+                    .variables
+                    .get(k)
+                    .is_some_and(|v| v.causality == Causality::Input)
+            });
             if !used {
                 return Err(format!("signal {k:?} names no input of any component"));
             }
@@ -233,7 +260,9 @@ impl System {
     fn initialize(&mut self) -> Result<(), String> {
         let stop = self.spec.stop_time;
         for (c, cs) in self.comps.iter_mut().zip(&self.spec.components) {
-            c.inst.enter_initialization(0.0, stop).map_err(|e| format!("{}: {e}", c.name))?;
+            c.inst
+                .enter_initialization(0.0, stop)
+                .map_err(|e| format!("{}: {e}", c.name))?;
             for (name, &value) in &cs.start {
                 let v = c.fmu.var(name)?;
                 let r = match v.kind {
@@ -250,7 +279,9 @@ impl System {
         for i in 0..self.comps.len() {
             self.apply_inputs(i, 0.0)?;
             let c = &mut self.comps[i];
-            c.inst.exit_initialization().map_err(|e| format!("{}: {e}", c.name))?;
+            c.inst
+                .exit_initialization()
+                .map_err(|e| format!("{}: {e}", c.name))?;
             if let Some(me) = c.inst.me() {
                 fmu::me_settle_events(me).map_err(|e| format!("{}: {e}", c.name))?;
                 fmu::me_get_states(me, &mut c.states).map_err(|e| format!("{}: {e}", c.name))?;
@@ -262,16 +293,25 @@ impl System {
 
     fn read_outputs(c: &mut Component) -> Result<(), String> {
         let vrs: Vec<u32> = c.outputs.iter().map(|o| o.1).collect();
-        c.inst.get_real(&vrs, &mut c.out_values).map_err(|e| format!("{}: {e}", c.name))?;
+        c.inst
+            .get_real(&vrs, &mut c.out_values)
+            .map_err(|e| format!("{}: {e}", c.name))?;
         if let Some(k) = c.out_values.iter().position(|v| !v.is_finite()) {
-            return Err(format!("{}: output {} is not finite ({})", c.name, c.outputs[k].0, c.out_values[k]));
+            return Err(format!(
+                "{}: output {} is not finite ({})",
+                c.name, c.outputs[k].0, c.out_values[k]
+            ));
         }
         Ok(())
     }
 
     fn output_value(&self, comp: usize, vr: u32) -> f64 {
         let c = &self.comps[comp];
-        let k = c.outputs.iter().position(|o| o.1 == vr).expect("link source is an output");
+        let k = c
+            .outputs
+            .iter()
+            .position(|o| o.1 == vr)
+            .expect("link source is an output");
         c.out_values[k]
     }
 
@@ -290,7 +330,9 @@ impl System {
             return Ok(());
         }
         let c = &mut self.comps[i];
-        c.inst.set_real(&vrs, &vals).map_err(|e| format!("{} at t = {t}: {e}", c.name))
+        c.inst
+            .set_real(&vrs, &vals)
+            .map_err(|e| format!("{} at t = {t}: {e}", c.name))
     }
 
     /// Integrates an ME component from `t` over `h` with RK4 sub-steps (inputs held).
@@ -299,7 +341,13 @@ impl System {
         let me = c.inst.me().expect("ME component");
         let dt = h / substeps as f64;
         let mut x = c.states.clone();
-        let (mut k1, mut k2, mut k3, mut k4, mut xs) = (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        let (mut k1, mut k2, mut k3, mut k4, mut xs) = (
+            vec![0.0; n],
+            vec![0.0; n],
+            vec![0.0; n],
+            vec![0.0; n],
+            vec![0.0; n],
+        );
         let mut f = |tt: f64, x: &[f64], dx: &mut [f64]| -> Result<(), String> {
             fmu::me_set_time(me, tt)?;
             fmu::me_set_states(me, x)?;
@@ -343,7 +391,11 @@ impl System {
         let mut cols = Vec::new();
         for c in &self.comps {
             for (n, _) in &c.outputs {
-                cols.push(if count[n.as_str()] > 1 { format!("{}.{n}", c.name) } else { n.clone() });
+                cols.push(if count[n.as_str()] > 1 {
+                    format!("{}.{n}", c.name)
+                } else {
+                    n.clone()
+                });
             }
         }
         for k in self.spec.signals.keys() {
@@ -384,9 +436,12 @@ impl System {
                 let c = &mut self.comps[i];
                 let hi = every as f64 * h;
                 if c.inst.me().is_some() {
-                    Self::me_step(c, t, hi, substeps).map_err(|e| format!("{} at t = {t}: {e}", c.name))?;
+                    Self::me_step(c, t, hi, substeps)
+                        .map_err(|e| format!("{} at t = {t}: {e}", c.name))?;
                 } else {
-                    c.inst.do_step(t, hi).map_err(|e| format!("{} at t = {t}: {e}", c.name))?;
+                    c.inst
+                        .do_step(t, hi)
+                        .map_err(|e| format!("{} at t = {t}: {e}", c.name))?;
                 }
                 if jacobi {
                     stepped.push(i);

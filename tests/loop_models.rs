@@ -1,0 +1,193 @@
+//! The three FMU models wired by name and stepped in-process through the `FmuModel` trait (no C
+//! ABI): the reference the FMU-zip runs are compared with, and a quick check of the loop itself.
+
+use ballbot_fmu::fmi::{Causality, FmuModel};
+use ballbot_fmu::fmus::balance_controller::BalanceController;
+use ballbot_fmu::fmus::plant::BallbotPlant;
+use ballbot_fmu::fmus::speed_loops::SpeedLoops;
+
+struct Inst<M: FmuModel> {
+    m: M,
+    v: Vec<f64>,
+}
+
+impl<M: FmuModel> Inst<M> {
+    fn new(start: &[(&str, f64)]) -> Inst<M> {
+        let mut v: Vec<f64> = M::INFO.variables.iter().map(|x| x.start).collect();
+        for (name, value) in start {
+            v[vr::<M>(name)] = *value;
+        }
+        Inst { m: M::new(), v }
+    }
+    fn get(&self, name: &str) -> f64 {
+        self.v[vr::<M>(name)]
+    }
+}
+
+fn vr<M: FmuModel>(name: &str) -> usize {
+    M::INFO
+        .variables
+        .iter()
+        .position(|x| x.name == name)
+        .unwrap_or_else(|| panic!("{name} not in {}", M::INFO.name))
+}
+
+/// Copies every output of `from` to the input of the same name of `to`.
+fn wire<A: FmuModel, B: FmuModel>(from: &Inst<A>, to: &mut Inst<B>) {
+    for (i, var) in B::INFO.variables.iter().enumerate() {
+        if var.causality != Causality::Input {
+            continue;
+        }
+        if let Some(j) = A::INFO
+            .variables
+            .iter()
+            .position(|x| x.name == var.name && x.causality == Causality::Output)
+        {
+            to.v[i] = from.v[j];
+        }
+    }
+}
+
+struct Loop {
+    c: Inst<BalanceController>,
+    s: Inst<SpeedLoops>,
+    p: Inst<BallbotPlant>,
+}
+
+impl Loop {
+    fn new(plant: &[(&str, f64)], ctrl: &[(&str, f64)]) -> Loop {
+        let mut l = Loop {
+            c: Inst::new(ctrl),
+            s: Inst::new(&[]),
+            p: Inst::new(plant),
+        };
+        BallbotPlant::validate(&l.p.v).unwrap();
+        l.p.m.initialize(&mut l.p.v, 0.0).unwrap();
+        BalanceController::validate(&l.c.v).unwrap();
+        l.c.m.initialize(&mut l.c.v, 0.0).unwrap();
+        l.s.m.initialize(&mut l.s.v, 0.0).unwrap();
+        l
+    }
+
+    /// Gauss-Seidel at 1 ms: controller (8 ms), speed loops, plant.
+    fn run(&mut self, t_end: f64, refs: &[(&str, f64)], mut each: impl FnMut(f64, &Loop)) {
+        let h = 1e-3;
+        let n = (t_end / h).round() as usize;
+        for (name, value) in refs {
+            let k = vr::<BalanceController>(name);
+            self.c.v[k] = *value;
+        }
+        for k in 0..n {
+            let t = k as f64 * h;
+            if k % 8 == 0 {
+                wire(&self.p, &mut self.c);
+                self.c.m.do_step(&mut self.c.v, t, 8.0 * h).unwrap();
+            }
+            wire(&self.c, &mut self.s);
+            wire(&self.p, &mut self.s);
+            self.s.m.do_step(&mut self.s.v, t, h).unwrap();
+            wire(&self.s, &mut self.p);
+            self.p.m.do_step(&mut self.p.v, t, h).unwrap();
+            each(t + h, self);
+        }
+    }
+}
+
+const DEG: f64 = std::f64::consts::PI / 180.0;
+
+#[test]
+fn lqr_loop_balances_from_two_degrees() {
+    let mut l = Loop::new(
+        &[("theta_x", 2.0 * DEG), ("theta_y", -1.0 * DEG)],
+        &[("mode", 2.0)],
+    );
+    let mut peak: f64 = 0.0;
+    l.run(6.0, &[], |_, l| peak = peak.max(l.p.get("theta_x").abs()));
+    let (th, y) = (l.p.get("theta_x"), l.p.get("y_k"));
+    assert!(
+        th.abs() < 0.05 * DEG,
+        "theta_x = {} deg after 6 s",
+        th / DEG
+    );
+    assert!(l.p.get("theta_y").abs() < 0.05 * DEG);
+    assert!(y.abs() < 0.01, "y_k = {y} m after 6 s");
+    assert!(peak < 2.5 * DEG);
+}
+
+#[test]
+fn pd_loop_balances_tilt() {
+    let mut l = Loop::new(&[("theta_x", 2.0 * DEG)], &[("mode", 1.0)]);
+    l.run(4.0, &[], |_, _| {});
+    assert!(
+        l.p.get("theta_x").abs() < 0.2 * DEG,
+        "theta_x = {} deg",
+        l.p.get("theta_x") / DEG
+    );
+}
+
+#[test]
+fn two_loop_transfers_to_half_a_metre() {
+    let mut l = Loop::new(&[], &[("mode", 3.0)]);
+    l.run(6.0, &[("y_ref", 0.5)], |_, _| {});
+    let y = l.p.get("y_k");
+    assert!((y - 0.5).abs() < 0.02, "y_k = {y} m at 6 s");
+}
+
+#[test]
+fn heading_returns_from_thirty_degrees() {
+    let mut l = Loop::new(&[("theta_z", 30.0 * DEG)], &[("mode", 2.0)]);
+    l.run(5.0, &[], |_, _| {});
+    assert!(
+        l.p.get("theta_z").abs() < 0.5 * DEG,
+        "theta_z = {} deg",
+        l.p.get("theta_z") / DEG
+    );
+}
+
+#[test]
+fn double_loop_balances_and_rejects_an_impulse() {
+    let mut l = Loop::new(
+        &[("theta_x", 2.0 * DEG), ("theta_y", 2.0 * DEG)],
+        &[("mode", 4.0)],
+    );
+    l.run(8.0, &[], |_, _| {});
+    assert!(
+        l.p.get("theta_x").abs() < 0.1 * DEG,
+        "theta_x = {} deg",
+        l.p.get("theta_x") / DEG
+    );
+    assert!(l.p.get("theta_y").abs() < 0.1 * DEG);
+}
+
+#[test]
+fn sensor_noise_is_seeded_and_the_loop_still_balances() {
+    let run = |seed: f64| {
+        let mut l = Loop::new(
+            &[("theta_x", 1.0 * DEG)],
+            &[
+                ("mode", 2.0),
+                ("imu_theta_noise", 0.05 * DEG),
+                ("imu_omega_noise", 0.002),
+                ("noise_seed", seed),
+                ("encoder_counts", 4000.0),
+            ],
+        );
+        let mut peak: f64 = 0.0;
+        l.run(3.0, &[], |t, l| {
+            if t > 1.5 {
+                peak = peak.max(l.p.get("theta_x").abs())
+            }
+        });
+        (l.p.get("theta_x"), peak)
+    };
+    let (a, peak) = run(7.0);
+    let (b, _) = run(7.0);
+    let (c, _) = run(8.0);
+    assert_eq!(a, b, "same seed, same run");
+    assert_ne!(a, c, "another seed, another noise");
+    assert!(
+        peak < 0.5 * DEG,
+        "tilt with noise peaks at {} deg after 1.5 s",
+        peak / DEG
+    );
+}
