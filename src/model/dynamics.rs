@@ -46,6 +46,16 @@ fn coulomb(d: f64, s: f64, scale: f64) -> f64 {
     }
 }
 
+/// d/ds of [`coulomb`].
+#[inline]
+fn coulomb_slope(d: f64, s: f64, scale: f64) -> f64 {
+    if d == 0.0 {
+        0.0
+    } else {
+        d * smooth_sign_slope(s, scale)
+    }
+}
+
 /// Parameters with the trigonometry and matrix inverses of the kinematics done once. Cheap to copy;
 /// use it in loops instead of the free functions, which rebuild it on every call.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -152,12 +162,9 @@ impl Plant {
         let dr_dth = Vector2::new(self.mbl * c * om * om, self.mbl * p.g * c - force * p.l * s);
         let dr_dom = Vector2::new(
             2.0 * self.mbl * s * om,
-            -(p.b_r + p.d_r * smooth_sign_slope(om, p.coulomb_speed)),
+            -(p.b_r + coulomb_slope(p.d_r, om, p.coulomb_speed)),
         );
-        let dr_dv = Vector2::new(
-            -(p.b_vk + p.d_k * smooth_sign_slope(v, p.coulomb_speed)),
-            0.0,
-        );
+        let dr_dv = Vector2::new(-(p.b_vk + coulomb_slope(p.d_k, v, p.coulomb_speed)), 0.0);
         PlanePartials {
             qdd,
             d_theta: minv(dr_dth - dm_qdd),
