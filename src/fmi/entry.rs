@@ -258,6 +258,9 @@ unsafe fn build<M: FmuModel>(
     } else {
         // SAFETY: by this function's contract.
         let loc = unsafe { c_str(resource_location, "fmuResourceLocation") }?;
+        if loc.is_empty() {
+            return Ok((ours, cs, None));
+        }
         Some(
             super::uri::file_uri_to_path(loc)
                 .map_err(|e| error(format!("fmuResourceLocation: {e}")))?,

@@ -3,8 +3,12 @@
 use std::path::PathBuf;
 
 /// Decode `file:///a/b%20c`, `file://localhost/a/b`, `file:/a/b` (the forms importers send) into a
-/// path. Other schemes and remote hosts are errors.
+/// path; a plain absolute path (some older importers send one) is taken as it is. Other schemes
+/// and remote hosts are errors.
 pub fn file_uri_to_path(uri: &str) -> Result<PathBuf, String> {
+    if uri.starts_with('/') {
+        return Ok(PathBuf::from(uri));
+    }
     let rest = uri
         .strip_prefix("file:")
         .or_else(|| uri.strip_prefix("FILE:"))

@@ -1,0 +1,270 @@
+//! Calling an FMU's shared library directly through its C symbols (libloading), with a logger
+//! that records every message, for the tests that must pass what no safe importer would.
+#![allow(dead_code, non_snake_case)]
+
+use ballbot_fmu::fmi::ffi::*;
+use ballbot_fmu::fmi::Fmu;
+use std::ffi::{c_char, CStr, CString};
+use std::path::Path;
+use std::sync::Mutex;
+
+/// One logged message.
+#[derive(Clone, Debug)]
+pub struct Logged {
+    pub instance: String,
+    pub status: fmi2Status,
+    pub category: String,
+    pub message: String,
+}
+
+/// Where an instance's logger writes (passed as componentEnvironment).
+#[derive(Default)]
+pub struct Sink(pub Mutex<Vec<Logged>>);
+
+impl Sink {
+    pub fn take(&self) -> Vec<Logged> {
+        std::mem::take(&mut *self.0.lock().unwrap())
+    }
+    pub fn last(&self) -> Option<Logged> {
+        self.0.lock().unwrap().last().cloned()
+    }
+}
+
+fn text(p: *const c_char) -> String {
+    if p.is_null() {
+        return "<NULL>".into();
+    }
+    // SAFETY: the FMU passes NUL-terminated strings.
+    unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
+}
+
+/// Non-variadic receiver of the logger calls. The FMU passes no variadic arguments (it escapes
+/// '%'), and on x86_64 and aarch64 Linux a variadic call with only the fixed arguments reaches a
+/// function with the same fixed parameters correctly.
+unsafe extern "C" fn record(
+    env: fmi2ComponentEnvironment,
+    name: fmi2String,
+    status: fmi2Status,
+    cat: fmi2String,
+    msg: fmi2String,
+) {
+    if env.is_null() {
+        return;
+    }
+    // SAFETY: env is the &Sink the test passed as componentEnvironment; it outlives the instance.
+    let sink = unsafe { &*(env as *const Sink) };
+    sink.0.lock().unwrap().push(Logged {
+        instance: text(name),
+        status,
+        category: text(cat),
+        message: text(msg),
+    });
+}
+
+pub fn callbacks(sink: &Sink) -> fmi2CallbackFunctions {
+    // SAFETY: see `record`: same fixed parameters, the variadic part is always empty.
+    let logger: fmi2CallbackLogger = unsafe {
+        std::mem::transmute::<
+            unsafe extern "C" fn(
+                fmi2ComponentEnvironment,
+                fmi2String,
+                fmi2Status,
+                fmi2String,
+                fmi2String,
+            ),
+            fmi2CallbackLogger,
+        >(record)
+    };
+    fmi2CallbackFunctions {
+        logger: Some(logger),
+        allocateMemory: None,
+        freeMemory: None,
+        stepFinished: None,
+        componentEnvironment: sink as *const Sink as *mut _,
+    }
+}
+
+macro_rules! api {
+    ($($name:ident : $ty:ty;)*) => {
+        /// The 44 functions of one loaded library.
+        pub struct Api {
+            _lib: libloading::Library,
+            $(pub $name: $ty,)*
+        }
+        impl Api {
+            pub fn load(path: &Path) -> Result<Api, String> {
+                // SAFETY: loading our own FMU library runs no initialisers with preconditions.
+                let lib = unsafe { libloading::Library::new(path) }.map_err(|e| format!("{}: {e}", path.display()))?;
+                $(
+                    // SAFETY: the symbol has this C signature (FMI 2.0 headers); checked by name.
+                    let $name: $ty = *unsafe { lib.get::<$ty>(stringify!($name).as_bytes()) }
+                        .map_err(|e| format!("{}: {e}", stringify!($name)))?;
+                )*
+                Ok(Api { _lib: lib, $($name,)* })
+            }
+        }
+    };
+}
+
+type C = fmi2Component;
+type Vr = *const fmi2ValueReference;
+api! {
+    fmi2GetTypesPlatform: unsafe extern "C" fn() -> *const c_char;
+    fmi2GetVersion: unsafe extern "C" fn() -> *const c_char;
+    fmi2SetDebugLogging: unsafe extern "C" fn(C, fmi2Boolean, usize, *const fmi2String) -> fmi2Status;
+    fmi2Instantiate: unsafe extern "C" fn(fmi2String, fmi2Type, fmi2String, fmi2String, *const fmi2CallbackFunctions, fmi2Boolean, fmi2Boolean) -> C;
+    fmi2FreeInstance: unsafe extern "C" fn(C);
+    fmi2SetupExperiment: unsafe extern "C" fn(C, fmi2Boolean, f64, f64, fmi2Boolean, f64) -> fmi2Status;
+    fmi2EnterInitializationMode: unsafe extern "C" fn(C) -> fmi2Status;
+    fmi2ExitInitializationMode: unsafe extern "C" fn(C) -> fmi2Status;
+    fmi2Terminate: unsafe extern "C" fn(C) -> fmi2Status;
+    fmi2Reset: unsafe extern "C" fn(C) -> fmi2Status;
+    fmi2GetReal: unsafe extern "C" fn(C, Vr, usize, *mut f64) -> fmi2Status;
+    fmi2GetInteger: unsafe extern "C" fn(C, Vr, usize, *mut fmi2Integer) -> fmi2Status;
+    fmi2GetBoolean: unsafe extern "C" fn(C, Vr, usize, *mut fmi2Boolean) -> fmi2Status;
+    fmi2GetString: unsafe extern "C" fn(C, Vr, usize, *mut fmi2String) -> fmi2Status;
+    fmi2SetReal: unsafe extern "C" fn(C, Vr, usize, *const f64) -> fmi2Status;
+    fmi2SetInteger: unsafe extern "C" fn(C, Vr, usize, *const fmi2Integer) -> fmi2Status;
+    fmi2SetBoolean: unsafe extern "C" fn(C, Vr, usize, *const fmi2Boolean) -> fmi2Status;
+    fmi2SetString: unsafe extern "C" fn(C, Vr, usize, *const fmi2String) -> fmi2Status;
+    fmi2GetFMUstate: unsafe extern "C" fn(C, *mut fmi2FMUstate) -> fmi2Status;
+    fmi2SetFMUstate: unsafe extern "C" fn(C, fmi2FMUstate) -> fmi2Status;
+    fmi2FreeFMUstate: unsafe extern "C" fn(C, *mut fmi2FMUstate) -> fmi2Status;
+    fmi2SerializedFMUstateSize: unsafe extern "C" fn(C, fmi2FMUstate, *mut usize) -> fmi2Status;
+    fmi2SerializeFMUstate: unsafe extern "C" fn(C, fmi2FMUstate, *mut fmi2Byte, usize) -> fmi2Status;
+    fmi2DeSerializeFMUstate: unsafe extern "C" fn(C, *const fmi2Byte, usize, *mut fmi2FMUstate) -> fmi2Status;
+    fmi2GetDirectionalDerivative: unsafe extern "C" fn(C, Vr, usize, Vr, usize, *const f64, *mut f64) -> fmi2Status;
+    fmi2EnterEventMode: unsafe extern "C" fn(C) -> fmi2Status;
+    fmi2NewDiscreteStates: unsafe extern "C" fn(C, *mut fmi2EventInfo) -> fmi2Status;
+    fmi2EnterContinuousTimeMode: unsafe extern "C" fn(C) -> fmi2Status;
+    fmi2CompletedIntegratorStep: unsafe extern "C" fn(C, fmi2Boolean, *mut fmi2Boolean, *mut fmi2Boolean) -> fmi2Status;
+    fmi2SetTime: unsafe extern "C" fn(C, f64) -> fmi2Status;
+    fmi2SetContinuousStates: unsafe extern "C" fn(C, *const f64, usize) -> fmi2Status;
+    fmi2GetDerivatives: unsafe extern "C" fn(C, *mut f64, usize) -> fmi2Status;
+    fmi2GetEventIndicators: unsafe extern "C" fn(C, *mut f64, usize) -> fmi2Status;
+    fmi2GetContinuousStates: unsafe extern "C" fn(C, *mut f64, usize) -> fmi2Status;
+    fmi2GetNominalsOfContinuousStates: unsafe extern "C" fn(C, *mut f64, usize) -> fmi2Status;
+    fmi2SetRealInputDerivatives: unsafe extern "C" fn(C, Vr, usize, *const fmi2Integer, *const f64) -> fmi2Status;
+    fmi2GetRealOutputDerivatives: unsafe extern "C" fn(C, Vr, usize, *const fmi2Integer, *mut f64) -> fmi2Status;
+    fmi2DoStep: unsafe extern "C" fn(C, f64, f64, fmi2Boolean) -> fmi2Status;
+    fmi2CancelStep: unsafe extern "C" fn(C) -> fmi2Status;
+    fmi2GetStatus: unsafe extern "C" fn(C, fmi2StatusKind, *mut fmi2Status) -> fmi2Status;
+    fmi2GetRealStatus: unsafe extern "C" fn(C, fmi2StatusKind, *mut f64) -> fmi2Status;
+    fmi2GetIntegerStatus: unsafe extern "C" fn(C, fmi2StatusKind, *mut fmi2Integer) -> fmi2Status;
+    fmi2GetBooleanStatus: unsafe extern "C" fn(C, fmi2StatusKind, *mut fmi2Boolean) -> fmi2Status;
+    fmi2GetStringStatus: unsafe extern "C" fn(C, fmi2StatusKind, *mut fmi2String) -> fmi2Status;
+}
+
+/// An instance made through [`Api`], freed on drop. The sink is boxed so its address is stable.
+pub struct Raw<'a> {
+    pub api: &'a Api,
+    pub c: fmi2Component,
+    pub sink: Box<Sink>,
+    pub fmu: &'a Fmu,
+}
+
+impl<'a> Raw<'a> {
+    /// Instantiate with the FMU's own GUID; panics with the log if that fails.
+    pub fn new(api: &'a Api, fmu: &'a Fmu, cs: bool) -> Raw<'a> {
+        let sink = Box::new(Sink::default());
+        let guid = ballbot_fmu::fmi::xml::guid(fmu.info).unwrap();
+        let c = instantiate(
+            api,
+            "test",
+            if cs {
+                fmi2CoSimulation
+            } else {
+                fmi2ModelExchange
+            },
+            &guid,
+            None,
+            &sink,
+        );
+        assert!(!c.is_null(), "fmi2Instantiate failed: {:?}", sink.take());
+        Raw { api, c, sink, fmu }
+    }
+
+    pub fn vr(&self, name: &str) -> u32 {
+        ballbot_fmu::fmi::registry::vr_of(self.fmu.info, name).unwrap() as u32
+    }
+
+    pub fn get_real(&self, vrs: &[u32]) -> (fmi2Status, Vec<f64>) {
+        let mut out = vec![f64::NAN; vrs.len()];
+        // SAFETY: valid instance and arrays of the given length.
+        let s =
+            unsafe { (self.api.fmi2GetReal)(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) };
+        (s, out)
+    }
+
+    pub fn set_real(&self, vrs: &[u32], vals: &[f64]) -> fmi2Status {
+        assert_eq!(vrs.len(), vals.len());
+        // SAFETY: valid instance and arrays of the given length.
+        unsafe { (self.api.fmi2SetReal)(self.c, vrs.as_ptr(), vrs.len(), vals.as_ptr()) }
+    }
+
+    pub fn init(&self, t0: f64) -> fmi2Status {
+        // SAFETY: valid instance.
+        unsafe {
+            let s = (self.api.fmi2SetupExperiment)(self.c, fmi2False, 0.0, t0, fmi2False, 0.0);
+            if s != fmi2Status::fmi2OK {
+                return s;
+            }
+            let s = (self.api.fmi2EnterInitializationMode)(self.c);
+            if s != fmi2Status::fmi2OK {
+                return s;
+            }
+            (self.api.fmi2ExitInitializationMode)(self.c)
+        }
+    }
+
+    pub fn do_step(&self, t: f64, h: f64) -> fmi2Status {
+        // SAFETY: valid instance.
+        unsafe { (self.api.fmi2DoStep)(self.c, t, h, fmi2True) }
+    }
+
+    /// The messages logged so far (and forget them).
+    pub fn log(&self) -> Vec<Logged> {
+        self.sink.take()
+    }
+
+    /// The last message, for assertions.
+    pub fn last_message(&self) -> String {
+        self.sink
+            .last()
+            .map(|l| l.message)
+            .unwrap_or_else(|| "<nothing logged>".into())
+    }
+}
+
+impl Drop for Raw<'_> {
+    fn drop(&mut self) {
+        // SAFETY: the instance is live and freed once.
+        unsafe { (self.api.fmi2FreeInstance)(self.c) };
+    }
+}
+
+pub fn instantiate(
+    api: &Api,
+    name: &str,
+    ty: fmi2Type,
+    guid: &str,
+    resources: Option<&str>,
+    sink: &Sink,
+) -> fmi2Component {
+    let name = CString::new(name).unwrap();
+    let guid = CString::new(guid).unwrap();
+    let res = resources.map(|r| CString::new(r).unwrap());
+    let cb = callbacks(sink);
+    // SAFETY: all strings are NUL-terminated and outlive the call; cb is copied by the FMU.
+    unsafe {
+        (api.fmi2Instantiate)(
+            name.as_ptr(),
+            ty,
+            guid.as_ptr(),
+            res.as_ref().map_or(std::ptr::null(), |r| r.as_ptr()),
+            &cb,
+            fmi2False,
+            fmi2False,
+        )
+    }
+}
