@@ -1,7 +1,9 @@
 //! Two-loop position control of Fig. 25/27: an outer PD on the position error gives a tilt
 //! reference, saturated at +-6 deg; an inner LQR K = [-18.07, -2.5, 0, 0] balances around it:
 //!
-//! y_f        = optional first-order low-pass of the position reference (Fig. 27),
+//! y_f        = optional low-pass of the position reference (Fig. 27): two first-order stages
+//!              with time constant tau each (critically damped), so that the filtered reference
+//!              and its rate both start smoothly,
 //! e          = y_f - pos,  e_dot = y_f_dot - vel,
 //! theta_ref  = sat(Kp e + Kd e_dot, +-tilt_limit),
 //! u          = -K (x - [theta_ref, 0, 0, 0]).
@@ -13,16 +15,26 @@
 //!
 //! The derivative: e_dot uses the measured ball velocity (from the encoders, eq. 10-11) instead of
 //! differencing the position, so no derivative filter is needed and no encoder quantization is
-//! amplified; the reference's rate comes from the low-pass filter itself, y_f_dot = (r - y_f)/tau,
-//! which is the exact derivative of the filtered reference. Without the filter (tau = 0) the
+//! amplified; the reference's rate comes from the low-pass filter itself, y_f_dot = (y_1 - y_f)/tau,
+//! which is the exact derivative of the filtered reference. A single first-order stage would not
+//! do: its rate jumps to r/tau at a step, and Kd r/tau (4.5 deg for 0.5 m and tau = 0.4 s) is as
+//! large a tilt reference as the unfiltered step gives, so the filter would not reduce the tilt. Without the filter (tau = 0) the
 //! reference rate is the backward difference of the raw reference: a step gives one sample with a
 //! large rate, which the saturation clips to 6 deg, as in Fig. 26a.
 //!
-//! Default tau = 0.4 s, chosen on our model with the 0.5 m step of Fig. 28: the tilt reference
-//! peaks at about 4.8 deg (1 deg margin to the saturation; tau = 0.3 s touches 6 deg) while the
-//! position settles into a 5 % band in about 3.2 s (3 s in Fig. 28). The closed loop's own settling
-//! with these PD gains is about 3 s, so no filter can make it faster; a longer tau trades tilt for
-//! time (tau = 1 s: 2.7 deg, but still 1.3 cm short at 5 s). docs/CONTROL.md has the table.
+//! Default tau = 0.3 s, chosen on our model with the 0.5 m step of Fig. 28 (nonlinear plant, RK4 at
+//! 1 ms, controller at 8 ms):
+//!
+//! | tau [s] | peak tilt reference [deg] | peak tilt [deg] | 5 % settling [s] |
+//! |---|---|---|---|
+//! | 0 (off) | 4.89 | 7.08 | 3.21 |
+//! | 0.3 | 4.10 | 5.94 | 3.43 |
+//! | 0.4 | 3.36 | 4.77 | 3.74 |
+//! | 0.6 | 2.50 | 3.33 | 4.44 |
+//! | 0.8 | 2.04 | 2.51 | 5.23 |
+//!
+//! 0.3 s is the shortest that keeps the body's tilt inside the 6 deg of the saturation, with the
+//! settling closest to the 3 s of Fig. 28; longer tau trades tilt for time.
 
 use super::{finite, non_negative, positive, saturate, ControlError};
 use serde::{Deserialize, Serialize};
@@ -46,15 +58,17 @@ pub struct TwoLoop {
     /// Sample period [s].
     pub ts: f64,
     y_f: f64,
+    /// First stage of the reference filter.
+    y_1: f64,
     r_prev: f64,
     tilt_ref: f64,
     primed: bool,
 }
 
 impl Default for TwoLoop {
-    /// The paper's gains, +-6 deg, 8 ms, the reference low-pass on with tau = 0.4 s.
+    /// The paper's gains, +-6 deg, 8 ms, the reference low-pass on with tau = 0.3 s.
     fn default() -> Self {
-        TwoLoop::new(PAPER_K_INNER, 0.159, 0.0628, 6f64.to_radians(), 0.4, 0.008)
+        TwoLoop::new(PAPER_K_INNER, 0.159, 0.0628, 6f64.to_radians(), 0.3, 0.008)
             .expect("paper gains are valid")
     }
 }
@@ -77,6 +91,7 @@ impl TwoLoop {
             ref_tau,
             ts,
             y_f: 0.0,
+            y_1: 0.0,
             r_prev: 0.0,
             tilt_ref: 0.0,
             primed: false,
@@ -105,11 +120,12 @@ impl TwoLoop {
     pub fn update(&mut self, pos_ref: f64, x: &[f64; 4]) -> f64 {
         if !self.primed {
             self.y_f = x[2];
+            self.y_1 = x[2];
             self.r_prev = pos_ref;
             self.primed = true;
         }
         let (y_f, y_f_dot) = if self.ref_tau > 0.0 {
-            (self.y_f, (pos_ref - self.y_f) / self.ref_tau)
+            (self.y_f, (self.y_1 - self.y_f) / self.ref_tau)
         } else {
             (pos_ref, (pos_ref - self.r_prev) / self.ts)
         };
@@ -119,10 +135,14 @@ impl TwoLoop {
         let dx = [x[0] - self.tilt_ref, x[1], x[2], x[3]];
         let u = -(0..4).map(|i| self.k_inner[i] * dx[i]).sum::<f64>();
 
-        // Exact discretization of tau y_f' = r - y_f for a reference held over the sample.
+        // Two first-order stages tau y_1' = r - y_1, tau y_f' = y_1 - y_f, discretized exactly for
+        // a reference held over the sample (the second stage sees y_1 as an exponential).
         if self.ref_tau > 0.0 {
             let a = (-self.ts / self.ref_tau).exp();
-            self.y_f = pos_ref + (self.y_f - pos_ref) * a;
+            let h = self.ts / self.ref_tau;
+            let (d1, df) = (self.y_1 - pos_ref, self.y_f - pos_ref);
+            self.y_1 = pos_ref + d1 * a;
+            self.y_f = pos_ref + (df + h * d1) * a;
         }
         self.r_prev = pos_ref;
         u

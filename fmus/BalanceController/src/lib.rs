@@ -1,1 +1,1 @@
-ballbot_fmu::export_fmu!(ballbot_fmu::fmus::balance_controller);
+ballbot_fmu::export_fmu!(ballbot_fmu::fmus::balance_controller::BalanceController);

@@ -1,1 +1,1 @@
-ballbot_fmu::export_fmu!(ballbot_fmu::fmus::plant);
+ballbot_fmu::export_fmu!(ballbot_fmu::fmus::plant::BallbotPlant);

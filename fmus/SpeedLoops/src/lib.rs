@@ -1,1 +1,1 @@
-ballbot_fmu::export_fmu!(ballbot_fmu::fmus::speed_loops);
+ballbot_fmu::export_fmu!(ballbot_fmu::fmus::speed_loops::SpeedLoops);
