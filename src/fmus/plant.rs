@@ -86,13 +86,26 @@ declare_variables! {
 }
 
 /// Value references of the states, in model state order.
-const STATES: [usize; N_STATES] = [THETA_X, OMEGA_X, Y_K, V_Y, THETA_Y, OMEGA_Y, X_K, V_X, THETA_Z, OMEGA_Z];
+const STATES: [usize; N_STATES] = [
+    THETA_X, OMEGA_X, Y_K, V_Y, THETA_Y, OMEGA_Y, X_K, V_X, THETA_Z, OMEGA_Z,
+];
 /// Value references of the derivatives, in model state order.
 const DERIVATIVES: [usize; N_STATES] = [
-    DER_THETA_X, DER_OMEGA_X, DER_Y_K, DER_V_Y, DER_THETA_Y, DER_OMEGA_Y, DER_X_K, DER_V_X, DER_THETA_Z, DER_OMEGA_Z,
+    DER_THETA_X,
+    DER_OMEGA_X,
+    DER_Y_K,
+    DER_V_Y,
+    DER_THETA_Y,
+    DER_OMEGA_Y,
+    DER_X_K,
+    DER_V_X,
+    DER_THETA_Z,
+    DER_OMEGA_Z,
 ];
 /// Value references of the inputs, in model input-vector order.
-const INPUTS: [usize; N_INPUTS] = [PSI_DDOT_1, PSI_DDOT_2, PSI_DDOT_3, TAU_1, TAU_2, TAU_3, F_X, F_Y, T_Z];
+const INPUTS: [usize; N_INPUTS] = [
+    PSI_DDOT_1, PSI_DDOT_2, PSI_DDOT_3, TAU_1, TAU_2, TAU_3, F_X, F_Y, T_Z,
+];
 
 /// Reads the parameter set from the FMI values (the names map one to one onto `Params`).
 pub fn params_from_values(v: &Values) -> Params {
@@ -154,7 +167,12 @@ impl BallbotPlant {
 
     /// Linear functional of [x; u] (19 entries) that a value reference represents, if it is one the
     /// directional derivative supports: a state, an input, a derivative or an encoder output.
-    fn row(&self, vr: usize, a: &nalgebra::SMatrix<f64, 10, 10>, b: &nalgebra::SMatrix<f64, 10, 9>) -> Option<SVector<f64, 19>> {
+    fn row(
+        &self,
+        vr: usize,
+        a: &nalgebra::SMatrix<f64, 10, 10>,
+        b: &nalgebra::SMatrix<f64, 10, 9>,
+    ) -> Option<SVector<f64, 19>> {
         let mut row = SVector::<f64, 19>::zeros();
         if let Some(i) = STATES.iter().position(|&s| s == vr) {
             row[i] = 1.0;
@@ -172,7 +190,11 @@ impl BallbotPlant {
             // psi_v = [(y - r_k th_x)/r_w, (x - r_k th_y)/r_w, r_k/r_w th_z] (and likewise for rates).
             let p = &self.params;
             let jinv = wheel_jacobian_inv(p.alpha, p.beta);
-            let (wheel, rates) = if vr >= PSI_DOT_1 { (vr - PSI_DOT_1, true) } else { (vr - PSI_1, false) };
+            let (wheel, rates) = if vr >= PSI_DOT_1 {
+                (vr - PSI_DOT_1, true)
+            } else {
+                (vr - PSI_1, false)
+            };
             let (th_x, pos_y, th_y, pos_x, th_z) = if rates {
                 (idx::OMEGA_X, idx::V_Y, idx::OMEGA_Y, idx::V_X, idx::OMEGA_Z)
             } else {
@@ -207,13 +229,21 @@ impl FmuModel for BallbotPlant {
     };
 
     fn new() -> Self {
-        BallbotPlant { params: Params::default(), x0: State::zeros() }
+        BallbotPlant {
+            params: Params::default(),
+            x0: State::zeros(),
+        }
     }
 
     fn validate(v: &Values) -> ModelResult {
-        params_from_values(v).validate().map_err(|e| e.to_string())?;
+        params_from_values(v)
+            .validate()
+            .map_err(|e| e.to_string())?;
         if !(v[CS_MAX_STEP] > 0.0 && v[CS_MAX_STEP].is_finite()) {
-            return Err(format!("parameter cs_max_step = {}: must be positive and finite", v[CS_MAX_STEP]));
+            return Err(format!(
+                "parameter cs_max_step = {}: must be positive and finite",
+                v[CS_MAX_STEP]
+            ));
         }
         Ok(())
     }
@@ -242,7 +272,11 @@ impl FmuModel for BallbotPlant {
             x = rk4_step(|_, x| derivatives(&p, x, &u), t + k as f64 * dt, &x, dt);
         }
         if let Some(i) = (0..N_STATES).find(|&i| !x[i].is_finite()) {
-            return Err(format!("state {} became non-finite at t = {}", VARIABLES[STATES[i]].name, t + h));
+            return Err(format!(
+                "state {} became non-finite at t = {}",
+                VARIABLES[STATES[i]].name,
+                t + h
+            ));
         }
         for i in 0..N_STATES {
             v[STATES[i]] = x[i];
@@ -268,7 +302,12 @@ impl FmuModel for BallbotPlant {
                 .iter()
                 .position(|&s| s == k)
                 .or_else(|| INPUTS.iter().position(|&s| s == k).map(|i| N_STATES + i))
-                .ok_or_else(|| format!("{} is not a state or input of BallbotPlant", VARIABLES[k].name))?;
+                .ok_or_else(|| {
+                    format!(
+                        "{} is not a state or input of BallbotPlant",
+                        VARIABLES[k].name
+                    )
+                })?;
             dz[j] += dk;
         }
         for (&un, out) in unknowns.iter().zip(dv_unknown.iter_mut()) {

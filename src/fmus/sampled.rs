@@ -16,7 +16,11 @@ pub struct SampleClock {
 impl SampleClock {
     /// A clock whose first sample is at `t0`.
     pub fn new(t0: f64, period: f64) -> SampleClock {
-        SampleClock { t0, period, next: 0 }
+        SampleClock {
+            t0,
+            period,
+            next: 0,
+        }
     }
 
     /// Time of the next sample.

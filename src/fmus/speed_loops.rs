@@ -38,7 +38,14 @@ pub struct SpeedLoops {
 }
 
 fn build(v: &Values) -> ModelResult<SpeedLoop> {
-    SpeedLoop::new(v[SAMPLE_PERIOD], v[TAU], v[ACCEL_LIMIT], v[SPEED_LIMIT], v[K_MEAS]).map_err(|e| e.to_string())
+    SpeedLoop::new(
+        v[SAMPLE_PERIOD],
+        v[TAU],
+        v[ACCEL_LIMIT],
+        v[SPEED_LIMIT],
+        v[K_MEAS],
+    )
+    .map_err(|e| e.to_string())
 }
 
 /// One sample of the three loops with the inputs in `v`.
@@ -66,7 +73,10 @@ impl FmuModel for SpeedLoops {
 
     fn new() -> Self {
         let l = SpeedLoop::default();
-        SpeedLoops { clock: SampleClock::new(0.0, l.ts), loops: [l.clone(), l.clone(), l] }
+        SpeedLoops {
+            clock: SampleClock::new(0.0, l.ts),
+            loops: [l.clone(), l.clone(), l],
+        }
     }
 
     fn validate(v: &Values) -> ModelResult {
