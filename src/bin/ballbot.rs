@@ -24,9 +24,13 @@ struct Cli {
 
 #[derive(clap::Args, Clone)]
 struct LoopArgs {
-    /// Directory holding BallbotPlant.fmu, SpeedLoops.fmu and BalanceController.fmu.
-    #[arg(long, default_value = "target/fmu")]
-    fmu_dir: PathBuf,
+    /// Directory holding BallbotPlant.fmu, SpeedLoops.fmu and BalanceController.fmu (default:
+    /// $FMU_DIR, else $CARGO_TARGET_DIR/fmu, else target/fmu: where fmu-build writes them).
+    #[arg(long)]
+    fmu_dir: Option<PathBuf>,
+    /// Override the scenario's stop time [s].
+    #[arg(long)]
+    stop: Option<f64>,
     /// Use this controller FMU instead of BalanceController.fmu (wired by variable names; the
     /// scenario's controller parameters are then not set).
     #[arg(long)]
@@ -84,8 +88,15 @@ enum Command {
     },
 }
 
+/// Where fmu-build puts the FMUs.
+fn default_fmu_dir() -> PathBuf {
+    let var = |k: &str| std::env::var_os(k).filter(|v| !v.is_empty()).map(PathBuf::from);
+    var("FMU_DIR").unwrap_or_else(|| var("CARGO_TARGET_DIR").unwrap_or_else(|| PathBuf::from("target")).join("fmu"))
+}
+
 fn fmu_set(args: &LoopArgs) -> FmuSet {
-    let mut set = FmuSet::in_dir(&args.fmu_dir);
+    let dir = args.fmu_dir.clone().unwrap_or_else(default_fmu_dir);
+    let mut set = FmuSet::in_dir(&dir);
     if let Some(c) = &args.controller {
         set.controller = c.clone();
     }
@@ -96,6 +107,9 @@ fn run_one(s: &Scenario, args: &LoopArgs) -> Result<Summary, String> {
     let mut s = s.clone();
     if args.controller.is_some() {
         s.controller.clear();
+    }
+    if let Some(t) = args.stop {
+        s.stop_time = t;
     }
     let opts = RunOptions {
         plant_me: args.plant_me,
