@@ -176,13 +176,23 @@ pub fn write_reference(fmu: &Fmu, out_dir: &Path) -> Result<PathBuf, String> {
         input.push_str(&format!(",{name}"));
     }
     input.push('\n');
-    for k in 0..=n {
-        let t = t0 + k as f64 * spec.step;
-        input.push_str(&format!("{t:?}"));
+    // The inputs as the Rust reference applies them: sampled at the communication points and
+    // held. Each point after the first gets two rows (the held value, then the new one), which
+    // FMPy reads as a discontinuity, so Model Exchange sees exactly the same piecewise-constant
+    // input as Co-Simulation.
+    let row = |t: f64, at: f64| {
+        let mut r = format!("{t:?}");
         for (_, s) in spec.inputs {
-            input.push_str(&format!(",{:?}", s.at(t)));
+            r.push_str(&format!(",{:?}", s.at(at)));
         }
-        input.push('\n');
+        r.push('\n');
+        r
+    };
+    input.push_str(&row(t0, t0));
+    for k in 1..=n {
+        let t = t0 + k as f64 * spec.step;
+        input.push_str(&row(t, t0 + (k - 1) as f64 * spec.step));
+        input.push_str(&row(t, t));
     }
     std::fs::write(dir.join("input.csv"), input).map_err(|e| e.to_string())?;
     let starts: Vec<String> = spec
