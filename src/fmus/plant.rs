@@ -9,7 +9,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::declare_variables;
 use crate::fmi::{FmuModel, ModelInfo, ModelResult, Values, Var};
-use crate::model::dynamics::derivatives;
+use crate::model::dynamics::Plant;
 use crate::model::jacobian::jacobians;
 use crate::model::kinematics::{wheel_angles, wheel_jacobian_inv, wheel_speeds};
 use crate::model::params::Params;
@@ -152,7 +152,8 @@ pub struct BallbotPlant {
 impl BallbotPlant {
     /// Writes derivatives and outputs for the state `x` and inputs `u`.
     fn write_outputs(&self, v: &mut Values, x: &State, u: &Inputs) {
-        let dx = derivatives(&self.params, x, u);
+        let plant = Plant::new(&self.params);
+        let dx = plant.derivatives(x, u);
         for i in 0..N_STATES {
             v[DERIVATIVES[i]] = dx[i];
         }
@@ -162,7 +163,7 @@ impl BallbotPlant {
             v[PSI_1 + i] = psi[i];
             v[PSI_DOT_1 + i] = psi_dot[i];
         }
-        v[ENERGY] = crate::model::dynamics::energy(&self.params, x);
+        v[ENERGY] = plant.energy(x);
     }
 
     /// Linear functional of [x; u] (19 entries) that a value reference represents, if it is one the
@@ -267,9 +268,10 @@ impl FmuModel for BallbotPlant {
         // Integer sub-step count, so sub-step times are t + k*dt without accumulated drift.
         let n = (h / v[CS_MAX_STEP]).ceil().max(1.0) as usize;
         let dt = h / n as f64;
-        let p = self.params;
+        // J and J^-T once per communication step, not per right-hand-side evaluation.
+        let plant = Plant::new(&self.params);
         for k in 0..n {
-            x = rk4_step(|_, x| derivatives(&p, x, &u), t + k as f64 * dt, &x, dt);
+            x = rk4_step(|_, x| plant.derivatives(x, &u), t + k as f64 * dt, &x, dt);
         }
         if let Some(i) = (0..N_STATES).find(|&i| !x[i].is_finite()) {
             return Err(format!(
