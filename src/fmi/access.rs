@@ -164,10 +164,10 @@ pub fn check_declaration(info: &ModelInfo) -> Result<(), String> {
                 return Err(format!("{who}: min {lo} > max {hi}"));
             }
         }
-        if effective_initial(v) != Some(Initial::Calculated) {
-            if v.min.is_some_and(|m| v.start < m) || v.max.is_some_and(|m| v.start > m) {
-                return Err(format!("{who}: start {} outside [min, max]", v.start));
-            }
+        let below = v.min.is_some_and(|m| v.start < m);
+        let above = v.max.is_some_and(|m| v.start > m);
+        if effective_initial(v) != Some(Initial::Calculated) && (below || above) {
+            return Err(format!("{who}: start {} outside [min, max]", v.start));
         }
         if v.nominal.is_some_and(|n| !(n.is_finite() && n > 0.0)) {
             return Err(format!("{who}: nominal must be finite and > 0"));

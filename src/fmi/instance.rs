@@ -270,11 +270,11 @@ impl<M: FmuModel> Instance<M> {
             return Err(error(format!("startTime {start} is not finite")));
         }
         if let Some(t1) = stop {
-            if !(t1 >= start) {
+            if t1.is_nan() || t1 < start {
                 return Err(error(format!("stopTime {t1} is before startTime {start}")));
             }
         }
-        if tolerance.is_some_and(|t| !(t > 0.0)) {
+        if tolerance.is_some_and(|t| t.is_nan() || t <= 0.0) {
             return Err(error("tolerance must be > 0"));
         }
         let c = &mut self.core;

@@ -50,7 +50,7 @@ impl<M: FmuModel> Instance<M> {
         let t = c.time;
         let next = c.model.event_update(&mut c.values, t).map_err(error)?;
         if let Some(te) = next {
-            if !(te > t) || !te.is_finite() {
+            if te <= t || !te.is_finite() {
                 return Err(error(format!(
                     "{} announced its next time event at {te}, which is not after the current time {t}",
                     M::INFO.name

@@ -158,12 +158,12 @@ impl FmuModel for Oscillator {
     fn validate(v: &Values) -> ModelResult {
         let name = |i: usize| VARS[i].name;
         for i in [vr::M, vr::SAMPLE_PERIOD, vr::LEVER] {
-            if !(v[i] > 0.0) {
+            if v[i].is_nan() || v[i] <= 0.0 {
                 return Err(format!("parameter {} = {} must be > 0", name(i), v[i]));
             }
         }
         for i in [vr::K, vr::C] {
-            if !(v[i] >= 0.0) {
+            if v[i].is_nan() || v[i] < 0.0 {
                 return Err(format!("parameter {} = {} must be >= 0", name(i), v[i]));
             }
         }
