@@ -1,1 +1,22 @@
-//! ident
+//! Parameter identification as in section IV of Abdelrahim et al. (2025): multisine experiments on
+//! the PD-balanced robot, output-error nonlinear least squares, identifiability analysis, BFR and
+//! RMSE validation. See docs/IDENTIFICATION.md for the method and results.
+//!
+//! - [`multisine`]: the excitation of eq. 16, Schroeder or random phases, crest factor.
+//! - [`filter`]: the zero-phase moving average applied to the measurements.
+//! - [`metrics`]: BFR (eq. 18) and RMSE (eq. 19).
+//! - [`experiment`]: the closed-loop experiments (Fig. 16, 18) as Rust simulations, behind
+//!   [`experiment::ExperimentSource`].
+//! - [`plane`]: the planar sub-models, their data and re-simulation.
+//! - [`estimator`]: the output-error fit (eq. 17) with Levenberg-Marquardt.
+//! - [`identifiability`]: sensitivity SVD, the scaling invariance, identifiable combinations.
+//! - [`procedure`]: analysis, fixing, fitting in order.
+
+pub mod estimator;
+pub mod experiment;
+pub mod filter;
+pub mod identifiability;
+pub mod metrics;
+pub mod multisine;
+pub mod plane;
+pub mod procedure;

@@ -1,0 +1,386 @@
+//! The identification experiments of section IV-B, simulated in Rust: the ballbot balanced by the
+//! PD controller of eq. 12-15 at 125 Hz while a multisine is added to the controller output, the
+//! virtual wheel acceleration (Fig. 16, yz- or xz-plane), or drives the heading input (Fig. 17-18).
+//!
+//! Heading: the paper identifies the xy-plane "in open-loop while the ballbot is balanced in
+//! closed-loop", so by default the multisine alone drives psi_ddot_z and the heading drifts freely
+//! (the estimator fits each segment's initial state, so the drift costs nothing).
+//! [`HeadingMode::Controlled`] instead adds it on top of the heading LQR (section V-D), as it would be
+//! with the BalanceController FMU, whose heading loop always runs.
+//!
+//! The record is a [`Recording`] with the plant FMU's variable names: row k holds the time t_k, the
+//! omni-wheel accelerations `psi_ddot_1..3` applied over [t_k, t_k+1) (the measured input), the
+//! excitation `excitation_x/y/z` (virtual, for reference), and the measurements taken at t_k:
+//! `theta_*`, `omega_*` (IMU, with optional seeded Gaussian noise) and `psi_1..3`, `psi_dot_1..3`
+//! (encoders, optionally quantized; the speed is then the backward difference of the counts).
+//!
+//! [`ExperimentSource`] is the seam where the FMU co-simulation master can replace this simulation.
+
+use crate::control::heading::HeadingController;
+use crate::control::pd::PdController;
+use crate::ident::multisine::{Multisine, Phases};
+use crate::ident::plane::Plane;
+use crate::master::record::Recording;
+use crate::model::dynamics::Plant;
+use crate::model::kinematics::{wheel_angles, wheel_jacobian_inv, wheel_speeds};
+use crate::model::state::idx;
+use crate::model::{Inputs, Params, State};
+use nalgebra::Vector3;
+use rand_chacha::rand_core::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use rand_distr::{Distribution, Normal};
+
+/// Sensor imperfections of a simulated experiment.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SensorNoise {
+    /// Standard deviation of the IMU angles [rad].
+    pub angle_std: f64,
+    /// Standard deviation of the IMU rates [rad/s].
+    pub rate_std: f64,
+    /// Encoder resolution [counts per wheel revolution]; `None` for exact angles and speeds.
+    pub encoder_counts: Option<u32>,
+    /// Seed of the noise generator.
+    pub seed: u64,
+}
+
+impl SensorNoise {
+    /// No noise, exact encoders.
+    pub fn none() -> Self {
+        SensorNoise {
+            angle_std: 0.0,
+            rate_std: 0.0,
+            encoder_counts: None,
+            seed: 0,
+        }
+    }
+
+    /// The test's "realistic" level: 0.05 deg on the IMU angles, 0.1 deg/s on the rates (an MPU6050
+    /// gyro over a 125 Hz band), 2048-count quadrature encoders.
+    pub fn realistic(seed: u64) -> Self {
+        SensorNoise {
+            angle_std: 0.05f64.to_radians(),
+            rate_std: 0.1f64.to_radians(),
+            encoder_counts: Some(2048),
+            seed,
+        }
+    }
+
+    fn check(&self) -> Result<(), String> {
+        for (name, v) in [("angle_std", self.angle_std), ("rate_std", self.rate_std)] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(format!("sensor noise {name} = {v} must be finite and >= 0"));
+            }
+        }
+        if self.encoder_counts == Some(0) {
+            return Err("sensor noise encoder_counts must be > 0".into());
+        }
+        Ok(())
+    }
+}
+
+/// How the heading input is driven during the experiments.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum HeadingMode {
+    /// Multisine only (the paper's Fig. 18).
+    OpenLoop,
+    /// Multisine on top of the heading LQR.
+    Controlled,
+}
+
+/// One experiment: which plane the multisine excites and how everything else is set.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ExperimentConfig {
+    pub plane: Plane,
+    /// The excitation; its sampling frequency is the controller's (125 Hz in the paper).
+    pub excitation: Multisine,
+    /// Record length in whole excitation periods.
+    pub periods: usize,
+    pub noise: SensorNoise,
+    /// PD gains Kp, Kd, N of eq. 13 (the paper's 23, 4, 300), used in both vertical planes.
+    pub pd: [f64; 3],
+    pub heading: HeadingMode,
+    /// RK4 steps per sample of the plant integration.
+    pub substeps: usize,
+}
+
+/// Default per-sine excitation amplitudes [rad/s2]: about +-1.5 deg of tilt in the vertical planes
+/// (the paper's Fig. 14 stays within +-1.25 deg) and a heading swing of some 10 deg per component.
+pub const VERTICAL_AMPLITUDE: f64 = 0.2;
+pub const HEADING_AMPLITUDE: f64 = 1.0;
+
+impl ExperimentConfig {
+    /// The paper's experiment for `plane`: four random-phase sines over 0.5-2 Hz at 125 Hz (phases
+    /// from `excitation_seed`), `periods` periods of 2 s, the paper's PD gains, open-loop heading.
+    pub fn paper(plane: Plane, periods: usize, excitation_seed: u64, noise: SensorNoise) -> Self {
+        let amp = match plane {
+            Plane::Heading => HEADING_AMPLITUDE,
+            _ => VERTICAL_AMPLITUDE,
+        };
+        ExperimentConfig {
+            plane,
+            excitation: Multisine::paper(amp, Phases::Random(excitation_seed)),
+            periods,
+            noise,
+            pd: [23.0, 4.0, 300.0],
+            heading: HeadingMode::OpenLoop,
+            substeps: 8,
+        }
+    }
+
+    /// Sample period of the controller and the record [s].
+    pub fn ts(&self) -> f64 {
+        1.0 / self.excitation.fs
+    }
+}
+
+/// Anything that can run an identification experiment on a plant with parameters `truth`.
+pub trait ExperimentSource {
+    fn run(&self, truth: &Params, cfg: &ExperimentConfig) -> Result<Recording, String>;
+}
+
+/// The Rust closed-loop simulation of this module.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct RustClosedLoop;
+
+impl ExperimentSource for RustClosedLoop {
+    fn run(&self, truth: &Params, cfg: &ExperimentConfig) -> Result<Recording, String> {
+        closed_loop_experiment(truth, cfg)
+    }
+}
+
+/// Column names of an experiment record, after "time".
+pub fn record_columns() -> Vec<String> {
+    [
+        "psi_ddot_1",
+        "psi_ddot_2",
+        "psi_ddot_3",
+        "excitation_x",
+        "excitation_y",
+        "excitation_z",
+        "theta_x",
+        "theta_y",
+        "theta_z",
+        "omega_x",
+        "omega_y",
+        "omega_z",
+        "psi_1",
+        "psi_2",
+        "psi_3",
+        "psi_dot_1",
+        "psi_dot_2",
+        "psi_dot_3",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect()
+}
+
+/// Runs the closed loop from rest at the origin and records it (see the module doc).
+pub fn closed_loop_experiment(truth: &Params, cfg: &ExperimentConfig) -> Result<Recording, String> {
+    truth.validate().map_err(|e| e.to_string())?;
+    cfg.noise.check()?;
+    if cfg.periods == 0 {
+        return Err("experiment: periods must be at least 1".into());
+    }
+    if cfg.substeps == 0 {
+        return Err("experiment: substeps must be at least 1".into());
+    }
+    let ts = cfg.ts();
+    let [kp, kd, n] = cfg.pd;
+    let pd = PdController::new(kp, kd, n, ts).map_err(|e| e.to_string())?;
+    let mut pd_x = pd.clone();
+    let mut pd_y = pd;
+    let heading = HeadingController::default();
+    let plant = Plant::new(truth);
+    let j_inv = wheel_jacobian_inv(truth.alpha, truth.beta);
+    let mut rng = ChaCha8Rng::seed_from_u64(cfg.noise.seed);
+    // Normal::new fails only for a negative or non-finite deviation, which check() refused.
+    let angle = Normal::new(0.0, cfg.noise.angle_std).map_err(|e| e.to_string())?;
+    let rate = Normal::new(0.0, cfg.noise.rate_std).map_err(|e| e.to_string())?;
+    let quantum = cfg
+        .noise
+        .encoder_counts
+        .map(|c| std::f64::consts::TAU / c as f64);
+    let quantize = |v: f64| match quantum {
+        Some(q) => (v / q).floor() * q,
+        None => v,
+    };
+
+    let samples = cfg.excitation.period * cfg.periods;
+    let mut rec = Recording::new(record_columns());
+    let x_start = State::zeros();
+    let mut x = State::zeros();
+    let mut psi_prev = Vector3::zeros();
+    let h = ts / cfg.substeps as f64;
+    for k in 0..samples {
+        let t = k as f64 * ts;
+        // Measurements at t_k.
+        let th = Vector3::new(
+            x[idx::THETA_X] + angle.sample(&mut rng),
+            x[idx::THETA_Y] + angle.sample(&mut rng),
+            x[idx::THETA_Z] + angle.sample(&mut rng),
+        );
+        let om = Vector3::new(
+            x[idx::OMEGA_X] + rate.sample(&mut rng),
+            x[idx::OMEGA_Y] + rate.sample(&mut rng),
+            x[idx::OMEGA_Z] + rate.sample(&mut rng),
+        );
+        let psi_true = wheel_angles(truth, &x, &x_start);
+        let psi = psi_true.map(quantize);
+        let psi_dot = if quantum.is_some() {
+            if k == 0 {
+                Vector3::zeros()
+            } else {
+                (psi - psi_prev) / ts
+            }
+        } else {
+            wheel_speeds(truth, &x)
+        };
+        psi_prev = psi;
+        // Controller output plus excitation = virtual wheel accelerations.
+        let d = cfg.excitation.value(k);
+        let mut exc = Vector3::zeros();
+        exc[cfg.plane.virtual_index()] = d;
+        let u_z = match cfg.heading {
+            HeadingMode::OpenLoop => 0.0,
+            HeadingMode::Controlled => heading.update(0.0, th[2], om[2]),
+        };
+        let u_v = Vector3::new(pd_x.update(0.0, th[0]), pd_y.update(0.0, th[1]), u_z) + exc;
+        let psi_ddot = j_inv * u_v;
+        let mut row = Vec::with_capacity(19);
+        row.push(t);
+        row.extend(psi_ddot.iter());
+        row.extend(exc.iter());
+        row.extend(th.iter());
+        row.extend(om.iter());
+        row.extend(psi.iter());
+        row.extend(psi_dot.iter());
+        rec.push(row);
+        // Plant over [t_k, t_k+1) with the input held.
+        let u = Inputs::wheel_accelerations(psi_ddot);
+        for _ in 0..cfg.substeps {
+            x = rk4_full(&plant, &x, &u, h);
+        }
+        if !x.iter().all(|v| v.is_finite())
+            || x[idx::THETA_X].abs() > 0.5
+            || x[idx::THETA_Y].abs() > 0.5
+        {
+            return Err(format!(
+                "experiment on the {}-plane: the robot fell at t = {t:.3} s (tilt over 0.5 rad); \
+                 lower the excitation amplitude or check the PD gains {:?}",
+                cfg.plane.name(),
+                cfg.pd
+            ));
+        }
+    }
+    Ok(rec)
+}
+
+fn rk4_full(plant: &Plant, x: &State, u: &Inputs, h: f64) -> State {
+    let k1 = plant.derivatives(x, u);
+    let k2 = plant.derivatives(&(x + 0.5 * h * k1), u);
+    let k3 = plant.derivatives(&(x + 0.5 * h * k2), u);
+    let k4 = plant.derivatives(&(x + h * k3), u);
+    x + h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+}
+
+/// The six data sets of a synthetic identification: for each plane an identification record and a
+/// validation record with independent excitation phases and noise.
+#[derive(Clone, Debug)]
+pub struct SyntheticData {
+    /// Indexed like [`Plane::ALL`]: yz, xz, heading.
+    pub identification: Vec<(Plane, Recording)>,
+    pub validation: Vec<(Plane, Recording)>,
+    pub configs: Vec<ExperimentConfig>,
+}
+
+/// Runs all six experiments on `truth` with `source`. Seeds are derived from `seed` so every plane
+/// and both data sets get distinct excitation phases and noise sequences.
+pub fn synthetic_data(
+    source: &dyn ExperimentSource,
+    truth: &Params,
+    seed: u64,
+    periods: usize,
+    noise: Option<SensorNoise>,
+) -> Result<SyntheticData, String> {
+    let mut out = SyntheticData {
+        identification: Vec::new(),
+        validation: Vec::new(),
+        configs: Vec::new(),
+    };
+    for (i, plane) in Plane::ALL.into_iter().enumerate() {
+        for set in 0..2u64 {
+            let s = seed.wrapping_mul(1000).wrapping_add(10 * i as u64 + set);
+            let noise = match noise {
+                Some(n) => SensorNoise { seed: s, ..n },
+                None => SensorNoise::none(),
+            };
+            let cfg = ExperimentConfig::paper(plane, periods, s, noise);
+            let rec = source.run(truth, &cfg)?;
+            if set == 0 {
+                out.identification.push((plane, rec));
+                out.configs.push(cfg);
+            } else {
+                out.validation.push((plane, rec));
+            }
+        }
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn pd_balances_and_excitation_moves_only_its_plane() {
+        let p = Params::default();
+        let cfg = ExperimentConfig::paper(Plane::Yz, 3, 1, SensorNoise::none());
+        let rec = closed_loop_experiment(&p, &cfg).unwrap();
+        assert_eq!(rec.rows.len(), 750);
+        let thx = rec.column("theta_x").unwrap();
+        let thy = rec.column("theta_y").unwrap();
+        let peak = thx.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        assert!(
+            peak > 0.2f64.to_radians() && peak < 3f64.to_radians(),
+            "{peak}"
+        );
+        assert!(thy.iter().all(|v| v.abs() < 1e-12));
+    }
+
+    #[test]
+    fn noise_is_seeded_and_encoders_quantized() {
+        let p = Params::default();
+        let noise = SensorNoise::realistic(4);
+        let cfg = ExperimentConfig::paper(Plane::Xz, 1, 2, noise);
+        let a = closed_loop_experiment(&p, &cfg).unwrap();
+        let b = closed_loop_experiment(&p, &cfg).unwrap();
+        assert_eq!(a.rows, b.rows);
+        let q = std::f64::consts::TAU / 2048.0;
+        for v in a.column("psi_2").unwrap() {
+            assert!(((v / q) - (v / q).round()).abs() < 1e-6);
+        }
+        let other = ExperimentConfig::paper(Plane::Xz, 1, 2, SensorNoise::realistic(5));
+        assert_ne!(closed_loop_experiment(&p, &other).unwrap().rows, a.rows);
+        // The unexcited yz-plane shows only noise of the requested size.
+        let thx = a.column("theta_x").unwrap();
+        let rms = (thx.iter().map(|v| v * v).sum::<f64>() / thx.len() as f64).sqrt();
+        assert!(
+            rms > 0.5 * noise.angle_std && rms < 3.0 * noise.angle_std,
+            "{rms}"
+        );
+    }
+
+    #[test]
+    fn falling_robot_is_an_error() {
+        let p = Params::default();
+        let mut cfg = ExperimentConfig::paper(Plane::Yz, 2, 1, SensorNoise::none());
+        cfg.pd = [1.0, 0.0, 300.0];
+        let e = closed_loop_experiment(&p, &cfg).unwrap_err();
+        assert!(e.contains("fell"), "{e}");
+        cfg.periods = 0;
+        assert!(closed_loop_experiment(&p, &cfg)
+            .unwrap_err()
+            .contains("periods"));
+    }
+}
