@@ -1,0 +1,236 @@
+"""Interoperability of the ballbot FMUs with other tools (issue 4, "Interoperability (tests)").
+
+1. The loop as an SSP file, run by FMPy's simulate_ssp, against our master with the same (Jacobi)
+   algorithm and against our default Gauss-Seidel master.
+2. examples/fmpy_loop.py (the loop wired by hand with FMPy's FMU2Slave, Gauss-Seidel) against
+   `ballbot scenario balance`.
+3. A third-party controller FMU built with PythonFMU from examples/python_controller/ in place of
+   BalanceController in our master.
+4. The plant alone, balanced by an LQR written here in plain Python driving it through FMPy.
+
+Tolerances are the measured differences with a margin; docs/INTEROP.md lists the measured values.
+Run after `cargo run --release -p fmu-build` and `cargo build --release --bin ballbot`.
+"""
+
+import math
+import shutil
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from fmpy import extract, read_model_description
+from fmpy.fmi2 import FMU2Slave
+from fmpy.ssp.simulation import simulate_ssp
+from fmpy.ssp.ssd import Parameter, ParameterSet
+
+from interop_helpers import DEG, ROOT, loop_fmus, max_abs_diff, pythonfmu_env, read_csv, run_ballbot
+
+STOP = 5.0
+H = 1e-3
+TILT0 = 2.0 * DEG
+# The plant's state outputs compared between masters.
+STATES = ["theta_x", "omega_x", "y_k", "v_y", "theta_y", "x_k", "theta_z", "psi_dot_1", "psi_dot_2", "psi_dot_3"]
+
+
+@pytest.fixture(scope="module")
+def work(tmp_path_factory):
+    return tmp_path_factory.mktemp("interop")
+
+
+@pytest.fixture(scope="module")
+def ssp_file(work):
+    path = work / "balance.ssp"
+    run_ballbot("export-ssp", "balance", path)
+    return path
+
+
+@pytest.fixture(scope="module")
+def fmpy_ssp(ssp_file):
+    """FMPy's simulate_ssp on our .ssp; the start values go in as a parameter_set (FMPy reads the
+    .ssd's inline parameter values but does not apply them)."""
+    params = ParameterSet(
+        parameters=[
+            Parameter(name="plant.theta_x", type="Real", value=TILT0),
+            Parameter(name="controller.mode", type="Integer", value=2),
+        ]
+    )
+    return simulate_ssp(str(ssp_file), stop_time=STOP, step_size=H, parameter_set=params)
+
+
+@pytest.fixture(scope="module")
+def master_jacobi(ssp_file, work):
+    out = work / "jacobi"
+    run_ballbot("ssp", ssp_file, "--jacobi", "--stop", STOP, "--out", out)
+    return read_csv(out / "balance.csv")
+
+
+@pytest.fixture(scope="module")
+def master_gauss_seidel(ssp_file, work):
+    out = work / "gs"
+    run_ballbot("ssp", ssp_file, "--stop", STOP, "--out", out)
+    return read_csv(out / "balance.csv")
+
+
+@pytest.fixture(scope="module")
+def scenario_balance(work):
+    out = work / "scenario"
+    run_ballbot("scenario", "balance", "--stop", STOP, "--out", out)
+    return read_csv(out / "balance.csv")
+
+
+def fmpy_on_master_grid(res, rec):
+    """FMPy's row k is labelled k*h but holds the values after the step, i.e. at (k+1)*h: pick the
+    rows at our recording's times (after t = 0)."""
+    k = np.rint(rec["time"][1:] / H).astype(int) - 1
+    assert np.allclose(res["time"][k] + H, rec["time"][1:], atol=1e-9)
+    return {name: res[name][k] for name in res.dtype.names}
+
+
+def tail(rec, name, after):
+    return np.abs(rec[name][rec["time"] >= after])
+
+
+def test_ssp_in_fmpy_matches_our_jacobi_master(fmpy_ssp, master_jacobi):
+    fm = fmpy_on_master_grid(fmpy_ssp, master_jacobi)
+    ours = {n: master_jacobi[n][1:] for n in STATES}
+    d = {n: float(np.max(np.abs(fm[f"plant.{n}"] - ours[n]))) for n in STATES}
+    # Same algorithm, same FMUs: only the CSV's shortest round-trip printing may differ. Measured:
+    # 0 (bit-identical) on every column.
+    assert max(d.values()) < 1e-9, d
+    # And it balances: FMPy's run is not a trivially equal pair of crashes.
+    assert np.max(tail(master_jacobi, "theta_x", 4.0)) < 0.05 * DEG
+
+
+def test_ssp_jacobi_close_to_gauss_seidel(master_jacobi, master_gauss_seidel, scenario_balance):
+    # The SSP read back by our master is the scenario itself (same components, order, values).
+    same = max_abs_diff(master_gauss_seidel, scenario_balance, STATES)
+    assert max(same.values()) < 1e-12, same
+    # Jacobi adds a base step of delay on every connection (controller inputs, speed-loop inputs,
+    # plant inputs): a slightly different loop. Measured max |theta_x| difference: 0.0085 deg.
+    d = max_abs_diff(master_jacobi, master_gauss_seidel, ["theta_x", "y_k"])
+    assert d["theta_x"] < 0.05 * DEG, d
+    assert d["y_k"] < 2e-3, d
+    for rec in (master_jacobi, master_gauss_seidel):
+        assert np.max(np.abs(rec["theta_x"])) < 2.5 * DEG  # never leaves the start by much
+        assert np.max(tail(rec, "theta_x", 4.0)) < 0.05 * DEG
+
+
+def test_hand_wired_fmpy_loop_matches_our_master(work, scenario_balance):
+    out = work / "fmpy_loop.csv"
+    cmd = [sys.executable, str(ROOT / "examples" / "fmpy_loop.py"), "--fmu-dir", str(loop_fmus()), "--stop", str(STOP), "--out", str(out)]
+    p = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
+    assert p.returncode == 0, p.stderr[-4000:]
+    fm = read_csv(out)
+    assert sorted(fm) == sorted(scenario_balance), "the same columns as `ballbot scenario`"
+    d = max_abs_diff(fm, scenario_balance, [n for n in fm if n != "time"])
+    # Same Gauss-Seidel algorithm through the same FMUs. Measured: 0 on every column.
+    assert max(d.values()) < 1e-9, {k: v for k, v in d.items() if v >= 1e-9}
+    assert np.max(tail(fm, "theta_x", 4.0)) < 0.05 * DEG
+
+
+@pytest.fixture(scope="module")
+def python_controller_fmu(work):
+    """examples/python_controller/BallbotLqr.py built with `pythonfmu build -f`."""
+    src = ROOT / "examples" / "python_controller" / "BallbotLqr.py"
+    dest = work / "pythonfmu"
+    p = subprocess.run(
+        [sys.executable, "-m", "pythonfmu", "build", "-f", str(src), "-d", str(dest)],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert p.returncode == 0, f"pythonfmu build failed (pip install -r tests/python/requirements.txt?):\n{p.stderr[-4000:]}"
+    fmu = dest / "BallbotLqr.fmu"
+    assert fmu.is_file(), p.stdout
+    return fmu
+
+
+def test_pythonfmu_controller_validates_in_fmpy(python_controller_fmu):
+    from fmpy.validation import validate_fmu
+
+    assert validate_fmu(str(python_controller_fmu)) == []
+    md = read_model_description(str(python_controller_fmu))
+    names = {v.name: v for v in md.modelVariables}
+    # The names our master wires, and sample_period so that it steps the FMU at 8 ms.
+    for n in ["theta_x", "omega_x", "psi_1", "psi_dot_3", "x_ref", "theta_z_ref"]:
+        assert names[n].causality == "input", n
+    for n in ["psi_dot_ref_1", "psi_dot_ref_2", "psi_dot_ref_3"]:
+        assert names[n].causality == "output", n
+    assert names["sample_period"].causality == "parameter"
+    assert float(names["sample_period"].start) == 0.008
+
+
+def test_pythonfmu_controller_balances_our_plant_in_our_master(python_controller_fmu, work, scenario_balance):
+    out = work / "pythonfmu_run"
+    run_ballbot(
+        "scenario", "balance", "--controller", python_controller_fmu, "--stop", STOP, "--out", out, env=pythonfmu_env()
+    )
+    rec = read_csv(out / "balance.csv")
+    assert abs(rec["time"][-1] - STOP) < 1e-9
+    assert np.max(tail(rec, "theta_x", 4.9)) < 0.2 * DEG
+    assert np.max(tail(rec, "theta_x", 3.0)) < 0.05 * DEG
+    assert np.max(np.abs(rec["y_k"])) < 0.1
+    # It implements BalanceController's mode 2 (eq. 27 + heading LQR, eq. 10-11 estimate, Fig. 12
+    # integration and J^-1) from the documented interface alone: the runs agree up to rounding.
+    # Measured max |theta_x| difference: about 1e-15 rad.
+    d = max_abs_diff(rec, scenario_balance, STATES)
+    assert d["theta_x"] < 1e-9, d
+
+
+# --- 4. the plant balanced by a controller written here -------------------------------------
+
+K_LQR = np.array([-18.07, -5.20, -3.53, -2.39])  # eq. 27 gains, u = -K [theta, omega, pos, vel]
+K_HEADING = np.array([1.2910, 1.4318])
+ALPHA = math.pi / 4
+
+
+def j_inv():
+    """Wheel i at azimuth (i-1)*120 deg: rows [cos a cos b_i, cos a sin b_i, -sin a]."""
+    b = np.arange(3) * 2 * math.pi / 3
+    return np.column_stack([math.cos(ALPHA) * np.cos(b), math.cos(ALPHA) * np.sin(b), -math.sin(ALPHA) * np.ones(3)])
+
+
+def test_plant_alone_balanced_by_a_plain_python_lqr(work):
+    """BallbotPlant (CS, 1 ms steps) with an LQR on its state outputs sampled at 8 ms (zero-order
+    hold), u mapped to the wheel accelerations psi_ddot = J^-1 u: balances from 2 deg in both
+    planes and returns the heading from 10 deg."""
+    fmu = loop_fmus() / "BallbotPlant.fmu"
+    md = read_model_description(str(fmu))
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    unzip = extract(str(fmu), unzipdir=str(work / "plant_alone"))
+    s = FMU2Slave(guid=md.guid, unzipDirectory=unzip, modelIdentifier=md.coSimulation.modelIdentifier, instanceName="plant")
+    planes = [["theta_x", "omega_x", "y_k", "v_y"], ["theta_y", "omega_y", "x_k", "v_x"], ["theta_z", "omega_z"]]
+    out_vrs = [vr[n] for p in planes for n in p]
+    in_vrs = [vr[f"psi_ddot_{i}"] for i in (1, 2, 3)]
+    m = j_inv()
+    try:
+        s.instantiate()
+        s.setupExperiment(startTime=0.0)
+        s.enterInitializationMode()
+        s.setReal([vr["theta_x"], vr["theta_y"], vr["theta_z"]], [TILT0, -TILT0, 10 * DEG])
+        s.exitInitializationMode()
+        log = []
+        for n in range(int(STOP / H)):
+            t = n * H
+            y = np.array(s.getReal(out_vrs))
+            if n % 8 == 0:
+                u = np.array([-K_LQR @ y[0:4], -K_LQR @ y[4:8], -K_HEADING @ y[8:10]])
+                s.setReal(in_vrs, list(m @ u))
+            s.doStep(currentCommunicationPoint=t, communicationStepSize=H)
+            log.append([t, *y])
+        s.terminate()
+    finally:
+        s.freeInstance()
+        shutil.rmtree(unzip, ignore_errors=True)
+    log = np.array(log)
+    t, theta_x, y_k, theta_y, x_k, theta_z = log[:, 0], log[:, 1], log[:, 3], log[:, 5], log[:, 7], log[:, 9]
+    late = t >= 4.0
+    assert np.max(np.abs(theta_x)) < 2.5 * DEG and np.max(np.abs(theta_y)) < 2.5 * DEG
+    assert np.max(np.abs(theta_x[late])) < 0.05 * DEG
+    assert np.max(np.abs(theta_y[late])) < 0.05 * DEG
+    assert np.max(np.abs(theta_z[late])) < 0.5 * DEG
+    # Station keeping: the ball comes back toward the origin it started at.
+    assert abs(y_k[-1]) < 0.02 and abs(x_k[-1]) < 0.02
+    # The controller did something: the ball moved on the way.
+    assert np.max(np.abs(y_k)) > 0.005
