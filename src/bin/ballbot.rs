@@ -39,6 +39,9 @@ struct LoopArgs {
     /// stepping its Co-Simulation interface.
     #[arg(long)]
     plant_me: bool,
+    /// Run BalanceController and SpeedLoops as Model Exchange FMUs (samples as time events).
+    #[arg(long)]
+    controllers_me: bool,
     /// Base communication step [s].
     #[arg(long, default_value_t = 1e-3)]
     step: f64,
@@ -113,6 +116,7 @@ fn run_one(s: &Scenario, args: &LoopArgs) -> Result<Summary, String> {
     }
     let opts = RunOptions {
         plant_me: args.plant_me,
+        controllers_me: args.controllers_me,
         base_step: args.step,
         ..RunOptions::default()
     };

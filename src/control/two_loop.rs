@@ -22,8 +22,8 @@
 //! reference rate is the backward difference of the raw reference: a step gives one sample with a
 //! large rate, which the saturation clips to 6 deg, as in Fig. 26a.
 //!
-//! Default tau = 0.3 s, chosen on our model with the 0.5 m step of Fig. 28 (nonlinear plant, RK4 at
-//! 1 ms, controller at 8 ms):
+//! Default tau = 0.4 s, chosen with the 0.5 m step of Fig. 28. On the ideal loop (nonlinear plant,
+//! RK4 at 1 ms, this controller at 8 ms applied directly):
 //!
 //! | tau [s] | peak tilt reference [deg] | peak tilt [deg] | 5 % settling [s] |
 //! |---|---|---|---|
@@ -33,8 +33,10 @@
 //! | 0.6 | 2.50 | 3.33 | 4.44 |
 //! | 0.8 | 2.04 | 2.51 | 5.23 |
 //!
-//! 0.3 s is the shortest that keeps the body's tilt inside the 6 deg of the saturation, with the
-//! settling closest to the 3 s of Fig. 28; longer tau trades tilt for time.
+//! Through the whole FMU chain (estimator with eq. 10-11, integration, J^-1, speed loops) the tilt
+//! is a little larger: 6.18 deg at 0.3 s, 4.94 deg at 0.4 s, 4.06 deg at 0.5 s. 0.4 s is the
+//! shortest round value that keeps the body inside the 6 deg of the saturation there, with the
+//! settling (3.7 s to 5 %) nearest the 3 s of Fig. 28; longer tau trades tilt for time.
 
 use super::{finite, non_negative, positive, saturate, ControlError};
 use serde::{Deserialize, Serialize};
@@ -66,9 +68,9 @@ pub struct TwoLoop {
 }
 
 impl Default for TwoLoop {
-    /// The paper's gains, +-6 deg, 8 ms, the reference low-pass on with tau = 0.3 s.
+    /// The paper's gains, +-6 deg, 8 ms, the reference low-pass on with tau = 0.4 s.
     fn default() -> Self {
-        TwoLoop::new(PAPER_K_INNER, 0.159, 0.0628, 6f64.to_radians(), 0.3, 0.008)
+        TwoLoop::new(PAPER_K_INNER, 0.159, 0.0628, 6f64.to_radians(), 0.4, 0.008)
             .expect("paper gains are valid")
     }
 }

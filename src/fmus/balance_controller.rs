@@ -75,7 +75,7 @@ declare_variables! {
     TL_KD = Var::parameter("tl_Kd", 0.0628, "rad.s/m", "two-loop outer PD derivative gain"),
     TL_TILT_MAX = Var::parameter("tl_tilt_max", 0.10471975511965977, RAD, "saturation of the tilt reference (6 deg)").display("deg").min(0.0),
     TL_LOWPASS = Var::bool_parameter("tl_lowpass", true, "low-pass the position reference (Fig. 27)"),
-    TL_LOWPASS_T = Var::parameter("tl_lowpass_T", 0.3, "s", "time constant of the position-reference low-pass").min(0.0),
+    TL_LOWPASS_T = Var::parameter("tl_lowpass_T", 0.4, "s", "time constant of the position-reference low-pass").min(0.0),
     // Heading LQR (section V-D), every mode.
     HD_K_THETA = Var::parameter("hd_K_theta", 1.2910, "rad/s2/rad", "heading LQR gain on theta_z"),
     HD_K_OMEGA = Var::parameter("hd_K_omega", 1.4318, "rad/s", "heading LQR gain on omega_z"),

@@ -218,21 +218,27 @@ impl Instance {
     }
 }
 
-/// Event-mode handshake of an ME instance after initialization, until the discrete states settle.
-pub fn me_settle_events(i: &mut InstanceME) -> Result<(), String> {
+/// Event iteration of an ME instance that is in Event Mode (after initialization, or after
+/// [`me_enter_event_mode`]) until the discrete states settle; leaves it in Continuous-Time Mode and
+/// returns its next time event.
+pub fn me_settle_events(i: &mut InstanceME) -> Result<Option<f64>, String> {
     let mut flags = fmi::EventFlags::default();
-    loop {
+    let next = loop {
         flags.reset();
         check("fmi2NewDiscreteStates", i.new_discrete_states(&mut flags))?;
-        if !flags.discrete_states_need_update {
-            break;
+        if flags.terminate_simulation {
+            return Err("the FMU requested termination".into());
         }
-    }
-    check(
-        "fmi2EnterContinuousTimeMode",
-        i.enter_continuous_time_mode(),
-    )
-    .map(|_| ())
+        if !flags.discrete_states_need_update {
+            break flags.next_event_time;
+        }
+    };
+    check("fmi2EnterContinuousTimeMode", i.enter_continuous_time_mode())?;
+    Ok(next)
+}
+
+pub fn me_enter_event_mode(i: &mut InstanceME) -> Result<(), String> {
+    check("fmi2EnterEventMode", i.enter_event_mode()).map(|_| ())
 }
 
 pub fn me_set_time(i: &mut InstanceME, t: f64) -> Result<(), String> {

@@ -59,6 +59,9 @@ impl FmuSet {
 pub struct RunOptions {
     /// Integrate the plant as Model Exchange in the master instead of its own CS solver.
     pub plant_me: bool,
+    /// Run the controller and the speed loops as Model Exchange FMUs (their samples are then
+    /// time events the master handles) instead of Co-Simulation.
+    pub controllers_me: bool,
     pub base_step: f64,
     pub record_every: usize,
 }
@@ -67,6 +70,7 @@ impl Default for RunOptions {
     fn default() -> Self {
         RunOptions {
             plant_me: false,
+            controllers_me: false,
             base_step: 1e-3,
             record_every: 8,
         }
@@ -236,13 +240,12 @@ pub fn system_spec(s: &Scenario, fmus: &FmuSet, opts: &RunOptions) -> SystemSpec
     plant.start = map(&s.plant);
     let mut controller = ComponentSpec::new("controller", fmus.controller.clone());
     controller.start = map(&s.controller);
+    controller.model_exchange = opts.controllers_me;
+    let mut speed_loops = ComponentSpec::new("speed_loops", fmus.speed_loops.clone());
+    speed_loops.model_exchange = opts.controllers_me;
     SystemSpec {
         // Controllers first: they sample the plant's outputs at t, then the plant steps.
-        components: vec![
-            controller,
-            ComponentSpec::new("speed_loops", fmus.speed_loops.clone()),
-            plant,
-        ],
+        components: vec![controller, speed_loops, plant],
         connections: None,
         signals: s
             .signals

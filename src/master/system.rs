@@ -97,6 +97,8 @@ struct Component {
     outputs: Vec<(String, u32)>,
     out_values: Vec<f64>,
     states: Vec<f64>,
+    /// Model Exchange: the FMU's next time event.
+    next_event: Option<f64>,
 }
 
 /// A loaded, wired and initialized system, ready to run.
@@ -169,6 +171,7 @@ impl System {
                 outputs,
                 out_values: vec![0.0; n_out],
                 states: vec![0.0; n_states],
+                next_event: None,
             });
         }
         let mut sys = System { comps, spec };
@@ -282,10 +285,20 @@ impl System {
             c.inst
                 .exit_initialization()
                 .map_err(|e| format!("{}: {e}", c.name))?;
-            if let Some(me) = c.inst.me() {
-                fmu::me_settle_events(me).map_err(|e| format!("{}: {e}", c.name))?;
-                fmu::me_get_states(me, &mut c.states).map_err(|e| format!("{}: {e}", c.name))?;
+            Self::read_outputs(c)?;
+        }
+        // ME components are now in Event Mode. Their event iteration at t = 0 (a sampled FMU's
+        // first sample) runs once every component has its initial outputs, again in list order
+        // with fresh inputs: the same values a CS component sees in its first step.
+        for i in 0..self.comps.len() {
+            if self.comps[i].inst.me().is_none() {
+                continue;
             }
+            self.apply_inputs(i, 0.0)?;
+            let c = &mut self.comps[i];
+            let me = c.inst.me().expect("checked");
+            c.next_event = fmu::me_settle_events(me).map_err(|e| format!("{}: {e}", c.name))?;
+            fmu::me_get_states(me, &mut c.states).map_err(|e| format!("{}: {e}", c.name))?;
             Self::read_outputs(c)?;
         }
         Ok(())
@@ -335,10 +348,31 @@ impl System {
             .map_err(|e| format!("{} at t = {t}: {e}", c.name))
     }
 
-    /// Integrates an ME component from `t` over `h` with RK4 sub-steps (inputs held).
+    /// Handles an ME component's time event due at `t` (its inputs are those of `t`), then
+    /// integrates it from `t` over `h` with RK4 sub-steps (inputs held). Time events of the
+    /// sampled FMUs fall on communication points, where the master handles them.
     fn me_step(c: &mut Component, t: f64, h: f64, substeps: usize) -> Result<(), String> {
         let n = c.states.len();
         let me = c.inst.me().expect("ME component");
+        if c.next_event.is_some_and(|te| te <= t + 1e-9 * h) {
+            fmu::me_set_time(me, t)?;
+            fmu::me_enter_event_mode(me)?;
+            c.next_event = fmu::me_settle_events(me)?;
+            if n > 0 {
+                fmu::me_get_states(me, &mut c.states)?;
+            }
+            if let Some(te) = c.next_event.filter(|&te| te <= t + 1e-9 * h) {
+                return Err(format!("time event at {te} did not advance past t = {t}"));
+            }
+        }
+        if let Some(te) = c.next_event.filter(|&te| te < t + h - 1e-9 * h) {
+            return Err(format!("time event at {te} falls inside the communication step [{t}, {}]: use a base step that divides the sample period", t + h));
+        }
+        if n == 0 {
+            fmu::me_set_time(me, t + h)?;
+            fmu::me_completed_step(me)?;
+            return Ok(());
+        }
         let dt = h / substeps as f64;
         let mut x = c.states.clone();
         let (mut k1, mut k2, mut k3, mut k4, mut xs) = (
