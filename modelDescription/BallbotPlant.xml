@@ -1,0 +1,288 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="BallbotPlant" guid="{f533881d-75db-5fc8-b374-1885f1a8aa7d}" description="Planar ballbot on three omni-wheels (Abdelrahim et al., IEEE Access 2025, eq. 2-7) with Pham et al.'s Coulomb friction and torque input" version="0.1.0" generationTool="ballbot-fmu FMI 2.0 layer" variableNamingConvention="flat" numberOfEventIndicators="0">
+  <ModelExchange modelIdentifier="BallbotPlant" completedIntegratorStepNotNeeded="true" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
+  <CoSimulation modelIdentifier="BallbotPlant" canHandleVariableCommunicationStepSize="true" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
+  <UnitDefinitions>
+    <Unit name="1/(kg.m2)">
+      <BaseUnit kg="-1" m="-2"/>
+    </Unit>
+    <Unit name="J">
+      <BaseUnit kg="1" m="2" s="-2"/>
+    </Unit>
+    <Unit name="N">
+      <BaseUnit kg="1" m="1" s="-2"/>
+    </Unit>
+    <Unit name="N.m">
+      <BaseUnit kg="1" m="2" s="-2"/>
+    </Unit>
+    <Unit name="N.m.s/rad">
+      <BaseUnit kg="1" m="2" s="-1" rad="-1"/>
+    </Unit>
+    <Unit name="N.s/m">
+      <BaseUnit kg="1" s="-1"/>
+    </Unit>
+    <Unit name="kg">
+      <BaseUnit kg="1"/>
+    </Unit>
+    <Unit name="kg.m2">
+      <BaseUnit kg="1" m="2"/>
+    </Unit>
+    <Unit name="m">
+      <BaseUnit m="1"/>
+    </Unit>
+    <Unit name="m/s">
+      <BaseUnit m="1" s="-1"/>
+    </Unit>
+    <Unit name="m/s2">
+      <BaseUnit m="1" s="-2"/>
+    </Unit>
+    <Unit name="rad">
+      <BaseUnit rad="1"/>
+      <DisplayUnit name="deg" factor="57.29577951308232"/>
+    </Unit>
+    <Unit name="rad/s">
+      <BaseUnit s="-1" rad="1"/>
+    </Unit>
+    <Unit name="rad/s2">
+      <BaseUnit s="-2" rad="1"/>
+    </Unit>
+    <Unit name="s">
+      <BaseUnit s="1"/>
+    </Unit>
+  </UnitDefinitions>
+  <LogCategories>
+    <Category name="logEvents" description="Mode changes, time events and discrete-state updates"/>
+    <Category name="logStatusWarning" description="Messages of calls that return fmi2Warning"/>
+    <Category name="logStatusDiscard" description="Messages of calls that return fmi2Discard"/>
+    <Category name="logStatusError" description="Messages of calls that return fmi2Error"/>
+    <Category name="logStatusFatal" description="Messages of calls that return fmi2Fatal"/>
+    <Category name="logCalls" description="Every call of an FMI function with its arguments"/>
+    <Category name="logAll" description="All of the categories above"/>
+  </LogCategories>
+  <DefaultExperiment startTime="0" stopTime="10" tolerance="0.000001" stepSize="0.001"/>
+  <ModelVariables>
+    <ScalarVariable name="alpha" valueReference="0" description="omni-wheel zenith angle" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" min="0" max="1.5707963267948966" start="0.7853981633974483"/>
+    </ScalarVariable>
+    <ScalarVariable name="beta" valueReference="1" description="spacing of the motors, wheel 1 on the x axis" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" start="2.0943951023931953"/>
+    </ScalarVariable>
+    <ScalarVariable name="g" valueReference="2" description="gravity" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s2" min="0" start="9.82"/>
+    </ScalarVariable>
+    <ScalarVariable name="r_k" valueReference="3" description="ball radius" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="0" start="0.115"/>
+    </ScalarVariable>
+    <ScalarVariable name="r_w" valueReference="4" description="omni-wheel radius" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="0" start="0.05"/>
+    </ScalarVariable>
+    <ScalarVariable name="M_k" valueReference="5" description="ball mass" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg" min="0" start="0.426"/>
+    </ScalarVariable>
+    <ScalarVariable name="M_b" valueReference="6" description="body mass" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg" min="0" start="2.16"/>
+    </ScalarVariable>
+    <ScalarVariable name="J_k" valueReference="7" description="ball inertia" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg.m2" min="0" start="0.01"/>
+    </ScalarVariable>
+    <ScalarVariable name="J_b" valueReference="8" description="body inertia about x and y" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg.m2" min="0" start="0.07"/>
+    </ScalarVariable>
+    <ScalarVariable name="J_w" valueReference="9" description="(identified) virtual wheel inertia" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg.m2" min="0" start="0.43"/>
+    </ScalarVariable>
+    <ScalarVariable name="G_x" valueReference="10" description="acceleration-to-torque constant of the yz-plane, eq. 4" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg.m2" min="0" start="8.44"/>
+    </ScalarVariable>
+    <ScalarVariable name="G_y" valueReference="11" description="acceleration-to-torque constant of the xz-plane, eq. 4" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg.m2" min="0" start="8.44"/>
+    </ScalarVariable>
+    <ScalarVariable name="G_z" valueReference="12" description="acceleration-to-torque constant of the xy-plane" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg.m2" min="0" start="2.12"/>
+    </ScalarVariable>
+    <ScalarVariable name="Q_z" valueReference="13" description="xy-plane input factor of eq. 3 (Q_z*G_z = 2.122 as in the paper's state-space matrix)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/(kg.m2)" min="0" start="1.0009433962264151"/>
+    </ScalarVariable>
+    <ScalarVariable name="B_vk" valueReference="14" description="viscous friction ball-ground" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.s/m" min="0" start="6.85"/>
+    </ScalarVariable>
+    <ScalarVariable name="l" valueReference="15" description="centre of mass height above the ball centre" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="0" start="0.19"/>
+    </ScalarVariable>
+    <ScalarVariable name="b_r" valueReference="16" description="viscous friction ball-body (Pham)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m.s/rad" min="0" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="d_k" valueReference="17" description="Coulomb friction ball-ground (Pham)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N" min="0" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="d_r" valueReference="18" description="Coulomb friction ball-body (Pham)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.m" min="0" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="coulomb_speed" valueReference="19" description="velocity scale of the tanh regularization of sign() in the Coulomb terms (m/s or rad/s)" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0" start="0.001"/>
+    </ScalarVariable>
+    <ScalarVariable name="cs_max_step" valueReference="20" description="Co-Simulation: longest internal RK4 sub-step" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0" start="0.001"/>
+    </ScalarVariable>
+    <ScalarVariable name="psi_ddot_1" valueReference="21" description="omni-wheel 1 angular acceleration command" causality="input" variability="continuous">
+      <Real unit="rad/s2" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="psi_ddot_2" valueReference="22" description="omni-wheel 2 angular acceleration command" causality="input" variability="continuous">
+      <Real unit="rad/s2" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="psi_ddot_3" valueReference="23" description="omni-wheel 3 angular acceleration command" causality="input" variability="continuous">
+      <Real unit="rad/s2" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="tau_1" valueReference="24" description="motor 1 torque" causality="input" variability="continuous">
+      <Real unit="N.m" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="tau_2" valueReference="25" description="motor 2 torque" causality="input" variability="continuous">
+      <Real unit="N.m" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="tau_3" valueReference="26" description="motor 3 torque" causality="input" variability="continuous">
+      <Real unit="N.m" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="F_x" valueReference="27" description="horizontal push force on the body's centre of mass, x direction" causality="input" variability="continuous">
+      <Real unit="N" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="F_y" valueReference="28" description="horizontal push force on the body's centre of mass, y direction" causality="input" variability="continuous">
+      <Real unit="N" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="T_z" valueReference="29" description="yaw disturbance torque" causality="input" variability="continuous">
+      <Real unit="N.m" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="theta_x" valueReference="30" description="body tilt about the x axis (yz-plane)" causality="output" variability="continuous" initial="exact">
+      <Real unit="rad" displayUnit="deg" nominal="0.1" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="omega_x" valueReference="31" description="body rate about the x axis" causality="output" variability="continuous" initial="exact">
+      <Real unit="rad/s" nominal="1" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="y_k" valueReference="32" description="ball position along y" causality="output" variability="continuous" initial="exact">
+      <Real unit="m" nominal="1" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="v_y" valueReference="33" description="ball velocity along y" causality="output" variability="continuous" initial="exact">
+      <Real unit="m/s" nominal="1" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="theta_y" valueReference="34" description="body tilt about the y axis (xz-plane)" causality="output" variability="continuous" initial="exact">
+      <Real unit="rad" displayUnit="deg" nominal="0.1" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="omega_y" valueReference="35" description="body rate about the y axis" causality="output" variability="continuous" initial="exact">
+      <Real unit="rad/s" nominal="1" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="x_k" valueReference="36" description="ball position along x" causality="output" variability="continuous" initial="exact">
+      <Real unit="m" nominal="1" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="v_x" valueReference="37" description="ball velocity along x" causality="output" variability="continuous" initial="exact">
+      <Real unit="m/s" nominal="1" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="theta_z" valueReference="38" description="body heading (xy-plane)" causality="output" variability="continuous" initial="exact">
+      <Real unit="rad" displayUnit="deg" nominal="1" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="omega_z" valueReference="39" description="body yaw rate" causality="output" variability="continuous" initial="exact">
+      <Real unit="rad/s" nominal="1" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="psi_1" valueReference="40" description="omni-wheel 1 angle (encoder)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="psi_2" valueReference="41" description="omni-wheel 2 angle (encoder)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="psi_3" valueReference="42" description="omni-wheel 3 angle (encoder)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="psi_dot_1" valueReference="43" description="omni-wheel 1 speed" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="psi_dot_2" valueReference="44" description="omni-wheel 2 speed" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="psi_dot_3" valueReference="45" description="omni-wheel 3 speed" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="energy" valueReference="46" description="total mechanical energy (kinetic + potential), a diagnostic" causality="output" variability="continuous" initial="calculated">
+      <Real unit="J"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(theta_x)" valueReference="47" description="d theta_x / dt" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" derivative="31"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(omega_x)" valueReference="48" description="d omega_x / dt" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s2" derivative="32"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(y_k)" valueReference="49" description="d y_k / dt" causality="local" variability="continuous" initial="calculated">
+      <Real unit="m/s" derivative="33"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(v_y)" valueReference="50" description="d v_y / dt" causality="local" variability="continuous" initial="calculated">
+      <Real unit="m/s2" derivative="34"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(theta_y)" valueReference="51" description="d theta_y / dt" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" derivative="35"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(omega_y)" valueReference="52" description="d omega_y / dt" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s2" derivative="36"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(x_k)" valueReference="53" description="d x_k / dt" causality="local" variability="continuous" initial="calculated">
+      <Real unit="m/s" derivative="37"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(v_x)" valueReference="54" description="d v_x / dt" causality="local" variability="continuous" initial="calculated">
+      <Real unit="m/s2" derivative="38"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(theta_z)" valueReference="55" description="d theta_z / dt" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" derivative="39"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(omega_z)" valueReference="56" description="d omega_z / dt" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s2" derivative="40"/>
+    </ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="31"/>
+      <Unknown index="32"/>
+      <Unknown index="33"/>
+      <Unknown index="34"/>
+      <Unknown index="35"/>
+      <Unknown index="36"/>
+      <Unknown index="37"/>
+      <Unknown index="38"/>
+      <Unknown index="39"/>
+      <Unknown index="40"/>
+      <Unknown index="41" dependencies="31 33 35 37 39"/>
+      <Unknown index="42" dependencies="31 33 35 37 39"/>
+      <Unknown index="43" dependencies="31 33 35 37 39"/>
+      <Unknown index="44" dependencies="32 34 36 38 40"/>
+      <Unknown index="45" dependencies="32 34 36 38 40"/>
+      <Unknown index="46" dependencies="32 34 36 38 40"/>
+      <Unknown index="47" dependencies="31 32 34 35 36 38 40"/>
+    </Outputs>
+    <Derivatives>
+      <Unknown index="48"/>
+      <Unknown index="49"/>
+      <Unknown index="50"/>
+      <Unknown index="51"/>
+      <Unknown index="52"/>
+      <Unknown index="53"/>
+      <Unknown index="54"/>
+      <Unknown index="55"/>
+      <Unknown index="56"/>
+      <Unknown index="57"/>
+    </Derivatives>
+    <InitialUnknowns>
+      <Unknown index="41" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 31 33 35 37 39"/>
+      <Unknown index="42" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 31 33 35 37 39"/>
+      <Unknown index="43" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 31 33 35 37 39"/>
+      <Unknown index="44" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 32 34 36 38 40"/>
+      <Unknown index="45" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 32 34 36 38 40"/>
+      <Unknown index="46" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 32 34 36 38 40"/>
+      <Unknown index="47" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 31 32 34 35 36 38 40"/>
+      <Unknown index="48"/>
+      <Unknown index="49"/>
+      <Unknown index="50"/>
+      <Unknown index="51"/>
+      <Unknown index="52"/>
+      <Unknown index="53"/>
+      <Unknown index="54"/>
+      <Unknown index="55"/>
+      <Unknown index="56"/>
+      <Unknown index="57"/>
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>
