@@ -5,16 +5,20 @@
 //! Choices, and why:
 //! - **Segments with fitted initial states.** A vertical plane is open-loop unstable (a pole at
 //!   +3.6 rad/s), so one simulation of a whole record from the measured inputs diverges from the data
-//!   for any parameter error or noise. Each record is therefore cut into segments (1 s by default),
+//!   for any parameter error or noise. Each record is therefore cut into segments (2 s by default),
 //!   and every segment starts from its own initial state, eliminated inside the residual: for given
 //!   parameters, up to three Gauss-Newton steps (sensitivities by finite differences) fit the
 //!   segment's initial state to its data, starting from the filtered measurements. This is variable projection
-//!   (Golub-Pereyra): the outer problem sees only the physical parameters. The segment length matters:
-//!   within 1 s the unstable mode grows 37-fold, and the inner fit converges; within 2 s (1300-fold)
-//!   a small initial-state error drives the simulated body to large angles, the inner fit stops short
-//!   of its optimum, and parameters that make the model less unstable then fit "better" than the true
-//!   ones (seen in synthetic tests: a biased local minimum). Segments are independent output-error
-//!   problems of eq. 17.
+//!   (Golub-Pereyra): the outer problem sees only the physical parameters. The inner fit must
+//!   really converge: within 2 s the unstable mode grows 1300-fold, so a small initial-state error
+//!   drives the simulated body to large angles. With only two Gauss-Newton steps on fixed
+//!   sensitivities the inner fit stopped short of its optimum, and parameters that make the model
+//!   less unstable then fitted "better" than the true ones (a biased local minimum in synthetic
+//!   tests); re-linearizing fixed that. Longer segments carry more information about the slow ball
+//!   dynamics (with 2 s instead of 1 s the standard errors of J_w and G drop from about 1.2 % to
+//!   0.6 %), but with 3 s or 4 s segments the fit from a start 30 % off ended in biased local
+//!   minima again (parameters 20-150 % off). Segments are independent output-error problems of
+//!   eq. 17.
 //! - **Same filter on both sides.** The paper smooths the measurements with a zero-phase moving
 //!   average of five; the simulated outputs go through the same filter over the same samples, so the
 //!   filter's 2 % gain loss at 2 Hz and its edges cannot bias the fit.
@@ -74,7 +78,7 @@ pub struct FitOptions {
 impl Default for FitOptions {
     fn default() -> Self {
         FitOptions {
-            segment_seconds: 1.0,
+            segment_seconds: 2.0,
             substeps: 2,
             filter_window: 5,
             patience: 60,
@@ -84,6 +88,9 @@ impl Default for FitOptions {
         }
     }
 }
+
+/// One signal per output channel.
+pub type Channels = [Vec<f64>; CHANNELS];
 
 /// One segment of a record: its sample range and its filtered measurements.
 #[derive(Clone, Debug)]
@@ -158,7 +165,7 @@ impl Evaluator {
             for (c, y) in d.y.iter().enumerate() {
                 let mean = y.iter().sum::<f64>() / n as f64;
                 let sd = (y.iter().map(|v| (v - mean) * (v - mean)).sum::<f64>() / n as f64).sqrt();
-                if !(sd > 0.0) {
+                if sd.is_nan() || sd <= 0.0 {
                     return Err(format!(
                         "{}-plane data: channel {} is constant; the experiment did not excite it",
                         d.plane.name(),
@@ -265,10 +272,7 @@ impl Evaluator {
 
     /// Simulated (filtered) outputs with fitted segment initial states, per data set and channel,
     /// for plots and fit measures.
-    pub fn simulated(
-        &self,
-        p: &Params,
-    ) -> Vec<(Plane, [Vec<f64>; CHANNELS], [Vec<f64>; CHANNELS])> {
+    pub fn simulated(&self, p: &Params) -> Vec<(Plane, Channels, Channels)> {
         let plant = Plant::new(p);
         let mut res = Vec::new();
         for (i, set) in self.sets.iter().enumerate() {
@@ -392,7 +396,7 @@ impl Evaluator {
             }
             self.segment_error(set, seg, plant, &xn, work, &mut trial);
             let c: f64 = trial.iter().map(|v| v * v).sum();
-            if !(c < cost) {
+            if c.is_nan() || c >= cost {
                 break;
             }
             x = xn;

@@ -16,7 +16,7 @@
 //! over (J_k, J_b, J_w, G, B_vk, l). Both vertical planes share it (with G_x and G_y). The data
 //! determine only the five ratios a/G, m/G, c/G, d/G and B_vk/G of each plane (the entries of A and B
 //! and the nonlinear terms), so one parameter must be fixed from outside, e.g. l from CAD. The heading
-//! plane depends on Q_z G_z only: ln G_z + ln Q_z is its null direction.
+//! plane depends on Q_z G_z only: ln G_z - ln Q_z is its null direction.
 
 use crate::ident::estimator::Evaluator;
 use crate::ident::plane::{Param, Plane};
@@ -27,13 +27,13 @@ use nalgebra::{DMatrix, DVector};
 #[derive(Clone, Debug)]
 pub struct Identifiability {
     pub params: Vec<Param>,
-    /// Singular values of S / sigma, largest first; 1 / s_k is the standard error of the
-    /// combination directions[k] . ln p (a relative error).
+    /// Singular values of S / sigma, largest first; with noise scaling, 1 / s_k is the standard
+    /// error of the combination directions[k] . ln p (a relative error).
     pub singular_values: Vec<f64>,
     /// Right singular vectors (unit, in ln p), matching `singular_values`.
     pub directions: Vec<DVector<f64>>,
-    /// Noise level sigma used for the scaling.
-    pub sigma: f64,
+    /// Noise level sigma used for the scaling; `None` for unscaled sensitivities.
+    pub sigma: Option<f64>,
 }
 
 impl Identifiability {
@@ -46,12 +46,17 @@ impl Identifiability {
             .collect()
     }
 
-    /// Directions with s_k / s_max below `tol`: combinations the data do not determine.
+    /// Combinations the data do not determine: directions with s_k / s_max below `tol` and, when
+    /// the singular values are noise-scaled, those with a relative standard error 1 / s_k above 1
+    /// (undetermined to within a factor e; finite differences leave an exact invariance at some
+    /// 1e-6 of s_max rather than at rounding level when the segments are long).
     pub fn null_directions(&self, tol: f64) -> Vec<DVector<f64>> {
+        let scaled = self.sigma.is_some();
         self.relative_singular_values()
             .iter()
+            .zip(&self.singular_values)
             .zip(&self.directions)
-            .filter(|(r, _)| **r < tol)
+            .filter(|((r, s), _)| **r < tol || (scaled && **s < 1.0))
             .map(|(_, v)| v.clone())
             .collect()
     }
@@ -88,8 +93,13 @@ impl Identifiability {
 }
 
 /// SVD of the sensitivity matrix of `ev`'s residuals to ln p over `params` at `p`, divided by the
-/// residual noise level `sigma` (so singular values are information in relative units).
-pub fn analyze(ev: &Evaluator, p: &Params, params: &[Param], sigma: f64) -> Identifiability {
+/// residual noise level `sigma` if given (then singular values are information in relative units).
+pub fn analyze(
+    ev: &Evaluator,
+    p: &Params,
+    params: &[Param],
+    sigma: Option<f64>,
+) -> Identifiability {
     let s = ev.log_jacobian(p, params);
     let svd = s.svd(false, true);
     let mut pairs: Vec<(f64, DVector<f64>)> = match &svd.v_t {
@@ -99,10 +109,11 @@ pub fn analyze(ev: &Evaluator, p: &Params, params: &[Param], sigma: f64) -> Iden
         None => Vec::new(),
     };
     pairs.sort_by(|a, b| b.0.total_cmp(&a.0));
-    let sigma = if sigma > 0.0 { sigma } else { 1.0 };
+    let sigma = sigma.filter(|s| *s > 0.0);
+    let div = sigma.unwrap_or(1.0);
     Identifiability {
         params: params.to_vec(),
-        singular_values: pairs.iter().map(|(s, _)| s / sigma).collect(),
+        singular_values: pairs.iter().map(|(s, _)| s / div).collect(),
         directions: pairs.into_iter().map(|(_, v)| v).collect(),
         sigma,
     }
@@ -300,7 +311,7 @@ mod tests {
             params: params.to_vec(),
             singular_values: vec![1.0],
             directions: vec![v.clone()],
-            sigma: 1.0,
+            sigma: None,
         };
         assert_eq!(id.describe(&v), "0.71 ln g_z - 0.71 ln q_z");
     }

@@ -11,7 +11,10 @@
 //! - [`estimator`]: the output-error fit (eq. 17) with Levenberg-Marquardt.
 //! - [`identifiability`]: sensitivity SVD, the scaling invariance, identifiable combinations.
 //! - [`procedure`]: analysis, fixing, fitting in order.
+//! - [`validation`], [`plot`]: BFR/RMSE on separate data, Fig. 20/21-style CSV and SVG.
+//! - [`report`]: the tables and the parameter file; [`cli`]: `ballbot identify`.
 
+pub mod cli;
 pub mod estimator;
 pub mod experiment;
 pub mod filter;
@@ -19,4 +22,10 @@ pub mod identifiability;
 pub mod metrics;
 pub mod multisine;
 pub mod plane;
+pub mod plot;
 pub mod procedure;
+pub mod report;
+pub mod validation;
+
+pub use cli::{run, IdentifyArgs};
+pub use report::Report;

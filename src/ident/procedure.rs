@@ -2,20 +2,26 @@
 //! data cannot determine, fit, and fix-and-refit any parameter whose standard error comes out too
 //! large.
 //!
-//! 1. The SVD of the scaled sensitivities over every candidate parameter at the initial guess finds
-//!    the structural null directions (the vertical planes' scaling, the heading's Q_z G_z; see
-//!    `identifiability`). The parameters in `fixed` (default l and Q_z: the centre-of-mass height
-//!    from CAD, the heading factor of eq. 3) are held at their initial values, which removes both; the
-//!    procedure refuses a free set that still contains a null direction.
+//! 1. The data leave structural null directions (the vertical planes' common scaling, the heading's
+//!    Q_z G_z; see `identifiability`). The parameters in `fixed` (default l and Q_z: the
+//!    centre-of-mass height from CAD, the heading factor of eq. 3) are held at their initial values,
+//!    which removes both.
+//!    A free set that still contains one of these directions is refused, naming the direction so
+//!    the user can choose what to fix.
 //! 2. Output-error LM fit of the free parameters (`estimator`).
-//! 3. A free parameter whose relative standard error exceeds `max_rel_se` (default 10 %) is not
-//!    practically identifiable from these data (the ball inertia J_k is the usual one: it adds 0.4 %
-//!    to the M11 entry of eq. 2); it is fixed at its initial value and the fit repeated, once.
+//! 3. While some free parameter has a relative standard error above `max_rel_se` (default 10 %), the
+//!    worst one is not practically identifiable from these data: it is fixed at its initial value
+//!    and the fit repeated. (The ball inertia J_k is the likeliest: it adds only 0.4 % to the M11
+//!    entry of eq. 2; with the encoder angle in the fit it is still determined to about 1.5 %.)
+//! 4. The SVD over all candidate parameters at the estimate is reported, with its null directions.
 
 use crate::ident::estimator::{fit, Bound, Evaluator, FitOptions, FitResult};
-use crate::ident::identifiability::{analyze, Identifiability};
-use crate::ident::plane::{Param, PlaneData};
+use crate::ident::identifiability::{
+    analyze, heading_direction, vertical_scaling_direction, Identifiability,
+};
+use crate::ident::plane::{Param, Plane, PlaneData};
 use crate::model::Params;
+use nalgebra::DVector;
 
 /// Settings of the procedure.
 #[derive(Clone, Debug, PartialEq)]
@@ -83,11 +89,11 @@ pub struct Identification {
     pub status: Vec<(Param, Status)>,
     /// Bounds of the free parameters of the final fit, in `fit.free` order.
     pub bounds: Vec<Bound>,
-    /// Sensitivity SVD over all candidates at the initial guess.
+    /// Sensitivity SVD over all candidates at the initial guess (unscaled: sigma = 1).
     pub analysis_initial: Identifiability,
-    /// The same at the estimate.
+    /// The same at the estimate, scaled by the residual noise level.
     pub analysis_final: Identifiability,
-    /// Null directions found at the initial guess, described.
+    /// Null directions at the estimate, described.
     pub null_directions: Vec<String>,
     pub evaluator: Evaluator,
 }
@@ -116,15 +122,12 @@ pub fn identify(data: &[PlaneData], cfg: &IdentifyConfig) -> Result<Identificati
         ));
     }
     let ev = Evaluator::new(data, &cfg.fit)?;
+    let raw = ev.unfiltered();
     let candidates: Vec<Param> = Param::ALL
         .into_iter()
         .filter(|&q| ev.depends_on(q))
         .collect();
-    let r0 = ev.residuals(&cfg.initial);
-    let sigma0 = (r0.iter().map(|v| v * v).sum::<f64>() / r0.len() as f64).sqrt();
-    let analysis_initial = analyze(&ev, &cfg.initial, &candidates, sigma0);
-    let nulls = analysis_initial.null_directions(cfg.null_tolerance);
-    let null_directions: Vec<String> = nulls.iter().map(|v| analysis_initial.describe(v)).collect();
+    let analysis_initial = analyze(&raw, &cfg.initial, &candidates, None);
 
     let mut free: Vec<Param> = candidates
         .iter()
@@ -134,26 +137,6 @@ pub fn identify(data: &[PlaneData], cfg: &IdentifyConfig) -> Result<Identificati
     if free.is_empty() {
         return Err("identification: every parameter the data depend on is fixed".into());
     }
-    // The free set must not contain a null direction: check the sub-SVD.
-    let sub = analyze(&ev, &cfg.initial, &free, sigma0);
-    let sub_nulls = sub.null_directions(cfg.null_tolerance);
-    if let Some(v) = sub_nulls.first() {
-        return Err(format!(
-            "identification: with {} fixed the data still leave {} undetermined; fix one of its \
-             parameters (--fix)",
-            if cfg.fixed.is_empty() {
-                "nothing".to_string()
-            } else {
-                cfg.fixed
-                    .iter()
-                    .map(|q| q.name())
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            },
-            sub.describe(v)
-        ));
-    }
-
     let bounds_for = |free: &[Param]| -> Vec<Bound> {
         free.iter()
             .map(|q| {
@@ -165,27 +148,30 @@ pub fn identify(data: &[PlaneData], cfg: &IdentifyConfig) -> Result<Identificati
             })
             .collect()
     };
+    check_free_set(&ev, &cfg.initial, &free, cfg)?;
     let mut bounds = bounds_for(&free);
     let mut result = fit(&ev, &cfg.initial, &free, &bounds, &cfg.fit)?;
+
+    // Fix the worst-determined parameter and refit, until every free one is good enough.
     let mut unidentifiable = Vec::new();
-    for (i, &q) in result.free.iter().enumerate() {
-        let rel = result.std_errors[i] / result.estimates[i].abs();
-        if !(rel <= cfg.max_rel_se) {
-            unidentifiable.push(q);
-        }
-    }
-    if !unidentifiable.is_empty() && unidentifiable.len() < free.len() {
-        free.retain(|q| !unidentifiable.contains(q));
+    while free.len() > 1 {
+        let worst = result
+            .free
+            .iter()
+            .enumerate()
+            .map(|(i, &q)| (q, result.std_errors[i] / result.estimates[i].abs()))
+            .filter(|(_, rel)| rel.is_nan() || *rel > cfg.max_rel_se)
+            .max_by(|a, b| a.1.total_cmp(&b.1));
+        let Some((q, _)) = worst else { break };
+        unidentifiable.push(q);
+        free.retain(|p| *p != q);
         bounds = bounds_for(&free);
-        // Restart from the first estimate with the unidentifiable ones back at the initial guess.
         let mut start = result.params;
-        for &q in &unidentifiable {
-            q.set(&mut start, q.get(&cfg.initial));
-        }
-        for (q, b) in free.iter().zip(&bounds) {
-            let v = q.get(&start);
+        q.set(&mut start, q.get(&cfg.initial));
+        for (p, b) in free.iter().zip(&bounds) {
+            let v = p.get(&start);
             if !(v > b.lo && v < b.hi) {
-                q.set(&mut start, q.get(&cfg.initial));
+                p.set(&mut start, p.get(&cfg.initial));
             }
         }
         result = fit(&ev, &start, &free, &bounds, &cfg.fit)?;
@@ -196,7 +182,7 @@ pub fn identify(data: &[PlaneData], cfg: &IdentifyConfig) -> Result<Identificati
         .map(|&q| {
             let s = if cfg.fixed.contains(&q) {
                 Status::Fixed
-            } else if unidentifiable.contains(&q) && !result.free.contains(&q) {
+            } else if unidentifiable.contains(&q) {
                 Status::Unidentifiable
             } else {
                 let i = result.free.iter().position(|p| *p == q).unwrap_or(0);
@@ -211,11 +197,16 @@ pub fn identify(data: &[PlaneData], cfg: &IdentifyConfig) -> Result<Identificati
         })
         .collect();
     let analysis_final = analyze(
-        &ev.unfiltered(),
+        &raw,
         &result.params,
         &candidates,
-        result.sigma2.sqrt(),
+        Some(result.sigma2.sqrt()),
     );
+    let null_directions = analysis_final
+        .null_directions(cfg.null_tolerance)
+        .iter()
+        .map(|v| analysis_final.describe(v))
+        .collect();
     Ok(Identification {
         initial: cfg.initial,
         fit: result,
@@ -226,4 +217,68 @@ pub fn identify(data: &[PlaneData], cfg: &IdentifyConfig) -> Result<Identificati
         null_directions,
         evaluator: ev,
     })
+}
+
+/// A structural null direction left in the free set cannot be cured by fixing parameters one by
+/// one (every parameter in it has an infinite error): the user must choose the anchor. The
+/// invariances are known analytically (`identifiability`), so this needs no numerics: a direction
+/// is removed as soon as one parameter with a non-zero component in it is fixed.
+fn check_free_set(
+    ev: &Evaluator,
+    p: &Params,
+    free: &[Param],
+    cfg: &IdentifyConfig,
+) -> Result<(), String> {
+    let planes = ev.planes();
+    let mut family: Vec<Param> = Vec::new();
+    if planes.iter().any(|pl| *pl != Plane::Heading) {
+        family.extend([Param::Jk, Param::Jb, Param::Jw, Param::Bvk, Param::L]);
+        family.extend(
+            planes
+                .iter()
+                .filter(|pl| **pl != Plane::Heading)
+                .map(|pl| pl.gain()),
+        );
+    }
+    let mut directions = Vec::new();
+    if !family.is_empty() {
+        let v = vertical_scaling_direction(p, &family);
+        let removed = family
+            .iter()
+            .zip(v.iter())
+            .any(|(q, c)| c.abs() > 1e-9 && !free.contains(q));
+        if !removed {
+            directions.push(describe_direction(&family, &v));
+        }
+    }
+    if planes.contains(&Plane::Heading) && free.contains(&Param::Gz) && free.contains(&Param::Qz) {
+        let h = [Param::Gz, Param::Qz];
+        directions.push(describe_direction(&h, &heading_direction(&h)));
+    }
+    match directions.first() {
+        None => Ok(()),
+        Some(d) => Err(format!(
+            "identification: with {} fixed the data leave {d} undetermined; fix one of its \
+             parameters (--fix)",
+            if cfg.fixed.is_empty() {
+                "nothing".to_string()
+            } else {
+                cfg.fixed
+                    .iter()
+                    .map(|q| q.name())
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            },
+        )),
+    }
+}
+
+fn describe_direction(params: &[Param], v: &DVector<f64>) -> String {
+    Identifiability {
+        params: params.to_vec(),
+        singular_values: vec![0.0],
+        directions: vec![v.clone()],
+        sigma: None,
+    }
+    .describe(v)
 }

@@ -1,0 +1,269 @@
+//! `ballbot identify`: arguments and the whole run (data, fit, validation, report, files), so the
+//! binary only mounts [`IdentifyArgs`] and calls [`run`].
+
+use crate::ident::estimator::{FitOptions, Weighting};
+use crate::ident::experiment::{synthetic_data, RustClosedLoop, SensorNoise};
+use crate::ident::plane::{Param, Plane, PlaneData};
+use crate::ident::plot::write_validation;
+use crate::ident::procedure::{identify, IdentifyConfig};
+use crate::ident::report::Report;
+use crate::ident::validation::{free_run_validation, segment_validation, PlaneValidation};
+use crate::master::record::Recording;
+use crate::model::Params;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// Identify J_k, J_b, J_w, G_x, G_y, G_z, B_vk (and l) from multisine experiments (section IV).
+#[derive(clap::Args, Clone, Debug, PartialEq)]
+pub struct IdentifyArgs {
+    /// Simulate the experiments (PD-balanced closed loop with multisine excitation) instead of
+    /// reading CSV records.
+    #[arg(long)]
+    pub synthetic: bool,
+    /// Identification record of the yz-plane experiment (CSV with psi_ddot_1..3, theta_x, omega_x,
+    /// psi_1..3).
+    #[arg(long, value_name = "CSV")]
+    pub yz: Option<PathBuf>,
+    /// Identification record of the xz-plane experiment.
+    #[arg(long, value_name = "CSV")]
+    pub xz: Option<PathBuf>,
+    /// Identification record of the heading (xy-plane) experiment.
+    #[arg(long, value_name = "CSV")]
+    pub xy: Option<PathBuf>,
+    /// Validation record of the yz-plane.
+    #[arg(long, value_name = "CSV")]
+    pub validate_yz: Option<PathBuf>,
+    /// Validation record of the xz-plane.
+    #[arg(long, value_name = "CSV")]
+    pub validate_xz: Option<PathBuf>,
+    /// Validation record of the heading.
+    #[arg(long, value_name = "CSV")]
+    pub validate_xy: Option<PathBuf>,
+    /// Seed of the synthetic excitation phases and sensor noise.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Synthetic IMU angle noise, standard deviation [deg] (0 = none).
+    #[arg(long, default_value_t = 0.05)]
+    pub imu_noise_deg: f64,
+    /// Synthetic gyro noise, standard deviation [deg/s].
+    #[arg(long, default_value_t = 0.1)]
+    pub gyro_noise_deg: f64,
+    /// Synthetic encoder resolution [counts/rev] (0 = exact angles).
+    #[arg(long, default_value_t = 2048)]
+    pub encoder_counts: u32,
+    /// Synthetic record length in excitation periods (2 s each).
+    #[arg(long, default_value_t = 30)]
+    pub periods: usize,
+    /// Parameters of the synthetic plant (TOML or JSON); default Tables 3 and 4.
+    #[arg(long, value_name = "FILE")]
+    pub truth: Option<PathBuf>,
+    /// Initial guess (TOML or JSON). Default: Tables 3 and 4 for CSV input; for --synthetic the
+    /// truth with every free parameter moved by --offset (alternating signs).
+    #[arg(long, value_name = "FILE")]
+    pub initial: Option<PathBuf>,
+    /// Relative error of the synthetic initial guess.
+    #[arg(long, default_value_t = 0.3)]
+    pub offset: f64,
+    /// Parameters held at their initial values (the anchors that remove the null directions).
+    #[arg(long, value_delimiter = ',', default_value = "l,q_z")]
+    pub fix: Vec<String>,
+    /// Segment length of the output-error fit [s].
+    #[arg(long, default_value_t = 2.0)]
+    pub segment: f64,
+    /// Zero-phase moving-average window (1 = no filter).
+    #[arg(long, default_value_t = 5)]
+    pub filter: usize,
+    /// Weight the outputs by their standard deviation instead of their noise level.
+    #[arg(long)]
+    pub signal_weights: bool,
+    /// PD gains Kp,Kd,N of the experiments (for the free-run validation).
+    #[arg(long, value_delimiter = ',', default_value = "23,4,300")]
+    pub pd: Vec<f64>,
+    /// Write the identified parameters here (TOML; JSON if the name ends in .json).
+    #[arg(long, short, value_name = "FILE")]
+    pub output: Option<PathBuf>,
+    /// Write validation CSVs and SVG plots (and synthetic experiment records) here.
+    #[arg(long, value_name = "DIR")]
+    pub out_dir: Option<PathBuf>,
+    /// No progress spinner.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+impl Default for IdentifyArgs {
+    fn default() -> Self {
+        IdentifyArgs {
+            synthetic: false,
+            yz: None,
+            xz: None,
+            xy: None,
+            validate_yz: None,
+            validate_xz: None,
+            validate_xy: None,
+            seed: 1,
+            imu_noise_deg: 0.05,
+            gyro_noise_deg: 0.1,
+            encoder_counts: 2048,
+            periods: 30,
+            truth: None,
+            initial: None,
+            offset: 0.3,
+            fix: vec!["l".into(), "q_z".into()],
+            segment: 2.0,
+            filter: 5,
+            signal_weights: false,
+            pd: vec![23.0, 4.0, 300.0],
+            output: None,
+            out_dir: None,
+            quiet: false,
+        }
+    }
+}
+
+/// The truth moved by `offset` in alternating directions on every parameter not in `fixed`.
+pub fn perturbed(truth: &Params, fixed: &[Param], offset: f64) -> Params {
+    let mut p = *truth;
+    let mut sign = 1.0;
+    for q in Param::ALL {
+        if !fixed.contains(&q) {
+            q.set(&mut p, q.get(truth) * (1.0 + sign * offset));
+            sign = -sign;
+        }
+    }
+    p
+}
+
+fn load(path: &Path) -> Result<Recording, String> {
+    Recording::read_csv(path)
+}
+
+/// Runs `ballbot identify` and returns the report (also writing the files asked for).
+pub fn run(args: &IdentifyArgs) -> Result<Report, String> {
+    let fixed: Vec<Param> = args
+        .fix
+        .iter()
+        .filter(|s| !s.trim().is_empty())
+        .map(|s| Param::parse(s))
+        .collect::<Result<_, _>>()
+        .map_err(|e| format!("--fix: {e}"))?;
+    let [kp, kd, n] = <[f64; 3]>::try_from(args.pd.as_slice())
+        .map_err(|_| format!("--pd: need three values Kp,Kd,N, got {:?}", args.pd))?;
+    if !(args.offset.is_finite() && args.offset > -1.0 && args.offset < 1.0) {
+        return Err(format!("--offset {} must be in (-1, 1)", args.offset));
+    }
+    let load_params = |p: &Path| Params::load(p).map_err(|e| e.to_string());
+    let csv_given = [&args.yz, &args.xz, &args.xy].iter().any(|p| p.is_some());
+    if args.synthetic == csv_given {
+        return Err(
+            "give either --synthetic or experiment records (--yz, --xz, --xy), not both or neither"
+                .into(),
+        );
+    }
+    let truth = match (&args.truth, args.synthetic) {
+        (Some(p), true) => Some(load_params(p)?),
+        (None, true) => Some(Params::default()),
+        (Some(_), false) => return Err("--truth only applies to --synthetic runs".into()),
+        (None, false) => None,
+    };
+    let initial = match (&args.initial, &truth) {
+        (Some(p), _) => load_params(p)?,
+        (None, Some(t)) => perturbed(t, &fixed, args.offset),
+        (None, None) => Params::default(),
+    };
+
+    let mut ident: Vec<(Plane, Recording)> = Vec::new();
+    let mut valid: Vec<(Plane, Recording)> = Vec::new();
+    if let Some(t) = &truth {
+        let noise = SensorNoise {
+            angle_std: args.imu_noise_deg.to_radians(),
+            rate_std: args.gyro_noise_deg.to_radians(),
+            encoder_counts: (args.encoder_counts > 0).then_some(args.encoder_counts),
+            seed: 0,
+        };
+        let d = synthetic_data(&RustClosedLoop, t, args.seed, args.periods, Some(noise))?;
+        if let Some(dir) = &args.out_dir {
+            std::fs::create_dir_all(dir)
+                .map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+            for (set, name) in [
+                (&d.identification, "identification"),
+                (&d.validation, "validation"),
+            ] {
+                for (plane, rec) in set {
+                    rec.write_csv(&dir.join(format!("experiment_{}_{name}.csv", plane.name())))?;
+                }
+            }
+        }
+        ident = d.identification;
+        valid = d.validation;
+    } else {
+        for (plane, path, vpath) in [
+            (Plane::Yz, &args.yz, &args.validate_yz),
+            (Plane::Xz, &args.xz, &args.validate_xz),
+            (Plane::Heading, &args.xy, &args.validate_xy),
+        ] {
+            if let Some(p) = path {
+                ident.push((plane, load(p)?));
+            }
+            if let Some(p) = vpath {
+                valid.push((plane, load(p)?));
+            }
+        }
+    }
+    let to_data = |set: &[(Plane, Recording)]| -> Result<Vec<PlaneData>, String> {
+        set.iter()
+            .map(|(pl, r)| PlaneData::from_recording(r, *pl, &initial))
+            .collect()
+    };
+    let ident_data = to_data(&ident)?;
+    let valid_data = to_data(&valid)?;
+    let fit_opts = FitOptions {
+        segment_seconds: args.segment,
+        filter_window: args.filter,
+        weighting: if args.signal_weights {
+            Weighting::Signal
+        } else {
+            Weighting::Noise
+        },
+        progress: !args.quiet,
+        ..FitOptions::default()
+    };
+    let cfg = IdentifyConfig {
+        initial,
+        fixed,
+        fit: fit_opts.clone(),
+        ..IdentifyConfig::default()
+    };
+    let t0 = Instant::now();
+    let id = identify(&ident_data, &cfg)?;
+    let seconds = t0.elapsed().as_secs_f64();
+    let p = id.fit.params;
+    let ident_fits = segment_validation(&ident_data, &p, &fit_opts)?;
+    let mut validations: Vec<PlaneValidation> = Vec::new();
+    if !valid_data.is_empty() {
+        validations.extend(segment_validation(&valid_data, &p, &fit_opts)?);
+        for (plane, rec) in &valid {
+            validations.push(free_run_validation(
+                rec,
+                *plane,
+                &p,
+                [kp, kd, n],
+                args.filter,
+            )?);
+        }
+    }
+    let report = Report::new(&id, truth.as_ref(), ident_fits, validations, seconds);
+    if let Some(path) = &args.output {
+        report.write_params(path)?;
+    }
+    if let Some(dir) = &args.out_dir {
+        for v in &report.validation {
+            let stem = format!(
+                "validation_{}_{}",
+                v.plane.name(),
+                v.kind.label().replace(' ', "_")
+            );
+            write_validation(dir, &stem, v)?;
+        }
+    }
+    Ok(report)
+}
