@@ -16,13 +16,20 @@ use ballbot_fmu::master::system::{ComponentSpec, System, SystemSpec};
 const DEG: f64 = std::f64::consts::PI / 180.0;
 
 fn fmu(name: &str) -> PathBuf {
-    let f = common::registry().iter().find(|f| f.info.name == name).expect("in the registry");
+    let f = common::registry()
+        .iter()
+        .find(|f| f.info.name == name)
+        .expect("in the registry");
     common::fmu_path(f).unwrap_or_else(|e| panic!("building {name}: {e}"))
 }
 
 fn fmus() -> &'static FmuSet {
     static SET: OnceLock<FmuSet> = OnceLock::new();
-    SET.get_or_init(|| FmuSet { plant: fmu("BallbotPlant"), speed_loops: fmu("SpeedLoops"), controller: fmu("BalanceController") })
+    SET.get_or_init(|| FmuSet {
+        plant: fmu("BallbotPlant"),
+        speed_loops: fmu("SpeedLoops"),
+        controller: fmu("BalanceController"),
+    })
 }
 
 fn run_with(name: &str, opts: &RunOptions) -> (Recording, Summary) {
@@ -37,20 +44,36 @@ fn run(name: &str) -> (Recording, Summary) {
 /// Largest |value| of `col` for t >= t0.
 fn max_after(rec: &Recording, col: &str, t0: f64) -> f64 {
     let t = rec.time();
-    rec.column(col).unwrap().iter().zip(&t).filter(|(_, &t)| t >= t0).fold(0.0, |m, (v, _)| m.max(v.abs()))
+    rec.column(col)
+        .unwrap()
+        .iter()
+        .zip(&t)
+        .filter(|(_, &t)| t >= t0)
+        .fold(0.0, |m, (v, _)| m.max(v.abs()))
 }
 
 fn value_at(rec: &Recording, col: &str, t0: f64) -> f64 {
     let t = rec.time();
-    let k = t.iter().position(|&t| t >= t0 - 1e-9).expect("time in range");
+    let k = t
+        .iter()
+        .position(|&t| t >= t0 - 1e-9)
+        .expect("time in range");
     rec.column(col).unwrap()[k]
 }
 
 #[test]
 fn balance_from_two_degrees_fig23() {
     let (rec, s) = run("balance");
-    assert!(max_after(&rec, "theta_x", 3.0) < 0.05 * DEG, "tilt after 3 s: {} deg", max_after(&rec, "theta_x", 3.0) / DEG);
-    assert!(max_after(&rec, "y_k", 3.0) < 0.01, "ball after 3 s: {} m", max_after(&rec, "y_k", 3.0));
+    assert!(
+        max_after(&rec, "theta_x", 3.0) < 0.05 * DEG,
+        "tilt after 3 s: {} deg",
+        max_after(&rec, "theta_x", 3.0) / DEG
+    );
+    assert!(
+        max_after(&rec, "y_k", 3.0) < 0.01,
+        "ball after 3 s: {} m",
+        max_after(&rec, "y_k", 3.0)
+    );
     assert!(s.settling_time_s.is_some_and(|t| t < 3.0), "{s:?}");
 }
 
@@ -58,7 +81,10 @@ fn balance_from_two_degrees_fig23() {
 fn plain_lqr_transfer_reaches_the_target_in_this_model_fig24() {
     // The paper reports 0.15 m short; in eq. 5 the position is a pure integrator (docs/MODEL.md).
     let (rec, s) = run("lqr_transfer");
-    assert!(value_at(&rec, "y_k", 0.3) < 0.0, "non-minimum phase: the ball first moves back");
+    assert!(
+        value_at(&rec, "y_k", 0.3) < 0.0,
+        "non-minimum phase: the ball first moves back"
+    );
     assert!(s.final_position_error_m < 0.005, "{s:?}");
 }
 
@@ -74,7 +100,12 @@ fn two_loop_with_low_pass_fig28() {
     }
     assert!(s.peak_tilt_deg < 6.0, "{s:?}");
     let (_, step) = run("two_loop");
-    assert!(step.peak_tilt_deg > s.peak_tilt_deg + 0.5, "the low-pass reduces the tilt: {} vs {}", step.peak_tilt_deg, s.peak_tilt_deg);
+    assert!(
+        step.peak_tilt_deg > s.peak_tilt_deg + 0.5,
+        "the low-pass reduces the tilt: {} vs {}",
+        step.peak_tilt_deg,
+        s.peak_tilt_deg
+    );
 }
 
 #[test]
@@ -82,7 +113,10 @@ fn heading_regulation_and_tracking_figs29_30() {
     let (rec, _) = run("heading");
     assert!(max_after(&rec, "theta_z", 5.0) < 0.5 * DEG);
     let (rec, s) = run("heading_tracking");
-    assert!((value_at(&rec, "theta_z", 9.9) - 25.0 * DEG).abs() < 0.05 * DEG, "{s:?}");
+    assert!(
+        (value_at(&rec, "theta_z", 9.9) - 25.0 * DEG).abs() < 0.05 * DEG,
+        "{s:?}"
+    );
 }
 
 #[test]
@@ -97,17 +131,28 @@ fn push_and_parameter_variations_stay_balanced() {
 #[test]
 fn pham_double_loop_scenarios() {
     let (rec, s) = run("pham_impulse");
-    assert!(max_after(&rec, "theta_x", 15.0) > 0.5 * DEG, "the kick tilts the body: {s:?}");
+    assert!(
+        max_after(&rec, "theta_x", 15.0) > 0.5 * DEG,
+        "the kick tilts the body: {s:?}"
+    );
     assert!(max_after(&rec, "theta_x", 23.0) < 0.1 * DEG, "{s:?}");
     let (rec, s) = run("pham_transfer");
     assert!((value_at(&rec, "x_k", 44.0) + 0.13).abs() < 0.01, "{s:?}");
     assert!((value_at(&rec, "y_k", 44.0) - 0.37).abs() < 0.01, "{s:?}");
-    assert!(s.peak_tilt_deg < 1.0, "a ramped reference needs little tilt: {s:?}");
+    assert!(
+        s.peak_tilt_deg < 1.0,
+        "a ramped reference needs little tilt: {s:?}"
+    );
 }
 
 /// Largest difference of a column between two runs, from row `skip` on.
 fn max_diff_from(a: &Recording, b: &Recording, col: &str, skip: usize) -> f64 {
-    a.column(col).unwrap().iter().zip(b.column(col).unwrap()).skip(skip).fold(0.0, |m, (x, y)| m.max((x - y).abs()))
+    a.column(col)
+        .unwrap()
+        .iter()
+        .zip(b.column(col).unwrap())
+        .skip(skip)
+        .fold(0.0, |m, (x, y)| m.max((x - y).abs()))
 }
 
 fn max_diff(a: &Recording, b: &Recording, col: &str) -> f64 {
@@ -119,13 +164,26 @@ fn model_exchange_runs_agree_with_co_simulation() {
     let (cs, _) = run("balance");
     // Plant as ME in the master's RK4 at the base step: the same method as the CS plant's 1 ms RK4
     // sub-steps, so only rounding differs.
-    let (me, _) = run_with("balance", &RunOptions { plant_me: true, ..RunOptions::default() });
+    let (me, _) = run_with(
+        "balance",
+        &RunOptions {
+            plant_me: true,
+            ..RunOptions::default()
+        },
+    );
     for col in ["theta_x", "omega_x", "y_k", "v_y", "psi_1", "psi_dot_1"] {
         let d = max_diff(&cs, &me, col);
         assert!(d < 1e-9, "{col}: CS and ME plant differ by {d}");
     }
     // Controllers as ME: their samples become time events the master handles at communication points.
-    let (all_me, _) = run_with("balance", &RunOptions { plant_me: true, controllers_me: true, ..RunOptions::default() });
+    let (all_me, _) = run_with(
+        "balance",
+        &RunOptions {
+            plant_me: true,
+            controllers_me: true,
+            ..RunOptions::default()
+        },
+    );
     // Row 0 (t = 0) differs by design: an ME controller takes its first sample in the event
     // iteration that ends initialization, a CS controller in its first fmi2DoStep.
     for col in ["theta_x", "y_k", "psi_dot_ref_1", "psi_ddot_1"] {
@@ -152,17 +210,27 @@ fn wiring_errors_name_the_culprit() {
     };
     let mut sig = BTreeMap::new();
     sig.insert("no_such_input".to_string(), Signal::Constant(1.0));
-    let e = System::new(base(sig)).err().expect("unknown signal rejected");
+    let e = System::new(base(sig))
+        .err()
+        .expect("unknown signal rejected");
     assert!(e.contains("no_such_input"), "{e}");
 
     let mut spec = base(BTreeMap::new());
     spec.components[0] = spec.components[0].clone().with("sample_period", 0.0085);
-    let e = System::new(spec).err().expect("sample period off the base grid rejected");
-    assert!(e.contains("sample_period") && e.contains("controller"), "{e}");
+    let e = System::new(spec)
+        .err()
+        .expect("sample period off the base grid rejected");
+    assert!(
+        e.contains("sample_period") && e.contains("controller"),
+        "{e}"
+    );
 
     let mut spec = base(BTreeMap::new());
-    spec.components.push(ComponentSpec::new("plant2", fmus().plant.clone()));
-    let e = System::new(spec).err().expect("two sources for one input rejected");
+    spec.components
+        .push(ComponentSpec::new("plant2", fmus().plant.clone()));
+    let e = System::new(spec)
+        .err()
+        .expect("two sources for one input rejected");
     assert!(e.contains("ambiguous"), "{e}");
 
     let mut spec = base(BTreeMap::new());
@@ -179,5 +247,54 @@ fn recording_round_trips_through_csv() {
     rec.write_csv(&path).unwrap();
     let back = Recording::read_csv(&path).unwrap();
     assert_eq!(back.columns, rec.columns);
-    assert_eq!(back.rows, rec.rows, "CSV keeps every digit (shortest round-trip formatting)");
+    assert_eq!(
+        back.rows, rec.rows,
+        "CSV keeps every digit (shortest round-trip formatting)"
+    );
+}
+
+#[test]
+fn speed_loops_fmu_settles_a_step_in_about_20_ms_fig6() {
+    let mut signals = BTreeMap::new();
+    signals.insert(
+        "psi_dot_ref_1".to_string(),
+        Signal::Step {
+            at: 0.01,
+            before: 0.0,
+            after: 10.0,
+        },
+    );
+    let spec = SystemSpec {
+        components: vec![ComponentSpec::new(
+            "speed_loops",
+            fmus().speed_loops.clone(),
+        )],
+        connections: None,
+        signals,
+        base_step: 1e-3,
+        stop_time: 0.06,
+        record_every: 1,
+        me_substeps: 1,
+        ordering: Default::default(),
+    };
+    let rec = System::new(spec).unwrap().run().unwrap();
+    let t = rec.time();
+    let cmd = rec.column("psi_dot_cmd_1").unwrap();
+    // Last time the commanded speed is outside the 2 % band around 10 rad/s.
+    let settle = t
+        .iter()
+        .zip(&cmd)
+        .filter(|(_, c)| (*c - 10.0).abs() > 0.2)
+        .map(|(t, _)| *t)
+        .fold(0.0, f64::max)
+        - 0.01;
+    assert!(
+        (0.015..=0.025).contains(&settle),
+        "2 % settling after {settle} s"
+    );
+    let acc = rec.column("psi_ddot_1").unwrap();
+    assert!(
+        acc.iter().all(|a| a.abs() <= 2000.0 + 1e-9),
+        "acceleration limit"
+    );
 }

@@ -93,8 +93,16 @@ enum Command {
 
 /// Where fmu-build puts the FMUs.
 fn default_fmu_dir() -> PathBuf {
-    let var = |k: &str| std::env::var_os(k).filter(|v| !v.is_empty()).map(PathBuf::from);
-    var("FMU_DIR").unwrap_or_else(|| var("CARGO_TARGET_DIR").unwrap_or_else(|| PathBuf::from("target")).join("fmu"))
+    let var = |k: &str| {
+        std::env::var_os(k)
+            .filter(|v| !v.is_empty())
+            .map(PathBuf::from)
+    };
+    var("FMU_DIR").unwrap_or_else(|| {
+        var("CARGO_TARGET_DIR")
+            .unwrap_or_else(|| PathBuf::from("target"))
+            .join("fmu")
+    })
 }
 
 fn fmu_set(args: &LoopArgs) -> FmuSet {

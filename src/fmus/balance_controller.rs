@@ -52,7 +52,7 @@ declare_variables! {
     SAMPLE_PERIOD = Var::parameter("sample_period", 0.008, "s", "sample period (125 Hz)").min(0.0),
     MODE = Var::int_parameter("mode", 2, "1 = PD balancing (eq. 12-15), 2 = LQR (eq. 27), 3 = two-loop LQR + outer PD (Fig. 25/27), 4 = double-loop LQR + PI (Pham)").min(1.0).max(4.0),
     // The controller's model of the robot's geometry (for J, eq. 8, and eq. 10-11).
-    ALPHA = Var::parameter("alpha", 0.7853981633974483, RAD, "omni-wheel zenith angle (controller's model)").display("deg"),
+    ALPHA = Var::parameter("alpha", std::f64::consts::FRAC_PI_4, RAD, "omni-wheel zenith angle (controller's model)").display("deg"),
     BETA = Var::parameter("beta", 2.0943951023931953, RAD, "motor spacing, wheel 1 on the x axis (controller's model)").display("deg"),
     R_K = Var::parameter("r_k", 0.115, "m", "ball radius (controller's model)").min(0.0),
     R_W = Var::parameter("r_w", 0.050, "m", "omni-wheel radius (controller's model)").min(0.0),
@@ -208,7 +208,7 @@ impl Law {
         }
         let p = geometry(v);
         p.validate().map_err(err)?;
-        if !(v[U_MAX] > 0.0) {
+        if v[U_MAX].is_nan() || v[U_MAX] <= 0.0 {
             return Err(format!("parameter u_max = {}: must be positive", v[U_MAX]));
         }
         let pd = PdController::new(v[PD_KP], v[PD_KD], v[PD_N], ts).map_err(err)?;
@@ -369,9 +369,7 @@ impl FmuModel for BalanceController {
             clock: SampleClock::new(t, law.ts),
             law,
         };
-        for vr in PSI_DOT_REF_1..=THETA_Y_REF {
-            v[vr] = 0.0;
-        }
+        v[PSI_DOT_REF_1..=THETA_Y_REF].fill(0.0);
         Ok(())
     }
 

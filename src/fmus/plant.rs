@@ -22,7 +22,7 @@ const RATE: &str = "rad/s";
 declare_variables! {
     pub static VARIABLES;
     // Parameters (Tables 3 and 4, Pham's friction terms), names fixed by the interface contract.
-    ALPHA = Var::parameter("alpha", 0.7853981633974483, RAD, "omni-wheel zenith angle").display("deg").min(0.0).max(1.5707963267948966),
+    ALPHA = Var::parameter("alpha", std::f64::consts::FRAC_PI_4, RAD, "omni-wheel zenith angle").display("deg").min(0.0).max(std::f64::consts::FRAC_PI_2),
     BETA = Var::parameter("beta", 2.0943951023931953, RAD, "spacing of the motors, wheel 1 on the x axis").display("deg"),
     G = Var::parameter("g", 9.82, "m/s2", "gravity").min(0.0),
     R_K = Var::parameter("r_k", 0.115, "m", "ball radius").min(0.0),

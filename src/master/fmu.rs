@@ -233,7 +233,10 @@ pub fn me_settle_events(i: &mut InstanceME) -> Result<Option<f64>, String> {
             break flags.next_event_time;
         }
     };
-    check("fmi2EnterContinuousTimeMode", i.enter_continuous_time_mode())?;
+    check(
+        "fmi2EnterContinuousTimeMode",
+        i.enter_continuous_time_mode(),
+    )?;
     Ok(next)
 }
 

@@ -84,7 +84,11 @@ pub fn plot_scenario(rec: &Recording, title: &str, path: &Path) -> Result<(), St
             (lo, hi) = (-1.0, 1.0);
         }
         // A flat curve gets a unit-sized window instead of a window of rounding noise.
-        let pad = if hi - lo < 1e-6 { 1.0 } else { (hi - lo) * 0.08 };
+        let pad = if hi - lo < 1e-6 {
+            1.0
+        } else {
+            (hi - lo) * 0.08
+        };
         let mut chart = ChartBuilder::on(area)
             .caption(panel.title, ("sans-serif", 16))
             .margin(8)

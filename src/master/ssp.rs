@@ -32,11 +32,12 @@ fn type_elem(kind: Kind) -> &'static str {
     }
 }
 
+/// An input no FMU drives: (component, input, type).
+type OpenInput = (String, String, Kind);
+
 /// The connections that name wiring gives for these components (input <- the one output of that
 /// name in another component), plus the inputs left open.
-fn name_wiring(
-    fmus: &[(String, LoadedFmu)],
-) -> Result<(Vec<Connection>, Vec<(String, String, Kind)>), String> {
+fn name_wiring(fmus: &[(String, LoadedFmu)]) -> Result<(Vec<Connection>, Vec<OpenInput>), String> {
     let mut conns = Vec::new();
     let mut open = Vec::new();
     for (ci, (cname, f)) in fmus.iter().enumerate() {
@@ -79,7 +80,7 @@ pub fn write_ssp(spec: &SystemSpec, system_inputs: &[&str], path: &Path) -> Resu
         "<ssd:SystemStructureDescription xmlns:ssc=\"{SSC_NS}\" xmlns:ssd=\"{SSD_NS}\" xmlns:ssv=\"{SSV_NS}\" version=\"1.0\" name=\"BallbotLoop\">\n"
     ));
     x.push_str("  <ssd:System name=\"BallbotLoop\">\n");
-    let sys_in: Vec<&(String, String, Kind)> = open
+    let sys_in: Vec<&OpenInput> = open
         .iter()
         .filter(|(_, n, _)| system_inputs.contains(&n.as_str()))
         .collect();
