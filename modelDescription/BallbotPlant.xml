@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="BallbotPlant" guid="{f533881d-75db-5fc8-b374-1885f1a8aa7d}" description="Planar ballbot on three omni-wheels (Abdelrahim et al., IEEE Access 2025, eq. 2-7) with Pham et al.'s Coulomb friction and torque input" version="0.1.0" generationTool="ballbot-fmu FMI 2.0 layer" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="BallbotPlant" guid="{5047b7b2-9142-56b9-aef2-f6912ae90069}" description="Planar ballbot on three omni-wheels (Abdelrahim et al., IEEE Access 2025, eq. 2-7) with Pham et al.'s Coulomb friction and torque input" version="0.1.0" generationTool="ballbot-fmu FMI 2.0 layer" variableNamingConvention="flat" numberOfEventIndicators="0">
   <ModelExchange modelIdentifier="BallbotPlant" completedIntegratorStepNotNeeded="true" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <CoSimulation modelIdentifier="BallbotPlant" canHandleVariableCommunicationStepSize="true" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
@@ -118,8 +118,8 @@
     <ScalarVariable name="d_r" valueReference="18" description="Coulomb friction ball-body (Pham)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N.m" min="0" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="coulomb_speed" valueReference="19" description="velocity scale of the tanh regularization of sign() in the Coulomb terms (m/s or rad/s)" causality="parameter" variability="fixed" initial="exact">
-      <Real min="0" start="0.001"/>
+    <ScalarVariable name="coulomb_speed" valueReference="19" description="velocity scale of the tanh regularization of sign() in the Coulomb terms (the same number in rad/s for the ball-body term), docs/MODEL.md" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" min="0" start="0.01"/>
     </ScalarVariable>
     <ScalarVariable name="cs_max_step" valueReference="20" description="Co-Simulation: longest internal RK4 sub-step" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0" start="0.001"/>

@@ -73,7 +73,7 @@ declare_variables! {
     TL_K_VEL = Var::parameter("tl_K_vel", 0.0, "rad/m", "two-loop inner LQR gain on the velocity"),
     TL_KP = Var::parameter("tl_Kp", 0.159, "rad/m", "two-loop outer PD proportional gain"),
     TL_KD = Var::parameter("tl_Kd", 0.0628, "rad.s/m", "two-loop outer PD derivative gain"),
-    TL_TILT_MAX = Var::parameter("tl_tilt_max", 0.10471975511965977, RAD, "saturation of the tilt reference (6 deg)").display("deg").min(0.0),
+    TL_TILT_MAX = Var::parameter("tl_tilt_max", std::f64::consts::PI / 30.0, RAD, "saturation of the tilt reference (6 deg)").display("deg").min(0.0),
     TL_LOWPASS = Var::bool_parameter("tl_lowpass", true, "low-pass the position reference (Fig. 27)"),
     TL_LOWPASS_T = Var::parameter("tl_lowpass_T", 0.4, "s", "time constant of the position-reference low-pass").min(0.0),
     // Heading LQR (section V-D), every mode.

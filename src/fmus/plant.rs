@@ -41,7 +41,7 @@ declare_variables! {
     B_R = Var::parameter("b_r", 0.0, "N.m.s/rad", "viscous friction ball-body (Pham)").min(0.0),
     D_K = Var::parameter("d_k", 0.0, "N", "Coulomb friction ball-ground (Pham)").min(0.0),
     D_R = Var::parameter("d_r", 0.0, "N.m", "Coulomb friction ball-body (Pham)").min(0.0),
-    COULOMB_SPEED = Var::parameter("coulomb_speed", 1e-3, "", "velocity scale of the tanh regularization of sign() in the Coulomb terms (m/s or rad/s)").min(0.0),
+    COULOMB_SPEED = Var::parameter("coulomb_speed", 0.01, "m/s", "velocity scale of the tanh regularization of sign() in the Coulomb terms (the same number in rad/s for the ball-body term), docs/MODEL.md").min(0.0),
     CS_MAX_STEP = Var::parameter("cs_max_step", 1e-3, "s", "Co-Simulation: longest internal RK4 sub-step").min(0.0),
     // Inputs.
     PSI_DDOT_1 = Var::input("psi_ddot_1", "rad/s2", "omni-wheel 1 angular acceleration command"),

@@ -58,7 +58,8 @@ impl Default for Params {
     fn default() -> Self {
         Params {
             alpha: std::f64::consts::FRAC_PI_4,
-            beta: 2.0 * std::f64::consts::FRAC_PI_3,
+            // 120 deg, correctly rounded (2 * FRAC_PI_3 is one ulp above), as in the interface.
+            beta: 2.0943951023931953,
             g: 9.82,
             r_k: 0.115,
             r_w: 0.050,
