@@ -11,13 +11,16 @@
 //! The record is a [`Recording`] with the plant FMU's variable names: row k holds the time t_k, the
 //! omni-wheel accelerations `psi_ddot_1..3` applied over [t_k, t_k+1) (the measured input), the
 //! excitation `excitation_x/y/z` (virtual, for reference), and the measurements taken at t_k:
-//! `theta_*`, `omega_*` (IMU, with optional seeded Gaussian noise) and `psi_1..3`, `psi_dot_1..3`
-//! (encoders, optionally quantized; the speed is then the backward difference of the counts).
+//! `theta_*`, `omega_*` (IMU) and `psi_1..3`, `psi_dot_1..3` (encoders), through the controller's
+//! sensor model `control::sensors::SensorModel` (seeded Gaussian IMU noise, angles truncated to
+//! whole encoder counts, speeds to one count per sample). The controller sees the same measurements.
 //!
 //! [`ExperimentSource`] is the seam where the FMU co-simulation master can replace this simulation.
 
+use crate::control::estimator::Measurements;
 use crate::control::heading::HeadingController;
 use crate::control::pd::PdController;
+use crate::control::sensors::{SensorConfig, SensorModel};
 use crate::ident::multisine::{Multisine, Phases};
 use crate::ident::plane::Plane;
 use crate::master::record::Recording;
@@ -26,9 +29,6 @@ use crate::model::kinematics::{wheel_angles, wheel_jacobian_inv, wheel_speeds};
 use crate::model::state::idx;
 use crate::model::{Inputs, Params, State};
 use nalgebra::Vector3;
-use rand_chacha::rand_core::SeedableRng;
-use rand_chacha::ChaCha8Rng;
-use rand_distr::{Distribution, Normal};
 
 /// Sensor imperfections of a simulated experiment.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -193,50 +193,39 @@ pub fn closed_loop_experiment(truth: &Params, cfg: &ExperimentConfig) -> Result<
     let heading = HeadingController::default();
     let plant = Plant::new(truth);
     let j_inv = wheel_jacobian_inv(truth.alpha, truth.beta);
-    let mut rng = ChaCha8Rng::seed_from_u64(cfg.noise.seed);
-    // Normal::new fails only for a negative or non-finite deviation, which check() refused.
-    let angle = Normal::new(0.0, cfg.noise.angle_std).map_err(|e| e.to_string())?;
-    let rate = Normal::new(0.0, cfg.noise.rate_std).map_err(|e| e.to_string())?;
-    let quantum = cfg
-        .noise
-        .encoder_counts
-        .map(|c| std::f64::consts::TAU / c as f64);
-    let quantize = |v: f64| match quantum {
-        Some(q) => (v / q).floor() * q,
-        None => v,
-    };
+    let mut sensors = SensorModel::new(
+        SensorConfig {
+            theta_noise_std: cfg.noise.angle_std,
+            omega_noise_std: cfg.noise.rate_std,
+            seed: cfg.noise.seed,
+            counts_per_rev: cfg.noise.encoder_counts.map_or(0.0, f64::from),
+            complementary_n: 0.0,
+            speed_average: false,
+        },
+        ts,
+    )
+    .map_err(|e| e.to_string())?;
 
     let samples = cfg.excitation.period * cfg.periods;
     let mut rec = Recording::new(record_columns());
     let x_start = State::zeros();
     let mut x = State::zeros();
-    let mut psi_prev = Vector3::zeros();
     let h = ts / cfg.substeps as f64;
     for k in 0..samples {
         let t = k as f64 * ts;
         // Measurements at t_k.
-        let th = Vector3::new(
-            x[idx::THETA_X] + angle.sample(&mut rng),
-            x[idx::THETA_Y] + angle.sample(&mut rng),
-            x[idx::THETA_Z] + angle.sample(&mut rng),
-        );
-        let om = Vector3::new(
-            x[idx::OMEGA_X] + rate.sample(&mut rng),
-            x[idx::OMEGA_Y] + rate.sample(&mut rng),
-            x[idx::OMEGA_Z] + rate.sample(&mut rng),
-        );
-        let psi_true = wheel_angles(truth, &x, &x_start);
-        let psi = psi_true.map(quantize);
-        let psi_dot = if quantum.is_some() {
-            if k == 0 {
-                Vector3::zeros()
-            } else {
-                (psi - psi_prev) / ts
-            }
-        } else {
-            wheel_speeds(truth, &x)
+        let arr = |v: Vector3<f64>| [v[0], v[1], v[2]];
+        let truth_m = Measurements {
+            theta: [x[idx::THETA_X], x[idx::THETA_Y], x[idx::THETA_Z]],
+            omega: [x[idx::OMEGA_X], x[idx::OMEGA_Y], x[idx::OMEGA_Z]],
+            psi: arr(wheel_angles(truth, &x, &x_start)),
+            psi_dot: arr(wheel_speeds(truth, &x)),
         };
-        psi_prev = psi;
+        let m = sensors.apply(&truth_m);
+        let th = Vector3::from(m.theta);
+        let om = Vector3::from(m.omega);
+        let psi = Vector3::from(m.psi);
+        let psi_dot = Vector3::from(m.psi_dot);
         // Controller output plus excitation = virtual wheel accelerations.
         let d = cfg.excitation.value(k);
         let mut exc = Vector3::zeros();

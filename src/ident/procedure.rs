@@ -8,7 +8,11 @@
 //!    which removes both.
 //!    A free set that still contains one of these directions is refused, naming the direction so
 //!    the user can choose what to fix.
-//! 2. Output-error LM fit of the free parameters (`estimator`).
+//! 2. Output-error LM fit of the free parameters (`estimator`), by continuation: first with 1 s
+//!    segments, then from that estimate with the final 2 s. Far from the optimum the inner fit of
+//!    2 s segments can fail and lead LM into a biased local minimum (seen for one noise sequence from a
+//!    start 30 % off: parameters 70 % off, sigma^2 = 155); 1 s segments converge robustly but give
+//!    standard errors twice as large; the continuation gets both.
 //! 3. While some free parameter has a relative standard error above `max_rel_se` (default 10 %), the
 //!    worst one is not practically identifiable from these data: it is fixed at its initial value
 //!    and the fit repeated. (The ball inertia J_k is the likeliest: it adds only 0.4 % to the M11
@@ -39,6 +43,9 @@ pub struct IdentifyConfig {
     pub identified_rel_se: f64,
     /// Relative singular value below which a direction counts as structurally undetermined.
     pub null_tolerance: f64,
+    /// Segment lengths [s] of warm-up fits run before the final one, each starting from the last
+    /// estimate (only those shorter than `fit.segment_seconds` are used).
+    pub warm_up_segments: Vec<f64>,
     pub fit: FitOptions,
 }
 
@@ -51,6 +58,7 @@ impl Default for IdentifyConfig {
             max_rel_se: 0.10,
             identified_rel_se: 0.01,
             null_tolerance: 1e-6,
+            warm_up_segments: vec![1.0],
             fit: FitOptions::default(),
         }
     }
@@ -150,7 +158,21 @@ pub fn identify(data: &[PlaneData], cfg: &IdentifyConfig) -> Result<Identificati
     };
     check_free_set(&ev, &cfg.initial, &free, cfg)?;
     let mut bounds = bounds_for(&free);
-    let mut result = fit(&ev, &cfg.initial, &free, &bounds, &cfg.fit)?;
+    // Continuation: short segments first (robust far from the optimum), then the final length.
+    let mut start = cfg.initial;
+    for &seg in cfg
+        .warm_up_segments
+        .iter()
+        .filter(|s| **s < cfg.fit.segment_seconds)
+    {
+        let opts = FitOptions {
+            segment_seconds: seg,
+            ..cfg.fit.clone()
+        };
+        let ev_short = Evaluator::new(data, &opts)?;
+        start = fit(&ev_short, &start, &free, &bounds, &opts)?.params;
+    }
+    let mut result = fit(&ev, &start, &free, &bounds, &cfg.fit)?;
 
     // Fix the worst-determined parameter and refit, until every free one is good enough.
     let mut unidentifiable = Vec::new();
