@@ -76,6 +76,9 @@ enum Command {
         #[command(flatten)]
         args: LoopArgs,
     },
+    /// Identify the plant parameters from multisine experiments (section IV): synthetic data, or
+    /// experiment CSVs; prints the estimates table and writes a parameter file.
+    Identify(ballbot_fmu::ident::IdentifyArgs),
     /// Simulate an SSP file in our master (components in file order, Gauss-Seidel or Jacobi).
     Ssp {
         /// The .ssp file.
@@ -221,6 +224,7 @@ fn main() -> ExitCode {
             jacobi,
             args,
         } => run_ssp(&file, stop, jacobi, &args),
+        Command::Identify(args) => ballbot_fmu::ident::run(&args).map(|report| println!("{report}")),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
