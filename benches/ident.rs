@@ -1,0 +1,55 @@
+//! Wall time of a full identification (issue 5): both vertical planes and the heading plane from
+//! 60 s synthetic records each, start 30 % off, realistic sensor noise; the 1 s warm-up fit, the
+//! final 2 s fit, the covariance and the sensitivity SVDs. The experiments are simulated once,
+//! outside the timing. Also one residual evaluation of the three data sets, the unit everything
+//! else is built from.
+//! Run: `cargo bench --bench ident`. Results: BENCHMARKS.md, section "Identification".
+
+use ballbot_fmu::ident::cli::perturbed;
+use ballbot_fmu::ident::estimator::Evaluator;
+use ballbot_fmu::ident::experiment::{synthetic_data, RustClosedLoop, SensorNoise};
+use ballbot_fmu::ident::plane::{Param, PlaneData};
+use ballbot_fmu::ident::procedure::{identify, IdentifyConfig};
+use ballbot_fmu::model::Params;
+use criterion::{criterion_group, criterion_main, Criterion};
+use std::hint::black_box;
+use std::time::Duration;
+
+fn data() -> Vec<PlaneData> {
+    let truth = Params::default();
+    let d = synthetic_data(
+        &RustClosedLoop,
+        &truth,
+        1,
+        30,
+        Some(SensorNoise::realistic(0)),
+    )
+    .expect("synthetic experiments");
+    d.identification
+        .iter()
+        .map(|(plane, rec)| PlaneData::from_recording(rec, *plane, &truth).expect("plane data"))
+        .collect()
+}
+
+fn bench_identification(c: &mut Criterion) {
+    let sets = data();
+    let truth = Params::default();
+    let cfg = IdentifyConfig {
+        initial: perturbed(&truth, &[Param::L, Param::Qz], 0.3),
+        ..IdentifyConfig::default()
+    };
+    let ev = Evaluator::new(&sets, &cfg.fit).expect("evaluator");
+    c.bench_function("ident/residuals, three planes, 60 s each", |b| {
+        b.iter(|| ev.residuals(black_box(&truth)))
+    });
+    let mut g = c.benchmark_group("ident");
+    g.sample_size(10);
+    g.measurement_time(Duration::from_secs(60));
+    g.bench_function("full identification, yz + xz + xy, 60 s each", |b| {
+        b.iter(|| identify(black_box(&sets), &cfg).expect("identification"))
+    });
+    g.finish();
+}
+
+criterion_group!(benches, bench_identification);
+criterion_main!(benches);
