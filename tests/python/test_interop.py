@@ -16,6 +16,8 @@ import math
 import shutil
 import subprocess
 import sys
+import xml.etree.ElementTree as ET
+import zipfile
 
 import numpy as np
 import pytest
@@ -38,6 +40,22 @@ def work(tmp_path_factory):
     return tmp_path_factory.mktemp("interop")
 
 
+def open_input_connectors(ssp):
+    """Input connectors of components that no connection drives. FMPy's simulate_ssp needs a
+    connection for every declared input: on an open one it raises UnboundLocalError, or (after
+    another input) silently feeds it from the previous input's source."""
+    with zipfile.ZipFile(ssp) as z:
+        root = ET.fromstring(z.read("SystemStructure.ssd"))
+    ns = {"ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription"}
+    driven = {(c.get("endElement"), c.get("endConnector")) for c in root.iterfind(".//ssd:Connection", ns)}
+    return [
+        f"{comp.get('name')}.{k.get('name')}"
+        for comp in root.iterfind(".//ssd:Component", ns)
+        for k in comp.iterfind("ssd:Connectors/ssd:Connector", ns)
+        if k.get("kind") == "input" and (comp.get("name"), k.get("name")) not in driven
+    ]
+
+
 @pytest.fixture(scope="module")
 def ssp_file(work):
     path = work / "balance.ssp"
@@ -45,10 +63,17 @@ def ssp_file(work):
     return path
 
 
+def test_exported_ssp_declares_only_driven_inputs(ssp_file):
+    open_ = open_input_connectors(ssp_file)
+    assert not open_, f"`ballbot export-ssp` (src/master/ssp.rs) declares input connectors with no connection, which FMPy cannot run: {open_}"
+
+
 @pytest.fixture(scope="module")
 def fmpy_ssp(ssp_file):
     """FMPy's simulate_ssp on our .ssp; the start values go in as a parameter_set (FMPy reads the
     .ssd's inline parameter values but does not apply them)."""
+    if open_input_connectors(ssp_file):
+        pytest.fail("FMPy cannot run the exported SSP: see test_exported_ssp_declares_only_driven_inputs")
     params = ParameterSet(
         parameters=[
             Parameter(name="plant.theta_x", type="Real", value=TILT0),
@@ -95,6 +120,13 @@ def test_ssp_in_fmpy_matches_our_jacobi_master(fmpy_ssp, master_jacobi):
     fm = fmpy_on_master_grid(fmpy_ssp, master_jacobi)
     ours = {n: master_jacobi[n][1:] for n in STATES}
     d = {n: float(np.max(np.abs(fm[f"plant.{n}"] - ours[n]))) for n in STATES}
+    # FMPy's connectors all start at 0, so its controller's first sample (t = 0) sees theta = 0
+    # and commands nothing; `--jacobi` must do the same to be FMPy's algorithm.
+    first = (float(fm["controller.u_x"][0]), float(master_jacobi["u_x"][1]))
+    assert first[0] == first[1], (
+        f"first controller sample u_x: FMPy {first[0]}, ours {first[1]}: our Jacobi master "
+        "(src/master/system.rs) does not start the connections at 0 as FMPy does"
+    )
     # Same algorithm, same FMUs: only the CSV's shortest round-trip printing may differ. Measured:
     # 0 (bit-identical) on every column.
     assert max(d.values()) < 1e-9, d
@@ -106,10 +138,12 @@ def test_ssp_jacobi_close_to_gauss_seidel(master_jacobi, master_gauss_seidel, sc
     # The SSP read back by our master is the scenario itself (same components, order, values).
     same = max_abs_diff(master_gauss_seidel, scenario_balance, STATES)
     assert max(same.values()) < 1e-12, same
-    # Jacobi adds a base step of delay on every connection (controller inputs, speed-loop inputs,
-    # plant inputs): a slightly different loop. Measured max |theta_x| difference: 0.0085 deg.
+    # Jacobi is a slightly different loop: a base step of delay on every connection, and (FMPy's
+    # zero start) the first controller sample sees theta = 0, so the correction starts 8 ms late.
+    # Measured: max |theta_x| difference 0.063 deg (0.011 deg of it from the delays alone, with
+    # the loop started from the initialized outputs), max |y_k| difference 0.95 mm.
     d = max_abs_diff(master_jacobi, master_gauss_seidel, ["theta_x", "y_k"])
-    assert d["theta_x"] < 0.05 * DEG, d
+    assert d["theta_x"] < 0.1 * DEG, d
     assert d["y_k"] < 2e-3, d
     for rec in (master_jacobi, master_gauss_seidel):
         assert np.max(np.abs(rec["theta_x"])) < 2.5 * DEG  # never leaves the start by much
