@@ -212,6 +212,31 @@ def test_pythonfmu_controller_balances_our_plant_in_our_master(python_controller
     assert d["theta_x"] < 1e-9, d
 
 
+def test_a_controller_without_sample_period_is_stepped_at_the_base_step(python_controller_fmu, work):
+    """Our master steps a component that has no `sample_period` parameter every 1 ms. The same
+    controller with that parameter renamed samples at 8 ms by its own count inside fmi2DoStep, so
+    the loop is unchanged: it does not need the name, only a correct sample clock."""
+    src = (ROOT / "examples" / "python_controller" / "BallbotLqr.py").read_text()
+    renamed = src.replace('("sample_period", 0.008', '("Ts", 0.008').replace("self.sample_period", "self.Ts")
+    renamed = renamed.replace("class BallbotLqr(", "class BallbotLqrTs(")
+    assert renamed.count("self.Ts") >= 2 and "class BallbotLqrTs(" in renamed, "the example changed: update this test"
+    script = work / "ts" / "BallbotLqrTs.py"
+    script.parent.mkdir()
+    script.write_text(renamed)
+    p = subprocess.run([sys.executable, "-m", "pythonfmu", "build", "-f", str(script), "-d", str(script.parent)], capture_output=True, text=True, timeout=120)
+    assert p.returncode == 0, p.stderr[-4000:]
+    fmu = script.parent / "BallbotLqrTs.fmu"
+    names = {v.name for v in read_model_description(str(fmu)).modelVariables}
+    assert "sample_period" not in names and "Ts" in names
+    runs = {}
+    for name, f in [("ts", fmu), ("sp", python_controller_fmu)]:
+        run_ballbot("scenario", "balance", "--controller", f, "--stop", 2.0, "--out", work / f"run_{name}", env=pythonfmu_env())
+        runs[name] = read_csv(work / f"run_{name}" / "balance.csv")
+    d = max_abs_diff(runs["ts"], runs["sp"], STATES + ["psi_dot_ref_1", "u_x"])
+    # Measured: 0 (bit-identical).
+    assert max(d.values()) < 1e-12, d
+
+
 # --- 4. the plant balanced by a controller written here -------------------------------------
 
 K_LQR = np.array([-18.07, -5.20, -3.53, -2.39])  # eq. 27 gains, u = -K [theta, omega, pos, vel]
