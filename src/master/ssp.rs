@@ -107,7 +107,15 @@ pub fn write_ssp(spec: &SystemSpec, system_inputs: &[&str], path: &Path) -> Resu
         x.push_str("        <ssd:Connectors>\n");
         for v in f.variables.values() {
             let kind = match v.causality {
-                Causality::Input => "input",
+                // Only the inputs that something drives: FMPy's simulate_ssp requires a
+                // connection for every declared input connector (it fails, or silently reuses
+                // the previous connector's source, on an open one).
+                Causality::Input
+                    if conns.iter().any(|k| k.to.0 == c.name && k.to.1 == v.name)
+                        || sys_in.iter().any(|(comp, n, _)| *comp == c.name && *n == v.name) =>
+                {
+                    "input"
+                }
                 Causality::Output => "output",
                 _ => continue,
             };

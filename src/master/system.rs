@@ -60,7 +60,8 @@ pub enum Ordering {
     #[default]
     GaussSeidel,
     /// Every component steps at every base step on the outputs of the previous communication point
-    /// (one base step of delay per connection), the algorithm of FMPy's `simulate_ssp`.
+    /// (one base step of delay per connection), with every connection at 0 for the first step: the
+    /// algorithm of FMPy's `simulate_ssp`.
     Jacobi,
 }
 
@@ -455,6 +456,13 @@ impl System {
         let steps = (self.spec.stop_time / h).round() as usize;
         let mut rec = Recording::new(self.columns());
         rec.push(self.row(0.0));
+        if self.spec.ordering == Ordering::Jacobi {
+            // As FMPy's simulate_ssp, whose connectors start at 0: the first step sees zeros on
+            // every connection, not the outputs after initialization.
+            for c in &mut self.comps {
+                c.out_values.fill(0.0);
+            }
+        }
         for n in 0..steps {
             // Integer step counting: t = n*h, never accumulated.
             let t = n as f64 * h;
