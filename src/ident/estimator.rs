@@ -17,7 +17,7 @@
 //!   tests); re-linearizing fixed that. Longer segments carry more information about the slow ball
 //!   dynamics (with 2 s instead of 1 s the standard errors of J_w and G drop from about 1.2 % to
 //!   0.6 %), but with 3 s or 4 s segments the fit from a start 30 % off ended in biased local
-//!   minima again (parameters 20-150 % off). Segments are independent output-error problems of
+//!   minima again (parameters up to 200 % off). Segments are independent output-error problems of
 //!   eq. 17.
 //! - **Same filter on both sides.** The paper smooths the measurements with a zero-phase moving
 //!   average of five; the simulated outputs go through the same filter over the same samples, so the

@@ -285,7 +285,7 @@ impl fmt::Display for Report {
         }
         writeln!(
             f,
-            "  fit: {}, {} evaluations, sigma^2 = {:.4} (1 = residuals at the estimated noise level), {:.1} s",
+            "  final fit: {}, {} evaluations, sigma^2 = {:.4} (1 = residuals at the estimated noise level); all stages {:.1} s",
             self.termination, self.evaluations, self.sigma2, self.seconds
         )?;
 
