@@ -9,6 +9,20 @@ use ballbot_fmu::master::record::Recording;
 use ballbot_fmu::model::Params;
 use std::path::PathBuf;
 
+/// `rec` without column `name`.
+fn without(rec: &Recording, name: &str) -> Recording {
+    let k = rec.columns.iter().position(|c| c == name).unwrap();
+    let mut cols = rec.columns.clone();
+    cols.remove(k);
+    let mut out = Recording::new(cols);
+    for row in &rec.rows {
+        let mut r = row.clone();
+        r.remove(k + 1);
+        out.push(r);
+    }
+    out
+}
+
 fn temp_dir(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("ballbot-ident-{name}-{}", std::process::id()));
     std::fs::create_dir_all(&d).unwrap();
@@ -35,7 +49,12 @@ fn csv_records_in_parameter_file_out() {
         let p = dir.join(format!("{}.csv", plane.name()));
         let v = dir.join(format!("{}_val.csv", plane.name()));
         rec.write_csv(&p).unwrap();
-        val.write_csv(&v).unwrap();
+        if plane.name() == "yz" {
+            // A record without the excitation (as an FMU run might log it): no free run.
+            without(val, "excitation_x").write_csv(&v).unwrap();
+        } else {
+            val.write_csv(&v).unwrap();
+        }
         match plane.name() {
             "yz" => (args.yz, args.validate_yz) = (Some(p), Some(v)),
             "xz" => (args.xz, args.validate_xz) = (Some(p), Some(v)),
@@ -70,9 +89,18 @@ fn csv_records_in_parameter_file_out() {
     }
     // Without noise the free run reproduces even the ball position (which with noise drifts with
     // controller actions the free run cannot see).
-    for v in r.validation.iter().filter(|v| v.kind == Kind::FreeRun) {
+    let free: Vec<_> = r
+        .validation
+        .iter()
+        .filter(|v| v.kind == Kind::FreeRun)
+        .collect();
+    assert_eq!(free.len(), 2);
+    for v in free {
         assert!(v.min_bfr() > 99.0, "{}: {:?}", v.plane.name(), v.fits);
     }
+    assert!(r
+        .to_string()
+        .contains("no free-run validation of the yz-plane"));
     // The parameter file loads back into the model core.
     let loaded = Params::load(dir.join("identified.toml")).unwrap();
     assert_eq!(loaded, r.params);
@@ -80,6 +108,9 @@ fn csv_records_in_parameter_file_out() {
     // Fig. 20/21-style plots and their data.
     for plane in ["yz", "xz", "xy"] {
         for kind in ["segments", "free_run"] {
+            if (plane, kind) == ("yz", "free_run") {
+                continue;
+            }
             let stem = dir.join("plots").join(format!("validation_{plane}_{kind}"));
             let svg = std::fs::read_to_string(stem.with_extension("svg")).unwrap();
             assert!(

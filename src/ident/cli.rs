@@ -239,19 +239,33 @@ pub fn run(args: &IdentifyArgs) -> Result<Report, String> {
     let p = id.fit.params;
     let ident_fits = segment_validation(&ident_data, &p, &fit_opts)?;
     let mut validations: Vec<PlaneValidation> = Vec::new();
+    let mut notes = Vec::new();
     if !valid_data.is_empty() {
         validations.extend(segment_validation(&valid_data, &p, &fit_opts)?);
         for (plane, rec) in &valid {
-            validations.push(free_run_validation(
-                rec,
-                *plane,
-                &p,
-                [kp, kd, n],
-                args.filter,
-            )?);
+            let exc = match plane {
+                Plane::Yz => "excitation_x",
+                Plane::Xz => "excitation_y",
+                Plane::Heading => "psi_ddot_1",
+            };
+            if rec.columns.iter().any(|c| c == exc) {
+                validations.push(free_run_validation(
+                    rec,
+                    *plane,
+                    &p,
+                    [kp, kd, n],
+                    args.filter,
+                )?);
+            } else {
+                notes.push(format!(
+                    "no free-run validation of the {}-plane: its record has no {exc} column",
+                    plane.name()
+                ));
+            }
         }
     }
-    let report = Report::new(&id, truth.as_ref(), ident_fits, validations, seconds);
+    let mut report = Report::new(&id, truth.as_ref(), ident_fits, validations, seconds);
+    report.notes = notes;
     if let Some(path) = &args.output {
         report.write_params(path)?;
     }

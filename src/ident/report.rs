@@ -104,6 +104,8 @@ pub struct Report {
     pub sigma2: f64,
     /// Wall time of the fit [s].
     pub seconds: f64,
+    /// Remarks printed after the tables (e.g. a validation that could not run).
+    pub notes: Vec<String>,
 }
 
 impl Report {
@@ -209,6 +211,7 @@ impl Report {
             evaluations: f.evaluations,
             sigma2: f.sigma2,
             seconds,
+            notes: Vec::new(),
         }
     }
 
@@ -406,6 +409,9 @@ impl fmt::Display for Report {
                 }
                 writeln!(f)?;
             }
+        }
+        for n in &self.notes {
+            writeln!(f, "\nNote: {n}")?;
         }
         Ok(())
     }
