@@ -304,3 +304,57 @@ fn describe_direction(params: &[Param], v: &DVector<f64>) -> String {
     }
     .describe(v)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ident::experiment::{closed_loop_experiment, ExperimentConfig, SensorNoise};
+
+    fn heading_data(truth: &Params) -> Vec<PlaneData> {
+        let cfg = ExperimentConfig::paper(Plane::Heading, 5, 3, SensorNoise::none());
+        let rec = closed_loop_experiment(truth, &cfg).unwrap();
+        vec![PlaneData::from_recording(&rec, Plane::Heading, truth).unwrap()]
+    }
+
+    #[test]
+    fn heading_gain_from_30_percent_off() {
+        let truth = Params::default();
+        let data = heading_data(&truth);
+        let cfg = IdentifyConfig {
+            initial: Params {
+                g_z: 0.7 * truth.g_z,
+                ..truth
+            },
+            ..IdentifyConfig::default()
+        };
+        let id = identify(&data, &cfg).unwrap();
+        assert_eq!(id.fit.free, vec![Param::Gz]);
+        let (g, se) = id.estimate(Param::Gz).unwrap();
+        assert!((g / truth.g_z - 1.0).abs() < 1e-6, "{g}");
+        assert!(se < 1e-3 * g);
+        assert_eq!(id.status_of(Param::Gz), Some(Status::Identified));
+        assert_eq!(id.status_of(Param::Qz), Some(Status::Fixed));
+        assert_eq!(id.status_of(Param::Jw), None);
+    }
+
+    #[test]
+    fn heading_without_anchor_names_the_product() {
+        let truth = Params::default();
+        let cfg = IdentifyConfig {
+            fixed: vec![],
+            ..IdentifyConfig::default()
+        };
+        let e = identify(&heading_data(&truth), &cfg).unwrap_err();
+        assert!(
+            e.contains("ln g_z - 0.71 ln q_z") && e.contains("nothing"),
+            "{e}"
+        );
+        let cfg = IdentifyConfig {
+            bounds_factor: 1.0,
+            ..IdentifyConfig::default()
+        };
+        assert!(identify(&heading_data(&truth), &cfg)
+            .unwrap_err()
+            .contains("bounds factor"));
+    }
+}
