@@ -361,6 +361,28 @@ mod tests {
     }
 
     #[test]
+    fn heading_drifts_open_loop_and_not_on_the_controller() {
+        let p = Params::default();
+        let mut cfg = ExperimentConfig::paper(Plane::Heading, 5, 3, SensorNoise::none());
+        // Heading change over the last excitation period: zero once the response is periodic.
+        let drift = |cfg: &ExperimentConfig| {
+            let th = closed_loop_experiment(&p, cfg)
+                .unwrap()
+                .column("theta_z")
+                .unwrap();
+            let n = cfg.excitation.period;
+            (th[th.len() - 1] - th[th.len() - 1 - n]).abs()
+        };
+        let open = drift(&cfg);
+        cfg.heading = HeadingMode::Controlled;
+        let closed = drift(&cfg);
+        assert!(
+            open > 0.01 && closed < 1e-4,
+            "open {open}, controlled {closed}"
+        );
+    }
+
+    #[test]
     fn falling_robot_is_an_error() {
         let p = Params::default();
         let mut cfg = ExperimentConfig::paper(Plane::Yz, 2, 1, SensorNoise::none());
