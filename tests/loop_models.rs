@@ -194,25 +194,78 @@ fn sensor_noise_is_seeded_and_the_loop_still_balances() {
 
 #[test]
 fn plant_fmu_defaults_are_the_model_core_defaults() {
-    let v: Vec<f64> = BallbotPlant::INFO.variables.iter().map(|x| x.start).collect();
-    assert_eq!(ballbot_fmu::fmus::plant::params_from_values(&v), ballbot_fmu::model::params::Params::default());
+    let v: Vec<f64> = BallbotPlant::INFO
+        .variables
+        .iter()
+        .map(|x| x.start)
+        .collect();
+    assert_eq!(
+        ballbot_fmu::fmus::plant::params_from_values(&v),
+        ballbot_fmu::model::params::Params::default()
+    );
 }
 
 #[test]
 fn controller_fmu_defaults_are_the_control_laws_defaults() {
-    use ballbot_fmu::control::{double_loop::DoubleLoopParams, heading, pd::PdController, speed_loop::SpeedLoop, state_feedback, two_loop::TwoLoop};
+    use ballbot_fmu::control::{
+        double_loop::DoubleLoopParams, heading, pd::PdController, speed_loop::SpeedLoop,
+        state_feedback, two_loop::TwoLoop,
+    };
     let c = |name: &str| BalanceController::INFO.variables[vr::<BalanceController>(name)].start;
     let pd = PdController::default();
-    assert_eq!([c("pd_Kp"), c("pd_Kd"), c("pd_N"), c("sample_period")], [pd.kp, pd.kd, pd.n, pd.ts]);
-    assert_eq!([c("lqr_K_theta"), c("lqr_K_omega"), c("lqr_K_pos"), c("lqr_K_vel")], state_feedback::PAPER_K);
+    assert_eq!(
+        [c("pd_Kp"), c("pd_Kd"), c("pd_N"), c("sample_period")],
+        [pd.kp, pd.kd, pd.n, pd.ts]
+    );
+    assert_eq!(
+        [
+            c("lqr_K_theta"),
+            c("lqr_K_omega"),
+            c("lqr_K_pos"),
+            c("lqr_K_vel")
+        ],
+        state_feedback::PAPER_K
+    );
     let tl = TwoLoop::default();
-    assert_eq!([c("tl_K_theta"), c("tl_K_omega"), c("tl_K_pos"), c("tl_K_vel")], tl.k_inner);
-    assert_eq!([c("tl_Kp"), c("tl_Kd"), c("tl_tilt_max"), c("tl_lowpass_T")], [tl.kp, tl.kd, tl.tilt_limit, tl.ref_tau]);
+    assert_eq!(
+        [
+            c("tl_K_theta"),
+            c("tl_K_omega"),
+            c("tl_K_pos"),
+            c("tl_K_vel")
+        ],
+        tl.k_inner
+    );
+    assert_eq!(
+        [c("tl_Kp"), c("tl_Kd"), c("tl_tilt_max"), c("tl_lowpass_T")],
+        [tl.kp, tl.kd, tl.tilt_limit, tl.ref_tau]
+    );
     assert_eq!([c("hd_K_theta"), c("hd_K_omega")], heading::PAPER_K);
     let dl = DoubleLoopParams::default();
-    assert_eq!([c("dl_xi"), c("dl_omega_n"), c("dl_R")], [dl.xi, dl.omega_n, dl.r]);
-    assert_eq!([c("dl_Q_pos"), c("dl_Q_theta"), c("dl_Q_vel"), c("dl_Q_omega"), c("dl_Q_int")], dl.q);
+    assert_eq!(
+        [c("dl_xi"), c("dl_omega_n"), c("dl_R")],
+        [dl.xi, dl.omega_n, dl.r]
+    );
+    assert_eq!(
+        [
+            c("dl_Q_pos"),
+            c("dl_Q_theta"),
+            c("dl_Q_vel"),
+            c("dl_Q_omega"),
+            c("dl_Q_int")
+        ],
+        dl.q
+    );
     let s = |name: &str| SpeedLoops::INFO.variables[vr::<SpeedLoops>(name)].start;
     let sl = SpeedLoop::default();
-    assert_eq!([s("sample_period"), s("tau"), s("accel_limit"), s("speed_limit"), s("k_meas")], [sl.ts, sl.tau, sl.accel_limit, sl.speed_limit, sl.k_meas]);
+    assert_eq!(
+        [
+            s("sample_period"),
+            s("tau"),
+            s("accel_limit"),
+            s("speed_limit"),
+            s("k_meas")
+        ],
+        [sl.ts, sl.tau, sl.accel_limit, sl.speed_limit, sl.k_meas]
+    );
 }

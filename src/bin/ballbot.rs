@@ -224,7 +224,9 @@ fn main() -> ExitCode {
             jacobi,
             args,
         } => run_ssp(&file, stop, jacobi, &args),
-        Command::Identify(args) => ballbot_fmu::ident::run(&args).map(|report| println!("{report}")),
+        Command::Identify(args) => {
+            ballbot_fmu::ident::run(&args).map(|report| println!("{report}"))
+        }
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

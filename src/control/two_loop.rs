@@ -70,8 +70,15 @@ pub struct TwoLoop {
 impl Default for TwoLoop {
     /// The paper's gains, +-6 deg, 8 ms, the reference low-pass on with tau = 0.4 s.
     fn default() -> Self {
-        TwoLoop::new(PAPER_K_INNER, 0.159, 0.0628, std::f64::consts::PI / 30.0, 0.4, 0.008)
-            .expect("paper gains are valid")
+        TwoLoop::new(
+            PAPER_K_INNER,
+            0.159,
+            0.0628,
+            std::f64::consts::PI / 30.0,
+            0.4,
+            0.008,
+        )
+        .expect("paper gains are valid")
     }
 }
 

@@ -112,7 +112,9 @@ pub fn write_ssp(spec: &SystemSpec, system_inputs: &[&str], path: &Path) -> Resu
                 // the previous connector's source, on an open one).
                 Causality::Input
                     if conns.iter().any(|k| k.to.0 == c.name && k.to.1 == v.name)
-                        || sys_in.iter().any(|(comp, n, _)| *comp == c.name && *n == v.name) =>
+                        || sys_in
+                            .iter()
+                            .any(|(comp, n, _)| *comp == c.name && *n == v.name) =>
                 {
                     "input"
                 }
