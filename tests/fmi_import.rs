@@ -99,7 +99,7 @@ fn compare(
             .map(|(g, r)| (g[j] - r).abs() / scale)
             .enumerate()
             .fold((0, 0.0), |a, (k, d)| if d > a.1 { (k, d) } else { a });
-        if !(dev <= tol) {
+        if dev.is_nan() || dev > tol {
             return Err(format!(
                 "{}: output {name} deviates by {dev:.3e} (> {tol:.1e}) at t = {} (got {}, reference {})",
                 f.info.name, reference.time[k], got[k][j], col[k]
@@ -230,7 +230,7 @@ fn model_exchange_through_the_fmi_crate_matches_rust() {
         let mut nominal = vec![0.0; nx];
         ModelExchange::get_nominals_of_continuous_states(&mut i, &mut nominal)
             .map_err(err("nominals"))?;
-        if nominal.iter().any(|&n| !(n > 0.0)) {
+        if nominal.iter().any(|&n| n.is_nan() || n <= 0.0) {
             return Err(format!("nominals {nominal:?}"));
         }
         let mut z = vec![0.0; f.info.event_indicators];

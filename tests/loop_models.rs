@@ -98,7 +98,7 @@ const DEG: f64 = std::f64::consts::PI / 180.0;
 #[test]
 fn lqr_loop_balances_from_two_degrees() {
     let mut l = Loop::new(
-        &[("theta_x", 2.0 * DEG), ("theta_y", -1.0 * DEG)],
+        &[("theta_x", 2.0 * DEG), ("theta_y", -DEG)],
         &[("mode", 2.0)],
     );
     let mut peak: f64 = 0.0;
@@ -268,4 +268,24 @@ fn controller_fmu_defaults_are_the_control_laws_defaults() {
         ],
         [sl.ts, sl.tau, sl.accel_limit, sl.speed_limit, sl.k_meas]
     );
+}
+
+#[test]
+fn plant_start_values_invert_params_from_values() {
+    use ballbot_fmu::fmus::plant::{params_from_values, start_values};
+    let p = ballbot_fmu::model::params::Params {
+        m_b: 2.66,
+        l: 0.23,
+        d_k: 0.4,
+        ..Default::default()
+    };
+    let mut v: Vec<f64> = BallbotPlant::INFO
+        .variables
+        .iter()
+        .map(|x| x.start)
+        .collect();
+    for (name, value) in start_values(&p) {
+        v[vr::<BallbotPlant>(name)] = value;
+    }
+    assert_eq!(params_from_values(&v), p);
 }

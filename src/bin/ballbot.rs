@@ -78,7 +78,7 @@ enum Command {
     },
     /// Identify the plant parameters from multisine experiments (section IV): synthetic data, or
     /// experiment CSVs; prints the estimates table and writes a parameter file.
-    Identify(ballbot_fmu::ident::IdentifyArgs),
+    Identify(Box<ballbot_fmu::ident::IdentifyArgs>),
     /// Simulate an SSP file in our master (components in file order, Gauss-Seidel or Jacobi).
     Ssp {
         /// The .ssp file.

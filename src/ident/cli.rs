@@ -20,6 +20,11 @@ pub struct IdentifyArgs {
     /// reading CSV records.
     #[arg(long)]
     pub synthetic: bool,
+    /// With --synthetic: run the experiments through the FMUs in this directory (BallbotPlant,
+    /// SpeedLoops, BalanceController as fmu-build writes them) in the co-simulation master,
+    /// instead of the Rust closed-loop simulation.
+    #[arg(long, value_name = "DIR")]
+    pub through_fmus: Option<PathBuf>,
     /// Identification record of the yz-plane experiment (CSV with psi_ddot_1..3, theta_x, omega_x,
     /// psi_1..3).
     #[arg(long, value_name = "CSV")]
@@ -94,6 +99,7 @@ impl Default for IdentifyArgs {
     fn default() -> Self {
         IdentifyArgs {
             synthetic: false,
+            through_fmus: None,
             yz: None,
             xz: None,
             xy: None,
@@ -138,6 +144,28 @@ fn load(path: &Path) -> Result<Recording, String> {
 }
 
 /// Runs `ballbot identify` and returns the report (also writing the files asked for).
+/// The FMU experiment source for `dir`.
+#[cfg(feature = "import")]
+fn fmu_source(dir: &Path) -> Result<Box<dyn crate::ident::experiment::ExperimentSource>, String> {
+    let fmus = crate::master::scenarios::FmuSet::in_dir(dir);
+    for f in [&fmus.plant, &fmus.speed_loops, &fmus.controller] {
+        if !f.is_file() {
+            return Err(format!(
+                "--through-fmus: {} not found (run `cargo run --release -p fmu-build`)",
+                f.display()
+            ));
+        }
+    }
+    Ok(Box::new(crate::ident::fmu_experiment::FmuClosedLoop {
+        fmus,
+    }))
+}
+
+#[cfg(not(feature = "import"))]
+fn fmu_source(_dir: &Path) -> Result<Box<dyn crate::ident::experiment::ExperimentSource>, String> {
+    Err("--through-fmus needs the FMU importer (build with the default feature `import`)".into())
+}
+
 pub fn run(args: &IdentifyArgs) -> Result<Report, String> {
     let fixed: Vec<Param> = args
         .fix
@@ -180,7 +208,12 @@ pub fn run(args: &IdentifyArgs) -> Result<Report, String> {
             encoder_counts: (args.encoder_counts > 0).then_some(args.encoder_counts),
             seed: 0,
         };
-        let d = synthetic_data(&RustClosedLoop, t, args.seed, args.periods, Some(noise))?;
+        let d = match &args.through_fmus {
+            None => synthetic_data(&RustClosedLoop, t, args.seed, args.periods, Some(noise))?,
+            Some(dir) => fmu_source(dir).and_then(|src| {
+                synthetic_data(src.as_ref(), t, args.seed, args.periods, Some(noise))
+            })?,
+        };
         if let Some(dir) = &args.out_dir {
             std::fs::create_dir_all(dir)
                 .map_err(|e| format!("cannot create {}: {e}", dir.display()))?;

@@ -18,6 +18,8 @@ pub mod cli;
 pub mod estimator;
 pub mod experiment;
 pub mod filter;
+#[cfg(feature = "import")]
+pub mod fmu_experiment;
 pub mod identifiability;
 pub mod metrics;
 pub mod multisine;

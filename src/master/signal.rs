@@ -25,6 +25,12 @@ pub enum Signal {
     },
     /// Sum of signals.
     Sum(Vec<Signal>),
+    /// `values[k]` on `[k*period, (k+1)*period)` (zero-order hold; 0 after the last sample), e.g.
+    /// a multisine sampled at the controller's rate.
+    Samples {
+        period: f64,
+        values: Vec<f64>,
+    },
 }
 
 impl Signal {
@@ -62,6 +68,15 @@ impl Signal {
                 }
             }
             Signal::Sum(parts) => parts.iter().map(|s| s.at(t)).sum(),
+            Signal::Samples { period, values } => {
+                // A small tolerance so that t = k*period computed as n*h lands in sample k.
+                let k = (t / period + 1e-9).floor();
+                if k < 0.0 {
+                    0.0
+                } else {
+                    values.get(k as usize).copied().unwrap_or(0.0)
+                }
+            }
         }
     }
 }
@@ -81,6 +96,19 @@ mod tests {
         assert_eq!(r.at(0.5), 0.0);
         assert!((r.at(2.0) + 0.01).abs() < 1e-12);
         assert_eq!(r.at(100.0), -0.13);
+    }
+
+    #[test]
+    fn samples_are_held_over_their_period() {
+        let s = Signal::Samples {
+            period: 0.008,
+            values: vec![1.0, 2.0, 3.0],
+        };
+        assert_eq!(s.at(0.0), 1.0);
+        assert_eq!(s.at(7.0 * 0.001), 1.0);
+        assert_eq!(s.at(8.0 * 0.001), 2.0);
+        assert_eq!(s.at(0.0239), 3.0);
+        assert_eq!(s.at(0.03), 0.0);
     }
 
     #[test]
