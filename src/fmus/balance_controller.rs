@@ -9,7 +9,7 @@
 use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 
-use super::sampled::SampleClock;
+use super::sample_clock::SampleClock;
 use crate::control::double_loop::{design, DoubleLoop, DoubleLoopParams};
 use crate::control::estimator::{plane_state, Estimator, Measurements};
 use crate::control::heading::HeadingController;

@@ -3,7 +3,7 @@
 pub mod balance_controller;
 pub mod oscillator;
 pub mod plant;
-pub mod sampled;
+pub mod sample_clock;
 pub mod speed_loops;
 
 use crate::fmi::{Fmu, FmuModel, Signal, TestSpec};

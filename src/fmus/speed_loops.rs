@@ -4,7 +4,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::sampled::SampleClock;
+use super::sample_clock::SampleClock;
 use crate::control::speed_loop::SpeedLoop;
 use crate::declare_variables;
 use crate::fmi::{FmuModel, ModelInfo, ModelResult, Values, Var};
