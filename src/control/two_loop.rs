@@ -170,6 +170,7 @@ impl TwoLoop {
     /// Forgets the filter state and the previous reference.
     pub fn reset(&mut self) {
         self.y_f = 0.0;
+        self.y_1 = 0.0;
         self.r_prev = 0.0;
         self.tilt_ref = 0.0;
         self.primed = false;
@@ -184,11 +185,20 @@ mod tests {
     fn tilt_reference_sign_and_saturation() {
         let mut c = TwoLoop::default();
         c.update(0.0, &[0.0; 4]);
+        // The two-stage filter starts with zero rate: the first sample after the step leans not
+        // at all, then the reference grows and saturates.
         c.update(10.0, &[0.0; 4]);
+        assert_eq!(c.tilt_ref(), 0.0);
+        for _ in 0..50 {
+            c.update(10.0, &[0.0; 4]);
+        }
         assert!((c.tilt_ref() - c.tilt_limit).abs() < 1e-15);
         c.reset();
-        c.update(-10.0, &[0.0; 4]);
-        assert!(c.tilt_ref() < 0.0);
+        c.update(0.0, &[0.0; 4]);
+        for _ in 0..50 {
+            c.update(-10.0, &[0.0; 4]);
+        }
+        assert!((c.tilt_ref() + c.tilt_limit).abs() < 1e-15);
     }
 
     #[test]
