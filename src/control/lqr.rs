@@ -153,6 +153,23 @@ fn relative_residual(res: &DMatrix<f64>, p: &DMatrix<f64>, q: &DMatrix<f64>) -> 
     res.norm() / (1.0 + p.norm() + q.norm())
 }
 
+/// Checks the problem and returns B R^-1 B^T (symmetrized), the input weight both Riccati
+/// equations use.
+fn input_weight(
+    a: &DMatrix<f64>,
+    b: &DMatrix<f64>,
+    q: &DMatrix<f64>,
+    r: &DMatrix<f64>,
+) -> Result<DMatrix<f64>, LqrError> {
+    check_problem(a, b, q, r)?;
+    let rinv = r
+        .clone()
+        .cholesky()
+        .ok_or(LqrError::RNotPositiveDefinite)?
+        .inverse();
+    Ok(sym(&(b * &rinv * b.transpose())))
+}
+
 /// Stabilizing solution P of A^T P + P A - P B R^-1 B^T P + Q = 0 (eq. 30).
 pub fn care(
     a: &DMatrix<f64>,
@@ -160,14 +177,7 @@ pub fn care(
     q: &DMatrix<f64>,
     r: &DMatrix<f64>,
 ) -> Result<DMatrix<f64>, LqrError> {
-    check_problem(a, b, q, r)?;
-    let n = a.nrows();
-    let rinv = r
-        .clone()
-        .cholesky()
-        .ok_or(LqrError::RNotPositiveDefinite)?
-        .inverse();
-    let g = sym(&(b * &rinv * b.transpose()));
+    let (n, g) = (a.nrows(), input_weight(a, b, q, r)?);
     // Hamiltonian H = [A, -G; -Q, -A^T]
     let mut z = DMatrix::zeros(2 * n, 2 * n);
     z.view_mut((0, 0), (n, n)).copy_from(a);
@@ -277,16 +287,10 @@ pub fn dare(
     q: &DMatrix<f64>,
     r: &DMatrix<f64>,
 ) -> Result<DMatrix<f64>, LqrError> {
-    check_problem(a, b, q, r)?;
     let n = a.nrows();
-    let rinv = r
-        .clone()
-        .cholesky()
-        .ok_or(LqrError::RNotPositiveDefinite)?
-        .inverse();
     let ident = DMatrix::<f64>::identity(n, n);
     let mut ak = a.clone();
-    let mut gk = sym(&(b * &rinv * b.transpose()));
+    let mut gk = input_weight(a, b, q, r)?;
     let mut hk = q.clone();
     const MAX_IT: usize = 100;
     let mut converged = false;

@@ -135,29 +135,9 @@ pub fn params_from_values(v: &Values) -> Params {
 
 /// The plant FMU's start values for a parameter set (the inverse of [`params_from_values`]).
 pub fn start_values(p: &Params) -> [(&'static str, f64); 20] {
-    let vals = [
-        p.alpha,
-        p.beta,
-        p.g,
-        p.r_k,
-        p.r_w,
-        p.m_k,
-        p.m_b,
-        p.j_k,
-        p.j_b,
-        p.j_w,
-        p.g_x,
-        p.g_y,
-        p.g_z,
-        p.q_z,
-        p.b_vk,
-        p.l,
-        p.b_r,
-        p.d_k,
-        p.d_r,
-        p.coulomb_speed,
-    ];
-    std::array::from_fn(|i| (VARIABLES[ALPHA + i].name, vals[i]))
+    // Params::fields is in the declaration order of the parameters above (tested).
+    let vals = p.fields();
+    std::array::from_fn(|i| (VARIABLES[ALPHA + i].name, vals[i].1))
 }
 
 fn state_from_values(v: &Values) -> State {
