@@ -84,7 +84,8 @@ pub struct SystemSpec {
 
 struct Link {
     from: usize,
-    from_vr: u32,
+    /// Index of the source in the source component's `outputs`.
+    from_idx: usize,
     to_vr: u32,
 }
 
@@ -97,6 +98,9 @@ struct Component {
     externals: Vec<(u32, Signal)>,
     outputs: Vec<(String, u32)>,
     out_values: Vec<f64>,
+    /// Inputs set at every step (links, then externals) and their values.
+    in_vrs: Vec<u32>,
+    in_vals: Vec<f64>,
     states: Vec<f64>,
     /// Model Exchange: the FMU's next time event.
     next_event: Option<f64>,
@@ -169,6 +173,8 @@ impl System {
                 every,
                 links: Vec::new(),
                 externals: Vec::new(),
+                in_vrs: Vec::new(),
+                in_vals: Vec::new(),
                 outputs,
                 out_values: vec![0.0; n_out],
                 states: vec![0.0; n_states],
@@ -225,14 +231,20 @@ impl System {
                     }
                 };
                 match source {
-                    Some((from, from_vr)) => links.push((
-                        ci,
-                        Link {
-                            from,
-                            from_vr,
-                            to_vr,
-                        },
-                    )),
+                    Some((from, from_vr)) => {
+                        let src = &self.comps[from];
+                        let from_idx = src.outputs.iter().position(|o| o.1 == from_vr).ok_or_else(|| {
+                            format!("{}.{input} is connected to a variable of {} that is not a Real output", c.name, src.name)
+                        })?;
+                        links.push((
+                            ci,
+                            Link {
+                                from,
+                                from_idx,
+                                to_vr,
+                            },
+                        ))
+                    }
                     None => {
                         if let Some(s) = self.spec.signals.get(&input) {
                             externals.push((ci, to_vr, s.clone()));
@@ -257,6 +269,16 @@ impl System {
         }
         for (ci, vr, s) in externals {
             self.comps[ci].externals.push((vr, s));
+        }
+        // The value references every step sets, and a buffer for their values.
+        for c in &mut self.comps {
+            c.in_vrs = c
+                .links
+                .iter()
+                .map(|l| l.to_vr)
+                .chain(c.externals.iter().map(|e| e.0))
+                .collect();
+            c.in_vals = vec![0.0; c.in_vrs.len()];
         }
         Ok(())
     }
@@ -319,34 +341,23 @@ impl System {
         Ok(())
     }
 
-    fn output_value(&self, comp: usize, vr: u32) -> f64 {
-        let c = &self.comps[comp];
-        let k = c
-            .outputs
-            .iter()
-            .position(|o| o.1 == vr)
-            .expect("link source is an output");
-        c.out_values[k]
-    }
-
     fn apply_inputs(&mut self, i: usize, t: f64) -> Result<(), String> {
-        let mut vrs = Vec::new();
-        let mut vals = Vec::new();
-        for l in &self.comps[i].links {
-            vrs.push(l.to_vr);
-            vals.push(self.output_value(l.from, l.from_vr));
+        let mut vals = std::mem::take(&mut self.comps[i].in_vals);
+        let c = &self.comps[i];
+        for (v, l) in vals.iter_mut().zip(&c.links) {
+            *v = self.comps[l.from].out_values[l.from_idx];
         }
-        for (vr, s) in &self.comps[i].externals {
-            vrs.push(*vr);
-            vals.push(s.at(t));
-        }
-        if vrs.is_empty() {
-            return Ok(());
+        for (v, (_, s)) in vals[c.links.len()..].iter_mut().zip(&c.externals) {
+            *v = s.at(t);
         }
         let c = &mut self.comps[i];
-        c.inst
-            .set_real(&vrs, &vals)
-            .map_err(|e| format!("{} at t = {t}: {e}", c.name))
+        let r = if c.in_vrs.is_empty() {
+            Ok(())
+        } else {
+            c.inst.set_real(&c.in_vrs, &vals)
+        };
+        c.in_vals = vals;
+        r.map_err(|e| format!("{} at t = {t}: {e}", c.name))
     }
 
     /// Handles an ME component's time event due at `t` (its inputs are those of `t`), then
