@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="BalanceController" guid="{3bb4c891-8c11-5e2b-b0a5-2a06dbb6f423}" description="High-level ballbot controller (Abdelrahim et al. 2025, Fig. 12): PD, LQR, two-loop and Pham et al.'s double-loop balance laws, heading LQR, wheel speed references via J^-1" version="0.1.0" generationTool="ballbot-fmu FMI 2.0 layer" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="BalanceController" guid="{fe81d641-430d-5720-9008-1f84b0765661}" description="High-level ballbot controller (Abdelrahim et al. 2025, Fig. 12): PD, LQR, two-loop and Pham et al.'s double-loop balance laws, heading LQR, wheel speed references via J^-1" version="0.1.0" generationTool="ballbot-fmu FMI 2.0 layer" variableNamingConvention="flat" numberOfEventIndicators="0">
   <ModelExchange modelIdentifier="BalanceController" completedIntegratorStepNotNeeded="true" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <CoSimulation modelIdentifier="BalanceController" canHandleVariableCommunicationStepSize="true" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
@@ -191,13 +191,13 @@
       <Real unit="rad/s" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="psi_1" valueReference="47" description="omni-wheel 1 angle (encoder)" causality="input" variability="continuous">
-      <Real unit="rad" start="0"/>
+      <Real unit="rad" displayUnit="deg" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="psi_2" valueReference="48" description="omni-wheel 2 angle (encoder)" causality="input" variability="continuous">
-      <Real unit="rad" start="0"/>
+      <Real unit="rad" displayUnit="deg" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="psi_3" valueReference="49" description="omni-wheel 3 angle (encoder)" causality="input" variability="continuous">
-      <Real unit="rad" start="0"/>
+      <Real unit="rad" displayUnit="deg" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="psi_dot_1" valueReference="50" description="omni-wheel 1 speed (encoder)" causality="input" variability="continuous">
       <Real unit="rad/s" start="0"/>

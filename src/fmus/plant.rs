@@ -65,9 +65,9 @@ declare_variables! {
     THETA_Z = Var::state_output("theta_z", RAD, "body heading (xy-plane)").display("deg").nominal(1.0),
     OMEGA_Z = Var::state_output("omega_z", RATE, "body yaw rate").nominal(1.0),
     // Encoders: functions of the states (wheel angles integrate from 0 at the initial state).
-    PSI_1 = Var::output("psi_1", RAD, "omni-wheel 1 angle (encoder)").depends(&[THETA_X, Y_K, THETA_Y, X_K, THETA_Z]),
-    PSI_2 = Var::output("psi_2", RAD, "omni-wheel 2 angle (encoder)").depends(&[THETA_X, Y_K, THETA_Y, X_K, THETA_Z]),
-    PSI_3 = Var::output("psi_3", RAD, "omni-wheel 3 angle (encoder)").depends(&[THETA_X, Y_K, THETA_Y, X_K, THETA_Z]),
+    PSI_1 = Var::output("psi_1", RAD, "omni-wheel 1 angle (encoder)").display("deg").depends(&[THETA_X, Y_K, THETA_Y, X_K, THETA_Z]),
+    PSI_2 = Var::output("psi_2", RAD, "omni-wheel 2 angle (encoder)").display("deg").depends(&[THETA_X, Y_K, THETA_Y, X_K, THETA_Z]),
+    PSI_3 = Var::output("psi_3", RAD, "omni-wheel 3 angle (encoder)").display("deg").depends(&[THETA_X, Y_K, THETA_Y, X_K, THETA_Z]),
     PSI_DOT_1 = Var::output("psi_dot_1", RATE, "omni-wheel 1 speed").depends(&[OMEGA_X, V_Y, OMEGA_Y, V_X, OMEGA_Z]),
     PSI_DOT_2 = Var::output("psi_dot_2", RATE, "omni-wheel 2 speed").depends(&[OMEGA_X, V_Y, OMEGA_Y, V_X, OMEGA_Z]),
     PSI_DOT_3 = Var::output("psi_dot_3", RATE, "omni-wheel 3 speed").depends(&[OMEGA_X, V_Y, OMEGA_Y, V_X, OMEGA_Z]),

@@ -1,0 +1,163 @@
+//! The FMUs against the interface contract (docs/INTERFACE.md): names, causalities, units and
+//! defaults that users rely on. The plant's parameter table is read from the document itself.
+
+use ballbot_fmu::fmi::{Causality, FmuModel, Var, VarType};
+use ballbot_fmu::fmus::balance_controller::BalanceController;
+use ballbot_fmu::fmus::plant::BallbotPlant;
+use ballbot_fmu::fmus::speed_loops::SpeedLoops;
+
+fn var<M: FmuModel>(name: &str) -> &'static Var {
+    M::INFO
+        .variables
+        .iter()
+        .find(|v| v.name == name)
+        .unwrap_or_else(|| {
+            panic!(
+                "{} has no variable {name} (interface contract)",
+                M::INFO.name
+            )
+        })
+}
+
+fn check<M: FmuModel>(names: &[&str], causality: Causality, unit: &str) {
+    for n in names {
+        let v = var::<M>(n);
+        assert_eq!(v.causality, causality, "{}.{n}", M::INFO.name);
+        assert_eq!(v.unit, Some(unit), "{}.{n} unit", M::INFO.name);
+        assert!(
+            !v.description.is_empty(),
+            "{}.{n} has a description",
+            M::INFO.name
+        );
+        if unit == "rad" {
+            assert_eq!(
+                v.display_unit,
+                Some("deg"),
+                "{}.{n} shows in deg",
+                M::INFO.name
+            );
+        }
+    }
+}
+
+fn numbered(prefix: &str) -> Vec<String> {
+    (1..=3).map(|i| format!("{prefix}_{i}")).collect()
+}
+
+fn strs(v: &[String]) -> Vec<&str> {
+    v.iter().map(String::as_str).collect()
+}
+
+#[test]
+fn plant_parameters_match_the_contract_table() {
+    let doc =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/INTERFACE.md")).unwrap();
+    let table = doc
+        .split("## BallbotPlant")
+        .nth(1)
+        .unwrap()
+        .split("Initial state")
+        .next()
+        .unwrap();
+    let mut rows = 0;
+    for line in table
+        .lines()
+        .filter(|l| l.starts_with("| ") && !l.starts_with("| name") && !l.starts_with("|---"))
+    {
+        let cells: Vec<&str> = line.split('|').map(str::trim).collect();
+        let (names, unit, defaults) = (cells[1], cells[2], cells[3]);
+        let defaults: Vec<f64> = defaults
+            .split(',')
+            .map(|d| {
+                d.split_whitespace()
+                    .next()
+                    .unwrap()
+                    .parse()
+                    .unwrap_or_else(|e| panic!("{line}: {e}"))
+            })
+            .collect();
+        for (name, default) in names.split(',').map(str::trim).zip(defaults.iter().cycle()) {
+            let v = var::<BallbotPlant>(name);
+            assert_eq!(v.causality, Causality::Parameter, "{name}");
+            assert_eq!(v.ty, VarType::Real, "{name}");
+            assert_eq!(v.unit, Some(unit), "{name} unit");
+            assert_eq!(v.start, *default, "{name} default");
+            rows += 1;
+        }
+    }
+    assert_eq!(rows, 19, "the contract lists 19 plant parameters");
+}
+
+#[test]
+fn plant_signals() {
+    check::<BallbotPlant>(&strs(&numbered("psi_ddot")), Causality::Input, "rad/s2");
+    check::<BallbotPlant>(&strs(&numbered("tau")), Causality::Input, "N.m");
+    check::<BallbotPlant>(&["F_x", "F_y"], Causality::Input, "N");
+    check::<BallbotPlant>(&["T_z"], Causality::Input, "N.m");
+    check::<BallbotPlant>(&["theta_x", "theta_y", "theta_z"], Causality::Output, "rad");
+    check::<BallbotPlant>(
+        &["omega_x", "omega_y", "omega_z"],
+        Causality::Output,
+        "rad/s",
+    );
+    check::<BallbotPlant>(&["x_k", "y_k"], Causality::Output, "m");
+    check::<BallbotPlant>(&["v_x", "v_y"], Causality::Output, "m/s");
+    check::<BallbotPlant>(&strs(&numbered("psi")), Causality::Output, "rad");
+    check::<BallbotPlant>(&strs(&numbered("psi_dot")), Causality::Output, "rad/s");
+    // The states' start values are settable before initialization (e.g. theta_x = 0.0349).
+    for n in [
+        "theta_x", "theta_y", "theta_z", "omega_x", "omega_y", "omega_z", "x_k", "y_k", "v_x",
+        "v_y",
+    ] {
+        let v = var::<BallbotPlant>(n);
+        assert_eq!(v.initial, Some(ballbot_fmu::fmi::Initial::Exact), "{n}");
+        assert_eq!(v.start, 0.0, "{n}");
+    }
+    assert!(BallbotPlant::INFO.model_exchange && BallbotPlant::INFO.co_simulation);
+}
+
+#[test]
+fn speed_loops_signals() {
+    check::<SpeedLoops>(&strs(&numbered("psi_dot_ref")), Causality::Input, "rad/s");
+    check::<SpeedLoops>(&strs(&numbered("psi_dot")), Causality::Input, "rad/s");
+    check::<SpeedLoops>(&strs(&numbered("psi_ddot")), Causality::Output, "rad/s2");
+    check::<SpeedLoops>(&["sample_period"], Causality::Parameter, "s");
+    assert_eq!(var::<SpeedLoops>("sample_period").start, 0.001);
+    assert!(SpeedLoops::INFO.model_exchange && SpeedLoops::INFO.co_simulation);
+}
+
+#[test]
+fn balance_controller_signals() {
+    check::<BalanceController>(&["theta_x", "theta_y", "theta_z"], Causality::Input, "rad");
+    check::<BalanceController>(
+        &["omega_x", "omega_y", "omega_z"],
+        Causality::Input,
+        "rad/s",
+    );
+    check::<BalanceController>(&strs(&numbered("psi")), Causality::Input, "rad");
+    check::<BalanceController>(&strs(&numbered("psi_dot")), Causality::Input, "rad/s");
+    check::<BalanceController>(&["x_ref", "y_ref"], Causality::Input, "m");
+    check::<BalanceController>(&["theta_z_ref"], Causality::Input, "rad");
+    check::<BalanceController>(&strs(&numbered("psi_dot_ref")), Causality::Output, "rad/s");
+    check::<BalanceController>(&["sample_period"], Causality::Parameter, "s");
+    assert_eq!(var::<BalanceController>("sample_period").start, 0.008);
+    let mode = var::<BalanceController>("mode");
+    assert_eq!(
+        (mode.causality, mode.ty),
+        (Causality::Parameter, VarType::Integer)
+    );
+    // The paper's gains as defaults.
+    for (n, v) in [
+        ("pd_Kp", 23.0),
+        ("pd_Kd", 4.0),
+        ("pd_N", 300.0),
+        ("tl_Kp", 0.159),
+        ("tl_Kd", 0.0628),
+        ("hd_K_theta", 1.2910),
+        ("hd_K_omega", 1.4318),
+    ] {
+        assert_eq!(var::<BalanceController>(n).start, v, "{n}");
+    }
+    assert!((var::<BalanceController>("tl_tilt_max").start.to_degrees() - 6.0).abs() < 1e-12);
+    assert!(BalanceController::INFO.model_exchange && BalanceController::INFO.co_simulation);
+}
