@@ -6,6 +6,12 @@ use ballbot_fmu::fmus::balance_controller::BalanceController;
 use ballbot_fmu::fmus::plant::BallbotPlant;
 use ballbot_fmu::fmus::speed_loops::SpeedLoops;
 
+// Every FMU offers Model Exchange and Co-Simulation (checked when the test compiles).
+const _: () = assert!(BallbotPlant::INFO.model_exchange && BallbotPlant::INFO.co_simulation);
+const _: () = assert!(SpeedLoops::INFO.model_exchange && SpeedLoops::INFO.co_simulation);
+const _: () =
+    assert!(BalanceController::INFO.model_exchange && BalanceController::INFO.co_simulation);
+
 fn var<M: FmuModel>(name: &str) -> &'static Var {
     M::INFO
         .variables
@@ -113,7 +119,6 @@ fn plant_signals() {
         assert_eq!(v.initial, Some(ballbot_fmu::fmi::Initial::Exact), "{n}");
         assert_eq!(v.start, 0.0, "{n}");
     }
-    assert!(BallbotPlant::INFO.model_exchange && BallbotPlant::INFO.co_simulation);
 }
 
 #[test]
@@ -123,7 +128,6 @@ fn speed_loops_signals() {
     check::<SpeedLoops>(&strs(&numbered("psi_ddot")), Causality::Output, "rad/s2");
     check::<SpeedLoops>(&["sample_period"], Causality::Parameter, "s");
     assert_eq!(var::<SpeedLoops>("sample_period").start, 0.001);
-    assert!(SpeedLoops::INFO.model_exchange && SpeedLoops::INFO.co_simulation);
 }
 
 #[test]
@@ -159,5 +163,4 @@ fn balance_controller_signals() {
         assert_eq!(var::<BalanceController>(n).start, v, "{n}");
     }
     assert!((var::<BalanceController>("tl_tilt_max").start.to_degrees() - 6.0).abs() < 1e-12);
-    assert!(BalanceController::INFO.model_exchange && BalanceController::INFO.co_simulation);
 }
