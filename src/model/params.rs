@@ -161,34 +161,17 @@ impl Params {
                 return bad(name, v, "must be finite");
             }
         }
-        let positive = [
-            ("g", self.g),
-            ("r_k", self.r_k),
-            ("r_w", self.r_w),
-            ("m_k", self.m_k),
-            ("m_b", self.m_b),
-            ("j_k", self.j_k),
-            ("j_b", self.j_b),
-            ("j_w", self.j_w),
-            ("g_x", self.g_x),
-            ("g_y", self.g_y),
-            ("g_z", self.g_z),
-            ("q_z", self.q_z),
-            ("l", self.l),
-            ("coulomb_speed", self.coulomb_speed),
-        ];
-        for (name, v) in positive {
+        // Friction coefficients may be zero; alpha and beta have ranges of their own (below);
+        // every other field is a mass, radius, inertia, gain or length and must be positive.
+        const FRICTION: [&str; 4] = ["b_vk", "b_r", "d_k", "d_r"];
+        let fields = self.fields();
+        let other = |n: &&str| !FRICTION.contains(n) && *n != "alpha" && *n != "beta";
+        for &(name, v) in fields.iter().filter(|(n, _)| other(n)) {
             if v <= 0.0 {
                 return bad(name, v, "must be positive");
             }
         }
-        let friction = [
-            ("b_vk", self.b_vk),
-            ("b_r", self.b_r),
-            ("d_k", self.d_k),
-            ("d_r", self.d_r),
-        ];
-        for (name, v) in friction {
+        for &(name, v) in fields.iter().filter(|(n, _)| FRICTION.contains(n)) {
             if v < 0.0 {
                 return bad(name, v, "friction must not be negative");
             }
