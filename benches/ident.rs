@@ -8,6 +8,7 @@
 use ballbot_fmu::ident::cli::perturbed;
 use ballbot_fmu::ident::estimator::Evaluator;
 use ballbot_fmu::ident::experiment::{synthetic_data, RustClosedLoop, SensorNoise};
+use ballbot_fmu::ident::input::InputModel;
 use ballbot_fmu::ident::plane::{Param, PlaneData};
 use ballbot_fmu::ident::procedure::{identify, IdentifyConfig};
 use ballbot_fmu::model::Params;
@@ -27,7 +28,9 @@ fn data() -> Vec<PlaneData> {
     .expect("synthetic experiments");
     d.identification
         .iter()
-        .map(|(plane, rec)| PlaneData::from_recording(rec, *plane, &truth).expect("plane data"))
+        .map(|(plane, rec)| {
+            PlaneData::from_recording(rec, *plane, &truth, &InputModel::Held).expect("plane data")
+        })
         .collect()
 }
 

@@ -104,6 +104,11 @@ impl SpeedLoop {
     pub fn reset(&mut self) {
         self.speed = 0.0;
     }
+
+    /// Restarts the profile at `speed` [rad/s], for a drive already turning.
+    pub fn reset_to(&mut self, speed: f64) {
+        self.speed = speed;
+    }
 }
 
 #[cfg(test)]

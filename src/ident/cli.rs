@@ -1,8 +1,10 @@
 //! `ballbot identify`: arguments and the whole run (data, fit, validation, report, files), so the
 //! binary only mounts [`IdentifyArgs`] and calls [`run`].
 
+use crate::control::speed_loop::SpeedLoop;
 use crate::ident::estimator::{FitOptions, Weighting};
 use crate::ident::experiment::{synthetic_data, RustClosedLoop, SensorNoise};
+use crate::ident::input::InputModel;
 use crate::ident::plane::{Param, Plane, PlaneData};
 use crate::ident::plot::write_validation;
 use crate::ident::procedure::{identify, IdentifyConfig};
@@ -81,6 +83,23 @@ pub struct IdentifyArgs {
     /// Weight the outputs by their standard deviation instead of their noise level.
     #[arg(long)]
     pub signal_weights: bool,
+    /// How the recorded input reached the plant: `held` (psi_ddot_1..3 over each sample),
+    /// `speed-loops` (psi_dot_ref_1..3 through the speed loops below, as in the FMU chain), or
+    /// `auto`: speed loops for records with psi_dot_ref_1..3 columns, held otherwise.
+    #[arg(long, value_enum, default_value_t = InputChoice::Auto)]
+    pub input: InputChoice,
+    /// Speed-loop model: sample period [s] (the SpeedLoops FMU's sample_period).
+    #[arg(long, default_value_t = 0.001)]
+    pub speed_loop_period: f64,
+    /// Speed-loop model: time constant of the speed profile [s] (the FMU's tau).
+    #[arg(long, default_value_t = 0.005)]
+    pub speed_loop_tau: f64,
+    /// Speed-loop model: wheel acceleration limit [rad/s2] (the FMU's accel_limit).
+    #[arg(long, default_value_t = 2000.0)]
+    pub speed_loop_accel_limit: f64,
+    /// Speed-loop model: wheel speed limit [rad/s] (the FMU's speed_limit).
+    #[arg(long, default_value_t = 100.0)]
+    pub speed_loop_speed_limit: f64,
     /// PD gains Kp,Kd,N of the experiments (for the free-run validation).
     #[arg(long, value_delimiter = ',', default_value = "23,4,300")]
     pub pd: Vec<f64>,
@@ -118,10 +137,48 @@ impl Default for IdentifyArgs {
             segment: 2.0,
             filter: 5,
             signal_weights: false,
+            input: InputChoice::Auto,
+            speed_loop_period: 0.001,
+            speed_loop_tau: 0.005,
+            speed_loop_accel_limit: 2000.0,
+            speed_loop_speed_limit: 100.0,
             pd: vec![23.0, 4.0, 300.0],
             output: None,
             out_dir: None,
             quiet: false,
+        }
+    }
+}
+
+/// The `--input` choice.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum InputChoice {
+    Auto,
+    Held,
+    SpeedLoops,
+}
+
+impl IdentifyArgs {
+    /// The input model of `rec` as the arguments choose it.
+    fn input_model(&self, rec: &Recording) -> Result<InputModel, String> {
+        let loops = || {
+            SpeedLoop::new(
+                self.speed_loop_period,
+                self.speed_loop_tau,
+                self.speed_loop_accel_limit,
+                self.speed_loop_speed_limit,
+                0.0,
+            )
+            .map(InputModel::SpeedLoops)
+            .map_err(|e| format!("--speed-loop-*: {e}"))
+        };
+        match self.input {
+            InputChoice::Held => Ok(InputModel::Held),
+            InputChoice::SpeedLoops => loops(),
+            InputChoice::Auto => match InputModel::detect(rec) {
+                InputModel::Held => Ok(InputModel::Held),
+                InputModel::SpeedLoops(_) => loops(),
+            },
         }
     }
 }
@@ -242,13 +299,23 @@ pub fn run(args: &IdentifyArgs) -> Result<Report, String> {
             }
         }
     }
-    let to_data = |set: &[(Plane, Recording)]| -> Result<Vec<PlaneData>, String> {
+    let mut notes = Vec::new();
+    let mut to_data = |set: &[(Plane, Recording)], label: &str| -> Result<Vec<PlaneData>, String> {
         set.iter()
-            .map(|(pl, r)| PlaneData::from_recording(r, *pl, &initial))
+            .map(|(pl, r)| {
+                let input = args.input_model(r)?;
+                notes.push(format!(
+                    "{}-plane {label} input: {}",
+                    pl.name(),
+                    input.describe()
+                ));
+                PlaneData::from_recording(r, *pl, &initial, &input)
+                    .map_err(|e| format!("{}-plane {label} record: {e}", pl.name()))
+            })
             .collect()
     };
-    let ident_data = to_data(&ident)?;
-    let valid_data = to_data(&valid)?;
+    let ident_data = to_data(&ident, "identification")?;
+    let valid_data = to_data(&valid, "validation")?;
     let fit_opts = FitOptions {
         segment_seconds: args.segment,
         filter_window: args.filter,
@@ -272,7 +339,6 @@ pub fn run(args: &IdentifyArgs) -> Result<Report, String> {
     let p = id.fit.params;
     let ident_fits = segment_validation(&ident_data, &p, &fit_opts)?;
     let mut validations: Vec<PlaneValidation> = Vec::new();
-    let mut notes = Vec::new();
     if !valid_data.is_empty() {
         validations.extend(segment_validation(&valid_data, &p, &fit_opts)?);
         for (plane, rec) in &valid {
@@ -287,6 +353,7 @@ pub fn run(args: &IdentifyArgs) -> Result<Report, String> {
                     *plane,
                     &p,
                     [kp, kd, n],
+                    &args.input_model(rec)?,
                     args.filter,
                 )?);
             } else {

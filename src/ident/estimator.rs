@@ -61,7 +61,7 @@ pub enum Weighting {
 pub struct FitOptions {
     /// Segment length [s]; each segment has its own fitted initial state.
     pub segment_seconds: f64,
-    /// RK4 steps per sample interval in the re-simulation.
+    /// RK4 steps per sample interval in the re-simulation (at least one per input step).
     pub substeps: usize,
     /// Zero-phase moving-average window applied to measured and simulated outputs (1 = off).
     pub filter_window: usize,
@@ -99,6 +99,11 @@ struct Segment {
     len: usize,
     /// Filtered measured outputs over the segment.
     y: [Vec<f64>; CHANNELS],
+    /// The first two filtered samples of each channel, the start of the initial-state fit. Kept
+    /// filtered in [`Evaluator::unfiltered`]: a rate differenced from raw encoder counts (one count
+    /// per sample is 0.4 rad/s) grows, through the unstable mode, beyond what three Gauss-Newton
+    /// steps recover (seen on one segment of FMU data: residuals 500 times the noise).
+    start_values: [[f64; 2]; CHANNELS],
 }
 
 /// A data set cut into segments, with its channel scales.
@@ -179,12 +184,16 @@ impl Evaluator {
             }
             let segments = bounds
                 .into_iter()
-                .map(|(start, len)| Segment {
-                    start,
-                    len,
-                    y: std::array::from_fn(|c| {
+                .map(|(start, len)| {
+                    let y: [Vec<f64>; CHANNELS] = std::array::from_fn(|c| {
                         zero_phase_moving_average(&d.y[c][start..start + len], opts.filter_window)
-                    }),
+                    });
+                    Segment {
+                        start,
+                        len,
+                        start_values: std::array::from_fn(|c| [y[c][0], y[c][1]]),
+                        y,
+                    }
                 })
                 .collect();
             sets.push(Prepared {
@@ -298,7 +307,7 @@ impl Evaluator {
 
     /// Initial-state guess of a segment from its filtered measurements.
     fn x0_guess(set: &Prepared, seg: &Segment, p: &Params) -> [f64; 4] {
-        let y = &seg.y;
+        let y = &seg.start_values;
         match set.data.plane {
             Plane::Heading => [y[0][0], y[1][0], 0.0, 0.0],
             _ => {
@@ -324,8 +333,8 @@ impl Evaluator {
         e: &mut Vec<f64>,
     ) {
         let d = &set.data;
-        let u = &d.u[seg.start..seg.start + seg.len];
-        let ok = simulate(plant, d.plane, x0, u, d.dt, self.substeps, &mut work.sim);
+        let u = d.inputs(seg.start, seg.len);
+        let ok = simulate(plant, d.plane, x0, u, self.substeps, &mut work.sim);
         e.clear();
         for c in 0..CHANNELS {
             if !ok || work.sim[c].len() != seg.len {

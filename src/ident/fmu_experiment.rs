@@ -9,13 +9,17 @@
 //! - `psi_ddot_1..3`: the plant's actual input, the speed loops' 1 kHz output, averaged over
 //!   [t_k, t_k+1). Held over the sample (what the estimator assumes) it gives the same change of
 //!   the wheel speeds over the sample as the 1 kHz staircase; the residual difference is the
-//!   speed profile's shape inside one sample.
+//!   speed profile's shape inside one sample, which the `held` input model ignores;
+//! - `psi_dot_ref_1..3`: the controller's wheel speed references computed at t_k, from which the
+//!   `speed-loops` input model (`ident::input`) re-runs the speed loops and recovers the 1 kHz
+//!   plant input exactly (tests/ident_fmus.rs).
 
 use std::collections::BTreeMap;
 
 use nalgebra::Vector3;
 
 use super::experiment::{record_columns, ExperimentConfig, ExperimentSource, HeadingMode};
+use super::input::SPEED_REF_PREFIX;
 use crate::control::estimator::Measurements;
 use crate::control::sensors::{SensorConfig, SensorModel};
 use crate::fmus::plant::start_values;
@@ -105,8 +109,8 @@ impl ExperimentSource for FmuClosedLoop {
     }
 }
 
-/// The 125 Hz record from the 1 kHz one (row n holds the outputs at n*h and the speed loops'
-/// output applied over [(n-1)h, nh)).
+/// The 125 Hz record from the 1 kHz one (row n holds the outputs at n*h, and the speed loops' and
+/// the controller's outputs of the step [(n-1)h, nh)).
 fn to_record(
     fine: &Recording,
     every: usize,
@@ -128,13 +132,16 @@ fn to_record(
     let omega = meas(["omega_x", "omega_y", "omega_z"])?;
     let psi = meas(["psi_1", "psi_2", "psi_3"])?;
     let psi_dot = meas(["psi_dot_1", "psi_dot_2", "psi_dot_3"])?;
+    let refs = meas(["psi_dot_ref_1", "psi_dot_ref_2", "psi_dot_ref_3"])?;
     if fine.rows.len() < samples * every + 1 {
         return Err(format!(
             "the FMU run stopped early: {} rows for {samples} samples",
             fine.rows.len()
         ));
     }
-    let mut rec = Recording::new(record_columns());
+    let mut columns = record_columns();
+    columns.extend((1..=3).map(|w| format!("{SPEED_REF_PREFIX}_{w}")));
+    let mut rec = Recording::new(columns);
     for k in 0..samples {
         let n = k * every;
         let at = |c: &[Vec<f64>; 3]| [c[0][n], c[1][n], c[2][n]];
@@ -153,6 +160,9 @@ fn to_record(
         row.extend(m.omega);
         row.extend(m.psi);
         row.extend(m.psi_dot);
+        // The controller's output of sample k holds from t_k on; the master records it after the
+        // step, at row n + 1.
+        row.extend(refs.iter().map(|c| c[n + 1]));
         rec.push(row);
     }
     Ok(rec)

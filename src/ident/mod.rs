@@ -7,6 +7,8 @@
 //! - [`metrics`]: BFR (eq. 18) and RMSE (eq. 19).
 //! - [`experiment`]: the closed-loop experiments (Fig. 16, 18) as Rust simulations, behind
 //!   [`experiment::ExperimentSource`].
+//! - [`input`]: how the recorded controller output reached the plant (held, or through the speed
+//!   loops).
 //! - [`plane`]: the planar sub-models, their data and re-simulation.
 //! - [`estimator`]: the output-error fit (eq. 17) with Levenberg-Marquardt.
 //! - [`identifiability`]: sensitivity SVD, the scaling invariance, identifiable combinations.
@@ -21,6 +23,7 @@ pub mod filter;
 #[cfg(feature = "import")]
 pub mod fmu_experiment;
 pub mod identifiability;
+pub mod input;
 pub mod metrics;
 pub mod multisine;
 pub mod plane;

@@ -4,14 +4,17 @@
 //! A vertical plane (yz or xz) has the state [theta, omega, pos, vel] and the eq. 5 dynamics of
 //! `model::dynamics::Plant::plane_accel`, driven by the virtual wheel torque G psi_ddot. The heading
 //! plane has [theta_z, omega_z] and eq. 7, theta_z'' = Q_z G_z psi_ddot_z. The input of every plane is
-//! its virtual wheel acceleration psi_ddot_v = J psi_ddot_r (eq. 8) from the recorded omni-wheel
-//! accelerations, held constant over each sample interval (row k's input acts on [t_k, t_k+1)).
+//! its virtual wheel acceleration psi_ddot_v = J psi_ddot_r (eq. 8) from the omni-wheel
+//! accelerations the plant received, as the record's [`InputModel`] reconstructs them: one value
+//! per sample interval (row k's input acts on [t_k, t_k+1)) or several, each held over its part of
+//! the interval (the speed loops' 1 kHz output).
 //!
 //! The measured outputs are theta and omega (IMU) and the virtual wheel angle psi_v = J psi_r from
 //! the encoders, which the no-slip kinematics tie to the state: psi_x = (y_k - r_k theta_x) / r_w,
 //! psi_y = (x_k - r_k theta_y) / r_w, psi_z = (r_k / r_w) theta_z. The encoder speeds are not fitted:
 //! they carry the same information as psi, and differenced encoder counts would add a half-sample lag.
 
+use crate::ident::input::InputModel;
 use crate::master::record::Recording;
 use crate::model::dynamics::Plant;
 use crate::model::kinematics::wheel_jacobian;
@@ -208,17 +211,25 @@ pub struct PlaneData {
     pub dt: f64,
     /// Time of sample 0 [s].
     pub t0: f64,
-    /// Virtual wheel acceleration held over [t_k, t_k+1) [rad/s2].
+    /// Virtual wheel acceleration [rad/s2]: `steps` values per sample interval, value j of
+    /// sample k held over [t_k + j dt/steps, t_k + (j+1) dt/steps).
     pub u: Vec<f64>,
+    /// Input steps per sample interval (1: held over the sample).
+    pub steps: usize,
     /// Measured [theta, omega, psi_v] per sample.
     pub y: [Vec<f64>; CHANNELS],
 }
 
 impl PlaneData {
-    /// Extracts the plane's input and outputs from an experiment recording with the plant FMU's
-    /// column names (`psi_ddot_1..3`, `theta_*`, `omega_*`, `psi_1..3`); `known` supplies alpha and
-    /// beta for J.
-    pub fn from_recording(rec: &Recording, plane: Plane, known: &Params) -> Result<Self, String> {
+    /// Extracts the plane's input and outputs from an experiment recording with the FMUs' column
+    /// names (`theta_*`, `omega_*`, `psi_1..3`, and the input columns `input` reads); `known`
+    /// supplies alpha and beta for J.
+    pub fn from_recording(
+        rec: &Recording,
+        plane: Plane,
+        known: &Params,
+        input: &InputModel,
+    ) -> Result<Self, String> {
         let time = rec.time();
         let dt = uniform_step(&time)?;
         let j = wheel_jacobian(known.alpha, known.beta);
@@ -237,7 +248,11 @@ impl PlaneData {
                 .map(|k| j[(i, 0)] * c[0][k] + j[(i, 1)] * c[1][k] + j[(i, 2)] * c[2][k])
                 .collect())
         };
-        let u = virt("psi_ddot")?;
+        let steps = input.steps_per_sample(dt)?;
+        let wheels = input.wheel_accelerations(rec, dt)?;
+        let u = (0..wheels[0].len())
+            .map(|k| j[(i, 0)] * wheels[0][k] + j[(i, 1)] * wheels[1][k] + j[(i, 2)] * wheels[2][k])
+            .collect();
         let psi = virt("psi")?;
         let names = plane.channel_names();
         let theta = rec.column(names[0])?;
@@ -247,23 +262,47 @@ impl PlaneData {
             dt,
             t0: time[0],
             u,
+            steps,
             y: [theta, omega, psi],
         };
         data.check()?;
         Ok(data)
     }
 
+    /// Number of samples.
     pub fn len(&self) -> usize {
-        self.u.len()
+        self.y[0].len()
     }
 
     pub fn is_empty(&self) -> bool {
-        self.u.is_empty()
+        self.y[0].is_empty()
+    }
+
+    /// The input steps of sample `k`.
+    pub fn input(&self, k: usize) -> &[f64] {
+        &self.u[k * self.steps..(k + 1) * self.steps]
+    }
+
+    /// The input steps of samples `start..start + len`.
+    pub fn inputs(&self, start: usize, len: usize) -> InputSteps<'_> {
+        InputSteps {
+            u: &self.u[start * self.steps..(start + len) * self.steps],
+            steps: self.steps,
+            dt: self.dt,
+        }
     }
 
     /// Rejects non-finite samples and mismatched lengths, naming the channel and row.
     pub fn check(&self) -> Result<(), String> {
-        let n = self.u.len();
+        let n = self.len();
+        if self.steps == 0 || self.u.len() != n * self.steps {
+            return Err(format!(
+                "{}-plane data: {} input values for {n} samples at {} steps per sample",
+                self.plane.name(),
+                self.u.len(),
+                self.steps
+            ));
+        }
         if n < 10 {
             return Err(format!(
                 "{}-plane data: {n} samples, need at least 10",
@@ -274,7 +313,7 @@ impl PlaneData {
         for (c, y) in self.y.iter().enumerate() {
             if y.len() != n {
                 return Err(format!(
-                    "{}-plane data: channel {} has {} samples, the input {n}",
+                    "{}-plane data: channel {} has {} samples, the tilt {n}",
                     self.plane.name(),
                     names[c],
                     y.len()
@@ -284,10 +323,14 @@ impl PlaneData {
         let all = std::iter::once(("input", &self.u)).chain(names.iter().copied().zip(&self.y));
         for (name, v) in all {
             if let Some(k) = v.iter().position(|x| !x.is_finite()) {
+                let (k, step) = if name == "input" {
+                    (k / self.steps, format!(" (input step {})", k % self.steps))
+                } else {
+                    (k, String::new())
+                };
                 return Err(format!(
-                    "{}-plane data: {name} is {} at sample {k}",
+                    "{}-plane data: {name} is not finite at sample {k}{step}",
                     self.plane.name(),
-                    v[k]
                 ));
             }
         }
@@ -318,28 +361,37 @@ pub fn uniform_step(t: &[f64]) -> Result<f64, String> {
 }
 
 /// Advances a plane's state `x` (first `plane.n_states()` entries used) over one sample interval
-/// `dt` with the input `u` held, by `substeps` RK4 steps (the heading plane is integrated exactly).
-pub fn step(plant: &Plant, plane: Plane, x: &mut [f64; 4], u: f64, dt: f64, substeps: usize) {
+/// `dt` whose input steps are `u` (each held over dt / u.len()), by `substeps` RK4 steps per
+/// interval, rounded up to a whole number per input step (the heading plane is integrated
+/// exactly).
+pub fn step(plant: &Plant, plane: Plane, x: &mut [f64; 4], u: &[f64], dt: f64, substeps: usize) {
     let p = &plant.p;
+    let h_in = dt / u.len().max(1) as f64;
     match plane {
         Plane::Yz | Plane::Xz => {
-            let tau = if plane == Plane::Yz { p.g_x } else { p.g_y } * u;
-            let h = dt / substeps.max(1) as f64;
-            // [theta, omega, pos, vel]' = [omega, theta'', vel, pos''].
-            let f = |x: &[f64; 4]| {
-                let a = plant.plane_accel(x[0], x[1], x[3], tau, 0.0);
-                [x[1], a[1], x[3], a[0]]
-            };
-            for _ in 0..substeps.max(1) {
-                *x = rk4(&f, x, h);
+            let g = if plane == Plane::Yz { p.g_x } else { p.g_y };
+            let n = substeps.max(1).div_ceil(u.len().max(1));
+            let h = h_in / n as f64;
+            for &uj in u {
+                let tau = g * uj;
+                // [theta, omega, pos, vel]' = [omega, theta'', vel, pos''].
+                let f = |x: &[f64; 4]| {
+                    let a = plant.plane_accel(x[0], x[1], x[3], tau, 0.0);
+                    [x[1], a[1], x[3], a[0]]
+                };
+                for _ in 0..n {
+                    *x = rk4(&f, x, h);
+                }
             }
         }
         Plane::Heading => {
             // Eq. 7 with the input factor of `Plant::derivatives`: theta_z'' = Q_z G_z psi_ddot_z;
-            // a constant acceleration over the interval integrates exactly.
-            let acc = p.q_z * p.g_z * u;
-            x[0] += x[1] * dt + 0.5 * acc * dt * dt;
-            x[1] += acc * dt;
+            // a constant acceleration over an input step integrates exactly.
+            for &uj in u {
+                let acc = p.q_z * p.g_z * uj;
+                x[0] += x[1] * h_in + 0.5 * acc * h_in * h_in;
+                x[1] += acc * h_in;
+            }
         }
     }
 }
@@ -352,27 +404,44 @@ pub fn outputs(p: &Params, plane: Plane, x: &[f64; 4]) -> [f64; CHANNELS] {
     }
 }
 
-/// Re-simulates one plane over `u` from `x0` (length `plane.n_states()`), writing the three outputs
-/// of each sample into `out[c][k]`; `substeps` RK4 steps per sample interval. Output k is taken at
-/// t_k, before the input u[k] acts. Returns false if the state became non-finite.
+/// Input steps of consecutive samples: `steps` values per sample interval of `dt` seconds.
+#[derive(Clone, Copy, Debug)]
+pub struct InputSteps<'a> {
+    pub u: &'a [f64],
+    pub steps: usize,
+    pub dt: f64,
+}
+
+impl<'a> InputSteps<'a> {
+    /// One value per sample.
+    pub fn held(u: &'a [f64], dt: f64) -> Self {
+        InputSteps { u, steps: 1, dt }
+    }
+}
+
+/// Re-simulates one plane from `x0` (length `plane.n_states()`) over the samples of `input`,
+/// writing the three outputs of each sample into `out[c][k]`; `substeps` RK4 steps per sample
+/// interval (see [`step`]). Output k is taken at t_k, before the inputs of sample k act. Returns
+/// false if the state became non-finite.
 pub fn simulate(
     plant: &Plant,
     plane: Plane,
     x0: &[f64],
-    u: &[f64],
-    dt: f64,
+    input: InputSteps,
     substeps: usize,
     out: &mut [Vec<f64>; CHANNELS],
 ) -> bool {
+    let InputSteps { u, steps, dt } = input;
+    let steps = steps.max(1);
     for o in out.iter_mut() {
         o.clear();
-        o.reserve(u.len());
+        o.reserve(u.len() / steps);
     }
     let mut x = [0.0; 4];
     for (xi, v) in x.iter_mut().zip(x0) {
         *xi = *v;
     }
-    for &uk in u {
+    for uk in u.chunks_exact(steps) {
         let y = outputs(&plant.p, plane, &x);
         for c in 0..CHANNELS {
             out[c].push(y[c]);
@@ -439,7 +508,14 @@ mod tests {
         let u = [1e-4, 1e-4];
         let dt = 1e-3;
         let mut out: [Vec<f64>; 3] = Default::default();
-        assert!(simulate(&plant, Plane::Yz, &x0, &u, dt, 4, &mut out));
+        assert!(simulate(
+            &plant,
+            Plane::Yz,
+            &x0,
+            InputSteps::held(&u, dt),
+            4,
+            &mut out
+        ));
         let x = nalgebra::Vector4::from(x0);
         let x1 = x + dt * (a * x + b * u[0]);
         assert!((out[0][1] - x1[0]).abs() < 1e-9);
@@ -456,8 +532,7 @@ mod tests {
             &plant,
             Plane::Heading,
             &[0.0, 0.0],
-            &u,
-            0.01,
+            InputSteps::held(&u, 0.01),
             1,
             &mut out
         ));

@@ -309,11 +309,12 @@ fn describe_direction(params: &[Param], v: &DVector<f64>) -> String {
 mod tests {
     use super::*;
     use crate::ident::experiment::{closed_loop_experiment, ExperimentConfig, SensorNoise};
+    use crate::ident::input::InputModel;
 
     fn heading_data(truth: &Params) -> Vec<PlaneData> {
         let cfg = ExperimentConfig::paper(Plane::Heading, 5, 3, SensorNoise::none());
         let rec = closed_loop_experiment(truth, &cfg).unwrap();
-        vec![PlaneData::from_recording(&rec, Plane::Heading, truth).unwrap()]
+        vec![PlaneData::from_recording(&rec, Plane::Heading, truth, &InputModel::Held).unwrap()]
     }
 
     #[test]

@@ -7,7 +7,8 @@
 //! - **Free run**: one simulation over the whole record from rest, as the paper's Simulink
 //!   validation does: a vertical plane in closed loop with the PD controller and the recorded
 //!   excitation (the open-loop plant cannot be run for long), the heading plane open loop from the
-//!   recorded input. The free run does not see the measurement noise that the real controller reacted
+//!   recorded input; the PD's command reaches the plane through the record's input model (held,
+//!   or integrated to a speed reference and through the speed loop). The free run does not see the measurement noise that the real controller reacted
 //!   to, so it scores a little lower than the segments.
 //!
 //! Measured and simulated outputs both go through the same zero-phase filter before comparison.
@@ -15,6 +16,7 @@
 use crate::control::pd::PdController;
 use crate::ident::estimator::{Evaluator, FitOptions};
 use crate::ident::filter::zero_phase_moving_average;
+use crate::ident::input::{CommandPath, InputModel};
 use crate::ident::metrics::{fits, Fit};
 use crate::ident::plane::{outputs, step, Plane, PlaneData, CHANNELS};
 use crate::master::record::Recording;
@@ -96,16 +98,18 @@ pub fn segment_validation(
 }
 
 /// Free-run simulation of `plane` over the recording `rec` at `p` (see the module doc); `pd` are
-/// the controller's Kp, Kd, N. Needs the `excitation_x`/`excitation_y` column for a vertical plane.
+/// the controller's Kp, Kd, N, `input` how its command reached the plant. Needs the
+/// `excitation_x`/`excitation_y` column for a vertical plane.
 pub fn free_run_validation(
     rec: &Recording,
     plane: Plane,
     p: &Params,
     pd: [f64; 3],
+    input: &InputModel,
     filter_window: usize,
 ) -> Result<PlaneValidation, String> {
     p.validate().map_err(|e| e.to_string())?;
-    let data = PlaneData::from_recording(rec, plane, p)?;
+    let data = PlaneData::from_recording(rec, plane, p, input)?;
     let n = data.len();
     let plant = Plant::new(p);
     let mut x = [0.0; 4];
@@ -118,7 +122,7 @@ pub fn free_run_validation(
                 for c in 0..CHANNELS {
                     sim[c].push(y[c]);
                 }
-                step(&plant, plane, &mut x, data.u[k], data.dt, substeps);
+                step(&plant, plane, &mut x, data.input(k), data.dt, substeps);
             }
         }
         _ => {
@@ -135,13 +139,15 @@ pub fn free_run_validation(
             })?;
             let mut pd =
                 PdController::new(pd[0], pd[1], pd[2], data.dt).map_err(|e| e.to_string())?;
+            let mut path = CommandPath::new(input, data.dt)?;
+            let mut u = Vec::with_capacity(path.steps());
             for (k, e) in exc.iter().enumerate().take(n) {
                 let y = outputs(p, plane, &x);
                 for c in 0..CHANNELS {
                     sim[c].push(y[c]);
                 }
-                let u = pd.update(0.0, x[0]) + e;
-                step(&plant, plane, &mut x, u, data.dt, substeps);
+                path.apply(pd.update(0.0, x[0]) + e, &mut u);
+                step(&plant, plane, &mut x, &u, data.dt, substeps);
                 if !x.iter().all(|v| v.is_finite()) || x[0].abs() > 1.5 {
                     return Err(format!(
                         "free-run validation of the {}-plane: the identified model falls over at t = {:.3} s",
