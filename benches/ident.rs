@@ -2,55 +2,76 @@
 //! 60 s synthetic records each, start 30 % off, realistic sensor noise; the 1 s warm-up fit, the
 //! final 2 s fit, the covariance and the sensitivity SVDs. The experiments are simulated once,
 //! outside the timing. Also one residual evaluation of the three data sets, the unit everything
-//! else is built from.
-//! Run: `cargo bench --bench ident`. Results: BENCHMARKS.md, section "Identification".
+//! else is built from. The same for records made by the three FMUs in the co-simulation master,
+//! fitted with the speed-loop input model (eight 1 ms input steps per sample instead of one).
+//! Run: build the FMUs first (`cargo run --release -p fmu-build`, same CARGO_TARGET_DIR or FMU_DIR),
+//! then `cargo bench --bench ident`. Results: BENCHMARKS.md, section "Identification".
 
 use ballbot_fmu::ident::cli::perturbed;
 use ballbot_fmu::ident::estimator::Evaluator;
-use ballbot_fmu::ident::experiment::{synthetic_data, RustClosedLoop, SensorNoise};
+use ballbot_fmu::ident::experiment::{
+    synthetic_data, ExperimentSource, RustClosedLoop, SensorNoise,
+};
+use ballbot_fmu::ident::fmu_experiment::FmuClosedLoop;
 use ballbot_fmu::ident::input::InputModel;
 use ballbot_fmu::ident::plane::{Param, PlaneData};
 use ballbot_fmu::ident::procedure::{identify, IdentifyConfig};
+use ballbot_fmu::master::scenarios::FmuSet;
 use ballbot_fmu::model::Params;
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
 use std::time::Duration;
 
-fn data() -> Vec<PlaneData> {
+/// The identification records of `source`, each with the input model its columns call for.
+fn data(source: &dyn ExperimentSource) -> Vec<PlaneData> {
     let truth = Params::default();
-    let d = synthetic_data(
-        &RustClosedLoop,
-        &truth,
-        1,
-        30,
-        Some(SensorNoise::realistic(0)),
-    )
-    .expect("synthetic experiments");
+    let d = synthetic_data(source, &truth, 1, 30, Some(SensorNoise::realistic(0)))
+        .expect("synthetic experiments");
     d.identification
         .iter()
         .map(|(plane, rec)| {
-            PlaneData::from_recording(rec, *plane, &truth, &InputModel::Held).expect("plane data")
+            PlaneData::from_recording(rec, *plane, &truth, &InputModel::detect(rec))
+                .expect("plane data")
         })
         .collect()
 }
 
+fn fmu_source() -> FmuClosedLoop {
+    let fmus = FmuSet::in_dir(&fmu_build::fmu_dir());
+    assert!(
+        fmus.plant.is_file(),
+        "{} not found: run `cargo run --release -p fmu-build` first (same CARGO_TARGET_DIR or FMU_DIR)",
+        fmus.plant.display()
+    );
+    FmuClosedLoop { fmus }
+}
+
 fn bench_identification(c: &mut Criterion) {
-    let sets = data();
     let truth = Params::default();
     let cfg = IdentifyConfig {
         initial: perturbed(&truth, &[Param::L, Param::Qz], 0.3),
         ..IdentifyConfig::default()
     };
-    let ev = Evaluator::new(&sets, &cfg.fit).expect("evaluator");
-    c.bench_function("ident/residuals, three planes, 60 s each", |b| {
-        b.iter(|| ev.residuals(black_box(&truth)))
-    });
+    let cases = [
+        ("Rust data, held input", data(&RustClosedLoop)),
+        ("FMU data, speed-loop input", data(&fmu_source())),
+    ];
+    for (name, sets) in &cases {
+        let ev = Evaluator::new(sets, &cfg.fit).expect("evaluator");
+        c.bench_function(
+            &format!("ident/residuals, three planes, 60 s each, {name}"),
+            |b| b.iter(|| ev.residuals(black_box(&truth))),
+        );
+    }
     let mut g = c.benchmark_group("ident");
     g.sample_size(10);
     g.measurement_time(Duration::from_secs(60));
-    g.bench_function("full identification, yz + xz + xy, 60 s each", |b| {
-        b.iter(|| identify(black_box(&sets), &cfg).expect("identification"))
-    });
+    for (name, sets) in &cases {
+        g.bench_function(
+            format!("full identification, yz + xz + xy, 60 s each, {name}"),
+            |b| b.iter(|| identify(black_box(sets), &cfg).expect("identification")),
+        );
+    }
     g.finish();
 }
 

@@ -299,16 +299,17 @@ pub fn run(args: &IdentifyArgs) -> Result<Report, String> {
             }
         }
     }
-    let mut notes = Vec::new();
+    // Which records took which input model, grouped for the report.
+    let mut inputs: Vec<(String, Vec<String>)> = Vec::new();
     let mut to_data = |set: &[(Plane, Recording)], label: &str| -> Result<Vec<PlaneData>, String> {
         set.iter()
             .map(|(pl, r)| {
                 let input = args.input_model(r)?;
-                notes.push(format!(
-                    "{}-plane {label} input: {}",
-                    pl.name(),
-                    input.describe()
-                ));
+                let what = format!("{} {label}", pl.name());
+                match inputs.iter_mut().find(|(d, _)| *d == input.describe()) {
+                    Some((_, records)) => records.push(what),
+                    None => inputs.push((input.describe(), vec![what])),
+                }
                 PlaneData::from_recording(r, *pl, &initial, &input)
                     .map_err(|e| format!("{}-plane {label} record: {e}", pl.name()))
             })
@@ -316,6 +317,10 @@ pub fn run(args: &IdentifyArgs) -> Result<Report, String> {
     };
     let ident_data = to_data(&ident, "identification")?;
     let valid_data = to_data(&valid, "validation")?;
+    let mut notes: Vec<String> = inputs
+        .into_iter()
+        .map(|(d, records)| format!("input of {}: {d}", records.join(", ")))
+        .collect();
     let fit_opts = FitOptions {
         segment_seconds: args.segment,
         filter_window: args.filter,
