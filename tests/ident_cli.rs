@@ -2,6 +2,7 @@
 //! file, the validation plots, and the errors a user can cause. The fits here use short noise-free
 //! records; in a debug build they are ignored (`cargo test --release --test ident_cli`).
 
+use ballbot_fmu::ident::cli::InputChoice;
 use ballbot_fmu::ident::experiment::{record_columns, synthetic_data, RustClosedLoop};
 use ballbot_fmu::ident::validation::Kind;
 use ballbot_fmu::ident::{run, IdentifyArgs};
@@ -171,11 +172,30 @@ fn bad_arguments_name_the_culprit() {
     let p = dir.join("short.csv");
     std::fs::write(&p, "\"time\",\"theta_x\"\n0,0\n0.008,0\n").unwrap();
     let e = run(&IdentifyArgs {
-        yz: Some(p),
+        yz: Some(p.clone()),
         ..IdentifyArgs::default()
     })
     .unwrap_err();
-    assert!(e.contains("psi_ddot_1"), "{e}");
+    assert!(e.contains("psi_ddot_1") && e.contains("short.csv"), "{e}");
+    // The speed-loop input model needs the controller's speed references, and sane loop settings.
+    let e = run(&IdentifyArgs {
+        yz: Some(p.clone()),
+        input: InputChoice::SpeedLoops,
+        ..IdentifyArgs::default()
+    })
+    .unwrap_err();
+    assert!(
+        e.contains("psi_dot_ref_1") && e.contains("short.csv"),
+        "{e}"
+    );
+    let e = run(&IdentifyArgs {
+        yz: Some(p),
+        input: InputChoice::SpeedLoops,
+        speed_loop_tau: -1.0,
+        ..IdentifyArgs::default()
+    })
+    .unwrap_err();
+    assert!(e.contains("tau") && e.contains("-1"), "{e}");
     std::fs::remove_dir_all(&dir).ok();
 }
 

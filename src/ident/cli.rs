@@ -170,7 +170,12 @@ impl IdentifyArgs {
                 0.0,
             )
             .map(InputModel::SpeedLoops)
-            .map_err(|e| format!("--speed-loop-*: {e}"))
+            .map_err(|e| {
+                format!(
+                    "speed-loop input model (--speed-loop-period, -tau, -accel-limit, \
+                     -speed-limit): {e}"
+                )
+            })
         };
         match self.input {
             InputChoice::Held => Ok(InputModel::Held),
@@ -301,17 +306,33 @@ pub fn run(args: &IdentifyArgs) -> Result<Report, String> {
     }
     // Which records took which input model, grouped for the report.
     let mut inputs: Vec<(String, Vec<String>)> = Vec::new();
+    // The CSV file a record came from, for error messages.
+    let file = |pl: Plane, validation: bool| {
+        let path = match (pl, validation) {
+            (Plane::Yz, false) => &args.yz,
+            (Plane::Xz, false) => &args.xz,
+            (Plane::Heading, false) => &args.xy,
+            (Plane::Yz, true) => &args.validate_yz,
+            (Plane::Xz, true) => &args.validate_xz,
+            (Plane::Heading, true) => &args.validate_xy,
+        };
+        path.as_ref()
+            .map_or(String::new(), |p| format!(" {}", p.display()))
+    };
     let mut to_data = |set: &[(Plane, Recording)], label: &str| -> Result<Vec<PlaneData>, String> {
         set.iter()
             .map(|(pl, r)| {
-                let input = args.input_model(r)?;
+                let src = file(*pl, label == "validation");
+                let input = args
+                    .input_model(r)
+                    .map_err(|e| format!("{}-plane {label} record{src}: {e}", pl.name()))?;
                 let what = format!("{} {label}", pl.name());
                 match inputs.iter_mut().find(|(d, _)| *d == input.describe()) {
                     Some((_, records)) => records.push(what),
                     None => inputs.push((input.describe(), vec![what])),
                 }
                 PlaneData::from_recording(r, *pl, &initial, &input)
-                    .map_err(|e| format!("{}-plane {label} record: {e}", pl.name()))
+                    .map_err(|e| format!("{}-plane {label} record{src}: {e}", pl.name()))
             })
             .collect()
     };
