@@ -285,7 +285,20 @@ fn plant_start_values_invert_params_from_values() {
         .map(|x| x.start)
         .collect();
     for (name, value) in start_values(&p) {
-        v[vr::<BallbotPlant>(name)] = value;
+        let i = vr::<BallbotPlant>(name);
+        assert_eq!(
+            BallbotPlant::INFO.variables[i].causality,
+            Causality::Parameter,
+            "{name}"
+        );
+        v[i] = value;
     }
     assert_eq!(params_from_values(&v), p);
+    // A parameter file's keys are the plant FMU's parameter names.
+    let file: toml::Table = toml::from_str(&p.to_toml_string()).unwrap();
+    let mut keys: Vec<&str> = file.keys().map(String::as_str).collect();
+    let mut names: Vec<&str> = start_values(&p).iter().map(|(n, _)| *n).collect();
+    keys.sort_unstable();
+    names.sort_unstable();
+    assert_eq!(keys, names);
 }

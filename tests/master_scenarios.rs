@@ -128,6 +128,44 @@ fn push_and_parameter_variations_stay_balanced() {
     }
 }
 
+/// A parameter file reaches the plant FMU: added_mass run from a file that holds its heavier body
+/// is the added_mass scenario, and not the nominal plant.
+#[test]
+fn plant_parameter_file_sets_the_plant_fmu() {
+    use ballbot_fmu::fmus::plant::start_values;
+    use ballbot_fmu::model::Params;
+    let added = scenarios::by_name("added_mass").unwrap();
+    let nominal = Params::default();
+    let is_param = |n: &str| start_values(&nominal).iter().any(|(p, _)| *p == n);
+    // The scenario's parameter changes go into a file; its initial tilt stays in the scenario.
+    let mut toml = String::new();
+    for (n, v) in added.plant.iter().filter(|(n, _)| is_param(n)) {
+        toml += &format!("{n} = {v:?}\n");
+    }
+    assert!(toml.contains("M_b = "), "{toml}");
+    let dir = std::env::temp_dir().join(format!("ballbot-params-scn-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("heavy.toml");
+    std::fs::write(&file, &toml).unwrap();
+    let heavy = Params::load(&file).unwrap();
+    assert_ne!(heavy.m_b, nominal.m_b);
+    let mut tilt_only = added.clone();
+    tilt_only.plant.retain(|(n, _)| !is_param(n));
+    let run = |s: &scenarios::Scenario| {
+        scenarios::run(s, fmus(), &RunOptions::default())
+            .unwrap_or_else(|e| panic!("{e}"))
+            .0
+    };
+    let direct = run(&added);
+    let from_file = run(&tilt_only.clone().with_plant_params(&heavy));
+    let default_plant = run(&tilt_only);
+    for col in ["theta_x", "y_k", "theta_y", "x_k"] {
+        assert_eq!(max_diff(&direct, &from_file, col), 0.0, "{col}");
+    }
+    assert!(max_diff(&direct, &default_plant, "theta_x") > 1e-3 * DEG);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
 #[test]
 fn pham_double_loop_scenarios() {
     let (rec, s) = run("pham_impulse");

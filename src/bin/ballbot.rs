@@ -10,6 +10,7 @@ use ballbot_fmu::master::scenarios::{self, FmuSet, RunOptions, Scenario};
 use ballbot_fmu::master::ssp;
 use ballbot_fmu::master::summary::{markdown_table, Summary};
 use ballbot_fmu::master::system::{Ordering, System};
+use ballbot_fmu::model::Params;
 
 #[derive(Parser)]
 #[command(
@@ -45,6 +46,11 @@ struct LoopArgs {
     /// Base communication step [s].
     #[arg(long, default_value_t = 1e-3)]
     step: f64,
+    /// Plant parameters from this file (TOML, or JSON for .json; as `ballbot identify -o` writes,
+    /// keys as the plant FMU's parameters, missing keys keep the defaults). The scenario's own plant
+    /// settings apply on top; the controller keeps its gains.
+    #[arg(long, value_name = "FILE")]
+    params: Option<PathBuf>,
     /// Output directory for CSV and SVG files.
     #[arg(long, default_value = "out")]
     out: PathBuf,
@@ -117,8 +123,18 @@ fn fmu_set(args: &LoopArgs) -> FmuSet {
     set
 }
 
+/// The scenario with the plant parameters of `--params`, if given.
+fn with_params(s: &Scenario, args: &LoopArgs) -> Result<Scenario, String> {
+    match &args.params {
+        Some(path) => Ok(s
+            .clone()
+            .with_plant_params(&Params::load(path).map_err(|e| e.to_string())?)),
+        None => Ok(s.clone()),
+    }
+}
+
 fn run_one(s: &Scenario, args: &LoopArgs) -> Result<Summary, String> {
-    let mut s = s.clone();
+    let mut s = with_params(s, args)?;
     if args.controller.is_some() {
         s.controller.clear();
     }
@@ -165,6 +181,11 @@ fn write_summary(rows: &[Summary], out: &Path) -> Result<(), String> {
 }
 
 fn run_ssp(file: &Path, stop: Option<f64>, jacobi: bool, args: &LoopArgs) -> Result<(), String> {
+    if args.params.is_some() {
+        return Err("--params applies to scenarios; an SSP file sets parameters in its own \
+                    parameter bindings (write one with `ballbot export-ssp <scenario> --params FILE`)"
+            .into());
+    }
     let mut sys = ssp::read_ssp(file, args.step)?;
     if let Some(t) = stop {
         sys.spec.stop_time = t;
@@ -213,6 +234,7 @@ fn main() -> ExitCode {
             output,
             args,
         } => scenarios::by_name(&scenario).and_then(|s| {
+            let s = with_params(&s, &args)?;
             let spec = scenarios::system_spec(&s, &fmu_set(&args), &RunOptions::default());
             ssp::write_ssp(&spec, &["x_ref", "y_ref", "theta_z_ref"], &output)?;
             println!("written: {}", output.display());

@@ -134,10 +134,11 @@ pub fn params_from_values(v: &Values) -> Params {
 }
 
 /// The plant FMU's start values for a parameter set (the inverse of [`params_from_values`]).
+/// These are also the keys of a parameter file (`Params::save`), so a file's entries can be passed
+/// to any FMI tool as the plant's start values.
 pub fn start_values(p: &Params) -> [(&'static str, f64); 20] {
-    // Params::fields is in the declaration order of the parameters above (tested).
-    let vals = p.fields();
-    std::array::from_fn(|i| (VARIABLES[ALPHA + i].name, vals[i].1))
+    // Params uses the interface's names, which are the names declared above (tested).
+    p.fields()
 }
 
 fn state_from_values(v: &Values) -> State {

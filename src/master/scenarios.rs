@@ -8,6 +8,8 @@ use super::record::Recording;
 use super::signal::Signal;
 use super::summary::{summarize, Summary};
 use super::system::{ComponentSpec, System, SystemSpec};
+use crate::fmus::plant::start_values;
+use crate::model::Params;
 
 const DEG: f64 = std::f64::consts::PI / 180.0;
 
@@ -33,6 +35,16 @@ pub struct Scenario {
     pub controller: Vec<(&'static str, f64)>,
     /// Signals on the loop's open inputs (references, disturbances).
     pub signals: Vec<(&'static str, Signal)>,
+}
+
+impl Scenario {
+    /// The scenario on a plant with the parameter set `p` (a parameter file such as
+    /// `ballbot identify -o` writes): every plant parameter starts at `p`'s value, and the
+    /// scenario's own plant settings (initial tilt, added mass, ...) still apply on top.
+    pub fn with_plant_params(mut self, p: &Params) -> Scenario {
+        self.plant = start_values(p).into_iter().chain(self.plant).collect();
+        self
+    }
 }
 
 /// The FMU files of the loop.

@@ -7,7 +7,10 @@ use std::path::Path;
 
 /// Physical parameters, all SI (angles in rad).
 ///
-/// Field names follow `docs/interface.md` in lower case (`m_k` is the FMU's `M_k`).
+/// Rust field names are the interface's names (`docs/interface.md`) in lower case; in parameter files
+/// and messages the interface's own spelling is used (`M_k`, `J_w`, `B_vk`: the plant FMU's
+/// parameter names, so a file's keys can be passed to any FMI tool as start values). Files in
+/// the lower-case spelling load too.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Params {
@@ -22,24 +25,34 @@ pub struct Params {
     /// Omni-wheel radius [m].
     pub r_w: f64,
     /// Ball mass [kg].
+    #[serde(rename = "M_k", alias = "m_k")]
     pub m_k: f64,
     /// Body mass [kg].
+    #[serde(rename = "M_b", alias = "m_b")]
     pub m_b: f64,
     /// Ball inertia [kg m2].
+    #[serde(rename = "J_k", alias = "j_k")]
     pub j_k: f64,
     /// Body inertia about x and y [kg m2].
+    #[serde(rename = "J_b", alias = "j_b")]
     pub j_b: f64,
     /// Identified virtual wheel inertia [kg m2].
+    #[serde(rename = "J_w", alias = "j_w")]
     pub j_w: f64,
     /// Acceleration-to-torque constant of the yz-plane, eq. 4 [kg m2].
+    #[serde(rename = "G_x", alias = "g_x")]
     pub g_x: f64,
     /// Acceleration-to-torque constant of the xz-plane [kg m2].
+    #[serde(rename = "G_y", alias = "g_y")]
     pub g_y: f64,
     /// Acceleration-to-torque constant of the xy-plane [kg m2].
+    #[serde(rename = "G_z", alias = "g_z")]
     pub g_z: f64,
     /// Input factor of the heading plane, eq. 3 [1/(kg m2)]; default makes Q_z G_z = 2.122.
+    #[serde(rename = "Q_z", alias = "q_z")]
     pub q_z: f64,
     /// Viscous friction ball-ground [N s/m].
+    #[serde(rename = "B_vk", alias = "b_vk")]
     pub b_vk: f64,
     /// Height of the body's centre of mass above the ball centre [m].
     pub l: f64,
@@ -98,6 +111,11 @@ pub enum ParamError {
     },
     /// A file could not be read or written.
     Io { path: String, message: String },
+    /// What is wrong with the content of a parameter file.
+    InFile {
+        path: String,
+        error: Box<ParamError>,
+    },
 }
 
 impl fmt::Display for ParamError {
@@ -112,6 +130,7 @@ impl fmt::Display for ParamError {
                 write!(f, "cannot parse {format} parameters: {message}")
             }
             ParamError::Io { path, message } => write!(f, "parameter file {path}: {message}"),
+            ParamError::InFile { path, error } => write!(f, "parameter file {path}: {error}"),
         }
     }
 }
@@ -119,7 +138,7 @@ impl fmt::Display for ParamError {
 impl std::error::Error for ParamError {}
 
 impl Params {
-    /// All fields with their names, in declaration order (used by validation and tools).
+    /// All fields with their interface names, in declaration order (used by validation and tools).
     pub fn fields(&self) -> [(&'static str, f64); 20] {
         [
             ("alpha", self.alpha),
@@ -127,16 +146,16 @@ impl Params {
             ("g", self.g),
             ("r_k", self.r_k),
             ("r_w", self.r_w),
-            ("m_k", self.m_k),
-            ("m_b", self.m_b),
-            ("j_k", self.j_k),
-            ("j_b", self.j_b),
-            ("j_w", self.j_w),
-            ("g_x", self.g_x),
-            ("g_y", self.g_y),
-            ("g_z", self.g_z),
-            ("q_z", self.q_z),
-            ("b_vk", self.b_vk),
+            ("M_k", self.m_k),
+            ("M_b", self.m_b),
+            ("J_k", self.j_k),
+            ("J_b", self.j_b),
+            ("J_w", self.j_w),
+            ("G_x", self.g_x),
+            ("G_y", self.g_y),
+            ("G_z", self.g_z),
+            ("Q_z", self.q_z),
+            ("B_vk", self.b_vk),
             ("l", self.l),
             ("b_r", self.b_r),
             ("d_k", self.d_k),
@@ -163,7 +182,7 @@ impl Params {
         }
         // Friction coefficients may be zero; alpha and beta have ranges of their own (below);
         // every other field is a mass, radius, inertia, gain or length and must be positive.
-        const FRICTION: [&str; 4] = ["b_vk", "b_r", "d_k", "d_r"];
+        const FRICTION: [&str; 4] = ["B_vk", "b_r", "d_k", "d_r"];
         let fields = self.fields();
         let other = |n: &&str| !FRICTION.contains(n) && *n != "alpha" && *n != "beta";
         for &(name, v) in fields.iter().filter(|(n, _)| other(n)) {
@@ -223,11 +242,15 @@ impl Params {
             path: path.display().to_string(),
             message: e.to_string(),
         })?;
-        if is_json(path) {
+        let parsed = if is_json(path) {
             Self::from_json_str(&text)
         } else {
             Self::from_toml_str(&text)
-        }
+        };
+        parsed.map_err(|e| ParamError::InFile {
+            path: path.display().to_string(),
+            error: Box::new(e),
+        })
     }
 
     /// Saves as JSON for a `.json` path and as TOML otherwise. Invalid sets are refused.
@@ -276,7 +299,7 @@ mod tests {
             j_w: f64::NAN,
             ..Params::default()
         };
-        assert!(p.validate().unwrap_err().to_string().contains("j_w"));
+        assert!(p.validate().unwrap_err().to_string().contains("J_w"));
         let p = Params {
             d_k: -1.0,
             ..Params::default()
@@ -296,7 +319,7 @@ mod tests {
             m_b: 0.0,
             ..Params::default()
         };
-        assert!(p.validate().unwrap_err().to_string().contains("m_b = 0"));
+        assert!(p.validate().unwrap_err().to_string().contains("M_b = 0"));
     }
 
     #[test]
@@ -322,6 +345,23 @@ mod tests {
     }
 
     #[test]
+    fn files_use_the_interface_names_and_accept_lower_case() {
+        let text = Params::default().to_toml_string();
+        for key in [
+            "M_k =", "M_b =", "J_w =", "G_x =", "Q_z =", "B_vk =", "l =", "r_k =",
+        ] {
+            assert!(text.lines().any(|l| l.starts_with(key)), "{key} in\n{text}");
+        }
+        let upper = Params::from_toml_str("M_b = 2.5\nJ_w = 0.4\n").unwrap();
+        let lower = Params::from_toml_str("m_b = 2.5\nj_w = 0.4\n").unwrap();
+        assert_eq!((upper.m_b, upper.j_w), (2.5, 0.4));
+        assert_eq!(upper, lower);
+        // Both spellings of one parameter in one file is an error, not a silent choice.
+        let e = Params::from_toml_str("M_b = 2.5\nm_b = 2.6\n").unwrap_err();
+        assert!(e.to_string().contains("M_b"), "{e}");
+    }
+
+    #[test]
     fn load_and_save_by_extension() {
         let dir = std::env::temp_dir().join(format!("ballbot-params-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
@@ -336,6 +376,11 @@ mod tests {
         }
         let e = Params::load(dir.join("missing.toml")).unwrap_err();
         assert!(matches!(e, ParamError::Io { .. }));
+        // Content errors name the file and the parameter.
+        let bad = dir.join("bad.toml");
+        std::fs::write(&bad, "M_b = -2\n").unwrap();
+        let e = Params::load(&bad).unwrap_err().to_string();
+        assert!(e.contains("bad.toml") && e.contains("M_b = -2"), "{e}");
         std::fs::remove_dir_all(&dir).ok();
     }
 }
