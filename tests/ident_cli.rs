@@ -216,7 +216,7 @@ fn no_anchor_is_refused_with_the_direction() {
     })
     .unwrap_err();
     assert!(
-        e.contains("undetermined") && e.contains("ln l") && e.contains("ln j_w"),
+        e.contains("undetermined") && e.contains("ln l") && e.contains("ln J_w"),
         "{e}"
     );
     let e = run(&IdentifyArgs {
@@ -227,5 +227,5 @@ fn no_anchor_is_refused_with_the_direction() {
         ..IdentifyArgs::default()
     })
     .unwrap_err();
-    assert!(e.contains("ln g_z") && e.contains("ln q_z"), "{e}");
+    assert!(e.contains("ln G_z") && e.contains("ln Q_z"), "{e}");
 }

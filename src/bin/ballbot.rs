@@ -7,6 +7,7 @@ use clap::{Parser, Subcommand};
 
 use ballbot_fmu::master::plot::plot_scenario;
 use ballbot_fmu::master::scenarios::{self, FmuSet, RunOptions, Scenario};
+use ballbot_fmu::master::signal::Signal;
 use ballbot_fmu::master::ssp;
 use ballbot_fmu::master::summary::{markdown_table, Summary};
 use ballbot_fmu::master::system::{Ordering, System};
@@ -29,7 +30,7 @@ struct LoopArgs {
     /// $FMU_DIR, else $CARGO_TARGET_DIR/fmu, else target/fmu: where fmu-build writes them).
     #[arg(long)]
     fmu_dir: Option<PathBuf>,
-    /// Override the scenario's stop time [s].
+    /// Override the stop time [s] (the scenario's, or the SSP file's DefaultExperiment, else 10 s).
     #[arg(long)]
     stop: Option<f64>,
     /// Use this controller FMU instead of BalanceController.fmu (wired by variable names; the
@@ -89,12 +90,13 @@ enum Command {
     Ssp {
         /// The .ssp file.
         file: PathBuf,
-        /// Stop time [s] (default: the SSD's DefaultExperiment, else 10 s).
-        #[arg(long)]
-        stop: Option<f64>,
         /// Jacobi ordering (FMPy's simulate_ssp algorithm) instead of Gauss-Seidel.
         #[arg(long)]
         jacobi: bool,
+        /// Drive a system input (e.g. y_ref=0.5) with a constant; repeatable. Inputs not given stay
+        /// at 0.
+        #[arg(long = "input", value_name = "NAME=VALUE", value_parser = parse_input)]
+        inputs: Vec<(String, f64)>,
         #[command(flatten)]
         args: LoopArgs,
     },
@@ -180,15 +182,38 @@ fn write_summary(rows: &[Summary], out: &Path) -> Result<(), String> {
     Ok(())
 }
 
-fn run_ssp(file: &Path, stop: Option<f64>, jacobi: bool, args: &LoopArgs) -> Result<(), String> {
+/// `NAME=VALUE` of `ballbot ssp --input`.
+fn parse_input(s: &str) -> Result<(String, f64), String> {
+    let (name, value) = s
+        .split_once('=')
+        .ok_or_else(|| format!("{s:?}: expected NAME=VALUE, e.g. y_ref=0.5"))?;
+    let v: f64 = value
+        .trim()
+        .parse()
+        .map_err(|e| format!("{s:?}: value {value:?}: {e}"))?;
+    if !v.is_finite() {
+        return Err(format!("{s:?}: the value must be finite"));
+    }
+    Ok((name.trim().to_string(), v))
+}
+
+fn run_ssp(
+    file: &Path,
+    jacobi: bool,
+    inputs: &[(String, f64)],
+    args: &LoopArgs,
+) -> Result<(), String> {
     if args.params.is_some() {
         return Err("--params applies to scenarios; an SSP file sets parameters in its own \
                     parameter bindings (write one with `ballbot export-ssp <scenario> --params FILE`)"
             .into());
     }
     let mut sys = ssp::read_ssp(file, args.step)?;
-    if let Some(t) = stop {
+    if let Some(t) = args.stop {
         sys.spec.stop_time = t;
+    }
+    for (name, v) in inputs {
+        sys.spec.signals.insert(name.clone(), Signal::Constant(*v));
     }
     if jacobi {
         sys.spec.ordering = Ordering::Jacobi;
@@ -242,10 +267,10 @@ fn main() -> ExitCode {
         }),
         Command::Ssp {
             file,
-            stop,
             jacobi,
+            inputs,
             args,
-        } => run_ssp(&file, stop, jacobi, &args),
+        } => run_ssp(&file, jacobi, &inputs, &args),
         Command::Identify(args) => {
             ballbot_fmu::ident::run(&args).map(|report| println!("{report}"))
         }

@@ -72,7 +72,7 @@ pub struct IdentifyArgs {
     #[arg(long, default_value_t = 0.3)]
     pub offset: f64,
     /// Parameters held at their initial values (the anchors that remove the null directions).
-    #[arg(long, value_delimiter = ',', default_value = "l,q_z")]
+    #[arg(long, value_delimiter = ',', default_value = "l,Q_z")]
     pub fix: Vec<String>,
     /// Segment length of the output-error fit [s].
     #[arg(long, default_value_t = 2.0)]
@@ -133,7 +133,7 @@ impl Default for IdentifyArgs {
             truth: None,
             initial: None,
             offset: 0.3,
-            fix: vec!["l".into(), "q_z".into()],
+            fix: vec!["l".into(), "Q_z".into()],
             segment: 2.0,
             filter: 5,
             signal_weights: false,

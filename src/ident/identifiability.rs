@@ -61,7 +61,7 @@ impl Identifiability {
             .collect()
     }
 
-    /// "0.62 ln j_w + 0.61 ln g_x - ..." with the components above 0.05 in size.
+    /// "0.62 ln J_w + 0.61 ln G_x - ..." with the components above 0.05 in size.
     pub fn describe(&self, v: &DVector<f64>) -> String {
         let mut terms: Vec<(f64, &str)> = v
             .iter()
@@ -185,7 +185,7 @@ pub fn invariants(p: &Params, plane: Plane) -> Vec<Invariant> {
         value,
     };
     match plane {
-        Plane::Heading => vec![inv("q_z*g_z", "-", p.q_z * p.g_z)],
+        Plane::Heading => vec![inv("Q_z G_z", "-", p.q_z * p.g_z)],
         _ => {
             let g = if plane == Plane::Yz { p.g_x } else { p.g_y };
             let rw2 = p.r_w * p.r_w;
@@ -313,6 +313,6 @@ mod tests {
             directions: vec![v.clone()],
             sigma: None,
         };
-        assert_eq!(id.describe(&v), "0.71 ln g_z - 0.71 ln q_z");
+        assert_eq!(id.describe(&v), "0.71 ln G_z - 0.71 ln Q_z");
     }
 }

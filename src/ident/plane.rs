@@ -59,18 +59,18 @@ impl Param {
         Param::Qz,
     ];
 
-    /// The field name in `Params` and in parameter files.
+    /// The interface's name: the key in parameter files and the plant FMU's parameter.
     pub fn name(self) -> &'static str {
         match self {
-            Param::Jk => "j_k",
-            Param::Jb => "j_b",
-            Param::Jw => "j_w",
-            Param::Gx => "g_x",
-            Param::Gy => "g_y",
-            Param::Gz => "g_z",
-            Param::Bvk => "b_vk",
+            Param::Jk => "J_k",
+            Param::Jb => "J_b",
+            Param::Jw => "J_w",
+            Param::Gx => "G_x",
+            Param::Gy => "G_y",
+            Param::Gz => "G_z",
+            Param::Bvk => "B_vk",
             Param::L => "l",
-            Param::Qz => "q_z",
+            Param::Qz => "Q_z",
         }
     }
 
@@ -83,12 +83,12 @@ impl Param {
         }
     }
 
-    /// Accepts the field name in any case ("J_w", "j_w").
+    /// Accepts the name in any case ("J_w", "j_w").
     pub fn parse(s: &str) -> Result<Param, String> {
         let low = s.trim().to_ascii_lowercase();
         Param::ALL
             .into_iter()
-            .find(|p| p.name() == low)
+            .find(|p| p.name().to_ascii_lowercase() == low)
             .ok_or_else(|| {
                 let names: Vec<&str> = Param::ALL.iter().map(|p| p.name()).collect();
                 format!(
@@ -486,7 +486,7 @@ mod tests {
             assert_eq!(Param::parse(q.name()).unwrap(), q);
             assert_eq!(Param::parse(&q.name().to_uppercase()).unwrap(), q);
         }
-        assert!(Param::parse("mass").unwrap_err().contains("j_w"));
+        assert!(Param::parse("mass").unwrap_err().contains("J_w"));
         for pl in Plane::ALL {
             assert_eq!(Plane::parse(pl.name()).unwrap(), pl);
         }

@@ -347,7 +347,7 @@ mod tests {
         };
         let e = identify(&heading_data(&truth), &cfg).unwrap_err();
         assert!(
-            e.contains("ln g_z - 0.71 ln q_z") && e.contains("nothing"),
+            e.contains("ln G_z - 0.71 ln Q_z") && e.contains("nothing"),
             "{e}"
         );
         let cfg = IdentifyConfig {

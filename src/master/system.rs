@@ -61,7 +61,9 @@ pub enum Ordering {
     GaussSeidel,
     /// Every component steps at every base step on the outputs of the previous communication point
     /// (one base step of delay per connection), with every connection at 0 for the first step: the
-    /// algorithm of FMPy's `simulate_ssp`.
+    /// algorithm of FMPy's `simulate_ssp`. External signals count as connections too (in an SSP
+    /// file they are system inputs, connected to the components): a component sees a signal's value
+    /// of the previous step, and 0 in the first.
     Jacobi,
 }
 
@@ -347,8 +349,14 @@ impl System {
         for (v, l) in vals.iter_mut().zip(&c.links) {
             *v = self.comps[l.from].out_values[l.from_idx];
         }
+        let h = self.spec.base_step;
+        let jacobi = self.spec.ordering == Ordering::Jacobi;
         for (v, (_, s)) in vals[c.links.len()..].iter_mut().zip(&c.externals) {
-            *v = s.at(t);
+            *v = match (jacobi, t < 0.5 * h) {
+                (false, _) => s.at(t),
+                (true, true) => 0.0,
+                (true, false) => s.at(t - h),
+            };
         }
         let c = &mut self.comps[i];
         let r = if c.in_vrs.is_empty() {

@@ -111,5 +111,5 @@ pub fn assert_table4_recovered(r: &Report) {
     assert!(r
         .null_directions
         .iter()
-        .any(|d| d.contains("g_z") && d.contains("q_z")));
+        .any(|d| d.contains("G_z") && d.contains("Q_z")));
 }

@@ -134,6 +134,23 @@ def test_ssp_in_fmpy_matches_our_jacobi_master(fmpy_ssp, master_jacobi):
     assert np.max(tail(master_jacobi, "theta_x", 4.0)) < 0.05 * DEG
 
 
+def test_system_inputs_driven_alike_in_fmpy_and_our_master(work):
+    """A reference on a system input: FMPy's `input=` and `ballbot ssp --input` give the same run."""
+    ssp = work / "two_loop_lowpass.ssp"
+    run_ballbot("export-ssp", "two_loop_lowpass", ssp)
+    out = work / "tll"
+    run_ballbot("ssp", ssp, "--jacobi", "--stop", STOP, "--input", "y_ref=0.5", "--out", out)
+    ours = read_csv(out / "two_loop_lowpass.csv")
+    params = ParameterSet(parameters=[Parameter(name="controller.mode", type="Integer", value=3)])
+    fm = simulate_ssp(str(ssp), stop_time=STOP, step_size=H, parameter_set=params,
+                      input={"y_ref": lambda t: 0.5})
+    fm = fmpy_on_master_grid(fm, ours)
+    d = {n: float(np.max(np.abs(fm[f"plant.{n}"] - ours[n][1:]))) for n in ("theta_x", "y_k")}
+    assert max(d.values()) < 1e-9, d
+    # The reference moved the robot (within 10 cm of 0.5 m by 5 s): the input was not left at 0.
+    assert abs(ours["y_k"][-1] - 0.5) < 0.1, ours["y_k"][-1]
+
+
 def test_ssp_jacobi_close_to_gauss_seidel(master_jacobi, master_gauss_seidel, scenario_balance):
     # The SSP read back by our master is the scenario itself (same components, order, values).
     same = max_abs_diff(master_gauss_seidel, scenario_balance, STATES)
