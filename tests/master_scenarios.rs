@@ -274,7 +274,8 @@ fn wiring_errors_name_the_culprit() {
     let mut spec = base(BTreeMap::new());
     spec.components[2] = spec.components[2].clone().with("r_k", -1.0);
     let e = System::new(spec).err().expect("bad parameter rejected");
-    assert!(e.contains("plant"), "{e}");
+    // The FMU's own reason, from its log, comes with the failed call.
+    assert!(e.contains("plant") && e.contains("r_k = -1"), "{e}");
 }
 
 #[test]

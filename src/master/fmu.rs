@@ -8,6 +8,8 @@ use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS, InstanceME, ModelExc
 use fmi::schema::fmi2::{Causality, ScalarVariableElement};
 use fmi::traits::{FmiImport, FmiInstance};
 
+use super::fmu_log;
+
 /// Scalar type of a variable as the master needs it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Kind {
@@ -37,6 +39,7 @@ pub struct LoadedFmu {
 
 impl LoadedFmu {
     pub fn load(path: &Path) -> Result<LoadedFmu, String> {
+        fmu_log::install();
         let import: Fmi2Import = fmi::import::from_path(path)
             .map_err(|e| format!("cannot load FMU {}: {e}", path.display()))?;
         let md = import.model_description();
@@ -102,7 +105,15 @@ impl LoadedFmu {
     }
 
     pub fn instantiate(&self, name: &str, me: bool) -> Result<Instance, String> {
-        let err = |e: fmi::Error| format!("cannot instantiate {}: {e}", self.model_name);
+        let err = |e: fmi::Error| {
+            let said = fmu_log::take(name);
+            let why = if said.is_empty() {
+                String::new()
+            } else {
+                format!(" ({})", said.join("; "))
+            };
+            format!("cannot instantiate {}: {e}{why}", self.model_name)
+        };
         Ok(if me {
             Instance::Me(self.import.instantiate_me(name, false, true).map_err(err)?)
         } else {
@@ -117,84 +128,86 @@ pub enum Instance {
     Me(InstanceME),
 }
 
-fn check<T>(what: &str, r: Result<T, fmi::fmi2::Fmi2Error>) -> Result<T, String> {
-    r.map_err(|e| format!("{what} failed: {e:?}"))
+/// `r`, or an error naming the call and what the FMU logged about it (its reason).
+fn check<T>(instance: &str, what: &str, r: Result<T, fmi::fmi2::Fmi2Error>) -> Result<T, String> {
+    r.map_err(|e| {
+        let said = fmu_log::take(instance);
+        if said.is_empty() {
+            format!("{what} failed: {e:?}")
+        } else {
+            format!("{what} failed: {e:?}: {}", said.join("; "))
+        }
+    })
 }
 
 impl Instance {
+    /// The instance name given at instantiation (the FMU's log messages carry it).
+    fn name(&self) -> &str {
+        match self {
+            Instance::Cs(i) => FmiInstance::name(i),
+            Instance::Me(i) => FmiInstance::name(i),
+        }
+    }
+
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), String> {
-        check(
-            "fmi2SetReal",
-            match self {
-                Instance::Cs(i) => i.set_real(vrs, values),
-                Instance::Me(i) => i.set_real(vrs, values),
-            },
-        )
-        .map(|_| ())
+        let r = match self {
+            Instance::Cs(i) => i.set_real(vrs, values),
+            Instance::Me(i) => i.set_real(vrs, values),
+        };
+        check(self.name(), "fmi2SetReal", r).map(|_| ())
     }
 
     pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Result<(), String> {
-        check(
-            "fmi2SetInteger",
-            match self {
-                Instance::Cs(i) => i.set_integer(vrs, values),
-                Instance::Me(i) => i.set_integer(vrs, values),
-            },
-        )
-        .map(|_| ())
+        let r = match self {
+            Instance::Cs(i) => i.set_integer(vrs, values),
+            Instance::Me(i) => i.set_integer(vrs, values),
+        };
+        check(self.name(), "fmi2SetInteger", r).map(|_| ())
     }
 
     pub fn set_boolean(&mut self, vrs: &[u32], values: &[i32]) -> Result<(), String> {
-        check(
-            "fmi2SetBoolean",
-            match self {
-                Instance::Cs(i) => i.set_boolean(vrs, values),
-                Instance::Me(i) => i.set_boolean(vrs, values),
-            },
-        )
-        .map(|_| ())
+        let r = match self {
+            Instance::Cs(i) => i.set_boolean(vrs, values),
+            Instance::Me(i) => i.set_boolean(vrs, values),
+        };
+        check(self.name(), "fmi2SetBoolean", r).map(|_| ())
     }
 
     pub fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Result<(), String> {
-        check(
-            "fmi2GetReal",
-            match self {
-                Instance::Cs(i) => i.get_real(vrs, values),
-                Instance::Me(i) => i.get_real(vrs, values),
-            },
-        )
-        .map(|_| ())
+        let r = match self {
+            Instance::Cs(i) => i.get_real(vrs, values),
+            Instance::Me(i) => i.get_real(vrs, values),
+        };
+        check(self.name(), "fmi2GetReal", r).map(|_| ())
     }
 
     pub fn enter_initialization(&mut self, start: f64, stop: f64) -> Result<(), String> {
+        let r = match self {
+            Instance::Cs(i) => FmiInstance::enter_initialization_mode(i, None, start, Some(stop)),
+            Instance::Me(i) => FmiInstance::enter_initialization_mode(i, None, start, Some(stop)),
+        };
         check(
+            self.name(),
             "fmi2SetupExperiment/fmi2EnterInitializationMode",
-            match self {
-                Instance::Cs(i) => {
-                    FmiInstance::enter_initialization_mode(i, None, start, Some(stop))
-                }
-                Instance::Me(i) => {
-                    FmiInstance::enter_initialization_mode(i, None, start, Some(stop))
-                }
-            },
+            r,
         )
         .map(|_| ())
     }
 
     pub fn exit_initialization(&mut self) -> Result<(), String> {
-        check(
-            "fmi2ExitInitializationMode",
-            match self {
-                Instance::Cs(i) => FmiInstance::exit_initialization_mode(i),
-                Instance::Me(i) => FmiInstance::exit_initialization_mode(i),
-            },
-        )
-        .map(|_| ())
+        let r = match self {
+            Instance::Cs(i) => FmiInstance::exit_initialization_mode(i),
+            Instance::Me(i) => FmiInstance::exit_initialization_mode(i),
+        };
+        check(self.name(), "fmi2ExitInitializationMode", r).map(|_| ())
     }
 
     pub fn do_step(&mut self, t: f64, h: f64) -> Result<(), String> {
         match self {
-            Instance::Cs(i) => check("fmi2DoStep", i.do_step(t, h, true)).map(|_| ()),
+            Instance::Cs(i) => {
+                let r = i.do_step(t, h, true);
+                check(FmiInstance::name(i), "fmi2DoStep", r).map(|_| ())
+            }
             Instance::Me(_) => Err("fmi2DoStep called on a Model Exchange instance".into()),
         }
     }
@@ -207,14 +220,11 @@ impl Instance {
     }
 
     pub fn terminate(&mut self) -> Result<(), String> {
-        check(
-            "fmi2Terminate",
-            match self {
-                Instance::Cs(i) => FmiInstance::terminate(i),
-                Instance::Me(i) => FmiInstance::terminate(i),
-            },
-        )
-        .map(|_| ())
+        let r = match self {
+            Instance::Cs(i) => FmiInstance::terminate(i),
+            Instance::Me(i) => FmiInstance::terminate(i),
+        };
+        check(self.name(), "fmi2Terminate", r).map(|_| ())
     }
 }
 
@@ -225,7 +235,10 @@ pub fn me_settle_events(i: &mut InstanceME) -> Result<Option<f64>, String> {
     let mut flags = fmi::EventFlags::default();
     let next = loop {
         flags.reset();
-        check("fmi2NewDiscreteStates", i.new_discrete_states(&mut flags))?;
+        {
+            let r = i.new_discrete_states(&mut flags);
+            check(FmiInstance::name(i), "fmi2NewDiscreteStates", r)
+        }?;
         if flags.terminate_simulation {
             return Err("the FMU requested termination".into());
         }
@@ -233,39 +246,59 @@ pub fn me_settle_events(i: &mut InstanceME) -> Result<Option<f64>, String> {
             break flags.next_event_time;
         }
     };
-    check(
-        "fmi2EnterContinuousTimeMode",
-        i.enter_continuous_time_mode(),
-    )?;
+    {
+        let r = i.enter_continuous_time_mode();
+        check(FmiInstance::name(i), "fmi2EnterContinuousTimeMode", r)
+    }?;
     Ok(next)
 }
 
 pub fn me_enter_event_mode(i: &mut InstanceME) -> Result<(), String> {
-    check("fmi2EnterEventMode", i.enter_event_mode()).map(|_| ())
+    {
+        let r = i.enter_event_mode();
+        check(FmiInstance::name(i), "fmi2EnterEventMode", r)
+    }
+    .map(|_| ())
 }
 
 pub fn me_set_time(i: &mut InstanceME, t: f64) -> Result<(), String> {
-    check("fmi2SetTime", i.set_time(t)).map(|_| ())
+    {
+        let r = i.set_time(t);
+        check(FmiInstance::name(i), "fmi2SetTime", r)
+    }
+    .map(|_| ())
 }
 
 pub fn me_set_states(i: &mut InstanceME, x: &[f64]) -> Result<(), String> {
-    check("fmi2SetContinuousStates", i.set_continuous_states(x)).map(|_| ())
+    {
+        let r = i.set_continuous_states(x);
+        check(FmiInstance::name(i), "fmi2SetContinuousStates", r)
+    }
+    .map(|_| ())
 }
 
 pub fn me_get_states(i: &mut InstanceME, x: &mut [f64]) -> Result<(), String> {
-    check("fmi2GetContinuousStates", i.get_continuous_states(x)).map(|_| ())
+    {
+        let r = i.get_continuous_states(x);
+        check(FmiInstance::name(i), "fmi2GetContinuousStates", r)
+    }
+    .map(|_| ())
 }
 
 pub fn me_derivatives(i: &mut InstanceME, dx: &mut [f64]) -> Result<(), String> {
-    check("fmi2GetDerivatives", i.get_derivatives(dx)).map(|_| ())
+    {
+        let r = i.get_derivatives(dx);
+        check(FmiInstance::name(i), "fmi2GetDerivatives", r)
+    }
+    .map(|_| ())
 }
 
 pub fn me_completed_step(i: &mut InstanceME) -> Result<bool, String> {
     let (mut enter, mut term) = (false, false);
-    check(
-        "fmi2CompletedIntegratorStep",
-        i.completed_integrator_step(true, &mut enter, &mut term),
-    )?;
+    {
+        let r = i.completed_integrator_step(true, &mut enter, &mut term);
+        check(FmiInstance::name(i), "fmi2CompletedIntegratorStep", r)
+    }?;
     if term {
         return Err("the FMU requested termination".into());
     }

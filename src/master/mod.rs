@@ -5,6 +5,8 @@
 
 #[cfg(feature = "import")]
 pub mod fmu;
+#[cfg(feature = "import")]
+pub mod fmu_log;
 pub mod plot;
 pub mod record;
 #[cfg(feature = "import")]
