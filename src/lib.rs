@@ -7,4 +7,5 @@ pub mod fmus;
 pub mod ident;
 pub mod master;
 pub mod model;
+pub mod output_guard;
 pub mod sim;

@@ -189,13 +189,37 @@ fn bad_arguments_name_the_culprit() {
         "{e}"
     );
     let e = run(&IdentifyArgs {
-        yz: Some(p),
+        yz: Some(p.clone()),
         input: InputChoice::SpeedLoops,
         speed_loop_tau: -1.0,
         ..IdentifyArgs::default()
     })
     .unwrap_err();
     assert!(e.contains("tau") && e.contains("-1"), "{e}");
+    // Outputs never overwrite an input, and are checked before the fit.
+    let before = std::fs::read(&p).unwrap();
+    let e = run(&IdentifyArgs {
+        yz: Some(p.clone()),
+        output: Some(dir.join(".").join("short.csv")),
+        ..IdentifyArgs::default()
+    })
+    .unwrap_err();
+    assert!(e.contains("-o") && e.contains("refusing"), "{e}");
+    let e = run(&IdentifyArgs {
+        synthetic: true,
+        output: Some(dir.join("missing").join("p.toml")),
+        ..IdentifyArgs::default()
+    })
+    .unwrap_err();
+    assert!(e.contains("-o") && e.contains("does not exist"), "{e}");
+    let e = run(&IdentifyArgs {
+        synthetic: true,
+        pd: vec![1.0, 1.0, 0.0],
+        ..IdentifyArgs::default()
+    })
+    .unwrap_err();
+    assert!(e.contains("--pd") && e.contains("pd.n"), "{e}");
+    assert_eq!(std::fs::read(&p).unwrap(), before);
     std::fs::remove_dir_all(&dir).ok();
 }
 
@@ -228,4 +252,34 @@ fn no_anchor_is_refused_with_the_direction() {
     })
     .unwrap_err();
     assert!(e.contains("ln G_z") && e.contains("ln Q_z"), "{e}");
+}
+
+/// A record of the wrong plane does not fit: the run stops with what to check, not with an
+/// internal message about the initial guess.
+#[test]
+#[cfg_attr(
+    debug_assertions,
+    ignore = "slow in debug: cargo test --release --test ident_cli"
+)]
+fn a_record_of_the_wrong_plane_is_reported_as_a_misfit() {
+    let dir = temp_dir("wrongplane");
+    let data = synthetic_data(&RustClosedLoop, &Params::default(), 1, 5, None).unwrap();
+    let (_, xz) = data
+        .identification
+        .iter()
+        .find(|(pl, _)| pl.name() == "xz")
+        .unwrap();
+    let p = dir.join("xz_as_yz.csv");
+    xz.write_csv(&p).unwrap();
+    let e = run(&IdentifyArgs {
+        yz: Some(p),
+        quiet: true,
+        ..IdentifyArgs::default()
+    })
+    .unwrap_err();
+    assert!(
+        e.contains("drove") && e.contains("bound") && e.contains("plane"),
+        "{e}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
 }

@@ -12,6 +12,7 @@ use ballbot_fmu::master::ssp;
 use ballbot_fmu::master::summary::{markdown_table, Summary};
 use ballbot_fmu::master::system::{Ordering, System};
 use ballbot_fmu::model::Params;
+use ballbot_fmu::output_guard::refuse_overwrite;
 
 #[derive(Parser)]
 #[command(
@@ -149,9 +150,13 @@ fn run_one(s: &Scenario, args: &LoopArgs) -> Result<Summary, String> {
         base_step: args.step,
         ..RunOptions::default()
     };
-    let (rec, summary) = scenarios::run(&s, &fmu_set(args), &opts)?;
     let csv = args.out.join(format!("{}.csv", s.name));
     let svg = args.out.join(format!("{}.svg", s.name));
+    let mut inputs: Vec<&Path> = args.params.iter().map(PathBuf::as_path).collect();
+    inputs.extend(args.controller.as_deref());
+    refuse_overwrite("scenario result", &csv, &inputs)?;
+    refuse_overwrite("scenario plot", &svg, &inputs)?;
+    let (rec, summary) = scenarios::run(&s, &fmu_set(args), &opts)?;
     rec.write_csv(&csv)?;
     plot_scenario(
         &rec,
@@ -218,11 +223,12 @@ fn run_ssp(
     if jacobi {
         sys.spec.ordering = Ordering::Jacobi;
     }
-    let rec = System::new(sys.spec.clone())?.run()?;
     let stem = file
         .file_stem()
         .map_or("ssp".into(), |s| s.to_string_lossy().into_owned());
     let csv = args.out.join(format!("{stem}.csv"));
+    refuse_overwrite("ssp result", &csv, &[file])?;
+    let rec = System::new(sys.spec.clone())?.run()?;
     rec.write_csv(&csv)?;
     println!("written: {}", csv.display());
     Ok(())
@@ -260,7 +266,11 @@ fn main() -> ExitCode {
             args,
         } => scenarios::by_name(&scenario).and_then(|s| {
             let s = with_params(&s, &args)?;
-            let spec = scenarios::system_spec(&s, &fmu_set(&args), &RunOptions::default());
+            let fmus = fmu_set(&args);
+            let mut inputs = vec![fmus.plant.as_path(), &fmus.speed_loops, &fmus.controller];
+            inputs.extend(args.params.as_deref());
+            refuse_overwrite("export-ssp output", &output, &inputs)?;
+            let spec = scenarios::system_spec(&s, &fmus, &RunOptions::default());
             ssp::write_ssp(&spec, &["x_ref", "y_ref", "theta_z_ref"], &output)?;
             println!("written: {}", output.display());
             Ok(())

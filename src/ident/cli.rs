@@ -1,6 +1,7 @@
 //! `ballbot identify`: arguments and the whole run (data, fit, validation, report, files), so the
 //! binary only mounts [`IdentifyArgs`] and calls [`run`].
 
+use crate::control::pd::PdController;
 use crate::control::speed_loop::SpeedLoop;
 use crate::ident::estimator::{FitOptions, Weighting};
 use crate::ident::experiment::{synthetic_data, RustClosedLoop, SensorNoise};
@@ -12,6 +13,7 @@ use crate::ident::report::Report;
 use crate::ident::validation::{free_run_validation, segment_validation, PlaneValidation};
 use crate::master::record::Recording;
 use crate::model::Params;
+use crate::output_guard::{parent_exists, refuse_overwrite};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -228,6 +230,48 @@ fn fmu_source(_dir: &Path) -> Result<Box<dyn crate::ident::experiment::Experimen
     Err("--through-fmus needs the FMU importer (build with the default feature `import`)".into())
 }
 
+/// Refuses, before any work, outputs that would overwrite an input or land in a missing directory.
+fn check_outputs(args: &IdentifyArgs) -> Result<(), String> {
+    let inputs: Vec<&Path> = [
+        &args.yz,
+        &args.xz,
+        &args.xy,
+        &args.validate_yz,
+        &args.validate_xz,
+        &args.validate_xy,
+        &args.truth,
+        &args.initial,
+    ]
+    .iter()
+    .filter_map(|p| p.as_deref())
+    .collect();
+    if let Some(o) = &args.output {
+        refuse_overwrite("-o", o, &inputs)?;
+        parent_exists("-o", o)?;
+    }
+    if let Some(dir) = &args.out_dir {
+        // The files --out-dir writes: validation_* always, experiment_* for synthetic runs.
+        let written = |name: &str| {
+            name.starts_with("validation_") || (args.synthetic && name.starts_with("experiment_"))
+        };
+        let dir_c = std::fs::canonicalize(dir).ok();
+        for i in &inputs {
+            let same_dir = std::fs::canonicalize(i)
+                .ok()
+                .and_then(|c| c.parent().map(Path::to_path_buf));
+            let name = i.file_name().and_then(|n| n.to_str()).unwrap_or("");
+            if dir_c.is_some() && same_dir == dir_c && written(name) {
+                return Err(format!(
+                    "--out-dir {} would overwrite the input {}; choose another directory",
+                    dir.display(),
+                    i.display()
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
 pub fn run(args: &IdentifyArgs) -> Result<Report, String> {
     let fixed: Vec<Param> = args
         .fix
@@ -238,9 +282,12 @@ pub fn run(args: &IdentifyArgs) -> Result<Report, String> {
         .map_err(|e| format!("--fix: {e}"))?;
     let [kp, kd, n] = <[f64; 3]>::try_from(args.pd.as_slice())
         .map_err(|_| format!("--pd: need three values Kp,Kd,N, got {:?}", args.pd))?;
+    // Checked now, not after the fit that needs it.
+    PdController::new(kp, kd, n, 0.008).map_err(|e| format!("--pd {kp},{kd},{n}: {e}"))?;
     if !(args.offset.is_finite() && args.offset > -1.0 && args.offset < 1.0) {
         return Err(format!("--offset {} must be in (-1, 1)", args.offset));
     }
+    check_outputs(args)?;
     let load_params = |p: &Path| Params::load(p).map_err(|e| e.to_string());
     let csv_given = [&args.yz, &args.xz, &args.xy].iter().any(|p| p.is_some());
     if args.synthetic == csv_given {

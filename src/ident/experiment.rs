@@ -109,6 +109,19 @@ pub const VERTICAL_AMPLITUDE: f64 = 0.2;
 pub const HEADING_AMPLITUDE: f64 = 1.0;
 
 impl ExperimentConfig {
+    /// Samples of the record: whole excitation periods, at least one and at most an hour of
+    /// 2 s periods (beyond any identification record; more is a typo, and would overflow).
+    pub fn samples(&self) -> Result<usize, String> {
+        const MAX_PERIODS: usize = 1800;
+        if !(1..=MAX_PERIODS).contains(&self.periods) {
+            return Err(format!(
+                "experiment: periods = {} must be in 1..={MAX_PERIODS}",
+                self.periods
+            ));
+        }
+        Ok(self.excitation.period * self.periods)
+    }
+
     /// The paper's experiment for `plane`: four random-phase sines over 0.5-2 Hz at 125 Hz (phases
     /// from `excitation_seed`), `periods` periods of 2 s, the paper's PD gains, open-loop heading.
     pub fn paper(plane: Plane, periods: usize, excitation_seed: u64, noise: SensorNoise) -> Self {
@@ -179,9 +192,7 @@ pub fn record_columns() -> Vec<String> {
 pub fn closed_loop_experiment(truth: &Params, cfg: &ExperimentConfig) -> Result<Recording, String> {
     truth.validate().map_err(|e| e.to_string())?;
     cfg.noise.check()?;
-    if cfg.periods == 0 {
-        return Err("experiment: periods must be at least 1".into());
-    }
+    let samples = cfg.samples()?;
     if cfg.substeps == 0 {
         return Err("experiment: substeps must be at least 1".into());
     }
@@ -206,7 +217,6 @@ pub fn closed_loop_experiment(truth: &Params, cfg: &ExperimentConfig) -> Result<
     )
     .map_err(|e| e.to_string())?;
 
-    let samples = cfg.excitation.period * cfg.periods;
     let mut rec = Recording::new(record_columns());
     let x_start = State::zeros();
     let mut x = State::zeros();
@@ -320,6 +330,16 @@ pub fn synthetic_data(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn record_length_is_bounded() {
+        let cfg = |periods| ExperimentConfig::paper(Plane::Yz, periods, 1, SensorNoise::none());
+        assert_eq!(cfg(3).samples().unwrap(), 750);
+        for bad in [0, 1801, usize::MAX / 2 + 3] {
+            let e = closed_loop_experiment(&Params::default(), &cfg(bad)).unwrap_err();
+            assert!(e.contains(&format!("periods = {bad}")), "{e}");
+        }
+    }
 
     #[test]
     fn pd_balances_and_excitation_moves_only_its_plane() {

@@ -47,7 +47,7 @@ impl ExperimentSource for FmuClosedLoop {
                 "experiment sample period {ts} s is not a multiple of {BASE_STEP} s"
             ));
         }
-        let samples = cfg.excitation.period * cfg.periods;
+        let samples = cfg.samples()?;
         let values: Vec<f64> = (0..samples).map(|k| cfg.excitation.value(k)).collect();
         let excitation =
             ["excitation_x", "excitation_y", "excitation_z"][cfg.plane.virtual_index()];

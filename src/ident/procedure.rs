@@ -171,6 +171,22 @@ pub fn identify(data: &[PlaneData], cfg: &IdentifyConfig) -> Result<Identificati
         };
         let ev_short = Evaluator::new(data, &opts)?;
         start = fit(&ev_short, &start, &free, &bounds, &opts)?.params;
+        // The bounds are reached only in the limit of the reparametrization: the fit ran away.
+        for (q, b) in free.iter().zip(&bounds) {
+            let v = q.get(&start);
+            if !(v > b.lo && v < b.hi) {
+                return Err(format!(
+                    "identification: the warm-up fit ({seg} s segments) drove {} to its bound \
+                     {v} (bounds [{}, {}], initial {}): the records do not fit the model near \
+                     the initial guess; check each record's plane and sample time, the initial \
+                     parameters, or --segment",
+                    q.name(),
+                    b.lo,
+                    b.hi,
+                    q.get(&cfg.initial)
+                ));
+            }
+        }
     }
     let mut result = fit(&ev, &start, &free, &bounds, &cfg.fit)?;
 

@@ -75,3 +75,13 @@ def test_a_bad_parameter_file_is_refused_naming_file_and_parameter(tmp_path):
     assert p.returncode != 0
     assert "bad.toml" in p.stderr and "M_b = -2" in p.stderr, p.stderr
     assert not (tmp_path / "balance.csv").exists()
+
+
+def test_outputs_never_overwrite_the_parameter_file(identified, tmp_path):
+    before = identified.read_bytes()
+    for cmd in (["export-ssp", "balance", str(identified), "--params", str(identified)],
+                ["identify", "--synthetic", "--periods", "5", "--quiet", "--initial", str(identified),
+                 "-o", str(identified)]):
+        p = subprocess.run([str(ballbot_bin()), *cmd], capture_output=True, text=True, timeout=120)
+        assert p.returncode != 0 and "refusing to overwrite" in p.stderr, (cmd, p.stderr)
+    assert identified.read_bytes() == before
