@@ -11,7 +11,7 @@ use ballbot_fmu::master::record::Recording;
 use ballbot_fmu::master::scenarios::{self, FmuSet, RunOptions};
 use ballbot_fmu::master::signal::Signal;
 use ballbot_fmu::master::summary::Summary;
-use ballbot_fmu::master::system::{ComponentSpec, System, SystemSpec};
+use ballbot_fmu::master::system::{ComponentSpec, Connection, System, SystemSpec};
 
 const DEG: f64 = std::f64::consts::PI / 180.0;
 
@@ -276,6 +276,54 @@ fn wiring_errors_name_the_culprit() {
     let e = System::new(spec).err().expect("bad parameter rejected");
     // The FMU's own reason, from its log, comes with the failed call.
     assert!(e.contains("plant") && e.contains("r_k = -1"), "{e}");
+
+    // An Integer start value must be an integer (an SSP file may say 2.5), not rounded silently.
+    let mut spec = base(BTreeMap::new());
+    spec.components[0] = spec.components[0].clone().with("mode", 2.5);
+    let e = System::new(spec)
+        .err()
+        .expect("fractional Integer rejected");
+    assert!(e.contains("mode = 2.5") && e.contains("Integer"), "{e}");
+
+    // A controller FMU that does not command the speed loops is refused, naming the input.
+    let mut wrong = fmus().clone();
+    wrong.controller = fmu("Oscillator");
+    let mut s = scenarios::by_name("balance").unwrap();
+    s.controller.clear(); // as `ballbot scenario --controller` does
+    let e = scenarios::run(&s, &wrong, &RunOptions::default())
+        .expect_err("a loop without a command path rejected");
+    assert!(
+        e.contains("psi_dot_ref_1") && e.contains("Oscillator"),
+        "{e}"
+    );
+
+    // Explicit connections (as from an SSP file) must end on an input, one each.
+    let conn = |f: (&str, &str), t: (&str, &str)| Connection {
+        from: (f.0.into(), f.1.into()),
+        to: (t.0.into(), t.1.into()),
+    };
+    for (conns, culprit) in [
+        (
+            vec![conn(("plant", "theta_x"), ("controller", "omega_qq"))],
+            "omega_qq",
+        ),
+        (
+            vec![conn(("plant", "theta_x"), ("controller", "u_x"))],
+            "is not an input",
+        ),
+        (
+            vec![
+                conn(("plant", "theta_x"), ("controller", "theta_x")),
+                conn(("plant", "theta_y"), ("controller", "theta_x")),
+            ],
+            "already has a connection",
+        ),
+    ] {
+        let mut spec = base(BTreeMap::new());
+        spec.connections = Some(conns);
+        let e = System::new(spec).err().expect("bad connection rejected");
+        assert!(e.contains(culprit) && e.contains("controller"), "{e}");
+    }
 }
 
 #[test]

@@ -126,24 +126,29 @@ fn fmu_set(args: &LoopArgs) -> FmuSet {
     set
 }
 
-/// The scenario with the plant parameters of `--params`, if given.
-fn with_params(s: &Scenario, args: &LoopArgs) -> Result<Scenario, String> {
-    match &args.params {
-        Some(path) => Ok(s
+/// The scenario as the options change it: the plant parameters of `--params`, no controller
+/// parameters for a `--controller` of the user's, the `--stop` time.
+fn prepared(s: &Scenario, args: &LoopArgs) -> Result<Scenario, String> {
+    let mut s = match &args.params {
+        Some(path) => s
             .clone()
-            .with_plant_params(&Params::load(path).map_err(|e| e.to_string())?)),
-        None => Ok(s.clone()),
-    }
-}
-
-fn run_one(s: &Scenario, args: &LoopArgs) -> Result<Summary, String> {
-    let mut s = with_params(s, args)?;
+            .with_plant_params(&Params::load(path).map_err(|e| e.to_string())?),
+        None => s.clone(),
+    };
     if args.controller.is_some() {
         s.controller.clear();
     }
     if let Some(t) = args.stop {
+        if !(t.is_finite() && t > 0.0) {
+            return Err(format!("--stop {t}: must be a positive number of seconds"));
+        }
         s.stop_time = t;
     }
+    Ok(s)
+}
+
+fn run_one(s: &Scenario, args: &LoopArgs) -> Result<Summary, String> {
+    let s = prepared(s, args)?;
     let opts = RunOptions {
         plant_me: args.plant_me,
         controllers_me: args.controllers_me,
@@ -213,6 +218,13 @@ fn run_ssp(
                     parameter bindings (write one with `ballbot export-ssp <scenario> --params FILE`)"
             .into());
     }
+    if args.controller.is_some() || args.plant_me || args.controllers_me {
+        return Err(
+            "--controller, --plant-me and --controllers-me apply to scenarios; an SSP \
+                    file names its own FMUs and is run as Co-Simulation"
+                .into(),
+        );
+    }
     let mut sys = ssp::read_ssp(file, args.step)?;
     if let Some(t) = args.stop {
         sys.spec.stop_time = t;
@@ -265,7 +277,7 @@ fn main() -> ExitCode {
             output,
             args,
         } => scenarios::by_name(&scenario).and_then(|s| {
-            let s = with_params(&s, &args)?;
+            let s = prepared(&s, &args)?;
             let fmus = fmu_set(&args);
             let mut inputs = vec![fmus.plant.as_path(), &fmus.speed_loops, &fmus.controller];
             inputs.extend(args.params.as_deref());

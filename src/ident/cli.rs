@@ -296,6 +296,13 @@ pub fn run(args: &IdentifyArgs) -> Result<Report, String> {
                 .into(),
         );
     }
+    if args.through_fmus.is_some() && !args.synthetic {
+        return Err(
+            "--through-fmus only applies to --synthetic runs (records from CSV files were \
+                    made elsewhere)"
+                .into(),
+        );
+    }
     let truth = match (&args.truth, args.synthetic) {
         (Some(p), true) => Some(load_params(p)?),
         (None, true) => Some(Params::default()),

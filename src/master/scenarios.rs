@@ -232,6 +232,16 @@ pub fn all() -> Vec<Scenario> {
     ]
 }
 
+/// The inputs that carry the command from the controller to the plant, and where they come from.
+const LOOP_PATH: [(&str, &str, &str); 6] = [
+    ("speed_loops", "psi_dot_ref_1", "controller"),
+    ("speed_loops", "psi_dot_ref_2", "controller"),
+    ("speed_loops", "psi_dot_ref_3", "controller"),
+    ("plant", "psi_ddot_1", "speed loops"),
+    ("plant", "psi_ddot_2", "speed loops"),
+    ("plant", "psi_ddot_3", "speed loops"),
+];
+
 /// Looks a scenario up by name.
 pub fn by_name(name: &str) -> Result<Scenario, String> {
     all().into_iter().find(|s| s.name == name).ok_or_else(|| {
@@ -276,6 +286,21 @@ pub fn system_spec(s: &Scenario, fmus: &FmuSet, opts: &RunOptions) -> SystemSpec
 pub fn run(s: &Scenario, fmus: &FmuSet, opts: &RunOptions) -> Result<(Recording, Summary), String> {
     let mut sys =
         System::new(system_spec(s, fmus, opts)).map_err(|e| format!("scenario {}: {e}", s.name))?;
+    // The loop's command path must be wired: a controller FMU of the user's that does not output
+    // psi_dot_ref_1..3 would otherwise leave the speed loops at 0 and the robot falling, silently.
+    for (comp, input, from) in LOOP_PATH {
+        if sys.input_source(comp, input).is_none() {
+            return Err(format!(
+                "scenario {}: {comp}.{input} is not connected; it needs an output {input} of \
+                 the {from} ({})",
+                s.name,
+                match from {
+                    "controller" => fmus.controller.display(),
+                    _ => fmus.speed_loops.display(),
+                }
+            ));
+        }
+    }
     let rec = sys.run().map_err(|e| format!("scenario {}: {e}", s.name))?;
     let summary = summarize(s.name, &rec)?;
     Ok((rec, summary))

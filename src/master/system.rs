@@ -189,6 +189,15 @@ impl System {
         Ok(sys)
     }
 
+    /// The component that drives `component`'s input `input`, if a connection does (not a
+    /// signal, not left at its start value).
+    pub fn input_source(&self, component: &str, input: &str) -> Option<&str> {
+        let c = self.comps.iter().find(|c| c.name == component)?;
+        let vr = c.fmu.variables.get(input)?.vr;
+        let l = c.links.iter().find(|l| l.to_vr == vr)?;
+        Some(self.comps[l.from].name.as_str())
+    }
+
     fn find(&self, name: &str) -> Result<usize, String> {
         self.comps
             .iter()
@@ -196,7 +205,35 @@ impl System {
             .ok_or_else(|| format!("no component named {name:?}"))
     }
 
+    /// Explicit connections must end on an input, one connection per input.
+    fn check_connections(&self, conns: &[Connection]) -> Result<(), String> {
+        for (n, k) in conns.iter().enumerate() {
+            let what = format!(
+                "connection {}.{} -> {}.{}",
+                k.from.0, k.from.1, k.to.0, k.to.1
+            );
+            let to = self.find(&k.to.0).map_err(|e| format!("{what}: {e}"))?;
+            let v = self.comps[to]
+                .fmu
+                .var(&k.to.1)
+                .map_err(|e| format!("{what}: {e}"))?;
+            if v.causality != Causality::Input {
+                return Err(format!("{what}: {}.{} is not an input", k.to.0, k.to.1));
+            }
+            if conns[..n].iter().any(|j| j.to == k.to) {
+                return Err(format!(
+                    "{what}: {}.{} already has a connection",
+                    k.to.0, k.to.1
+                ));
+            }
+        }
+        Ok(())
+    }
+
     fn wire(&mut self) -> Result<(), String> {
+        if let Some(conns) = &self.spec.connections {
+            self.check_connections(conns)?;
+        }
         let mut links: Vec<(usize, Link)> = Vec::new();
         let mut externals: Vec<(usize, u32, Signal)> = Vec::new();
         for (ci, c) in self.comps.iter().enumerate() {
@@ -295,7 +332,10 @@ impl System {
                 let v = c.fmu.var(name)?;
                 let r = match v.kind {
                     Kind::Real => c.inst.set_real(&[v.vr], &[value]),
-                    Kind::Integer => c.inst.set_integer(&[v.vr], &[value.round() as i32]),
+                    Kind::Integer if value.fract() == 0.0 && value.abs() <= i32::MAX as f64 => {
+                        c.inst.set_integer(&[v.vr], &[value as i32])
+                    }
+                    Kind::Integer => Err("not a value of this Integer variable".into()),
                     Kind::Boolean => c.inst.set_boolean(&[v.vr], &[(value != 0.0) as i32]),
                     Kind::Other => Err(format!("{name} has a type the master cannot set")),
                 };
