@@ -281,5 +281,22 @@ fn a_record_of_the_wrong_plane_is_reported_as_a_misfit() {
         e.contains("drove") && e.contains("bound") && e.contains("plane"),
         "{e}"
     );
+    // A finite but absurd value (a unit or parsing slip) is refused, not fitted to inf.
+    let (_, yz) = &data.identification[0];
+    let mut bad = yz.clone();
+    let c = 1 + bad.columns.iter().position(|n| n == "theta_x").unwrap();
+    bad.rows[5][c] = 1e300;
+    let p = dir.join("absurd.csv");
+    bad.write_csv(&p).unwrap();
+    let e = run(&IdentifyArgs {
+        yz: Some(p),
+        quiet: true,
+        ..IdentifyArgs::default()
+    })
+    .unwrap_err();
+    assert!(
+        e.contains("theta_x = 1e300") && e.contains("plausible"),
+        "{e}"
+    );
     std::fs::remove_dir_all(&dir).ok();
 }

@@ -292,7 +292,7 @@ impl PlaneData {
         }
     }
 
-    /// Rejects non-finite samples and mismatched lengths, naming the channel and row.
+    /// Rejects non-finite or absurdly large samples and mismatched lengths, naming the channel and row.
     pub fn check(&self) -> Result<(), String> {
         let n = self.len();
         if self.steps == 0 || self.u.len() != n * self.steps {
@@ -321,15 +321,20 @@ impl PlaneData {
             }
         }
         let all = std::iter::once(("input", &self.u)).chain(names.iter().copied().zip(&self.y));
+        // Beyond any angle, rate or acceleration a ballbot record holds (and where the model's
+        // squares overflow): a unit or parsing error, not a measurement.
+        const PLAUSIBLE: f64 = 1e9;
         for (name, v) in all {
-            if let Some(k) = v.iter().position(|x| !x.is_finite()) {
+            if let Some(i) = v.iter().position(|x| !(x.abs() <= PLAUSIBLE)) {
+                let x = v[i];
                 let (k, step) = if name == "input" {
-                    (k / self.steps, format!(" (input step {})", k % self.steps))
+                    (i / self.steps, format!(" (input step {})", i % self.steps))
                 } else {
-                    (k, String::new())
+                    (i, String::new())
                 };
                 return Err(format!(
-                    "{}-plane data: {name} is not finite at sample {k}{step}",
+                    "{}-plane data: {name} = {x:e} at sample {k}{step} is not a plausible value \
+                     (finite, within +-{PLAUSIBLE:e})",
                     self.plane.name(),
                 ));
             }
