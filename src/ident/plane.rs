@@ -325,7 +325,7 @@ impl PlaneData {
         // squares overflow): a unit or parsing error, not a measurement.
         const PLAUSIBLE: f64 = 1e9;
         for (name, v) in all {
-            if let Some(i) = v.iter().position(|x| !(x.abs() <= PLAUSIBLE)) {
+            if let Some(i) = v.iter().position(|x| !x.is_finite() || x.abs() > PLAUSIBLE) {
                 let x = v[i];
                 let (k, step) = if name == "input" {
                     (i / self.steps, format!(" (input step {})", i % self.steps))
