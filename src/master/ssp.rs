@@ -7,7 +7,7 @@
 
 use std::collections::BTreeMap;
 use std::io::{Read, Write};
-use std::path::{Path, PathBuf};
+use std::path::{Component, Path, PathBuf};
 
 use quick_xml::events::Event;
 use quick_xml::Reader;
@@ -317,6 +317,20 @@ pub fn read_ssp(path: &Path, base_step: f64) -> Result<SspSystem, String> {
         .components
         .iter()
         .map(|(name, source, start)| {
+            // Only FMUs inside the archive: a source elsewhere would load (and run) a library
+            // that the .ssp file does not carry.
+            let rel = Path::new(source);
+            if rel.is_absolute()
+                || rel
+                    .components()
+                    .any(|c| !matches!(c, Component::Normal(_) | Component::CurDir))
+            {
+                return Err(format!(
+                    "{}: component {name} refers to {source}, outside the archive; only FMUs \
+                     inside the .ssp are supported",
+                    path.display()
+                ));
+            }
             let fmu: PathBuf = dir.path().join(source);
             if !fmu.is_file() {
                 return Err(format!(
@@ -347,7 +361,33 @@ pub fn read_ssp(path: &Path, base_step: f64) -> Result<SspSystem, String> {
 
 #[cfg(test)]
 mod tests {
-    use super::parse_ssd;
+    use super::{parse_ssd, read_ssp};
+    use std::io::Write;
+
+    #[test]
+    fn components_outside_the_archive_are_refused() {
+        let dir = tempfile::tempdir().unwrap();
+        for source in ["../../lib/evil.fmu", "/tmp/evil.fmu"] {
+            let path = dir.path().join("s.ssp");
+            let mut zip = zip::ZipWriter::new(std::fs::File::create(&path).unwrap());
+            zip.start_file(
+                "SystemStructure.ssd",
+                zip::write::SimpleFileOptions::default(),
+            )
+            .unwrap();
+            write!(
+                zip,
+                r#"<ssd:SystemStructureDescription xmlns:ssd="x"><ssd:System name="S"><ssd:Elements><ssd:Component name="c" source="{source}"/></ssd:Elements></ssd:System></ssd:SystemStructureDescription>"#
+            )
+            .unwrap();
+            zip.finish().unwrap();
+            let e = read_ssp(&path, 1e-3).err().expect("refused");
+            assert!(
+                e.contains("outside the archive") && e.contains(source),
+                "{e}"
+            );
+        }
+    }
 
     #[test]
     fn parses_components_parameters_and_connections() {
