@@ -269,14 +269,18 @@ fn a_record_of_the_wrong_plane_is_reported_as_a_misfit() {
         .iter()
         .find(|(pl, _)| pl.name() == "xz")
         .unwrap();
-    let p = dir.join("xz_as_yz.csv");
-    xz.write_csv(&p).unwrap();
-    let e = run(&IdentifyArgs {
-        yz: Some(p),
-        quiet: true,
-        ..IdentifyArgs::default()
-    })
-    .unwrap_err();
+    // The error of identifying from `rec`, written to `name`, as the yz-plane record.
+    let refused = |rec: &Recording, name: &str| {
+        let p = dir.join(name);
+        rec.write_csv(&p).unwrap();
+        run(&IdentifyArgs {
+            yz: Some(p),
+            quiet: true,
+            ..IdentifyArgs::default()
+        })
+        .unwrap_err()
+    };
+    let e = refused(xz, "xz_as_yz.csv");
     assert!(
         e.contains("drove") && e.contains("bound") && e.contains("plane"),
         "{e}"
@@ -286,14 +290,7 @@ fn a_record_of_the_wrong_plane_is_reported_as_a_misfit() {
     let mut bad = yz.clone();
     let c = 1 + bad.columns.iter().position(|n| n == "theta_x").unwrap();
     bad.rows[5][c] = 1e300;
-    let p = dir.join("absurd.csv");
-    bad.write_csv(&p).unwrap();
-    let e = run(&IdentifyArgs {
-        yz: Some(p),
-        quiet: true,
-        ..IdentifyArgs::default()
-    })
-    .unwrap_err();
+    let e = refused(&bad, "absurd.csv");
     assert!(
         e.contains("theta_x = 1e300") && e.contains("plausible"),
         "{e}"

@@ -106,12 +106,7 @@ impl LoadedFmu {
 
     pub fn instantiate(&self, name: &str, me: bool) -> Result<Instance, String> {
         let err = |e: fmi::Error| {
-            let said = fmu_log::take(name);
-            let why = if said.is_empty() {
-                String::new()
-            } else {
-                format!(" ({})", said.join("; "))
-            };
+            let why = fmu_log::take(name).map_or(String::new(), |s| format!(" ({s})"));
             format!("cannot instantiate {}: {e}{why}", self.model_name)
         };
         Ok(if me {
@@ -130,13 +125,9 @@ pub enum Instance {
 
 /// `r`, or an error naming the call and what the FMU logged about it (its reason).
 fn check<T>(instance: &str, what: &str, r: Result<T, fmi::fmi2::Fmi2Error>) -> Result<T, String> {
-    r.map_err(|e| {
-        let said = fmu_log::take(instance);
-        if said.is_empty() {
-            format!("{what} failed: {e:?}")
-        } else {
-            format!("{what} failed: {e:?}: {}", said.join("; "))
-        }
+    r.map_err(|e| match fmu_log::take(instance) {
+        Some(said) => format!("{what} failed: {e:?}: {said}"),
+        None => format!("{what} failed: {e:?}"),
     })
 }
 

@@ -52,11 +52,12 @@ pub fn install() {
     });
 }
 
-/// The warnings and errors kept for `instance` since the last call, oldest first.
-pub fn take(instance: &str) -> Vec<String> {
+/// The warnings and errors kept for `instance` since the last call, oldest first, joined by "; ";
+/// `None` if it said nothing.
+pub fn take(instance: &str) -> Option<String> {
     store()
         .lock()
         .unwrap_or_else(|e| e.into_inner())
         .remove(instance)
-        .unwrap_or_default()
+        .map(|said| said.join("; "))
 }

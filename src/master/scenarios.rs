@@ -232,14 +232,18 @@ pub fn all() -> Vec<Scenario> {
     ]
 }
 
-/// The inputs that carry the command from the controller to the plant, and where they come from.
-const LOOP_PATH: [(&str, &str, &str); 6] = [
-    ("speed_loops", "psi_dot_ref_1", "controller"),
-    ("speed_loops", "psi_dot_ref_2", "controller"),
-    ("speed_loops", "psi_dot_ref_3", "controller"),
-    ("plant", "psi_ddot_1", "speed loops"),
-    ("plant", "psi_ddot_2", "speed loops"),
-    ("plant", "psi_ddot_3", "speed loops"),
+/// The FMU of the loop that must drive an input.
+type Source = fn(&FmuSet) -> &PathBuf;
+
+/// The inputs that carry the command from the controller to the plant, and the FMU that drives
+/// each.
+const LOOP_PATH: [(&str, &str, Source); 6] = [
+    ("speed_loops", "psi_dot_ref_1", |f| &f.controller),
+    ("speed_loops", "psi_dot_ref_2", |f| &f.controller),
+    ("speed_loops", "psi_dot_ref_3", |f| &f.controller),
+    ("plant", "psi_ddot_1", |f| &f.speed_loops),
+    ("plant", "psi_ddot_2", |f| &f.speed_loops),
+    ("plant", "psi_ddot_3", |f| &f.speed_loops),
 ];
 
 /// Looks a scenario up by name.
@@ -291,13 +295,9 @@ pub fn run(s: &Scenario, fmus: &FmuSet, opts: &RunOptions) -> Result<(Recording,
     for (comp, input, from) in LOOP_PATH {
         if sys.input_source(comp, input).is_none() {
             return Err(format!(
-                "scenario {}: {comp}.{input} is not connected; it needs an output {input} of \
-                 the {from} ({})",
+                "scenario {}: {comp}.{input} is not connected; it needs an output {input} of {}",
                 s.name,
-                match from {
-                    "controller" => fmus.controller.display(),
-                    _ => fmus.speed_loops.display(),
-                }
+                from(fmus).display()
             ));
         }
     }
