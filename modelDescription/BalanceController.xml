@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="BalanceController" guid="{fe81d641-430d-5720-9008-1f84b0765661}" description="High-level ballbot controller (Abdelrahim et al. 2025, Fig. 12): PD, LQR, two-loop and Pham et al.'s double-loop balance laws, heading LQR, wheel speed references via J^-1" version="0.1.0" generationTool="ballbot-fmu FMI 2.0 layer" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="BalanceController" guid="{71acd022-f68e-57ff-acba-ae22fd2c770d}" description="High-level ballbot controller (Abdelrahim et al. 2025, Fig. 12): PD, LQR, two-loop and Pham et al.'s double-loop balance laws, heading LQR, wheel speed references via J^-1" version="0.1.0" generationTool="ballbot-fmu FMI 2.0 layer" variableNamingConvention="flat" numberOfEventIndicators="0">
   <ModelExchange modelIdentifier="BalanceController" completedIntegratorStepNotNeeded="true" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <CoSimulation modelIdentifier="BalanceController" canHandleVariableCommunicationStepSize="true" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
@@ -50,16 +50,16 @@
   <DefaultExperiment startTime="0" stopTime="10" tolerance="0.000001" stepSize="0.008"/>
   <ModelVariables>
     <ScalarVariable name="sample_period" valueReference="0" description="sample period (125 Hz)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" min="0" start="0.008"/>
+      <Real unit="s" min="0.000001" max="1" start="0.008"/>
     </ScalarVariable>
     <ScalarVariable name="mode" valueReference="1" description="1 = PD balancing (eq. 12-15), 2 = LQR (eq. 27), 3 = two-loop LQR + outer PD (Fig. 25/27), 4 = double-loop LQR + PI (Pham)" causality="parameter" variability="fixed" initial="exact">
       <Integer min="1" max="4" start="2"/>
     </ScalarVariable>
     <ScalarVariable name="alpha" valueReference="2" description="omni-wheel zenith angle (controller's model)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" displayUnit="deg" start="0.7853981633974483"/>
+      <Real unit="rad" displayUnit="deg" min="0.017453292519943295" max="1.5533430342749532" start="0.7853981633974483"/>
     </ScalarVariable>
     <ScalarVariable name="beta" valueReference="3" description="motor spacing, wheel 1 on the x axis (controller's model)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" displayUnit="deg" start="2.0943951023931953"/>
+      <Real unit="rad" displayUnit="deg" min="0.17453292519943295" max="2.9670597283903604" start="2.0943951023931953"/>
     </ScalarVariable>
     <ScalarVariable name="r_k" valueReference="4" description="ball radius (controller's model)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="0" start="0.115"/>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="BallbotPlant" guid="{29643f47-425b-543b-8be7-ba15e2fb17fa}" description="Planar ballbot on three omni-wheels (Abdelrahim et al., IEEE Access 2025, eq. 2-7) with Pham et al.'s Coulomb friction and torque input" version="0.1.0" generationTool="ballbot-fmu FMI 2.0 layer" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="BallbotPlant" guid="{47263f3e-ea1d-536c-aea4-a75c7b3643c2}" description="Planar ballbot on three omni-wheels (Abdelrahim et al., IEEE Access 2025, eq. 2-7) with Pham et al.'s Coulomb friction and torque input" version="0.1.0" generationTool="ballbot-fmu FMI 2.0 layer" variableNamingConvention="flat" numberOfEventIndicators="0">
   <ModelExchange modelIdentifier="BallbotPlant" completedIntegratorStepNotNeeded="true" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <CoSimulation modelIdentifier="BallbotPlant" canHandleVariableCommunicationStepSize="true" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
@@ -62,67 +62,67 @@
   <DefaultExperiment startTime="0" stopTime="10" tolerance="0.000001" stepSize="0.001"/>
   <ModelVariables>
     <ScalarVariable name="alpha" valueReference="0" description="omni-wheel zenith angle" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" displayUnit="deg" min="0" max="1.5707963267948966" start="0.7853981633974483"/>
+      <Real unit="rad" displayUnit="deg" min="0.017453292519943295" max="1.5533430342749532" start="0.7853981633974483"/>
     </ScalarVariable>
     <ScalarVariable name="beta" valueReference="1" description="spacing of the motors, wheel 1 on the x axis" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" displayUnit="deg" start="2.0943951023931953"/>
+      <Real unit="rad" displayUnit="deg" min="0.17453292519943295" max="2.9670597283903604" start="2.0943951023931953"/>
     </ScalarVariable>
     <ScalarVariable name="g" valueReference="2" description="gravity" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s2" min="0" start="9.82"/>
+      <Real unit="m/s2" min="0" max="100" start="9.82"/>
     </ScalarVariable>
     <ScalarVariable name="r_k" valueReference="3" description="ball radius" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="0" start="0.115"/>
+      <Real unit="m" min="0" max="10" start="0.115"/>
     </ScalarVariable>
     <ScalarVariable name="r_w" valueReference="4" description="omni-wheel radius" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="0" start="0.05"/>
+      <Real unit="m" min="0" max="10" start="0.05"/>
     </ScalarVariable>
     <ScalarVariable name="M_k" valueReference="5" description="ball mass" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg" min="0" start="0.426"/>
+      <Real unit="kg" min="0" max="10000" start="0.426"/>
     </ScalarVariable>
     <ScalarVariable name="M_b" valueReference="6" description="body mass" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg" min="0" start="2.16"/>
+      <Real unit="kg" min="0" max="10000" start="2.16"/>
     </ScalarVariable>
     <ScalarVariable name="J_k" valueReference="7" description="ball inertia" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg.m2" min="0" start="0.01"/>
+      <Real unit="kg.m2" min="0" max="10000" start="0.01"/>
     </ScalarVariable>
     <ScalarVariable name="J_b" valueReference="8" description="body inertia about x and y" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg.m2" min="0" start="0.07"/>
+      <Real unit="kg.m2" min="0" max="10000" start="0.07"/>
     </ScalarVariable>
     <ScalarVariable name="J_w" valueReference="9" description="(identified) virtual wheel inertia" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg.m2" min="0" start="0.43"/>
+      <Real unit="kg.m2" min="0" max="10000" start="0.43"/>
     </ScalarVariable>
     <ScalarVariable name="G_x" valueReference="10" description="acceleration-to-torque constant of the yz-plane, eq. 4" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg.m2" min="0" start="8.44"/>
+      <Real unit="kg.m2" min="0" max="10000" start="8.44"/>
     </ScalarVariable>
     <ScalarVariable name="G_y" valueReference="11" description="acceleration-to-torque constant of the xz-plane, eq. 4" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg.m2" min="0" start="8.44"/>
+      <Real unit="kg.m2" min="0" max="10000" start="8.44"/>
     </ScalarVariable>
     <ScalarVariable name="G_z" valueReference="12" description="acceleration-to-torque constant of the xy-plane" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg.m2" min="0" start="2.12"/>
+      <Real unit="kg.m2" min="0" max="10000" start="2.12"/>
     </ScalarVariable>
     <ScalarVariable name="Q_z" valueReference="13" description="xy-plane input factor of eq. 3 (Q_z*G_z = 2.122 as in the paper's state-space matrix)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="1/(kg.m2)" min="0" start="1.0009433962264151"/>
+      <Real unit="1/(kg.m2)" min="0" max="10000" start="1.0009433962264151"/>
     </ScalarVariable>
     <ScalarVariable name="B_vk" valueReference="14" description="viscous friction ball-ground" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.s/m" min="0" start="6.85"/>
+      <Real unit="N.s/m" min="0" max="10000" start="6.85"/>
     </ScalarVariable>
     <ScalarVariable name="l" valueReference="15" description="centre of mass height above the ball centre" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="0" start="0.19"/>
+      <Real unit="m" min="0" max="10" start="0.19"/>
     </ScalarVariable>
     <ScalarVariable name="b_r" valueReference="16" description="viscous friction ball-body (Pham)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m.s/rad" min="0" start="0"/>
+      <Real unit="N.m.s/rad" min="0" max="10000" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="d_k" valueReference="17" description="Coulomb friction ball-ground (Pham)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N" min="0" start="0"/>
+      <Real unit="N" min="0" max="10000" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="d_r" valueReference="18" description="Coulomb friction ball-body (Pham)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.m" min="0" start="0"/>
+      <Real unit="N.m" min="0" max="10000" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="coulomb_speed" valueReference="19" description="velocity scale of the tanh regularization of sign() in the Coulomb terms (the same number in rad/s for the ball-body term), docs/MODEL.md" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s" min="0" start="0.01"/>
+      <Real unit="m/s" min="0" max="10" start="0.01"/>
     </ScalarVariable>
-    <ScalarVariable name="cs_max_step" valueReference="20" description="Co-Simulation: longest internal RK4 sub-step" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" min="0" start="0.001"/>
+    <ScalarVariable name="cs_max_step" valueReference="20" description="Co-Simulation: longest internal RK4 sub-step (at most 1e6 sub-steps per fmi2DoStep, docs/FMI.md)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0.000001" max="1" start="0.001"/>
     </ScalarVariable>
     <ScalarVariable name="psi_ddot_1" valueReference="21" description="omni-wheel 1 angular acceleration command" causality="input" variability="continuous">
       <Real unit="rad/s2" start="0"/>
@@ -232,19 +232,49 @@
     <ScalarVariable name="der(omega_z)" valueReference="56" description="d omega_z / dt" causality="local" variability="continuous" initial="calculated">
       <Real unit="rad/s2" derivative="40"/>
     </ScalarVariable>
+    <ScalarVariable name="theta_x_0" valueReference="57" description="initial theta_x, for tools that set only parameters; 0 keeps the state's own start value, and both non-zero must agree (docs/INTERFACE.md)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="omega_x_0" valueReference="58" description="initial omega_x, for tools that set only parameters; 0 keeps the state's own start value, and both non-zero must agree (docs/INTERFACE.md)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="y_k_0" valueReference="59" description="initial y_k, for tools that set only parameters; 0 keeps the state's own start value, and both non-zero must agree (docs/INTERFACE.md)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="v_y_0" valueReference="60" description="initial v_y, for tools that set only parameters; 0 keeps the state's own start value, and both non-zero must agree (docs/INTERFACE.md)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="theta_y_0" valueReference="61" description="initial theta_y, for tools that set only parameters; 0 keeps the state's own start value, and both non-zero must agree (docs/INTERFACE.md)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="omega_y_0" valueReference="62" description="initial omega_y, for tools that set only parameters; 0 keeps the state's own start value, and both non-zero must agree (docs/INTERFACE.md)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="x_k_0" valueReference="63" description="initial x_k, for tools that set only parameters; 0 keeps the state's own start value, and both non-zero must agree (docs/INTERFACE.md)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="v_x_0" valueReference="64" description="initial v_x, for tools that set only parameters; 0 keeps the state's own start value, and both non-zero must agree (docs/INTERFACE.md)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="theta_z_0" valueReference="65" description="initial theta_z, for tools that set only parameters; 0 keeps the state's own start value, and both non-zero must agree (docs/INTERFACE.md)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="omega_z_0" valueReference="66" description="initial omega_z, for tools that set only parameters; 0 keeps the state's own start value, and both non-zero must agree (docs/INTERFACE.md)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s" start="0"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="31"/>
-      <Unknown index="32"/>
-      <Unknown index="33"/>
-      <Unknown index="34"/>
-      <Unknown index="35"/>
-      <Unknown index="36"/>
-      <Unknown index="37"/>
-      <Unknown index="38"/>
-      <Unknown index="39"/>
-      <Unknown index="40"/>
+      <Unknown index="31" dependencies="31"/>
+      <Unknown index="32" dependencies="32"/>
+      <Unknown index="33" dependencies="33"/>
+      <Unknown index="34" dependencies="34"/>
+      <Unknown index="35" dependencies="35"/>
+      <Unknown index="36" dependencies="36"/>
+      <Unknown index="37" dependencies="37"/>
+      <Unknown index="38" dependencies="38"/>
+      <Unknown index="39" dependencies="39"/>
+      <Unknown index="40" dependencies="40"/>
       <Unknown index="41" dependencies="31 33 35 37 39"/>
       <Unknown index="42" dependencies="31 33 35 37 39"/>
       <Unknown index="43" dependencies="31 33 35 37 39"/>
@@ -254,35 +284,35 @@
       <Unknown index="47" dependencies="31 32 34 35 36 38 40"/>
     </Outputs>
     <Derivatives>
-      <Unknown index="48"/>
-      <Unknown index="49"/>
-      <Unknown index="50"/>
-      <Unknown index="51"/>
-      <Unknown index="52"/>
-      <Unknown index="53"/>
-      <Unknown index="54"/>
-      <Unknown index="55"/>
-      <Unknown index="56"/>
-      <Unknown index="57"/>
+      <Unknown index="48" dependencies="32"/>
+      <Unknown index="49" dependencies="22 23 24 25 26 27 29 31 32 34"/>
+      <Unknown index="50" dependencies="34"/>
+      <Unknown index="51" dependencies="22 23 24 25 26 27 29 31 32 34"/>
+      <Unknown index="52" dependencies="36"/>
+      <Unknown index="53" dependencies="22 23 24 25 26 27 28 35 36 38"/>
+      <Unknown index="54" dependencies="38"/>
+      <Unknown index="55" dependencies="22 23 24 25 26 27 28 35 36 38"/>
+      <Unknown index="56" dependencies="40"/>
+      <Unknown index="57" dependencies="22 23 24 25 26 27 30"/>
     </Derivatives>
     <InitialUnknowns>
-      <Unknown index="41" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 31 33 35 37 39"/>
-      <Unknown index="42" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 31 33 35 37 39"/>
-      <Unknown index="43" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 31 33 35 37 39"/>
-      <Unknown index="44" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 32 34 36 38 40"/>
-      <Unknown index="45" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 32 34 36 38 40"/>
-      <Unknown index="46" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 32 34 36 38 40"/>
-      <Unknown index="47" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 31 32 34 35 36 38 40"/>
-      <Unknown index="48"/>
-      <Unknown index="49"/>
-      <Unknown index="50"/>
-      <Unknown index="51"/>
-      <Unknown index="52"/>
-      <Unknown index="53"/>
-      <Unknown index="54"/>
-      <Unknown index="55"/>
-      <Unknown index="56"/>
-      <Unknown index="57"/>
+      <Unknown index="41" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 31 33 35 37 39 58 59 60 61 62 63 64 65 66 67"/>
+      <Unknown index="42" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 31 33 35 37 39 58 59 60 61 62 63 64 65 66 67"/>
+      <Unknown index="43" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 31 33 35 37 39 58 59 60 61 62 63 64 65 66 67"/>
+      <Unknown index="44" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 32 34 36 38 40 58 59 60 61 62 63 64 65 66 67"/>
+      <Unknown index="45" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 32 34 36 38 40 58 59 60 61 62 63 64 65 66 67"/>
+      <Unknown index="46" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 32 34 36 38 40 58 59 60 61 62 63 64 65 66 67"/>
+      <Unknown index="47" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 31 32 34 35 36 38 40 58 59 60 61 62 63 64 65 66 67"/>
+      <Unknown index="48" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 32 58 59 60 61 62 63 64 65 66 67"/>
+      <Unknown index="49" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 29 31 32 34 58 59 60 61 62 63 64 65 66 67"/>
+      <Unknown index="50" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 34 58 59 60 61 62 63 64 65 66 67"/>
+      <Unknown index="51" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 29 31 32 34 58 59 60 61 62 63 64 65 66 67"/>
+      <Unknown index="52" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 36 58 59 60 61 62 63 64 65 66 67"/>
+      <Unknown index="53" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 35 36 38 58 59 60 61 62 63 64 65 66 67"/>
+      <Unknown index="54" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 38 58 59 60 61 62 63 64 65 66 67"/>
+      <Unknown index="55" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 35 36 38 58 59 60 61 62 63 64 65 66 67"/>
+      <Unknown index="56" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 40 58 59 60 61 62 63 64 65 66 67"/>
+      <Unknown index="57" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 30 58 59 60 61 62 63 64 65 66 67"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

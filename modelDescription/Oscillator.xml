@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Oscillator" guid="{e2f0180d-6f4e-5762-ac1a-683f23464319}" description="Damped mass-spring oscillator with a force input (test model of the FMI layer)" version="1.0" generationTool="ballbot-fmu FMI 2.0 layer" variableNamingConvention="flat" numberOfEventIndicators="1">
+<fmiModelDescription fmiVersion="2.0" modelName="Oscillator" guid="{622a0383-acfb-5eb4-b949-acf6c1ebeeb8}" description="Damped mass-spring oscillator with a force input (test model of the FMI layer)" version="1.0" generationTool="ballbot-fmu FMI 2.0 layer" variableNamingConvention="flat" numberOfEventIndicators="1">
   <ModelExchange modelIdentifier="Oscillator" completedIntegratorStepNotNeeded="true" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <CoSimulation modelIdentifier="Oscillator" canHandleVariableCommunicationStepSize="true" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
@@ -59,7 +59,7 @@
       <Integer min="1" max="100000" start="10"/>
     </ScalarVariable>
     <ScalarVariable name="sample_period" valueReference="5" description="Period of the sampled output x_sampled" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" start="0.1"/>
+      <Real unit="s" min="0.000001" start="0.1"/>
     </ScalarVariable>
     <ScalarVariable name="lever" valueReference="6" description="Length of the lever whose angle theta is reported" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" start="0.5"/>
@@ -94,8 +94,8 @@
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="9" dependencies=""/>
-      <Unknown index="10" dependencies=""/>
+      <Unknown index="9" dependencies="9"/>
+      <Unknown index="10" dependencies="10"/>
       <Unknown index="13" dependencies="8 9 10"/>
       <Unknown index="14" dependencies="9"/>
       <Unknown index="15" dependencies="9"/>

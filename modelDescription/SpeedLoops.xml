@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="SpeedLoops" guid="{d6352c2e-ff62-5cdb-84eb-af5b464e8bdc}" description="Three low-level omni-wheel speed loops (Abdelrahim et al. 2025, section II-B): speed-profile generators with acceleration and speed limits" version="0.1.0" generationTool="ballbot-fmu FMI 2.0 layer" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="SpeedLoops" guid="{d8e7393e-fe8b-52c8-a572-fcb768d26cf5}" description="Three low-level omni-wheel speed loops (Abdelrahim et al. 2025, section II-B): speed-profile generators with acceleration and speed limits" version="0.1.0" generationTool="ballbot-fmu FMI 2.0 layer" variableNamingConvention="flat" numberOfEventIndicators="0">
   <ModelExchange modelIdentifier="SpeedLoops" completedIntegratorStepNotNeeded="true" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <CoSimulation modelIdentifier="SpeedLoops" canHandleVariableCommunicationStepSize="true" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
@@ -28,7 +28,7 @@
   <DefaultExperiment startTime="0" stopTime="1" tolerance="0.000001" stepSize="0.001"/>
   <ModelVariables>
     <ScalarVariable name="sample_period" valueReference="0" description="sample period of the speed loops" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" min="0" start="0.001"/>
+      <Real unit="s" min="0.000001" max="1" start="0.001"/>
     </ScalarVariable>
     <ScalarVariable name="tau" valueReference="1" description="time constant of the speed profile's first-order response (about 20 ms to settle, Fig. 6)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0" start="0.005"/>

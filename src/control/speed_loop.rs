@@ -44,6 +44,17 @@ pub struct SpeedLoop {
     speed: f64,
 }
 
+impl SpeedLoop {
+    /// Whether `other` has the same settings (everything but the loop's memory).
+    pub fn same_settings(&self, other: &SpeedLoop) -> bool {
+        let settings = |l: &SpeedLoop| [l.ts, l.tau, l.accel_limit, l.speed_limit, l.k_meas];
+        settings(self)
+            .iter()
+            .zip(settings(other))
+            .all(|(a, b)| a.to_bits() == b.to_bits())
+    }
+}
+
 impl Default for SpeedLoop {
     /// Ts = 1 ms, tau = 5 ms, 2000 rad/s2, 100 rad/s, no measured-speed correction.
     fn default() -> Self {

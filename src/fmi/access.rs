@@ -194,6 +194,21 @@ pub fn check_declaration(info: &ModelInfo) -> Result<(), String> {
                 ));
             }
         }
+        let is_state = vars.iter().any(|w| w.derivative_of == Some(vr));
+        let needs_dependencies =
+            (v.causality == Causality::Output && !is_state) || v.derivative_of.is_some();
+        if is_state && v.depends_on.is_some() {
+            return Err(format!(
+                "{who}: a continuous state depends on itself only; drop its .depends(..)"
+            ));
+        }
+        if needs_dependencies && v.depends_on.is_none() {
+            return Err(format!(
+                "{who}: an output or derivative must declare its dependencies with .depends(&[..]) \
+                 (an empty list if it depends on no input or state), or importers assume it \
+                 depends on everything"
+            ));
+        }
         if let Some(deps) = v.depends_on {
             for &d in deps {
                 let Some(dv) = vars.get(d) else {

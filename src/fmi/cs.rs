@@ -6,15 +6,16 @@ use super::ffi::{
     fmi2Terminated,
 };
 use super::fsm::Func;
-use super::instance::{discard, error, Answer, Instance};
-use super::model::{FmuModel, VarType};
+use super::instance::{discard, error, non_finite_value, Answer, Instance};
+use super::model::FmuModel;
 
 /// Relative tolerance for "currentCommunicationPoint equals the instance's time".
 pub const TIME_RTOL: f64 = 1e-9;
 
 /// Whether two times agree within [`TIME_RTOL`] (relative to max(1, |t|)).
 pub fn same_time(a: f64, b: f64) -> bool {
-    (a - b).abs() <= TIME_RTOL * a.abs().max(b.abs()).max(1.0)
+    // Non-finite times never agree (inf - inf is NaN, but inf == inf must not pass either).
+    a.is_finite() && b.is_finite() && (a - b).abs() <= TIME_RTOL * a.abs().max(b.abs()).max(1.0)
 }
 
 fn kind_name(kind: fmi2StatusKind) -> String {
@@ -35,6 +36,22 @@ impl<M: FmuModel> Instance<M> {
                 "{}: communicationStepSize = {h} must be > 0 and finite",
                 f.name()
             )));
+        }
+        if !t.is_finite() {
+            return Err(error(format!(
+                "{}: currentCommunicationPoint = {t} is not finite",
+                f.name()
+            )));
+        }
+        if let Some(t1) = self.core.stop_time {
+            if t + h > t1 && !same_time(t + h, t1) {
+                return Err(error(format!(
+                    "{}: the step from t = {t} to {} passes the stopTime {t1} given in \
+                     fmi2SetupExperiment",
+                    f.name(),
+                    t + h
+                )));
+            }
         }
         if !same_time(t, self.core.time) {
             return Err(error(format!(
@@ -59,19 +76,14 @@ impl<M: FmuModel> Instance<M> {
         c.model
             .do_step(&mut c.values, t, h)
             .map_err(|e| error(format!("{}: {e}", f.name())))?;
-        if let Some((x, v)) = c
-            .values
-            .iter()
-            .zip(M::INFO.variables)
-            .find(|(x, v)| v.ty == VarType::Real && !x.is_finite())
-        {
+        if let Some((name, x)) = non_finite_value::<M>(&c.values) {
             return Err(error(format!(
-                "{}: \"{}\" became {x} in the step from t = {t} to {}",
+                "{}: \"{name}\" became {x} in the step from t = {t} to {}",
                 f.name(),
-                v.name,
                 t + h
             )));
         }
+        c.dirty = false;
         c.time = t + h;
         c.last_successful_time = c.time;
         c.last_step = Some(h);
@@ -128,5 +140,7 @@ mod tests {
         assert!(!same_time(1000.0, 1000.0 + 1e-5));
         assert!(same_time(0.0, 1e-10));
         assert!(!same_time(0.0, 1e-8));
+        assert!(!same_time(f64::INFINITY, f64::INFINITY));
+        assert!(!same_time(f64::NAN, 0.0));
     }
 }

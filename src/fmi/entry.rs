@@ -65,11 +65,46 @@ fn call<M: FmuModel>(
     }
 }
 
+/// The longest array an importer can mean: more elements than 32-bit value references can
+/// address is a wrong length, refused before anything is read.
+const MAX_ARRAY: usize = u32::MAX as usize;
+
 fn checked_len<T>(n: usize, what: &str) -> Answer {
-    if n > isize::MAX as usize / std::mem::size_of::<T>().max(1) {
+    if n > MAX_ARRAY || n > isize::MAX as usize / std::mem::size_of::<T>().max(1) {
         return Err(error(format!("{what}: length {n} is impossibly large")));
     }
     Ok(())
+}
+
+/// A C array read or written one element at a time, so that a length larger than the array
+/// is caught at the first bad element instead of being trusted up front.
+struct CArray<T> {
+    p: *mut T,
+    n: usize,
+}
+
+impl<T: Copy> CArray<T> {
+    /// # Safety
+    /// `p` must be NULL or point to `n` elements of `T`, as the FMI function's contract says.
+    unsafe fn new(p: *const T, n: usize, what: &str) -> Answer<CArray<T>> {
+        if n > 0 && p.is_null() {
+            return Err(error(format!("{what} is NULL, but its length is {n}")));
+        }
+        checked_len::<T>(n, what)?;
+        Ok(CArray { p: p as *mut T, n })
+    }
+
+    fn at(&self, k: usize) -> T {
+        assert!(k < self.n, "CArray index {k} out of 0..{}", self.n);
+        // SAFETY: k < n and, by the contract of `new`, the array has n readable elements.
+        unsafe { self.p.add(k).read() }
+    }
+
+    fn put(&self, k: usize, x: T) {
+        assert!(k < self.n, "CArray index {k} out of 0..{}", self.n);
+        // SAFETY: k < n; output arrays are writable for n elements (contract of `new`).
+        unsafe { self.p.add(k).write(x) }
+    }
 }
 
 /// An input array of `n` elements; NULL is only allowed for `n == 0`.
@@ -223,8 +258,10 @@ unsafe fn build<M: FmuModel>(
     guid: fmi2String,
     resource_location: fmi2String,
 ) -> Answer<(String, bool, Option<std::path::PathBuf>)> {
-    if name.is_empty() {
-        return Err(error("instanceName is empty or NULL"));
+    if name.trim().is_empty() {
+        return Err(error(
+            "instanceName is empty, blank or NULL (it needs a visible character)",
+        ));
     }
     let info = &M::INFO;
     let cs = match fmu_type {
@@ -325,7 +362,7 @@ pub unsafe fn reset<M: FmuModel>(c: fmi2Component) -> fmi2Status {
 }
 
 /// Shared body of the three typed getters.
-unsafe fn get_typed<M: FmuModel, T>(
+unsafe fn get_typed<M: FmuModel, T: Copy>(
     c: fmi2Component,
     f: Func,
     ty: VarType,
@@ -336,10 +373,13 @@ unsafe fn get_typed<M: FmuModel, T>(
 ) -> fmi2Status {
     call::<M>(c, f, |inst| {
         // SAFETY: the importer passes nvr value references and room for nvr values.
-        let vrs = unsafe { input(vr, nvr, "vr") }?;
-        // SAFETY: as above.
-        let out = unsafe { output(value, nvr, "value") }?;
-        inst.get(f, ty, vrs, |k, x| out[k] = conv(x))
+        let (vrs, out) = unsafe {
+            (
+                CArray::new(vr, nvr, "vr")?,
+                CArray::new(value, nvr, "value")?,
+            )
+        };
+        inst.get(f, ty, nvr, |k| vrs.at(k), |k, x| out.put(k, conv(x)))
     })
 }
 
@@ -355,13 +395,13 @@ unsafe fn set_typed<M: FmuModel, T: Copy>(
 ) -> fmi2Status {
     call::<M>(c, f, |inst| {
         // SAFETY: the importer passes nvr value references and nvr values.
-        let vrs = unsafe { input(vr, nvr, "vr") }?;
-        // SAFETY: as above.
-        let vals: Vec<f64> = unsafe { input(value, nvr, "value") }?
-            .iter()
-            .map(|&x| conv(x))
-            .collect();
-        inst.set(f, ty, vrs, &vals)
+        let (vrs, vals) = unsafe {
+            (
+                CArray::new(vr, nvr, "vr")?,
+                CArray::new(value, nvr, "value")?,
+            )
+        };
+        inst.set(f, ty, nvr, |k| vrs.at(k), |k| conv(vals.at(k)))
     })
 }
 

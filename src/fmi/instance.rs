@@ -85,6 +85,10 @@ pub struct Instance<M: FmuModel> {
     /// (state vr, derivative vr) of the continuous states.
     pub states: Vec<(usize, usize)>,
     pub core: Core<M>,
+    /// Initialization Mode: the model and values fmi2ExitInitializationMode would produce from
+    /// what has been set so far, computed on the first read and dropped by every set. Getters read
+    /// these, so a value read in Initialization Mode is the value read right after it.
+    pub(super) preview: Option<(M, Vec<f64>)>,
 }
 
 impl<M: FmuModel> Instance<M> {
@@ -101,6 +105,7 @@ impl<M: FmuModel> Instance<M> {
             resource_dir,
             states: continuous_states(&M::INFO),
             core: Core::fresh(),
+            preview: None,
         }
     }
 
@@ -158,16 +163,75 @@ impl<M: FmuModel> Instance<M> {
         !self.co_simulation
     }
 
-    /// Model Exchange: recompute derivatives and outputs if anything they depend on changed.
-    pub fn refresh(&mut self) {
-        let live = matches!(
-            self.core.state,
-            State::InitializationMode | State::EventMode | State::ContinuousTimeMode
-        );
-        if self.is_me() && self.core.dirty && live {
+    /// Recompute derivatives and outputs if anything they depend on changed: in Model Exchange
+    /// in its live modes, in Co-Simulation between steps (so outputs with direct feedthrough see
+    /// inputs set after the step). A non-finite result is refused, naming the variable.
+    pub fn refresh(&mut self, f: Func) -> Answer {
+        let live = match self.core.state {
+            State::EventMode | State::ContinuousTimeMode => self.is_me(),
+            State::StepComplete => self.co_simulation,
+            _ => false,
+        };
+        if live && self.core.dirty {
             let c = &mut self.core;
             c.model.evaluate(&mut c.values, c.time);
             c.dirty = false;
+            non_finite_value::<M>(&c.values).map_or(Ok(()), |(name, x)| {
+                Err(error(format!(
+                    "{}: \"{name}\" evaluated to {x} at t = {}; the parameters, states or inputs are \
+                     outside the range the model can compute",
+                    f.name(),
+                    c.time
+                )))
+            })?;
+        }
+        Ok(())
+    }
+
+    /// What fmi2ExitInitializationMode makes of the current values: the validated, initialized
+    /// model and values, all finite. Works on copies, so it can also preview initialization.
+    fn initialized(&self) -> Answer<(M, Vec<f64>)> {
+        let c = &self.core;
+        M::validate(&c.values).map_err(error)?;
+        let mut model = c.model.clone();
+        let mut values = c.values.clone();
+        model.initialize(&mut values, c.time).map_err(error)?;
+        if let Some((name, x)) = non_finite_value::<M>(&values) {
+            return Err(error(format!(
+                "initialization gave the non-finite value {x} for \"{name}\""
+            )));
+        }
+        Ok((model, values))
+    }
+
+    /// Bring the values getters read up to date (see `preview`; refreshed where the mode calls
+    /// for it). Read them with [`Instance::readable`] afterwards.
+    pub fn prepare_read(&mut self, f: Func) -> Answer {
+        if self.core.state == State::InitializationMode {
+            if self.preview.is_none() {
+                let p = self
+                    .initialized()
+                    .map_err(|r| error(format!("{}: {}", f.name(), r.message)))?;
+                self.preview = Some(p);
+            }
+            return Ok(());
+        }
+        self.refresh(f)
+    }
+
+    /// The values getters read: in Initialization Mode the preview of initialization.
+    pub fn readable(&self) -> &[f64] {
+        match &self.preview {
+            Some((_, v)) if self.core.state == State::InitializationMode => v,
+            _ => &self.core.values,
+        }
+    }
+
+    /// The model that goes with [`Instance::readable`].
+    pub fn readable_model(&mut self) -> (&mut M, &[f64]) {
+        match &mut self.preview {
+            Some((m, v)) if self.core.state == State::InitializationMode => (m, &v[..]),
+            _ => (&mut self.core.model, &self.core.values[..]),
         }
     }
 
@@ -194,34 +258,45 @@ impl<M: FmuModel> Instance<M> {
         Ok(i)
     }
 
-    /// fmi2GetReal / GetInteger / GetBoolean: the values as f64.
+    /// fmi2GetReal / GetInteger / GetBoolean: `vr_at(k)` is the k-th of `n` value references and
+    /// `out(k, x)` writes the k-th value. Every reference is checked before anything is read or
+    /// written, one at a time, so a wrong `n` meets a bad reference before it costs memory.
     pub fn get(
         &mut self,
         f: Func,
         ty: VarType,
-        vrs: &[u32],
+        n: usize,
+        vr_at: impl Fn(usize) -> u32,
         mut out: impl FnMut(usize, f64),
     ) -> Answer {
-        let idx: Vec<usize> = vrs
-            .iter()
-            .map(|&vr| self.var_of(vr, ty, f))
-            .collect::<Answer<_>>()?;
-        self.refresh();
-        for (k, i) in idx.into_iter().enumerate() {
-            out(k, self.core.values[i]);
+        for k in 0..n {
+            self.var_of(vr_at(k), ty, f)?;
+        }
+        self.prepare_read(f)?;
+        let values = self.readable();
+        for k in 0..n {
+            out(k, values[vr_at(k) as usize]);
         }
         Ok(())
     }
 
-    /// fmi2SetReal / SetInteger / SetBoolean: all-or-nothing, each value checked first.
-    pub fn set(&mut self, f: Func, ty: VarType, vrs: &[u32], vals: &[f64]) -> Answer {
+    /// fmi2SetReal / SetInteger / SetBoolean: all-or-nothing; each value reference and value is
+    /// checked (one at a time, before anything is stored) and then all are stored.
+    pub fn set(
+        &mut self,
+        f: Func,
+        ty: VarType,
+        n: usize,
+        vr_at: impl Fn(usize) -> u32,
+        value_at: impl Fn(usize) -> f64,
+    ) -> Answer {
         let vars = M::INFO.variables;
         let state = self.core.state;
-        let mut idx = Vec::with_capacity(vrs.len());
         let mut retune = false;
-        for (&vr, &x) in vrs.iter().zip(vals) {
-            let i = self.var_of(vr, ty, f)?;
+        for k in 0..n {
+            let i = self.var_of(vr_at(k), ty, f)?;
             let v = &vars[i];
+            let x = value_at(k);
             check_settable(v, state)
                 .map_err(|why| error(format!("{}: cannot set \"{}\": {why}", f.name(), v.name)))?;
             if !x.is_finite() {
@@ -243,11 +318,10 @@ impl<M: FmuModel> Instance<M> {
             retune |= v.causality == Causality::Parameter
                 && v.variability == Variability::Tunable
                 && matches!(state, State::EventMode | State::StepComplete);
-            idx.push(i);
         }
         let before = retune.then(|| self.core.values.clone());
-        for (i, &x) in idx.iter().zip(vals) {
-            self.core.values[*i] = x;
+        for k in 0..n {
+            self.core.values[vr_at(k) as usize] = value_at(k);
         }
         if let Some(before) = before {
             // A tunable parameter changed after initialization: the model must accept it now.
@@ -257,6 +331,7 @@ impl<M: FmuModel> Instance<M> {
             }
         }
         self.core.dirty = true;
+        self.preview = None;
         Ok(())
     }
 
@@ -270,12 +345,17 @@ impl<M: FmuModel> Instance<M> {
             return Err(error(format!("startTime {start} is not finite")));
         }
         if let Some(t1) = stop {
-            if t1.is_nan() || t1 < start {
+            if !t1.is_finite() {
+                return Err(error(format!(
+                    "stopTime {t1} is not finite (pass stopTimeDefined = fmi2False for no stop time)"
+                )));
+            }
+            if t1 < start {
                 return Err(error(format!("stopTime {t1} is before startTime {start}")));
             }
         }
-        if tolerance.is_some_and(|t| t.is_nan() || t <= 0.0) {
-            return Err(error("tolerance must be > 0"));
+        if tolerance.is_some_and(|t| !(t.is_finite() && t > 0.0)) {
+            return Err(error("tolerance must be finite and > 0"));
         }
         let c = &mut self.core;
         c.start_time = start;
@@ -289,6 +369,7 @@ impl<M: FmuModel> Instance<M> {
 
     pub fn enter_initialization_mode(&mut self) -> Answer {
         self.core.state = State::InitializationMode;
+        self.preview = None;
         self.log_event(&format!(
             "enter initialization mode at t = {}",
             self.core.time
@@ -297,22 +378,11 @@ impl<M: FmuModel> Instance<M> {
     }
 
     pub fn exit_initialization_mode(&mut self) -> Answer {
-        M::validate(&self.core.values).map_err(error)?;
+        self.preview = None;
+        let (model, values) = self.initialized()?;
         let c = &mut self.core;
-        c.model.initialize(&mut c.values, c.time).map_err(error)?;
-        if let Some((i, v)) = c
-            .values
-            .iter()
-            .zip(M::INFO.variables)
-            .enumerate()
-            .find(|(_, (x, _))| !x.is_finite())
-            .map(|(i, (_, v))| (i, v))
-        {
-            return Err(error(format!(
-                "initialization gave the non-finite value {} for \"{}\"",
-                c.values[i], v.name
-            )));
-        }
+        c.model = model;
+        c.values = values;
         c.dirty = true;
         c.last_successful_time = c.time;
         c.state = if self.co_simulation {
@@ -332,6 +402,7 @@ impl<M: FmuModel> Instance<M> {
 
     pub fn reset(&mut self) -> Answer {
         self.core = Core::fresh();
+        self.preview = None;
         self.log_event("reset");
         Ok(())
     }
@@ -367,10 +438,28 @@ impl<M: FmuModel> Instance<M> {
                 M::INFO.variables[k[j]].name
             )));
         }
-        self.refresh();
-        let c = &mut self.core;
-        c.model
-            .directional_derivative(&c.values, &u, &k, dv_known, dv_unknown)
-            .map_err(|e| error(format!("{}: {e}", f.name())))
+        self.prepare_read(f)?;
+        // In Initialization Mode the derivative is taken at the point initialization would give.
+        let (model, values) = self.readable_model();
+        model
+            .directional_derivative(values, &u, &k, dv_known, dv_unknown)
+            .map_err(|e| error(format!("{}: {e}", f.name())))?;
+        if let Some((j, x)) = dv_unknown.iter().enumerate().find(|(_, x)| !x.is_finite()) {
+            return Err(error(format!(
+                "{}: the derivative of \"{}\" is {x}",
+                f.name(),
+                M::INFO.variables[u[j]].name
+            )));
+        }
+        Ok(())
     }
+}
+
+/// The first Real value that is not finite, with its variable's name.
+pub fn non_finite_value<M: FmuModel>(values: &[f64]) -> Option<(&'static str, f64)> {
+    values
+        .iter()
+        .zip(M::INFO.variables)
+        .find(|(x, v)| v.ty == VarType::Real && !x.is_finite())
+        .map(|(x, v)| (v.name, *x))
 }

@@ -3,7 +3,7 @@
 
 use super::ffi::{fmi2EventInfo, fmi2False, fmi2True};
 use super::fsm::{Func, State};
-use super::instance::{error, Answer, Instance};
+use super::instance::{error, non_finite_value, Answer, Instance};
 use super::model::FmuModel;
 
 impl<M: FmuModel> Instance<M> {
@@ -22,6 +22,11 @@ impl<M: FmuModel> Instance<M> {
     pub fn set_time(&mut self, t: f64) -> Answer {
         if !t.is_finite() {
             return Err(error(format!("time {t} is not finite")));
+        }
+        if let Some(t1) = self.core.stop_time.filter(|&t1| t > t1) {
+            return Err(error(format!(
+                "time {t} is after the stopTime {t1} given in fmi2SetupExperiment"
+            )));
         }
         self.core.time = t;
         self.core.dirty = true;
@@ -56,6 +61,12 @@ impl<M: FmuModel> Instance<M> {
                     M::INFO.name
                 )));
             }
+        }
+        if let Some((name, x)) = non_finite_value::<M>(&c.values) {
+            return Err(error(format!(
+                "the event update at t = {t} gave the non-finite value {x} for \"{name}\"; the \
+                 parameters or inputs are outside the range the model can compute"
+            )));
         }
         c.next_event = next;
         c.dirty = true;
@@ -104,9 +115,12 @@ impl<M: FmuModel> Instance<M> {
     }
 
     pub fn get_continuous_states(&mut self, x: &mut [f64]) -> Answer {
-        self.check_nx(Func::GetContinuousStates, x.len())?;
+        let f = Func::GetContinuousStates;
+        self.check_nx(f, x.len())?;
+        self.prepare_read(f)?;
+        let values = self.readable();
         for (&(s, _), xi) in self.states.iter().zip(x) {
-            *xi = self.core.values[s];
+            *xi = values[s];
         }
         Ok(())
     }
@@ -122,9 +136,10 @@ impl<M: FmuModel> Instance<M> {
     pub fn get_derivatives(&mut self, dx: &mut [f64]) -> Answer {
         let f = Func::GetDerivatives;
         self.check_nx(f, dx.len())?;
-        self.refresh();
+        self.prepare_read(f)?;
+        let values = self.readable();
         for (&(_, d), dxi) in self.states.iter().zip(dx) {
-            let x = self.core.values[d];
+            let x = values[d];
             if !x.is_finite() {
                 return Err(error(format!(
                     "{}: derivative \"{}\" is {x} at t = {}",
@@ -149,8 +164,16 @@ impl<M: FmuModel> Instance<M> {
                 M::INFO.name
             )));
         }
-        self.refresh();
-        self.core.model.event_indicators(&self.core.values, z);
+        self.prepare_read(f)?;
+        let (model, values) = self.readable_model();
+        model.event_indicators(values, z);
+        if z.iter().any(|x| !x.is_finite()) {
+            return Err(error(format!(
+                "{}: an event indicator is not finite at t = {}",
+                f.name(),
+                self.core.time
+            )));
+        }
         Ok(())
     }
 }

@@ -9,6 +9,7 @@ pub mod cs;
 pub mod entry;
 pub mod export;
 pub mod ffi;
+pub mod finite;
 pub mod fsm;
 pub mod instance;
 pub mod logging;

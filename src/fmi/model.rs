@@ -306,6 +306,22 @@ pub type Values = [f64];
 /// Result of a model callback: `Err` carries a message that names the culprit variable.
 pub type ModelResult<T = ()> = Result<T, String>;
 
+/// The most sub-steps, samples or other units of work one FMI call may do (docs/FMI.md, "Limits").
+/// A call that would need more is answered with fmi2Error and a message saying what to change,
+/// so that every call returns in bounded time (about a second at most for these models).
+pub const MAX_WORK_PER_CALL: u64 = 1_000_000;
+
+/// `Ok` when `n` units of work fit into one call; otherwise a message naming `what` and the remedy.
+pub fn check_work(n: f64, what: &str, remedy: &str) -> ModelResult {
+    if n.is_finite() && n <= MAX_WORK_PER_CALL as f64 {
+        Ok(())
+    } else {
+        Err(format!(
+            "this call would take {n:.3e} {what}, more than the limit of {MAX_WORK_PER_CALL} per call: {remedy}"
+        ))
+    }
+}
+
 /// A model the layer can export. The struct holds only the model's internal (discrete) state; it is
 /// cloned for fmi2GetFMUstate and serialized with serde for fmi2SerializeFMUstate.
 pub trait FmuModel: Clone + Send + Serialize + DeserializeOwned + 'static {
@@ -316,6 +332,15 @@ pub trait FmuModel: Clone + Send + Serialize + DeserializeOwned + 'static {
 
     /// Check parameter and input values; called at the latest in fmi2ExitInitializationMode.
     fn validate(v: &Values) -> ModelResult;
+
+    /// Check an internal state that came from outside (fmi2SetFMUstate, fmi2DeSerializeFMUstate)
+    /// against the (already validated) values it was restored with: everything [`initialize`]
+    /// derives from parameters must match them. `time` is the instance time after
+    /// fmi2ExitInitializationMode and `None` before it (the internal state is then unused). The
+    /// layer has already checked that every number in `self` and `v` is finite.
+    ///
+    /// [`initialize`]: FmuModel::initialize
+    fn check_restored(&self, v: &Values, time: Option<f64>) -> ModelResult;
 
     /// Leave initialization mode at time `t`: set internal state from the (validated) values and
     /// compute every calculated variable.

@@ -14,7 +14,7 @@
 
 use super::fsm::State;
 use super::instance::{error, Answer, Core, Instance};
-use super::model::FmuModel;
+use super::model::{Causality, FmuModel, VarType};
 
 pub const MAGIC: &[u8; 8] = b"RSFMI2ST";
 pub const FORMAT_VERSION: u16 = 1;
@@ -51,6 +51,7 @@ impl<M: FmuModel> Instance<M> {
     pub fn restore(&mut self, s: &StateBox<M>) -> Answer {
         self.check_restorable(&s.core)?;
         self.core = s.core.clone();
+        self.preview = None;
         self.log_event(&format!("FMU state restored at t = {}", self.core.time));
         Ok(())
     }
@@ -77,7 +78,65 @@ impl<M: FmuModel> Instance<M> {
                 M::INFO.variables.len()
             )));
         }
-        Ok(())
+        // A state may come from bytes anyone could have written: it must pass every check that
+        // values set through the API pass, or restoring it could make later calls misbehave.
+        let bad = |what: String| Err(error(format!("the FMU state is invalid: {what}")));
+        let times = [
+            ("time", Some(core.time)),
+            ("startTime", Some(core.start_time)),
+            ("stopTime", core.stop_time),
+            ("tolerance", core.tolerance),
+            ("last step size", core.last_step),
+            ("next time event", core.next_event),
+            ("last successful time", Some(core.last_successful_time)),
+        ];
+        for (name, t) in times {
+            if let Some(t) = t.filter(|t| !t.is_finite()) {
+                return bad(format!("{name} is {t}"));
+            }
+        }
+        if core.tolerance.is_some_and(|t| t <= 0.0) || core.last_step.is_some_and(|h| h <= 0.0) {
+            return bad("tolerance and step size must be > 0".into());
+        }
+        if core
+            .stop_time
+            .is_some_and(|t1| t1 < core.start_time || t1 < core.time)
+        {
+            return bad(format!(
+                "time {} or startTime {} is after stopTime {}",
+                core.time,
+                core.start_time,
+                core.stop_time.unwrap_or(0.0)
+            ));
+        }
+        if core.time < core.start_time {
+            return bad(format!(
+                "time {} is before startTime {}",
+                core.time, core.start_time
+            ));
+        }
+        for (v, &x) in M::INFO.variables.iter().zip(&core.values) {
+            let integral = v.ty == VarType::Real || x.fract() == 0.0;
+            let boolean = v.ty != VarType::Boolean || x == 0.0 || x == 1.0;
+            let settable = matches!(v.causality, Causality::Parameter | Causality::Input);
+            let in_range =
+                !settable || !(v.min.is_some_and(|m| x < m) || v.max.is_some_and(|m| x > m));
+            if !(x.is_finite() && integral && boolean && in_range) {
+                return bad(format!("\"{}\" = {x}", v.name));
+            }
+        }
+        if let Some((path, x)) = super::finite::non_finite_in(&core.model) {
+            return bad(format!("the model's internal {path} is {x}"));
+        }
+        // Before initialization the model validates at fmi2ExitInitializationMode, as for set values.
+        let initialized = !matches!(core.state, State::Instantiated | State::InitializationMode);
+        if initialized {
+            M::validate(&core.values)
+                .map_err(|e| error(format!("the FMU state is invalid: {e}")))?;
+        }
+        core.model
+            .check_restored(&core.values, initialized.then_some(core.time))
+            .map_err(|e| error(format!("the FMU state is invalid: {e}")))
     }
 
     /// Encode a state in the byte format above.

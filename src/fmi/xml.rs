@@ -237,8 +237,9 @@ struct Unknowns {
 struct Unknown {
     #[serde(rename = "@index")]
     index: usize,
-    #[serde(rename = "@dependencies", skip_serializing_if = "Option::is_none")]
-    dependencies: Option<String>,
+    /// Always written: a missing attribute would mean "depends on all knowns" to an importer.
+    #[serde(rename = "@dependencies")]
+    dependencies: String,
 }
 
 /// A number as xs:double text: Rust's shortest round-trip form.
@@ -337,16 +338,25 @@ fn scalar_variable(vr: usize, v: &Var) -> ScalarVariable {
     }
 }
 
+/// What an output or derivative depends on at run time: a continuous state output on itself,
+/// anything else on what it declares (check_declaration makes sure it declares something).
+fn runtime_dependencies(info: &ModelInfo, i: usize) -> Vec<usize> {
+    let vars = info.variables;
+    if vars.iter().any(|w| w.derivative_of == Some(i)) {
+        return vec![i];
+    }
+    vars[i].depends_on.unwrap_or(&[]).to_vec()
+}
+
 fn structure(info: &ModelInfo) -> ModelStructure {
     let vars = info.variables;
-    let deps = |v: &Var| v.depends_on.map(index_list);
     let outputs: Vec<Unknown> = vars
         .iter()
         .enumerate()
         .filter(|(_, v)| v.causality == Causality::Output)
-        .map(|(i, v)| Unknown {
+        .map(|(i, _)| Unknown {
             index: i + 1,
-            dependencies: deps(v),
+            dependencies: index_list(&runtime_dependencies(info, i)),
         })
         .collect();
     let states = continuous_states(info);
@@ -354,7 +364,7 @@ fn structure(info: &ModelInfo) -> ModelStructure {
         .iter()
         .map(|&(_, d)| Unknown {
             index: d + 1,
-            dependencies: deps(&vars[d]),
+            dependencies: index_list(&runtime_dependencies(info, d)),
         })
         .collect();
     // The set FMI 2.0.4 (and FMPy's validation) expects: outputs, calculated parameters, and the
@@ -390,26 +400,27 @@ fn structure(info: &ModelInfo) -> ModelStructure {
     let parameters: Vec<usize> = (0..vars.len())
         .filter(|&i| vars[i].causality == Causality::Parameter && known_at_init(i))
         .collect();
+    // At initialization an unknown depends on the knowns it depends on at run time, on the knowns
+    // behind any unknown among those (followed through), and on every parameter.
     let initial_unknowns: Vec<Unknown> = init
         .into_iter()
         .map(|i| {
-            // At initialization an unknown may also depend on the parameters; if it depends on
-            // something that is itself unknown then, say "depends on all knowns" (no attribute).
-            let dependencies = vars[i].depends_on.and_then(|d| {
-                if d.iter().all(|&k| known_at_init(k)) {
-                    let all: Vec<usize> = d
-                        .iter()
-                        .copied()
-                        .chain(parameters.iter().copied())
-                        .collect();
-                    Some(index_list(&all))
-                } else {
-                    None
+            let mut deps = parameters.clone();
+            let mut todo = runtime_dependencies(info, i);
+            let mut seen = vec![false; vars.len()];
+            while let Some(d) = todo.pop() {
+                if std::mem::replace(&mut seen[d], true) {
+                    continue;
                 }
-            });
+                if known_at_init(d) {
+                    deps.push(d);
+                } else {
+                    todo.extend(runtime_dependencies(info, d));
+                }
+            }
             Unknown {
                 index: i + 1,
-                dependencies,
+                dependencies: index_list(&deps),
             }
         })
         .collect();

@@ -21,7 +21,7 @@ use crate::control::Plane;
 use crate::declare_variables;
 use crate::fmi::{FmuModel, ModelInfo, ModelResult, Values, Var};
 use crate::model::kinematics::{wheel_jacobian, wheel_jacobian_inv};
-use crate::model::params::Params;
+use crate::model::params::{Params, ALPHA_MAX, ALPHA_MIN, BETA_MAX, BETA_MIN};
 
 const RAD: &str = "rad";
 const ACC: &str = "rad/s2";
@@ -49,11 +49,11 @@ const ALL_INPUTS: &[usize] = &[
 
 declare_variables! {
     pub static VARIABLES;
-    SAMPLE_PERIOD = Var::parameter("sample_period", 0.008, "s", "sample period (125 Hz)").min(0.0),
+    SAMPLE_PERIOD = Var::parameter("sample_period", 0.008, "s", "sample period (125 Hz)").min(1e-6).max(1.0),
     MODE = Var::int_parameter("mode", 2, "1 = PD balancing (eq. 12-15), 2 = LQR (eq. 27), 3 = two-loop LQR + outer PD (Fig. 25/27), 4 = double-loop LQR + PI (Pham)").min(1.0).max(4.0),
     // The controller's model of the robot's geometry (for J, eq. 8, and eq. 10-11).
-    ALPHA = Var::parameter("alpha", std::f64::consts::FRAC_PI_4, RAD, "omni-wheel zenith angle (controller's model)").display("deg"),
-    BETA = Var::parameter("beta", 2.0943951023931953, RAD, "motor spacing, wheel 1 on the x axis (controller's model)").display("deg"),
+    ALPHA = Var::parameter("alpha", std::f64::consts::FRAC_PI_4, RAD, "omni-wheel zenith angle (controller's model)").display("deg").min(ALPHA_MIN).max(ALPHA_MAX),
+    BETA = Var::parameter("beta", 2.0943951023931953, RAD, "motor spacing, wheel 1 on the x axis (controller's model)").display("deg").min(BETA_MIN).max(BETA_MAX),
     R_K = Var::parameter("r_k", 0.115, "m", "ball radius (controller's model)").min(0.0),
     R_W = Var::parameter("r_w", 0.050, "m", "omni-wheel radius (controller's model)").min(0.0),
     EXACT_KINEMATICS = Var::bool_parameter("exact_kinematics", false, "ball position from the exact inverse kinematics instead of eq. 10-11 as printed (which ignores the tilt)"),
@@ -375,14 +375,29 @@ impl FmuModel for BalanceController {
 
     fn evaluate(&mut self, _v: &mut Values, _t: f64) {}
 
+    fn check_restored(&self, v: &Values, time: Option<f64>) -> ModelResult {
+        let Some(t) = time else { return Ok(()) };
+        self.clock.check_restored(v[SAMPLE_PERIOD], t)?;
+        let (law, fresh) = (&self.law, Law::from_values(v)?);
+        let same = law.ts.to_bits() == fresh.ts.to_bits()
+            && law.mode == fresh.mode
+            && law.u_max.to_bits() == fresh.u_max.to_bits()
+            && law.j == fresh.j
+            && law.j_inv == fresh.j_inv
+            && law.double_loop.is_some() == fresh.double_loop.is_some();
+        if !same {
+            return Err("the control law's settings differ from the parameters".into());
+        }
+        Ok(())
+    }
+
     fn event_update(&mut self, v: &mut Values, t: f64) -> ModelResult<Option<f64>> {
         let law = &mut self.law;
-        Ok(Some(self.clock.run_event(t, |_, _| law.sample(v))))
+        Ok(Some(self.clock.run_event(t, |_, _| law.sample(v))?))
     }
 
     fn do_step(&mut self, v: &mut Values, t: f64, h: f64) -> ModelResult {
         let law = &mut self.law;
-        self.clock.run_step(t, h, |_, _| law.sample(v));
-        Ok(())
+        self.clock.run_step(t, h, |_, _| law.sample(v))
     }
 }

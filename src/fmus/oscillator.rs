@@ -5,7 +5,7 @@
 //!
 //! m x'' = u - k x - c x'   (c only if `damped`)
 
-use crate::fmi::{FmuModel, ModelInfo, ModelResult, Values, Var};
+use crate::fmi::{check_work, FmuModel, ModelInfo, ModelResult, Values, Var};
 use serde::{Deserialize, Serialize};
 
 /// Value references (indices into [`VARS`]).
@@ -49,7 +49,8 @@ pub static VARS: [Var; 16] = [
         0.1,
         "s",
         "Period of the sampled output x_sampled",
-    ),
+    )
+    .min(1e-6),
     Var::parameter(
         "lever",
         0.5,
@@ -59,9 +60,8 @@ pub static VARS: [Var; 16] = [
     Var::input("u", "N", "Force on the mass"),
     Var::state_output("x", "m", "Position of the mass")
         .start(1.0)
-        .nominal(1.0)
-        .depends(&[]),
-    Var::state_output("v", "m/s", "Velocity of the mass").depends(&[]),
+        .nominal(1.0),
+    Var::state_output("v", "m/s", "Velocity of the mass"),
     Var::derivative("der_x", vr::X, "m/s", "Derivative of x").depends(&[vr::V]),
     Var::derivative("der_v", vr::V, "m/s2", "Derivative of v").depends(STATE_AND_INPUT),
     Var::output("a", "m/s2", "Acceleration of the mass").depends(STATE_AND_INPUT),
@@ -192,6 +192,18 @@ impl FmuModel for Oscillator {
         Self::outputs(v);
     }
 
+    fn check_restored(&self, v: &Values, time: Option<f64>) -> ModelResult {
+        let Some(t) = time else { return Ok(()) };
+        let (period, lag) = (v[vr::SAMPLE_PERIOD], self.next_sample(v) - t);
+        if !(-1e-6 * period..=period * (1.0 + 1e-6)).contains(&lag) {
+            return Err(format!(
+                "next sample at {} s is not within one sample_period of t = {t}",
+                self.next_sample(v)
+            ));
+        }
+        Ok(())
+    }
+
     fn event_update(&mut self, v: &mut Values, t: f64) -> ModelResult<Option<f64>> {
         Self::outputs(v);
         Ok(Some(self.discrete(v, t)))
@@ -206,6 +218,12 @@ impl FmuModel for Oscillator {
     fn do_step(&mut self, v: &mut Values, t: f64, h: f64) -> ModelResult {
         let t_end = t + h;
         let n = v[vr::SUBSTEPS].max(1.0);
+        // Each sample time inside the step splits one sub-step in two.
+        check_work(
+            n + (h / v[vr::SAMPLE_PERIOD]).ceil(),
+            "RK4 sub-steps",
+            "take shorter communication steps or raise sample_period",
+        )?;
         let dt_max = h / n;
         let mut tc = t;
         while tc < t_end - 1e-12 * t_end.abs().max(1.0) {

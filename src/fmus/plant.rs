@@ -8,7 +8,7 @@ use nalgebra::{SVector, Vector3};
 use serde::{Deserialize, Serialize};
 
 use crate::declare_variables;
-use crate::fmi::{FmuModel, ModelInfo, ModelResult, Values, Var};
+use crate::fmi::{check_work, FmuModel, ModelInfo, ModelResult, Values, Var, MAX_WORK_PER_CALL};
 use crate::model::dynamics::Plant;
 use crate::model::jacobian::jacobians;
 use crate::model::kinematics::{wheel_angles, wheel_jacobian_inv, wheel_speeds};
@@ -18,31 +18,37 @@ use crate::sim::rk4_step;
 
 const RAD: &str = "rad";
 const RATE: &str = "rad/s";
+macro_rules! initial_note {
+    () => {
+        "for tools that set only parameters; 0 keeps the state's own start value, and both \
+         non-zero must agree (docs/INTERFACE.md)"
+    };
+}
 
 declare_variables! {
     pub static VARIABLES;
     // Parameters (Tables 3 and 4, Pham's friction terms), names fixed by the interface contract.
-    ALPHA = Var::parameter("alpha", std::f64::consts::FRAC_PI_4, RAD, "omni-wheel zenith angle").display("deg").min(0.0).max(std::f64::consts::FRAC_PI_2),
-    BETA = Var::parameter("beta", 2.0943951023931953, RAD, "spacing of the motors, wheel 1 on the x axis").display("deg"),
-    G = Var::parameter("g", 9.82, "m/s2", "gravity").min(0.0),
-    R_K = Var::parameter("r_k", 0.115, "m", "ball radius").min(0.0),
-    R_W = Var::parameter("r_w", 0.050, "m", "omni-wheel radius").min(0.0),
-    M_K = Var::parameter("M_k", 0.426, "kg", "ball mass").min(0.0),
-    M_B = Var::parameter("M_b", 2.160, "kg", "body mass").min(0.0),
-    J_K = Var::parameter("J_k", 0.01, "kg.m2", "ball inertia").min(0.0),
-    J_B = Var::parameter("J_b", 0.07, "kg.m2", "body inertia about x and y").min(0.0),
-    J_W = Var::parameter("J_w", 0.43, "kg.m2", "(identified) virtual wheel inertia").min(0.0),
-    G_X = Var::parameter("G_x", 8.44, "kg.m2", "acceleration-to-torque constant of the yz-plane, eq. 4").min(0.0),
-    G_Y = Var::parameter("G_y", 8.44, "kg.m2", "acceleration-to-torque constant of the xz-plane, eq. 4").min(0.0),
-    G_Z = Var::parameter("G_z", 2.12, "kg.m2", "acceleration-to-torque constant of the xy-plane").min(0.0),
-    Q_Z = Var::parameter("Q_z", 1.0009433962264151, "1/(kg.m2)", "xy-plane input factor of eq. 3 (Q_z*G_z = 2.122 as in the paper's state-space matrix)").min(0.0),
-    B_VK = Var::parameter("B_vk", 6.85, "N.s/m", "viscous friction ball-ground").min(0.0),
-    L = Var::parameter("l", 0.19, "m", "centre of mass height above the ball centre").min(0.0),
-    B_R = Var::parameter("b_r", 0.0, "N.m.s/rad", "viscous friction ball-body (Pham)").min(0.0),
-    D_K = Var::parameter("d_k", 0.0, "N", "Coulomb friction ball-ground (Pham)").min(0.0),
-    D_R = Var::parameter("d_r", 0.0, "N.m", "Coulomb friction ball-body (Pham)").min(0.0),
-    COULOMB_SPEED = Var::parameter("coulomb_speed", 0.01, "m/s", "velocity scale of the tanh regularization of sign() in the Coulomb terms (the same number in rad/s for the ball-body term), docs/MODEL.md").min(0.0),
-    CS_MAX_STEP = Var::parameter("cs_max_step", 1e-3, "s", "Co-Simulation: longest internal RK4 sub-step").min(0.0),
+    ALPHA = physical(Var::parameter("alpha", std::f64::consts::FRAC_PI_4, RAD, "omni-wheel zenith angle").display("deg")),
+    BETA = physical(Var::parameter("beta", 2.0943951023931953, RAD, "spacing of the motors, wheel 1 on the x axis").display("deg")),
+    G = physical(Var::parameter("g", 9.82, "m/s2", "gravity")),
+    R_K = physical(Var::parameter("r_k", 0.115, "m", "ball radius")),
+    R_W = physical(Var::parameter("r_w", 0.050, "m", "omni-wheel radius")),
+    M_K = physical(Var::parameter("M_k", 0.426, "kg", "ball mass")),
+    M_B = physical(Var::parameter("M_b", 2.160, "kg", "body mass")),
+    J_K = physical(Var::parameter("J_k", 0.01, "kg.m2", "ball inertia")),
+    J_B = physical(Var::parameter("J_b", 0.07, "kg.m2", "body inertia about x and y")),
+    J_W = physical(Var::parameter("J_w", 0.43, "kg.m2", "(identified) virtual wheel inertia")),
+    G_X = physical(Var::parameter("G_x", 8.44, "kg.m2", "acceleration-to-torque constant of the yz-plane, eq. 4")),
+    G_Y = physical(Var::parameter("G_y", 8.44, "kg.m2", "acceleration-to-torque constant of the xz-plane, eq. 4")),
+    G_Z = physical(Var::parameter("G_z", 2.12, "kg.m2", "acceleration-to-torque constant of the xy-plane")),
+    Q_Z = physical(Var::parameter("Q_z", 1.0009433962264151, "1/(kg.m2)", "xy-plane input factor of eq. 3 (Q_z*G_z = 2.122 as in the paper's state-space matrix)")),
+    B_VK = physical(Var::parameter("B_vk", 6.85, "N.s/m", "viscous friction ball-ground")),
+    L = physical(Var::parameter("l", 0.19, "m", "centre of mass height above the ball centre")),
+    B_R = physical(Var::parameter("b_r", 0.0, "N.m.s/rad", "viscous friction ball-body (Pham)")),
+    D_K = physical(Var::parameter("d_k", 0.0, "N", "Coulomb friction ball-ground (Pham)")),
+    D_R = physical(Var::parameter("d_r", 0.0, "N.m", "Coulomb friction ball-body (Pham)")),
+    COULOMB_SPEED = physical(Var::parameter("coulomb_speed", 0.01, "m/s", "velocity scale of the tanh regularization of sign() in the Coulomb terms (the same number in rad/s for the ball-body term), docs/MODEL.md")),
+    CS_MAX_STEP = Var::parameter("cs_max_step", 1e-3, "s", "Co-Simulation: longest internal RK4 sub-step (at most 1e6 sub-steps per fmi2DoStep, docs/FMI.md)").min(1e-6).max(1.0),
     // Inputs.
     PSI_DDOT_1 = Var::input("psi_ddot_1", "rad/s2", "omni-wheel 1 angular acceleration command"),
     PSI_DDOT_2 = Var::input("psi_ddot_2", "rad/s2", "omni-wheel 2 angular acceleration command"),
@@ -73,17 +79,51 @@ declare_variables! {
     PSI_DOT_3 = Var::output("psi_dot_3", RATE, "omni-wheel 3 speed").depends(&[OMEGA_X, V_Y, OMEGA_Y, V_X, OMEGA_Z]),
     ENERGY = Var::output("energy", "J", "total mechanical energy (kinetic + potential), a diagnostic").depends(&[THETA_X, OMEGA_X, V_Y, THETA_Y, OMEGA_Y, V_X, OMEGA_Z]),
     // Derivatives of the states (Model Exchange).
-    DER_THETA_X = Var::derivative("der(theta_x)", THETA_X, RATE, "d theta_x / dt"),
-    DER_OMEGA_X = Var::derivative("der(omega_x)", OMEGA_X, "rad/s2", "d omega_x / dt"),
-    DER_Y_K = Var::derivative("der(y_k)", Y_K, "m/s", "d y_k / dt"),
-    DER_V_Y = Var::derivative("der(v_y)", V_Y, "m/s2", "d v_y / dt"),
-    DER_THETA_Y = Var::derivative("der(theta_y)", THETA_Y, RATE, "d theta_y / dt"),
-    DER_OMEGA_Y = Var::derivative("der(omega_y)", OMEGA_Y, "rad/s2", "d omega_y / dt"),
-    DER_X_K = Var::derivative("der(x_k)", X_K, "m/s", "d x_k / dt"),
-    DER_V_X = Var::derivative("der(v_x)", V_X, "m/s2", "d v_x / dt"),
-    DER_THETA_Z = Var::derivative("der(theta_z)", THETA_Z, RATE, "d theta_z / dt"),
-    DER_OMEGA_Z = Var::derivative("der(omega_z)", OMEGA_Z, "rad/s2", "d omega_z / dt"),
+    DER_THETA_X = Var::derivative("der(theta_x)", THETA_X, RATE, "d theta_x / dt").depends(&[OMEGA_X]),
+    DER_OMEGA_X = Var::derivative("der(omega_x)", OMEGA_X, "rad/s2", "d omega_x / dt").depends(YZ_PLANE),
+    DER_Y_K = Var::derivative("der(y_k)", Y_K, "m/s", "d y_k / dt").depends(&[V_Y]),
+    DER_V_Y = Var::derivative("der(v_y)", V_Y, "m/s2", "d v_y / dt").depends(YZ_PLANE),
+    DER_THETA_Y = Var::derivative("der(theta_y)", THETA_Y, RATE, "d theta_y / dt").depends(&[OMEGA_Y]),
+    DER_OMEGA_Y = Var::derivative("der(omega_y)", OMEGA_Y, "rad/s2", "d omega_y / dt").depends(XZ_PLANE),
+    DER_X_K = Var::derivative("der(x_k)", X_K, "m/s", "d x_k / dt").depends(&[V_X]),
+    DER_V_X = Var::derivative("der(v_x)", V_X, "m/s2", "d v_x / dt").depends(XZ_PLANE),
+    DER_THETA_Z = Var::derivative("der(theta_z)", THETA_Z, RATE, "d theta_z / dt").depends(&[OMEGA_Z]),
+    DER_OMEGA_Z = Var::derivative("der(omega_z)", OMEGA_Z, "rad/s2", "d omega_z / dt").depends(HEADING),
+    // Initial state as parameters, for tools that set only parameters and inputs (SSP parameter
+    // bindings, libcosim). Declared last so the value references above stay as they were.
+    THETA_X_0 = initial("theta_x_0", RAD, concat!("initial theta_x, ", initial_note!())).display("deg"),
+    OMEGA_X_0 = initial("omega_x_0", RATE, concat!("initial omega_x, ", initial_note!())),
+    Y_K_0 = initial("y_k_0", "m", concat!("initial y_k, ", initial_note!())),
+    V_Y_0 = initial("v_y_0", "m/s", concat!("initial v_y, ", initial_note!())),
+    THETA_Y_0 = initial("theta_y_0", RAD, concat!("initial theta_y, ", initial_note!())).display("deg"),
+    OMEGA_Y_0 = initial("omega_y_0", RATE, concat!("initial omega_y, ", initial_note!())),
+    X_K_0 = initial("x_k_0", "m", concat!("initial x_k, ", initial_note!())),
+    V_X_0 = initial("v_x_0", "m/s", concat!("initial v_x, ", initial_note!())),
+    THETA_Z_0 = initial("theta_z_0", RAD, concat!("initial theta_z, ", initial_note!())).display("deg"),
+    OMEGA_Z_0 = initial("omega_z_0", RATE, concat!("initial omega_z, ", initial_note!())),
 }
+
+/// A model parameter with the range [`Params::range`] gives it.
+const fn physical(v: Var) -> Var {
+    let r = Params::range(v.name);
+    v.min(r.min).max(r.max)
+}
+
+/// A parameter for the initial value of a state (see `initial_state`).
+const fn initial(name: &'static str, unit: &'static str, description: &'static str) -> Var {
+    Var::parameter(name, 0.0, unit, description)
+}
+
+/// Inputs of the yz-plane's accelerations: its states, every wheel command and the push force.
+const YZ_PLANE: &[usize] = &[
+    THETA_X, OMEGA_X, V_Y, PSI_DDOT_1, PSI_DDOT_2, PSI_DDOT_3, TAU_1, TAU_2, TAU_3, F_Y,
+];
+/// Inputs of the xz-plane's accelerations.
+const XZ_PLANE: &[usize] = &[
+    THETA_Y, OMEGA_Y, V_X, PSI_DDOT_1, PSI_DDOT_2, PSI_DDOT_3, TAU_1, TAU_2, TAU_3, F_X,
+];
+/// Inputs of the yaw acceleration.
+const HEADING: &[usize] = &[PSI_DDOT_1, PSI_DDOT_2, PSI_DDOT_3, TAU_1, TAU_2, TAU_3, T_Z];
 
 /// Value references of the states, in model state order.
 const STATES: [usize; N_STATES] = [
@@ -101,6 +141,10 @@ const DERIVATIVES: [usize; N_STATES] = [
     DER_V_X,
     DER_THETA_Z,
     DER_OMEGA_Z,
+];
+/// Value references of the initial-state parameters, in model state order.
+const INITIAL: [usize; N_STATES] = [
+    THETA_X_0, OMEGA_X_0, Y_K_0, V_Y_0, THETA_Y_0, OMEGA_Y_0, X_K_0, V_X_0, THETA_Z_0, OMEGA_Z_0,
 ];
 /// Value references of the inputs, in model input-vector order.
 const INPUTS: [usize; N_INPUTS] = [
@@ -141,6 +185,27 @@ pub fn start_values(p: &Params) -> [(&'static str, f64); 20] {
     p.fields()
 }
 
+/// The initial state: per state its own start value or its `_0` parameter, whichever is not 0
+/// (either when they are equal); both non-zero and different is an error naming both.
+fn initial_state(v: &Values) -> ModelResult<State> {
+    let mut x = State::zeros();
+    for i in 0..N_STATES {
+        let (own, param) = (v[STATES[i]], v[INITIAL[i]]);
+        x[i] = if param == 0.0 || own == param {
+            own
+        } else if own == 0.0 {
+            param
+        } else {
+            return Err(format!(
+                "{} = {own} and {} = {param} both set the initial state: set one of them (or both equal)",
+                VARIABLES[STATES[i]].name,
+                VARIABLES[INITIAL[i]].name
+            ));
+        };
+    }
+    Ok(x)
+}
+
 fn state_from_values(v: &Values) -> State {
     State::from_fn(|i, _| v[STATES[i]])
 }
@@ -175,9 +240,11 @@ impl BallbotPlant {
     }
 
     /// Linear functional of [x; u] (19 entries) that a value reference represents, if it is one the
-    /// directional derivative supports: a state, an input, a derivative or an encoder output.
+    /// directional derivative supports: a state, an input, a derivative, an encoder output or the
+    /// energy (linearized at the current point).
     fn row(
         &self,
+        v: &Values,
         vr: usize,
         a: &nalgebra::SMatrix<f64, 10, 10>,
         b: &nalgebra::SMatrix<f64, 10, 9>,
@@ -215,6 +282,12 @@ impl BallbotPlant {
             row[pos_x] += k[1] / p.r_w;
             row[th_y] -= k[1] * p.r_k / p.r_w;
             row[th_z] += k[2] * p.r_k / p.r_w;
+        } else if vr == ENERGY {
+            let x = state_from_values(v);
+            let grad = Plant::new(&self.params).energy_gradient(&x);
+            for j in 0..N_STATES {
+                row[j] = grad[j];
+            }
         } else {
             return None;
         }
@@ -257,9 +330,19 @@ impl FmuModel for BallbotPlant {
         Ok(())
     }
 
+    fn check_restored(&self, v: &Values, time: Option<f64>) -> ModelResult {
+        if time.is_some() && self.params != params_from_values(v) {
+            return Err("its parameters differ from the parameter values".into());
+        }
+        Ok(())
+    }
+
     fn initialize(&mut self, v: &mut Values, _t: f64) -> ModelResult {
         self.params = params_from_values(v);
-        self.x0 = state_from_values(v);
+        self.x0 = initial_state(v)?;
+        for i in 0..N_STATES {
+            v[STATES[i]] = self.x0[i];
+        }
         let (x, u) = (self.x0, inputs_from_values(v));
         self.write_outputs(v, &x, &u);
         Ok(())
@@ -274,7 +357,17 @@ impl FmuModel for BallbotPlant {
         let u = inputs_from_values(v);
         let mut x = state_from_values(v);
         // Integer sub-step count, so sub-step times are t + k*dt without accumulated drift.
-        let n = (h / v[CS_MAX_STEP]).ceil().max(1.0) as usize;
+        let max_step = v[CS_MAX_STEP];
+        let n = (h / max_step).ceil().max(1.0);
+        check_work(
+            n,
+            &format!("RK4 sub-steps of cs_max_step = {max_step} s"),
+            &format!(
+                "take communication steps of at most {} s, or raise cs_max_step",
+                max_step * MAX_WORK_PER_CALL as f64
+            ),
+        )?;
+        let n = n as usize;
         let dt = h / n as f64;
         // J and J^-T once per communication step, not per right-hand-side evaluation.
         let plant = Plant::new(&self.params);
@@ -322,7 +415,7 @@ impl FmuModel for BallbotPlant {
         }
         for (&un, out) in unknowns.iter().zip(dv_unknown.iter_mut()) {
             let row = self
-                .row(un, &a, &b)
+                .row(v, un, &a, &b)
                 .ok_or_else(|| format!("no directional derivative for {}", VARIABLES[un].name))?;
             *out = row.dot(&dz);
         }

@@ -11,7 +11,7 @@ use crate::fmi::{FmuModel, ModelInfo, ModelResult, Values, Var};
 
 declare_variables! {
     pub static VARIABLES;
-    SAMPLE_PERIOD = Var::parameter("sample_period", 0.001, "s", "sample period of the speed loops").min(0.0),
+    SAMPLE_PERIOD = Var::parameter("sample_period", 0.001, "s", "sample period of the speed loops").min(1e-6).max(1.0),
     TAU = Var::parameter("tau", 0.005, "s", "time constant of the speed profile's first-order response (about 20 ms to settle, Fig. 6)").min(0.0),
     ACCEL_LIMIT = Var::parameter("accel_limit", 2000.0, "rad/s2", "wheel acceleration limit").min(0.0),
     SPEED_LIMIT = Var::parameter("speed_limit", 100.0, "rad/s", "wheel speed limit").min(0.0),
@@ -96,14 +96,23 @@ impl FmuModel for SpeedLoops {
 
     fn evaluate(&mut self, _v: &mut Values, _t: f64) {}
 
+    fn check_restored(&self, v: &Values, time: Option<f64>) -> ModelResult {
+        let Some(t) = time else { return Ok(()) };
+        self.clock.check_restored(v[SAMPLE_PERIOD], t)?;
+        let fresh = build(v)?;
+        if self.loops.iter().any(|l| !l.same_settings(&fresh)) {
+            return Err("the speed loops' settings differ from the parameters".into());
+        }
+        Ok(())
+    }
+
     fn event_update(&mut self, v: &mut Values, t: f64) -> ModelResult<Option<f64>> {
         let loops = &mut self.loops;
-        Ok(Some(self.clock.run_event(t, |_, _| sample(loops, v))))
+        Ok(Some(self.clock.run_event(t, |_, _| sample(loops, v))?))
     }
 
     fn do_step(&mut self, v: &mut Values, t: f64, h: f64) -> ModelResult {
         let loops = &mut self.loops;
-        self.clock.run_step(t, h, |_, _| sample(loops, v));
-        Ok(())
+        self.clock.run_step(t, h, |_, _| sample(loops, v))
     }
 }

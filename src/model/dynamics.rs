@@ -208,6 +208,25 @@ impl Plant {
             + plane(x[idx::THETA_Y], x[idx::OMEGA_Y], x[idx::V_X])
             + 0.5 * x[idx::OMEGA_Z] * x[idx::OMEGA_Z] / self.p.q_z
     }
+
+    /// Gradient of [`Plant::energy`] with respect to the state (zero for the positions and the
+    /// heading, which the energy does not depend on).
+    pub fn energy_gradient(&self, x: &State) -> State {
+        let mut g = State::zeros();
+        let mut plane = |th: usize, om: usize, v: usize| {
+            let (s, c) = x[th].sin_cos();
+            let (w, u) = (x[om], x[v]);
+            let m12 = self.mbl * c - self.m12_wheel;
+            // E = 0.5 (m11 u^2 + 2 m12 u w + m22 w^2) + mbl g cos th, dm12/dth = -mbl sin th.
+            g[th] = -self.mbl * s * u * w - self.mbl * self.p.g * s;
+            g[om] = m12 * u + self.m22 * w;
+            g[v] = self.m11 * u + m12 * w;
+        };
+        plane(idx::THETA_X, idx::OMEGA_X, idx::V_Y);
+        plane(idx::THETA_Y, idx::OMEGA_Y, idx::V_X);
+        g[idx::OMEGA_Z] = x[idx::OMEGA_Z] / self.p.q_z;
+        g
+    }
 }
 
 /// The right-hand side dx/dt = f(x, u) of the 10-state model (eq. 5-7 with torque, force and
@@ -224,6 +243,25 @@ pub fn energy(p: &Params, x: &State) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn energy_gradient_matches_central_differences() {
+        let plant = Plant::new(&Params::default());
+        let x = State::from_fn(|i, _| 0.1 + 0.07 * i as f64 * if i % 2 == 0 { 1.0 } else { -1.0 });
+        let g = plant.energy_gradient(&x);
+        for i in 0..10 {
+            let h = 1e-6;
+            let (mut xp, mut xm) = (x, x);
+            xp[i] += h;
+            xm[i] -= h;
+            let fd = (plant.energy(&xp) - plant.energy(&xm)) / (2.0 * h);
+            assert!(
+                (g[i] - fd).abs() < 1e-7 * (1.0 + fd.abs()),
+                "state {i}: {} vs {fd}",
+                g[i]
+            );
+        }
+    }
 
     #[test]
     fn upright_rest_is_equilibrium() {

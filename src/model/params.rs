@@ -95,6 +95,24 @@ impl Default for Params {
     }
 }
 
+/// Limits of [`Params::alpha`]: 1 and 89 deg.
+pub const ALPHA_MIN: f64 = 0.017453292519943295;
+pub const ALPHA_MAX: f64 = 1.5533430342749532;
+/// Limits of [`Params::beta`]: 10 and 170 deg.
+pub const BETA_MIN: f64 = 0.17453292519943295;
+pub const BETA_MAX: f64 = 2.9670597283903604;
+
+/// The range of one parameter: `min` (exclusive when `min_exclusive`) to `max` (inclusive), and
+/// what a message says when a value falls below or above it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Range {
+    pub min: f64,
+    pub min_exclusive: bool,
+    pub max: f64,
+    pub why_min: &'static str,
+    pub why_max: &'static str,
+}
+
 /// What is wrong with a parameter set or a parameter file.
 #[derive(Clone, Debug, PartialEq)]
 pub enum ParamError {
@@ -164,9 +182,10 @@ impl Params {
         ]
     }
 
-    /// Rejects non-finite values, non-positive masses, radii, inertias, gains and lengths,
-    /// negative friction, alpha outside (0, 90 deg) and beta outside (0, 180 deg) (where the
-    /// three wheel directions stop spanning space and J^-1 is singular).
+    /// Rejects non-finite values and values outside [`Params::range`]: non-positive masses,
+    /// radii, inertias, gains and lengths, negative friction, alpha outside [1, 89] deg and beta
+    /// outside [10, 170] deg (J^-1 is singular at 0 and 180 deg), and anything above the
+    /// physically meaningful upper bounds, beyond which the model's numbers overflow.
     pub fn validate(&self) -> Result<(), ParamError> {
         let bad = |field, value, reason| {
             Err(ParamError::Invalid {
@@ -179,29 +198,80 @@ impl Params {
             if !v.is_finite() {
                 return bad(name, v, "must be finite");
             }
-        }
-        // Friction coefficients may be zero; alpha and beta have ranges of their own (below);
-        // every other field is a mass, radius, inertia, gain or length and must be positive.
-        const FRICTION: [&str; 4] = ["B_vk", "b_r", "d_k", "d_r"];
-        let fields = self.fields();
-        let other = |n: &&str| !FRICTION.contains(n) && *n != "alpha" && *n != "beta";
-        for &(name, v) in fields.iter().filter(|(n, _)| other(n)) {
-            if v <= 0.0 {
+            let r = Params::range(name);
+            if r.min_exclusive && v <= r.min {
                 return bad(name, v, "must be positive");
             }
-        }
-        for &(name, v) in fields.iter().filter(|(n, _)| FRICTION.contains(n)) {
-            if v < 0.0 {
-                return bad(name, v, "friction must not be negative");
+            if v < r.min {
+                return bad(name, v, r.why_min);
+            }
+            if v > r.max {
+                return bad(name, v, r.why_max);
             }
         }
-        if self.alpha <= 0.0 || self.alpha >= std::f64::consts::FRAC_PI_2 {
-            return bad("alpha", self.alpha, "must lie in (0, pi/2) rad");
-        }
-        if self.beta <= 0.0 || self.beta >= std::f64::consts::PI {
-            return bad("beta", self.beta, "must lie in (0, pi) rad");
-        }
         Ok(())
+    }
+
+    /// The range a parameter must lie in (by interface name). The plant FMU declares these as
+    /// its parameters' min and max.
+    pub const fn range(name: &str) -> Range {
+        const fn eq(a: &str, b: &str) -> bool {
+            let (a, b) = (a.as_bytes(), b.as_bytes());
+            if a.len() != b.len() {
+                return false;
+            }
+            let mut i = 0;
+            while i < a.len() {
+                if a[i] != b[i] {
+                    return false;
+                }
+                i += 1;
+            }
+            true
+        }
+        let friction = Range {
+            min: 0.0,
+            min_exclusive: false,
+            max: 1e4,
+            why_min: "friction must not be negative",
+            why_max: "is above 1e4, beyond any physical friction",
+        };
+        const fn positive(max: f64, why_max: &'static str) -> Range {
+            Range {
+                min: 0.0,
+                min_exclusive: true,
+                max,
+                why_min: "must be positive",
+                why_max,
+            }
+        }
+        if eq(name, "alpha") {
+            Range {
+                min: ALPHA_MIN,
+                min_exclusive: false,
+                max: ALPHA_MAX,
+                why_min: "must lie in [1, 89] deg",
+                why_max: "must lie in [1, 89] deg",
+            }
+        } else if eq(name, "beta") {
+            Range {
+                min: BETA_MIN,
+                min_exclusive: false,
+                max: BETA_MAX,
+                why_min: "must lie in [10, 170] deg (the wheels must span space)",
+                why_max: "must lie in [10, 170] deg (the wheels must span space)",
+            }
+        } else if eq(name, "B_vk") || eq(name, "b_r") || eq(name, "d_k") || eq(name, "d_r") {
+            friction
+        } else if eq(name, "g") {
+            positive(100.0, "is above 100 m/s2")
+        } else if eq(name, "r_k") || eq(name, "r_w") || eq(name, "l") {
+            positive(10.0, "is above 10 m")
+        } else if eq(name, "coulomb_speed") {
+            positive(10.0, "is above 10 m/s")
+        } else {
+            positive(1e4, "is above 1e4, beyond any physical ballbot")
+        }
     }
 
     /// Parses TOML (missing fields take their defaults, unknown fields are errors) and validates.

@@ -3,6 +3,7 @@
 #![allow(dead_code)]
 
 pub mod ident;
+pub mod md;
 pub mod raw;
 
 use ballbot_fmu::fmi::Fmu;

@@ -1,0 +1,305 @@
+//! Finds the first non-finite number anywhere inside a serializable value, by walking it with a
+//! serde serializer that writes nothing. The layer uses it on a model's internal state when an FMU
+//! state is restored from outside, so no NaN or infinity hidden in a tampered state gets in.
+
+use serde::ser::{self, Serialize};
+use std::fmt;
+
+/// The path (struct fields and sequence indices) of the first non-finite number in `value`, and
+/// the number; `None` when every number is finite.
+pub fn non_finite_in<T: Serialize + ?Sized>(value: &T) -> Option<(String, f64)> {
+    let mut walker = Walker::default();
+    match value.serialize(&mut walker) {
+        Ok(()) => None,
+        Err(Found(x)) => Some((walker.path.join("."), x)),
+    }
+}
+
+/// The "error" that stops the walk: the number found.
+#[derive(Debug)]
+struct Found(f64);
+
+impl fmt::Display for Found {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "non-finite number {}", self.0)
+    }
+}
+
+impl std::error::Error for Found {}
+
+impl ser::Error for Found {
+    fn custom<T: fmt::Display>(_: T) -> Self {
+        // Only reached if a Serialize impl fails on its own; report it as "not a number".
+        Found(f64::NAN)
+    }
+}
+
+#[derive(Default)]
+struct Walker {
+    path: Vec<String>,
+}
+
+impl Walker {
+    fn number(&mut self, x: f64) -> Result<(), Found> {
+        if x.is_finite() {
+            Ok(())
+        } else {
+            Err(Found(x))
+        }
+    }
+
+    /// Serialize one element under the name `segment`, keeping the path on failure.
+    fn under<T: Serialize + ?Sized>(&mut self, segment: String, v: &T) -> Result<(), Found> {
+        self.path.push(segment);
+        v.serialize(&mut *self)?;
+        self.path.pop();
+        Ok(())
+    }
+}
+
+/// A compound value (sequence, tuple, map, struct): counts its elements for the path.
+struct Compound<'a> {
+    walker: &'a mut Walker,
+    index: usize,
+}
+
+impl Compound<'_> {
+    fn element<T: Serialize + ?Sized>(&mut self, v: &T) -> Result<(), Found> {
+        let i = self.index;
+        self.index += 1;
+        self.walker.under(i.to_string(), v)
+    }
+}
+
+macro_rules! integers {
+    ($($method:ident: $ty:ty),*) => {
+        $(fn $method(self, _: $ty) -> Result<(), Found> { Ok(()) })*
+    };
+}
+
+impl<'a> ser::Serializer for &'a mut Walker {
+    type Ok = ();
+    type Error = Found;
+    type SerializeSeq = Compound<'a>;
+    type SerializeTuple = Compound<'a>;
+    type SerializeTupleStruct = Compound<'a>;
+    type SerializeTupleVariant = Compound<'a>;
+    type SerializeMap = Compound<'a>;
+    type SerializeStruct = Compound<'a>;
+    type SerializeStructVariant = Compound<'a>;
+
+    integers!(serialize_bool: bool, serialize_i8: i8, serialize_i16: i16, serialize_i32: i32,
+        serialize_i64: i64, serialize_u8: u8, serialize_u16: u16, serialize_u32: u32,
+        serialize_u64: u64, serialize_char: char, serialize_str: &str, serialize_bytes: &[u8]);
+
+    fn serialize_f32(self, x: f32) -> Result<(), Found> {
+        self.number(x as f64)
+    }
+    fn serialize_f64(self, x: f64) -> Result<(), Found> {
+        self.number(x)
+    }
+    fn serialize_none(self) -> Result<(), Found> {
+        Ok(())
+    }
+    fn serialize_some<T: Serialize + ?Sized>(self, v: &T) -> Result<(), Found> {
+        v.serialize(self)
+    }
+    fn serialize_unit(self) -> Result<(), Found> {
+        Ok(())
+    }
+    fn serialize_unit_struct(self, _: &'static str) -> Result<(), Found> {
+        Ok(())
+    }
+    fn serialize_unit_variant(self, _: &'static str, _: u32, _: &'static str) -> Result<(), Found> {
+        Ok(())
+    }
+    fn serialize_newtype_struct<T: Serialize + ?Sized>(
+        self,
+        _: &'static str,
+        v: &T,
+    ) -> Result<(), Found> {
+        v.serialize(self)
+    }
+    fn serialize_newtype_variant<T: Serialize + ?Sized>(
+        self,
+        _: &'static str,
+        _: u32,
+        variant: &'static str,
+        v: &T,
+    ) -> Result<(), Found> {
+        self.under(variant.to_string(), v)
+    }
+    fn serialize_seq(self, _: Option<usize>) -> Result<Compound<'a>, Found> {
+        Ok(Compound {
+            walker: self,
+            index: 0,
+        })
+    }
+    fn serialize_tuple(self, _: usize) -> Result<Compound<'a>, Found> {
+        self.serialize_seq(None)
+    }
+    fn serialize_tuple_struct(self, _: &'static str, _: usize) -> Result<Compound<'a>, Found> {
+        self.serialize_seq(None)
+    }
+    fn serialize_tuple_variant(
+        self,
+        _: &'static str,
+        _: u32,
+        _: &'static str,
+        _: usize,
+    ) -> Result<Compound<'a>, Found> {
+        self.serialize_seq(None)
+    }
+    fn serialize_map(self, _: Option<usize>) -> Result<Compound<'a>, Found> {
+        self.serialize_seq(None)
+    }
+    fn serialize_struct(self, _: &'static str, _: usize) -> Result<Compound<'a>, Found> {
+        self.serialize_seq(None)
+    }
+    fn serialize_struct_variant(
+        self,
+        _: &'static str,
+        _: u32,
+        _: &'static str,
+        _: usize,
+    ) -> Result<Compound<'a>, Found> {
+        self.serialize_seq(None)
+    }
+}
+
+impl ser::SerializeSeq for Compound<'_> {
+    type Ok = ();
+    type Error = Found;
+    fn serialize_element<T: Serialize + ?Sized>(&mut self, v: &T) -> Result<(), Found> {
+        self.element(v)
+    }
+    fn end(self) -> Result<(), Found> {
+        Ok(())
+    }
+}
+
+impl ser::SerializeTuple for Compound<'_> {
+    type Ok = ();
+    type Error = Found;
+    fn serialize_element<T: Serialize + ?Sized>(&mut self, v: &T) -> Result<(), Found> {
+        self.element(v)
+    }
+    fn end(self) -> Result<(), Found> {
+        Ok(())
+    }
+}
+
+impl ser::SerializeTupleStruct for Compound<'_> {
+    type Ok = ();
+    type Error = Found;
+    fn serialize_field<T: Serialize + ?Sized>(&mut self, v: &T) -> Result<(), Found> {
+        self.element(v)
+    }
+    fn end(self) -> Result<(), Found> {
+        Ok(())
+    }
+}
+
+impl ser::SerializeTupleVariant for Compound<'_> {
+    type Ok = ();
+    type Error = Found;
+    fn serialize_field<T: Serialize + ?Sized>(&mut self, v: &T) -> Result<(), Found> {
+        self.element(v)
+    }
+    fn end(self) -> Result<(), Found> {
+        Ok(())
+    }
+}
+
+impl ser::SerializeMap for Compound<'_> {
+    type Ok = ();
+    type Error = Found;
+    fn serialize_key<T: Serialize + ?Sized>(&mut self, k: &T) -> Result<(), Found> {
+        self.element(k)
+    }
+    fn serialize_value<T: Serialize + ?Sized>(&mut self, v: &T) -> Result<(), Found> {
+        self.element(v)
+    }
+    fn end(self) -> Result<(), Found> {
+        Ok(())
+    }
+}
+
+impl ser::SerializeStruct for Compound<'_> {
+    type Ok = ();
+    type Error = Found;
+    fn serialize_field<T: Serialize + ?Sized>(
+        &mut self,
+        name: &'static str,
+        v: &T,
+    ) -> Result<(), Found> {
+        self.walker.under(name.to_string(), v)
+    }
+    fn end(self) -> Result<(), Found> {
+        Ok(())
+    }
+}
+
+impl ser::SerializeStructVariant for Compound<'_> {
+    type Ok = ();
+    type Error = Found;
+    fn serialize_field<T: Serialize + ?Sized>(
+        &mut self,
+        name: &'static str,
+        v: &T,
+    ) -> Result<(), Found> {
+        self.walker.under(name.to_string(), v)
+    }
+    fn end(self) -> Result<(), Found> {
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::non_finite_in;
+    use serde::Serialize;
+
+    #[derive(Serialize)]
+    struct Inner {
+        gains: [f64; 3],
+    }
+
+    #[derive(Serialize)]
+    struct Outer {
+        n: u64,
+        inner: Option<Inner>,
+        list: Vec<(bool, f64)>,
+    }
+
+    #[test]
+    fn finds_the_path_of_the_first_non_finite_number() {
+        let mut o = Outer {
+            n: 3,
+            inner: Some(Inner {
+                gains: [1.0, 2.0, 3.0],
+            }),
+            list: vec![(true, 0.5)],
+        };
+        assert_eq!(non_finite_in(&o), None);
+        o.list.push((false, f64::INFINITY));
+        assert_eq!(
+            non_finite_in(&o),
+            Some(("list.1.1".to_string(), f64::INFINITY))
+        );
+        o.inner = Some(Inner {
+            gains: [1.0, f64::NAN, 3.0],
+        });
+        let (path, x) = non_finite_in(&o).unwrap();
+        assert_eq!(path, "inner.gains.1");
+        assert!(x.is_nan());
+    }
+
+    #[test]
+    fn nalgebra_matrices_are_walked() {
+        let mut m = nalgebra::Matrix3::<f64>::identity();
+        assert_eq!(non_finite_in(&m), None);
+        m[(2, 1)] = f64::NEG_INFINITY;
+        assert!(non_finite_in(&m).is_some());
+    }
+}
