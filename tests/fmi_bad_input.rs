@@ -419,7 +419,7 @@ fn bad_parameter_is_refused_at_exit_initialization() {
     let api = load(f).unwrap();
     let r = Raw::new(&api, f, true);
     assert_eq!(
-        r.set_real(&[r.vr("sample_period")], &[-0.1]),
+        r.set_real(&[r.vr("lever")], &[-0.1]),
         OK,
         "{:?}",
         r.log()
@@ -433,7 +433,7 @@ fn bad_parameter_is_refused_at_exit_initialization() {
             "bad parameter",
             &r,
             s,
-            &["sample_period", "-0.1", "must be > 0"],
+            &["lever", "-0.1", "must be > 0"],
         )
         .unwrap();
     }

@@ -6,7 +6,8 @@ use serde::ser::{self, Serialize};
 use std::fmt;
 
 /// The path (struct fields and sequence indices) of the first non-finite number in `value`, and
-/// the number; `None` when every number is finite.
+/// the number; `None` when every number is finite. A value whose serialization fails counts as
+/// non-finite (NaN) at the path where it failed, since it cannot be checked.
 pub fn non_finite_in<T: Serialize + ?Sized>(value: &T) -> Option<(String, f64)> {
     let mut walker = Walker::default();
     match value.serialize(&mut walker) {
@@ -29,7 +30,8 @@ impl std::error::Error for Found {}
 
 impl ser::Error for Found {
     fn custom<T: fmt::Display>(_: T) -> Self {
-        // Only reached if a Serialize impl fails on its own; report it as "not a number".
+        // Only reached if a Serialize impl fails on its own: what cannot be walked cannot be
+        // trusted either.
         Found(f64::NAN)
     }
 }
@@ -90,7 +92,8 @@ impl<'a> ser::Serializer for &'a mut Walker {
 
     integers!(serialize_bool: bool, serialize_i8: i8, serialize_i16: i16, serialize_i32: i32,
         serialize_i64: i64, serialize_u8: u8, serialize_u16: u16, serialize_u32: u32,
-        serialize_u64: u64, serialize_char: char, serialize_str: &str, serialize_bytes: &[u8]);
+        serialize_u64: u64, serialize_i128: i128, serialize_u128: u128, serialize_char: char,
+        serialize_str: &str, serialize_bytes: &[u8]);
 
     fn serialize_f32(self, x: f32) -> Result<(), Found> {
         self.number(x as f64)
@@ -293,6 +296,20 @@ mod tests {
         let (path, x) = non_finite_in(&o).unwrap();
         assert_eq!(path, "inner.gains.1");
         assert!(x.is_nan());
+    }
+
+    #[test]
+    fn wide_integers_are_not_mistaken_for_errors() {
+        #[derive(Serialize)]
+        struct Counter {
+            pos: u128,
+            neg: i128,
+        }
+        let c = Counter {
+            pos: u128::MAX,
+            neg: i128::MIN,
+        };
+        assert_eq!(non_finite_in(&c), None);
     }
 
     #[test]
