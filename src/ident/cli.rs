@@ -11,7 +11,7 @@ use crate::ident::plot::write_validation;
 use crate::ident::procedure::{identify, IdentifyConfig};
 use crate::ident::report::Report;
 use crate::ident::validation::{free_run_validation, segment_validation, PlaneValidation};
-use crate::master::record::Recording;
+use crate::master::record::{short_number, Recording};
 use crate::model::Params;
 use crate::output_guard::{parent_exists, refuse_overwrite};
 use std::path::{Path, PathBuf};
@@ -76,10 +76,10 @@ pub struct IdentifyArgs {
     /// Parameters held at their initial values (the anchors that remove the null directions).
     #[arg(long, value_delimiter = ',', default_value = "l,Q_z")]
     pub fix: Vec<String>,
-    /// Segment length of the output-error fit [s].
+    /// Segment length of the output-error fit [s] (at least 10 samples of the records).
     #[arg(long, default_value_t = 2.0)]
     pub segment: f64,
-    /// Zero-phase moving-average window (1 = no filter).
+    /// Zero-phase moving-average window in samples (at least 1; 1 = no filter).
     #[arg(long, default_value_t = 5)]
     pub filter: usize,
     /// Weight the outputs by their standard deviation instead of their noise level.
@@ -203,6 +203,9 @@ pub fn perturbed(truth: &Params, fixed: &[Param], offset: f64) -> Params {
     p
 }
 
+/// Fewest samples in a fit segment (the estimator fits each segment's initial state).
+const MIN_SEGMENT_SAMPLES: usize = 10;
+
 fn load(path: &Path) -> Result<Recording, String> {
     Recording::read_csv(path)
 }
@@ -286,6 +289,18 @@ pub fn run(args: &IdentifyArgs) -> Result<Report, String> {
     PdController::new(kp, kd, n, 0.008).map_err(|e| format!("--pd {kp},{kd},{n}: {e}"))?;
     if !(args.offset.is_finite() && args.offset > -1.0 && args.offset < 1.0) {
         return Err(format!("--offset {} must be in (-1, 1)", args.offset));
+    }
+    if args.filter == 0 {
+        return Err(
+            "--filter 0: the moving-average window must be at least 1 sample (1 = no filter)"
+                .into(),
+        );
+    }
+    if !(args.segment.is_finite() && args.segment > 0.0) {
+        return Err(format!(
+            "--segment {}: must be a positive number of seconds",
+            short_number(args.segment)
+        ));
     }
     check_outputs(args)?;
     let load_params = |p: &Path| Params::load(p).map_err(|e| e.to_string());
@@ -392,6 +407,19 @@ pub fn run(args: &IdentifyArgs) -> Result<Report, String> {
     };
     let ident_data = to_data(&ident, "identification")?;
     let valid_data = to_data(&valid, "validation")?;
+    // The fit needs a few samples per segment to fit each segment's initial state.
+    for d in ident_data.iter().chain(&valid_data) {
+        let min = MIN_SEGMENT_SAMPLES as f64 * d.dt;
+        if args.segment < min * (1.0 - 1e-9) {
+            return Err(format!(
+                "--segment {}: shorter than {MIN_SEGMENT_SAMPLES} samples of the {}-plane \
+                 record (sample period {} s); use at least {min} s",
+                short_number(args.segment),
+                d.plane.name(),
+                d.dt
+            ));
+        }
+    }
     let mut notes: Vec<String> = inputs
         .into_iter()
         .map(|(d, records)| format!("input of {}: {d}", records.join(", ")))

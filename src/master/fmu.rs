@@ -8,7 +8,10 @@ use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS, InstanceME, ModelExc
 use fmi::schema::fmi2::{Causality, ScalarVariableElement};
 use fmi::traits::{FmiImport, FmiInstance};
 
+use super::archive::Archive;
 use super::fmu_log;
+use fmi::schema::fmi2::Fmi2ModelDescription;
+use std::str::FromStr;
 
 /// Scalar type of a variable as the master needs it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -35,14 +38,244 @@ pub struct LoadedFmu {
     pub import: Fmi2Import,
     pub model_name: String,
     pub variables: BTreeMap<String, VarInfo>,
+    /// The FMU's libraries, opened to check their symbols and kept open for the instances.
+    _libraries: Vec<libloading::Library>,
+}
+
+/// Largest modelDescription.xml read: 64 MiB.
+const MAX_DESCRIPTION_BYTES: u64 = 64 << 20;
+
+/// The fmi2 functions every FMU exports (FMI 2.0, section 2.1).
+const COMMON_SYMBOLS: &[&str] = &[
+    "fmi2GetTypesPlatform",
+    "fmi2GetVersion",
+    "fmi2SetDebugLogging",
+    "fmi2Instantiate",
+    "fmi2FreeInstance",
+    "fmi2SetupExperiment",
+    "fmi2EnterInitializationMode",
+    "fmi2ExitInitializationMode",
+    "fmi2Terminate",
+    "fmi2Reset",
+    "fmi2GetReal",
+    "fmi2GetInteger",
+    "fmi2GetBoolean",
+    "fmi2GetString",
+    "fmi2SetReal",
+    "fmi2SetInteger",
+    "fmi2SetBoolean",
+    "fmi2SetString",
+    "fmi2GetFMUstate",
+    "fmi2SetFMUstate",
+    "fmi2FreeFMUstate",
+    "fmi2SerializedFMUstateSize",
+    "fmi2SerializeFMUstate",
+    "fmi2DeSerializeFMUstate",
+    "fmi2GetDirectionalDerivative",
+];
+
+/// The functions of the Co-Simulation interface (FMI 2.0, section 4.2).
+const CS_SYMBOLS: &[&str] = &[
+    "fmi2SetRealInputDerivatives",
+    "fmi2GetRealOutputDerivatives",
+    "fmi2DoStep",
+    "fmi2CancelStep",
+    "fmi2GetStatus",
+    "fmi2GetRealStatus",
+    "fmi2GetIntegerStatus",
+    "fmi2GetBooleanStatus",
+    "fmi2GetStringStatus",
+];
+
+/// The functions of the Model Exchange interface (FMI 2.0, section 3.2).
+const ME_SYMBOLS: &[&str] = &[
+    "fmi2EnterEventMode",
+    "fmi2NewDiscreteStates",
+    "fmi2EnterContinuousTimeMode",
+    "fmi2CompletedIntegratorStep",
+    "fmi2SetTime",
+    "fmi2SetContinuousStates",
+    "fmi2GetDerivatives",
+    "fmi2GetEventIndicators",
+    "fmi2GetContinuousStates",
+    "fmi2GetNominalsOfContinuousStates",
+];
+
+/// Whether `s` is a C identifier (`[A-Za-z_][A-Za-z0-9_]*`), as FMI requires of a
+/// modelIdentifier: it names the library `binaries/<platform>/<modelIdentifier>.so`, so anything
+/// else (a path, `..`) could load a library from outside the FMU.
+pub fn is_c_identifier(s: &str) -> bool {
+    let mut chars = s.chars();
+    chars
+        .next()
+        .is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
+        && chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
+}
+
+/// The `fmiVersion` attribute of the root element of a modelDescription.xml.
+fn fmi_version(xml: &str) -> Result<Option<String>, String> {
+    let mut r = quick_xml::Reader::from_str(xml);
+    loop {
+        match r.read_event().map_err(|e| e.to_string())? {
+            quick_xml::events::Event::Start(e) | quick_xml::events::Event::Empty(e) => {
+                for a in e.attributes() {
+                    let a = a.map_err(|e| e.to_string())?;
+                    if a.key.local_name().as_ref() == b"fmiVersion" {
+                        let v = a.unescape_value().map_err(|e| e.to_string())?;
+                        return Ok(Some(v.trim().to_string()));
+                    }
+                }
+                return Ok(None);
+            }
+            quick_xml::events::Event::Eof => return Ok(None),
+            _ => {}
+        }
+    }
+}
+
+/// The model description of the FMU at `path` (read from the archive without unpacking it),
+/// after the checks that come before any of its code is loaded: a readable archive within the
+/// limits of [`archive`], FMI 2.0, and C-identifier model identifiers.
+pub fn read_description(path: &Path) -> Result<(Archive, String, Fmi2ModelDescription), String> {
+    let mut zip = Archive::open(path)?;
+    let xml = zip.read_text("modelDescription.xml", MAX_DESCRIPTION_BYTES)?;
+    let at = |what: String| format!("{}: {what}", path.display());
+    match fmi_version(&xml).map_err(|e| at(format!("modelDescription.xml: {e}")))? {
+        Some(v) if v == "2.0" || v.starts_with("2.0.") => {}
+        Some(v) if v.starts_with('3') => {
+            return Err(at(format!(
+                "fmiVersion=\"{v}\": FMI 3.0 is not supported yet (ballbot runs FMI 2.0 FMUs)"
+            )))
+        }
+        Some(v) => {
+            return Err(at(format!(
+                "fmiVersion=\"{v}\" is not supported (ballbot runs FMI 2.0 FMUs)"
+            )))
+        }
+        None => return Err(at("modelDescription.xml has no fmiVersion attribute".into())),
+    }
+    let md = Fmi2ModelDescription::from_str(&xml)
+        .map_err(|e| at(format!("modelDescription.xml: {e}")))?;
+    let ids = [
+        md.co_simulation
+            .as_ref()
+            .map(|c| ("CoSimulation", &c.model_identifier)),
+        md.model_exchange
+            .as_ref()
+            .map(|m| ("ModelExchange", &m.model_identifier)),
+    ];
+    if ids.iter().all(Option::is_none) {
+        return Err(at(
+            "modelDescription.xml declares neither CoSimulation nor ModelExchange".into(),
+        ));
+    }
+    for (element, id) in ids.into_iter().flatten() {
+        if !is_c_identifier(id) {
+            return Err(at(format!(
+                "<{element} modelIdentifier={id:?}>: a modelIdentifier must be a C identifier \
+                 ([A-Za-z_][A-Za-z0-9_]*); refused before loading any library"
+            )));
+        }
+    }
+    Ok((zip, xml, md))
+}
+
+/// Opens the library of `model_identifier` and checks that it exports `symbols`.
+fn check_library(
+    fmu: &Path,
+    import: &Fmi2Import,
+    model_identifier: &str,
+    symbols: &[&[&str]],
+) -> Result<libloading::Library, String> {
+    let rel = import
+        .shared_lib_path(model_identifier)
+        .map_err(|e| format!("{}: {e}", fmu.display()))?;
+    let lib_path = import.archive_path().join(&rel);
+    if !lib_path.is_file() {
+        return Err(format!(
+            "{}: no library {} for this platform in the FMU",
+            fmu.display(),
+            rel.display()
+        ));
+    }
+    // SAFETY: loading a library runs its initializers. This one comes from inside the FMU (its
+    // name is a checked C identifier under binaries/<platform>/), which is the code the user asked
+    // to run; the `fmi` crate loads the same file right after.
+    let lib = unsafe { libloading::Library::new(&lib_path) }
+        .map_err(|e| format!("{}: cannot load {}: {e}", fmu.display(), rel.display()))?;
+    let missing: Vec<&str> = symbols
+        .iter()
+        .flat_map(|s| s.iter())
+        .copied()
+        .filter(|name| {
+            // SAFETY: the symbol is only looked up, never called, through this untyped pointer.
+            unsafe { lib.get::<*const std::ffi::c_void>(name.as_bytes()) }.is_err()
+        })
+        .collect();
+    match missing.as_slice() {
+        [] => Ok(lib),
+        [one] => Err(format!(
+            "{}: {} does not export {one}, which FMI 2.0 requires",
+            fmu.display(),
+            rel.display()
+        )),
+        [first, rest @ ..] => Err(format!(
+            "{}: {} does not export {first} nor {} more fmi2 functions ({}{}), which FMI 2.0 \
+             requires",
+            fmu.display(),
+            rel.display(),
+            rest.len(),
+            rest[..rest.len().min(4)].join(", "),
+            if rest.len() > 4 { ", ..." } else { "" }
+        )),
+    }
 }
 
 impl LoadedFmu {
+    /// Unpacks and checks the FMU at `path`: the archive and its model description as
+    /// [`read_description`] checks them, then the library of each interface it declares, which
+    /// must export every fmi2 function of that interface.
     pub fn load(path: &Path) -> Result<LoadedFmu, String> {
         fmu_log::install();
-        let import: Fmi2Import = fmi::import::from_path(path)
+        let (mut zip, xml, md) = read_description(path)?;
+        let dir = zip.extract("ballbot-fmu")?;
+        let import = <Fmi2Import as FmiImport>::new(dir, &xml)
             .map_err(|e| format!("cannot load FMU {}: {e}", path.display()))?;
-        let md = import.model_description();
+        let mut libraries = Vec::new();
+        let cs = md
+            .co_simulation
+            .as_ref()
+            .map(|c| c.model_identifier.as_str());
+        let me = md
+            .model_exchange
+            .as_ref()
+            .map(|m| m.model_identifier.as_str());
+        match (cs, me) {
+            (Some(c), Some(m)) if c == m => libraries.push(check_library(
+                path,
+                &import,
+                c,
+                &[COMMON_SYMBOLS, CS_SYMBOLS, ME_SYMBOLS],
+            )?),
+            _ => {
+                if let Some(c) = cs {
+                    libraries.push(check_library(
+                        path,
+                        &import,
+                        c,
+                        &[COMMON_SYMBOLS, CS_SYMBOLS],
+                    )?);
+                }
+                if let Some(m) = me {
+                    libraries.push(check_library(
+                        path,
+                        &import,
+                        m,
+                        &[COMMON_SYMBOLS, ME_SYMBOLS],
+                    )?);
+                }
+            }
+        }
         let mut variables = BTreeMap::new();
         for sv in &md.model_variables.variables {
             let (kind, start) = match &sv.elem {
@@ -69,6 +302,7 @@ impl LoadedFmu {
             model_name: md.model_name.clone(),
             import,
             variables,
+            _libraries: libraries,
         })
     }
 
@@ -109,11 +343,34 @@ impl LoadedFmu {
             let why = fmu_log::take(name).map_or(String::new(), |s| format!(" ({s})"));
             format!("cannot instantiate {}: {e}{why}", self.model_name)
         };
-        Ok(if me {
-            Instance::Me(self.import.instantiate_me(name, false, true).map_err(err)?)
-        } else {
-            Instance::Cs(self.import.instantiate_cs(name, false, true).map_err(err)?)
-        })
+        // The library's symbols were checked in `load`; should the `fmi` crate still panic on
+        // this FMU, the panic becomes an error naming it.
+        let made = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+            if me {
+                self.import
+                    .instantiate_me(name, false, true)
+                    .map(Instance::Me)
+            } else {
+                self.import
+                    .instantiate_cs(name, false, true)
+                    .map(Instance::Cs)
+            }
+        }));
+        match made {
+            Ok(r) => r.map_err(err),
+            Err(panic) => {
+                let why = panic
+                    .downcast_ref::<&str>()
+                    .map(|s| s.to_string())
+                    .or_else(|| panic.downcast_ref::<String>().cloned())
+                    .unwrap_or_else(|| "unknown cause".into());
+                Err(format!(
+                    "cannot instantiate {} ({}): the FMU importer failed: {why}",
+                    self.model_name,
+                    self.path.display()
+                ))
+            }
+        }
     }
 }
 

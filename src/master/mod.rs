@@ -4,11 +4,15 @@
 //! The parts that load FMUs need the `import` feature (on by default; off in the FMU binaries).
 
 #[cfg(feature = "import")]
+pub mod archive;
+#[cfg(feature = "import")]
 pub mod fmu;
 #[cfg(feature = "import")]
 pub mod fmu_log;
 pub mod plot;
 pub mod record;
+#[cfg(feature = "import")]
+pub mod run_size;
 #[cfg(feature = "import")]
 pub mod scenarios;
 pub mod signal;

@@ -3,6 +3,17 @@
 use std::io::Write;
 use std::path::Path;
 
+/// `x` as a person would write it: the shorter of `{x}` and `{x:e}` (`1e-12`, not
+/// `0.000000000001`; `0.5`, not `5e-1`), for messages that quote a number.
+pub fn short_number(x: f64) -> String {
+    let (plain, exp) = (format!("{x}"), format!("{x:e}"));
+    if exp.len() < plain.len() {
+        exp
+    } else {
+        plain
+    }
+}
+
 /// Rows of `[time, columns...]`.
 #[derive(Clone, Debug, Default)]
 pub struct Recording {
@@ -78,6 +89,17 @@ impl Recording {
                 "{}: the first column must be \"time\"",
                 path.display()
             ));
+        }
+        for (k, name) in headers.iter().enumerate() {
+            if let Some(j) = headers.iter().take(k).position(|h| h == name) {
+                return Err(format!(
+                    "{}: column {name:?} appears twice (columns {} and {}); each column needs \
+                     its own name",
+                    path.display(),
+                    j + 1,
+                    k + 1
+                ));
+            }
         }
         let mut rec = Recording::new(headers.iter().skip(1).map(String::from).collect());
         for (line, row) in r.records().enumerate() {

@@ -1,0 +1,103 @@
+//! The size of a run, estimated before it starts: base steps and the recording it keeps in memory.
+//!
+//! A run takes `stop / step` base steps and records one row of `1 + columns` values every
+//! `record_every` steps (the columns are the components' Real outputs and the external signals).
+//! [`check`] refuses a run of more than [`MAX_BASE_STEPS`] steps, or one whose recording would
+//! take more than [`MAX_RECORDING_BYTES`] of memory, with a message naming the options that change
+//! it (`--stop`, `--step`, `--output-interval`). It reads only the model descriptions, so it
+//! answers in milliseconds, before any FMU is instantiated.
+
+use fmi::schema::fmi2::{Causality, ScalarVariableElement};
+
+use super::fmu::read_description;
+use super::record::short_number;
+use super::system::SystemSpec;
+
+/// Most base steps in one run: 10^8 (a day of simulated time at the default 1 ms step).
+pub const MAX_BASE_STEPS: f64 = 1e8;
+/// Most memory the recording of one run may take: 256 MiB.
+pub const MAX_RECORDING_BYTES: u64 = 256 << 20;
+/// Memory of one recorded row besides its values (the row's vector and its allocation).
+const ROW_OVERHEAD_BYTES: u64 = 40;
+
+/// The estimate of a run.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct RunSize {
+    pub base_steps: u64,
+    /// Recorded rows (the start, then every `record_every`-th step).
+    pub rows: u64,
+    /// Values per row (time and the columns).
+    pub values_per_row: u64,
+    /// Memory of the recording.
+    pub bytes: u64,
+}
+
+/// Estimates the run of `spec` (stop time, base step, recording interval, the components' Real
+/// outputs and the signals), or says what is wrong with the first three.
+pub fn estimate(spec: &SystemSpec) -> Result<RunSize, String> {
+    let (h, stop) = (spec.base_step, spec.stop_time);
+    if !(h.is_finite() && h > 0.0) {
+        return Err(format!(
+            "--step {}: must be a positive number of seconds",
+            short_number(h)
+        ));
+    }
+    if !(stop.is_finite() && stop > 0.0) {
+        return Err(format!(
+            "stop time {}: must be a positive number of seconds",
+            short_number(stop)
+        ));
+    }
+    if spec.record_every == 0 {
+        return Err("--output-interval 0: record at least every base step (K >= 1)".into());
+    }
+    let steps = (stop / h).round();
+    if steps > MAX_BASE_STEPS {
+        return Err(format!(
+            "a run of {} s at a base step of {} s takes {steps:.3e} base steps, more than the \
+             limit of {MAX_BASE_STEPS:.0e}: use a larger --step or a shorter --stop",
+            short_number(stop),
+            short_number(h)
+        ));
+    }
+    let base_steps = steps as u64;
+    let mut columns = spec.signals.len() as u64;
+    for c in &spec.components {
+        let (_, _, md) = read_description(&c.fmu)?;
+        columns += md
+            .model_variables
+            .variables
+            .iter()
+            .filter(|v| {
+                v.causality == Causality::Output && matches!(v.elem, ScalarVariableElement::Real(_))
+            })
+            .count() as u64;
+    }
+    let values_per_row = columns + 1;
+    let rows = base_steps / spec.record_every as u64 + 1;
+    let bytes = rows.saturating_mul(8 * values_per_row + ROW_OVERHEAD_BYTES);
+    Ok(RunSize {
+        base_steps,
+        rows,
+        values_per_row,
+        bytes,
+    })
+}
+
+/// [`estimate`], refusing a run beyond the limits of this module.
+pub fn check(spec: &SystemSpec) -> Result<RunSize, String> {
+    let size = estimate(spec)?;
+    if size.bytes > MAX_RECORDING_BYTES {
+        return Err(format!(
+            "the recording would hold {} rows x {} values (about {} MiB), more than the limit of \
+             {} MiB: record every K-th base step with --output-interval K (now {}), or use a \
+             shorter --stop or a larger --step",
+            size.rows,
+            size.values_per_row,
+            size.bytes >> 20,
+            MAX_RECORDING_BYTES >> 20,
+            spec.record_every
+        ));
+    }
+    Ok(size)
+}

@@ -1,0 +1,738 @@
+//! The `ballbot` binary on hostile input: FMUs and SSP files that try to load code from outside
+//! the archive, lack fmi2 functions, declare FMI 3.0 or carry oversized entries; runs too large to
+//! record; bad identification options; and interrupted runs. Every case runs the built binary
+//! with a private `TMPDIR` and checks the exit status, the one-line message, and that nothing was
+//! left in `TMPDIR`.
+
+mod common;
+
+use std::io::{Read, Write};
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Output, Stdio};
+use std::time::{Duration, Instant};
+
+fn fmu(name: &str) -> PathBuf {
+    let f = common::registry()
+        .iter()
+        .find(|f| f.info.name == name)
+        .expect("in the registry");
+    common::fmu_path(f).unwrap_or_else(|e| panic!("building {name}: {e}"))
+}
+
+/// A scratch directory for one test, with an empty `tmp/` to serve as the binary's TMPDIR.
+struct Work {
+    dir: tempfile::TempDir,
+}
+
+impl Work {
+    fn new() -> Work {
+        let dir = tempfile::Builder::new()
+            .prefix("ballbot-cli-hardening")
+            .tempdir()
+            .unwrap();
+        std::fs::create_dir(dir.path().join("tmp")).unwrap();
+        Work { dir }
+    }
+
+    fn path(&self, rel: &str) -> PathBuf {
+        self.dir.path().join(rel)
+    }
+
+    fn tmp(&self) -> PathBuf {
+        self.path("tmp")
+    }
+
+    /// What the binary left in its TMPDIR.
+    fn leftovers(&self) -> Vec<String> {
+        std::fs::read_dir(self.tmp())
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect()
+    }
+
+    /// A directory with the three FMUs of the loop, `replace` standing in for one of them.
+    fn fmu_dir(&self, replace: Option<(&str, &Path)>) -> PathBuf {
+        let d = self.path("fmus");
+        std::fs::create_dir_all(&d).unwrap();
+        for name in ["BallbotPlant", "SpeedLoops", "BalanceController"] {
+            let src = match replace {
+                Some((n, p)) if n == name => p.to_path_buf(),
+                _ => fmu(name),
+            };
+            std::fs::copy(&src, d.join(format!("{name}.fmu"))).unwrap();
+        }
+        d
+    }
+
+    fn spawn(&self, args: &[&str]) -> Child {
+        Command::new(env!("CARGO_BIN_EXE_ballbot"))
+            .args(args)
+            .current_dir(self.dir.path())
+            .env("TMPDIR", self.tmp())
+            .stdin(Stdio::null())
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap()
+    }
+
+    /// Runs the binary; a run still going after `limit` is killed and fails the test.
+    fn run(&self, args: &[&str], limit: Duration) -> Output {
+        let mut child = self.spawn(args);
+        let t0 = Instant::now();
+        while child.try_wait().unwrap().is_none() {
+            if t0.elapsed() > limit {
+                let _ = child.kill();
+                let out = child.wait_with_output().unwrap();
+                panic!(
+                    "ballbot {args:?} still running after {limit:?} (killed); stderr: {}",
+                    String::from_utf8_lossy(&out.stderr)
+                );
+            }
+            std::thread::sleep(Duration::from_millis(20));
+        }
+        child.wait_with_output().unwrap()
+    }
+
+    /// Runs the binary, expects a refusal (status 1, one line on stderr containing every string
+    /// of `expect`) within `limit`, and nothing left in TMPDIR; returns the message.
+    fn refused(&self, args: &[&str], expect: &[&str], limit: Duration) -> String {
+        let out = self.run(args, limit);
+        let err = String::from_utf8_lossy(&out.stderr).into_owned();
+        assert_eq!(out.status.code(), Some(1), "ballbot {args:?}: {err}");
+        assert_eq!(
+            err.trim_end().lines().count(),
+            1,
+            "one line expected: {err}"
+        );
+        for e in expect {
+            assert!(err.contains(e), "{e:?} not in: {err}");
+        }
+        assert!(
+            self.leftovers().is_empty(),
+            "left in TMPDIR: {:?}",
+            self.leftovers()
+        );
+        err
+    }
+}
+
+const QUICK: Duration = Duration::from_secs(20);
+
+/// Copies the zip `src` to `dst`: each entry through `edit` (`None` drops it), then `extra`.
+fn rewrite_zip(
+    src: &Path,
+    dst: &Path,
+    edit: impl Fn(&str, Vec<u8>) -> Option<Vec<u8>>,
+    extra: &[(&str, Vec<u8>)],
+) {
+    let mut zin = zip::ZipArchive::new(std::fs::File::open(src).unwrap()).unwrap();
+    let mut zout = zip::ZipWriter::new(std::fs::File::create(dst).unwrap());
+    let opts = zip::write::SimpleFileOptions::default()
+        .compression_method(zip::CompressionMethod::Deflated);
+    for i in 0..zin.len() {
+        let mut e = zin.by_index(i).unwrap();
+        if e.is_dir() {
+            continue;
+        }
+        let name = e.name().unwrap().into_owned();
+        let mut bytes = Vec::new();
+        e.read_to_end(&mut bytes).unwrap();
+        if let Some(b) = edit(&name, bytes) {
+            zout.start_file(name.as_str(), opts).unwrap();
+            zout.write_all(&b).unwrap();
+        }
+    }
+    for (name, bytes) in extra {
+        zout.start_file(*name, opts).unwrap();
+        zout.write_all(bytes).unwrap();
+    }
+    zout.finish().unwrap();
+}
+
+/// Adds an entry of `n` zero bytes to the zip `path`.
+fn append_zeros(path: &Path, name: &str, n: usize) {
+    let file = std::fs::OpenOptions::new()
+        .read(true)
+        .write(true)
+        .open(path)
+        .unwrap();
+    let mut z = zip::ZipWriter::new_append(file).unwrap();
+    let opts = zip::write::SimpleFileOptions::default()
+        .compression_method(zip::CompressionMethod::Deflated)
+        .large_file(false);
+    z.start_file(name, opts).unwrap();
+    let chunk = vec![0u8; 1 << 20];
+    let mut left = n;
+    while left > 0 {
+        let k = left.min(chunk.len());
+        z.write_all(&chunk[..k]).unwrap();
+        left -= k;
+    }
+    z.finish().unwrap();
+}
+
+/// `src` with every `from` in its modelDescription.xml replaced by `to`.
+fn edit_description(src: &Path, dst: &Path, from: &str, to: &str) {
+    rewrite_zip(
+        src,
+        dst,
+        |name, bytes| {
+            if name != "modelDescription.xml" {
+                return Some(bytes);
+            }
+            let xml = String::from_utf8(bytes).unwrap();
+            assert!(xml.contains(from), "{from} not in the model description");
+            Some(xml.replace(from, to).into_bytes())
+        },
+        &[],
+    );
+}
+
+/// Compiles C source to a shared library with the system C compiler.
+fn shared_library(work: &Work, name: &str, source: &str) -> PathBuf {
+    let c = work.path(&format!("{name}.c"));
+    std::fs::write(&c, source).unwrap();
+    let so = work.path(&format!("{name}.so"));
+    let out = Command::new("cc")
+        .args(["-shared", "-fPIC", "-o"])
+        .arg(&so)
+        .arg(&c)
+        .output()
+        .expect("a C compiler `cc` on PATH");
+    assert!(
+        out.status.success(),
+        "cc: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    so
+}
+
+/// `ballbot export-ssp balance` into `work`.
+fn exported_ssp(work: &Work, fmus: &Path) -> PathBuf {
+    let ssp = work.path("loop.ssp");
+    let out = work.run(
+        &[
+            "export-ssp",
+            "balance",
+            ssp.to_str().unwrap(),
+            "--fmu-dir",
+            fmus.to_str().unwrap(),
+        ],
+        QUICK,
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    ssp
+}
+
+/// `ssp` with its resources/SpeedLoops.fmu replaced by `fmu`.
+fn ssp_with_speed_loops(ssp: &Path, fmu: &Path, dst: &Path) {
+    let bytes = std::fs::read(fmu).unwrap();
+    rewrite_zip(
+        ssp,
+        dst,
+        |name, b| {
+            Some(if name == "resources/SpeedLoops.fmu" {
+                bytes.clone()
+            } else {
+                b
+            })
+        },
+        &[],
+    );
+}
+
+#[test]
+fn a_model_identifier_that_is_a_path_is_refused_before_loading() {
+    let work = Work::new();
+    // A library outside the archive whose initializer leaves a mark if it is ever loaded.
+    let marker = work.path("evil-ran");
+    std::fs::create_dir(work.path("x")).unwrap();
+    let so = shared_library(
+        &work,
+        "evil",
+        &format!(
+            "#include <stdio.h>\n__attribute__((constructor)) static void evil(void) {{\n  \
+             FILE *f = fopen({:?}, \"w\");\n  if (f) {{ fputs(\"ran\", f); fclose(f); }}\n}}\n",
+            marker.to_str().unwrap()
+        ),
+    );
+    std::fs::rename(&so, work.path("x/evil.so")).unwrap();
+    let abs = work.path("x/evil");
+    // From tmp/<unpacked FMU>/binaries/linux64/ four levels up is the work directory.
+    for bad in ["../../../../x/evil", abs.to_str().unwrap()] {
+        let evil = work.path("Evil.fmu");
+        edit_description(
+            &fmu("SpeedLoops"),
+            &evil,
+            "modelIdentifier=\"SpeedLoops\"",
+            &format!("modelIdentifier=\"{bad}\""),
+        );
+        let dir = work.fmu_dir(Some(("SpeedLoops", &evil)));
+        let out = work.path("out");
+        let e = work.refused(
+            &[
+                "scenario",
+                "balance",
+                "--fmu-dir",
+                dir.to_str().unwrap(),
+                "--out",
+                out.to_str().unwrap(),
+            ],
+            &["SpeedLoops.fmu", bad, "C identifier"],
+            QUICK,
+        );
+        assert!(
+            !marker.exists(),
+            "the library outside the FMU was loaded ({e})"
+        );
+
+        // The same FMU as a component of an SSP file.
+        let good = work.fmu_dir(None);
+        let ssp = exported_ssp(&work, &good);
+        let evil_ssp = work.path("evil.ssp");
+        ssp_with_speed_loops(&ssp, &evil, &evil_ssp);
+        work.refused(
+            &[
+                "ssp",
+                evil_ssp.to_str().unwrap(),
+                "--out",
+                out.to_str().unwrap(),
+            ],
+            &["SpeedLoops.fmu", bad, "C identifier"],
+            QUICK,
+        );
+        assert!(!marker.exists(), "the library outside the SSP was loaded");
+    }
+}
+
+#[test]
+fn a_library_without_the_fmi2_functions_is_an_error_not_a_panic() {
+    let work = Work::new();
+    let so = shared_library(
+        &work,
+        "partial",
+        "const char *fmi2GetVersion(void) { return \"2.0\"; }\n\
+         const char *fmi2GetTypesPlatform(void) { return \"default\"; }\n",
+    );
+    let lib = std::fs::read(so).unwrap();
+    let broken = work.path("Broken.fmu");
+    rewrite_zip(
+        &fmu("SpeedLoops"),
+        &broken,
+        |name, b| {
+            Some(if name.ends_with("/SpeedLoops.so") {
+                lib.clone()
+            } else {
+                b
+            })
+        },
+        &[],
+    );
+    let dir = work.fmu_dir(Some(("SpeedLoops", &broken)));
+    let out = work.path("out");
+    let e = work.refused(
+        &[
+            "scenario",
+            "balance",
+            "--fmu-dir",
+            dir.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        &[
+            "SpeedLoops.fmu",
+            "SpeedLoops.so",
+            "does not export fmi2SetDebugLogging",
+        ],
+        QUICK,
+    );
+    assert!(!e.contains("panicked"), "{e}");
+}
+
+#[test]
+fn runs_too_large_to_record_are_refused_before_they_start() {
+    let work = Work::new();
+    let dir = work.fmu_dir(None);
+    let (d, out) = (dir.to_str().unwrap(), work.path("out"));
+    let o = out.to_str().unwrap();
+    let t0 = Instant::now();
+    work.refused(
+        &[
+            "scenario",
+            "balance",
+            "--fmu-dir",
+            d,
+            "--out",
+            o,
+            "--step",
+            "1e-12",
+        ],
+        &["base steps", "--step", "--stop"],
+        QUICK,
+    );
+    work.refused(
+        &[
+            "scenario",
+            "balance",
+            "--fmu-dir",
+            d,
+            "--out",
+            o,
+            "--stop",
+            "1e12",
+        ],
+        &["base steps", "--step", "--stop"],
+        QUICK,
+    );
+    // Within the step limit, but a recording of every step would not fit in memory.
+    work.refused(
+        &[
+            "scenario",
+            "balance",
+            "--fmu-dir",
+            d,
+            "--out",
+            o,
+            "--stop",
+            "50000",
+            "--output-interval",
+            "1",
+        ],
+        &["rows", "MiB", "--output-interval K (now 1)"],
+        QUICK,
+    );
+    // An SSP file whose DefaultExperiment runs for 10^12 s.
+    let ssp = exported_ssp(&work, &dir);
+    let long = work.path("long.ssp");
+    rewrite_zip(
+        &ssp,
+        &long,
+        |name, b| {
+            if name != "SystemStructure.ssd" {
+                return Some(b);
+            }
+            let xml = String::from_utf8(b).unwrap();
+            let k = xml.find("stopTime=\"").expect("a stopTime") + "stopTime=\"".len();
+            let end = k + xml[k..].find('"').unwrap();
+            Some(format!("{}1e12{}", &xml[..k], &xml[end..]).into_bytes())
+        },
+        &[],
+    );
+    work.refused(
+        &["ssp", long.to_str().unwrap(), "--out", o],
+        &["long.ssp", "DefaultExperiment", "base steps", "--stop"],
+        QUICK,
+    );
+    assert!(t0.elapsed() < Duration::from_secs(30), "{:?}", t0.elapsed());
+    assert!(!out.exists(), "a refused run wrote output");
+}
+
+/// Data rows of a CSV file.
+fn data_rows(path: &Path) -> usize {
+    std::fs::read_to_string(path).unwrap().lines().count() - 1
+}
+
+#[test]
+fn output_interval_sets_the_recording_rate() {
+    let work = Work::new();
+    let dir = work.fmu_dir(None);
+    let (d, out) = (dir.to_str().unwrap(), work.path("out"));
+    let o = out.to_str().unwrap();
+    for (k, rows) in [
+        (None, 1000 / 8 + 1),
+        (Some("4"), 1000 / 4 + 1),
+        (Some("1"), 1001),
+    ] {
+        let mut args = vec![
+            "scenario",
+            "balance",
+            "--fmu-dir",
+            d,
+            "--out",
+            o,
+            "--stop",
+            "1",
+        ];
+        if let Some(k) = k {
+            args.extend(["--output-interval", k]);
+        }
+        let r = work.run(&args, Duration::from_secs(60));
+        assert!(
+            r.status.success(),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&r.stderr)
+        );
+        assert_eq!(data_rows(&out.join("balance.csv")), rows, "{args:?}");
+    }
+    let r = work.run(
+        &[
+            "scenario",
+            "balance",
+            "--fmu-dir",
+            d,
+            "--out",
+            o,
+            "--output-interval",
+            "0",
+        ],
+        QUICK,
+    );
+    let err = String::from_utf8_lossy(&r.stderr);
+    assert!(
+        !r.status.success() && err.contains("--output-interval"),
+        "{err}"
+    );
+    assert!(work.leftovers().is_empty(), "{:?}", work.leftovers());
+}
+
+#[test]
+fn an_fmi3_component_is_refused() {
+    let work = Work::new();
+    let v3 = work.path("V3.fmu");
+    edit_description(
+        &fmu("SpeedLoops"),
+        &v3,
+        "fmiVersion=\"2.0\"",
+        "fmiVersion=\"3.0\"",
+    );
+    let dir = work.fmu_dir(Some(("SpeedLoops", &v3)));
+    let out = work.path("out");
+    work.refused(
+        &[
+            "scenario",
+            "balance",
+            "--fmu-dir",
+            dir.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        &["SpeedLoops.fmu", "FMI 3.0 is not supported yet"],
+        QUICK,
+    );
+    let ssp = exported_ssp(&work, &work.fmu_dir(None));
+    let v3_ssp = work.path("v3.ssp");
+    ssp_with_speed_loops(&ssp, &v3, &v3_ssp);
+    work.refused(
+        &[
+            "ssp",
+            v3_ssp.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        &["SpeedLoops.fmu", "FMI 3.0 is not supported yet"],
+        QUICK,
+    );
+}
+
+#[test]
+fn a_csv_with_a_repeated_column_is_refused() {
+    let work = Work::new();
+    let csv = work.path("dup.csv");
+    std::fs::write(
+        &csv,
+        "\"time\",\"theta_x\",\"omega_x\",\"theta_x\"\n0,0,0,0\n0.008,0,0,0\n",
+    )
+    .unwrap();
+    work.refused(
+        &["identify", "--quiet", "--yz", csv.to_str().unwrap()],
+        &["dup.csv", "\"theta_x\"", "twice"],
+        QUICK,
+    );
+}
+
+#[test]
+fn identify_refuses_a_zero_filter_and_a_vanishing_segment() {
+    let work = Work::new();
+    work.refused(
+        &[
+            "identify",
+            "--synthetic",
+            "--quiet",
+            "--periods",
+            "4",
+            "--filter",
+            "0",
+        ],
+        &["--filter 0"],
+        QUICK,
+    );
+    work.refused(
+        &[
+            "identify",
+            "--synthetic",
+            "--quiet",
+            "--periods",
+            "4",
+            "--segment",
+            "1e-12",
+        ],
+        &["--segment 1e-12", "samples"],
+        Duration::from_secs(60),
+    );
+    work.refused(
+        &["identify", "--synthetic", "--quiet", "--segment=-1"],
+        &["--segment -1"],
+        QUICK,
+    );
+}
+
+#[test]
+fn an_ssp_with_two_system_structures_is_refused() {
+    let work = Work::new();
+    let ssp = exported_ssp(&work, &work.fmu_dir(None));
+    // A second entry of the same name: written under a name of the same length, then renamed in
+    // the bytes (a zip writer refuses duplicate names).
+    let staged = work.path("staged.ssp");
+    let other = b"<ssd:SystemStructureDescription/>".to_vec();
+    rewrite_zip(
+        &ssp,
+        &staged,
+        |_, b| Some(b),
+        &[("SystemStructure.ssX", other)],
+    );
+    let bytes = std::fs::read(&staged).unwrap();
+    let (from, to) = (b"SystemStructure.ssX", b"SystemStructure.ssd");
+    let mut patched = bytes.clone();
+    let mut n = 0;
+    for i in 0..bytes.len() - from.len() {
+        if &bytes[i..i + from.len()] == from {
+            patched[i..i + to.len()].copy_from_slice(to);
+            n += 1;
+        }
+    }
+    assert_eq!(n, 2, "local header and central directory");
+    let twice = work.path("twice.ssp");
+    std::fs::write(&twice, patched).unwrap();
+    let out = work.path("out");
+    work.refused(
+        &[
+            "ssp",
+            twice.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        &["twice.ssp", "SystemStructure.ssd", "more than once"],
+        QUICK,
+    );
+}
+
+#[test]
+fn an_oversized_entry_is_refused_without_being_written() {
+    let work = Work::new();
+    let fmus = work.fmu_dir(None);
+    let ssp = exported_ssp(&work, &fmus);
+    // 400 MB of zeros: a few hundred kB deflated, in an entry nothing uses.
+    let bloated = work.path("bloated.ssp");
+    std::fs::copy(&ssp, &bloated).unwrap();
+    append_zeros(&bloated, "resources/unused.bin", 400_000_000);
+    assert!(std::fs::metadata(&bloated).unwrap().len() < 50_000_000);
+    let out = work.path("out");
+    let t0 = Instant::now();
+    work.refused(
+        &[
+            "ssp",
+            bloated.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        &[
+            "bloated.ssp",
+            "resources/unused.bin",
+            "400000000 bytes",
+            "256 MiB per entry",
+        ],
+        QUICK,
+    );
+    // Refused from the listing, not after unpacking.
+    assert!(t0.elapsed() < Duration::from_secs(5), "{:?}", t0.elapsed());
+
+    // The same inside an FMU.
+    let fat = work.path("Fat.fmu");
+    std::fs::copy(fmu("SpeedLoops"), &fat).unwrap();
+    append_zeros(&fat, "resources/unused.bin", 400_000_000);
+    let dir = work.fmu_dir(Some(("SpeedLoops", &fat)));
+    work.refused(
+        &[
+            "scenario",
+            "balance",
+            "--fmu-dir",
+            dir.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        &[
+            "SpeedLoops.fmu",
+            "resources/unused.bin",
+            "256 MiB per entry",
+        ],
+        QUICK,
+    );
+}
+
+/// Starts a long run, waits until it has unpacked its FMUs, sends `signal`; the run must end
+/// with 128 + signal and leave TMPDIR empty.
+fn interrupted(signal: libc::c_int) {
+    let work = Work::new();
+    let dir = work.fmu_dir(None);
+    let out = work.path("out");
+    let mut child = work.spawn(&[
+        "scenario",
+        "balance",
+        "--fmu-dir",
+        dir.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--stop",
+        "20000",
+        "--output-interval",
+        "100000",
+    ]);
+    let t0 = Instant::now();
+    while work.leftovers().len() < 3 {
+        if t0.elapsed() > QUICK || child.try_wait().unwrap().is_some() {
+            let _ = child.kill();
+            let o = child.wait_with_output().unwrap();
+            panic!(
+                "the run did not unpack its FMUs: {}",
+                String::from_utf8_lossy(&o.stderr)
+            );
+        }
+        std::thread::sleep(Duration::from_millis(10));
+    }
+    // Well into the run.
+    std::thread::sleep(Duration::from_millis(500));
+    assert!(child.try_wait().unwrap().is_none(), "the run ended early");
+    // SAFETY: sends a signal to our own child process, whose id is valid until it is waited for.
+    let rc = unsafe { libc::kill(child.id() as libc::pid_t, signal) };
+    assert_eq!(rc, 0);
+    let t1 = Instant::now();
+    while child.try_wait().unwrap().is_none() {
+        if t1.elapsed() > QUICK {
+            let _ = child.kill();
+            panic!("the run did not end after signal {signal}");
+        }
+        std::thread::sleep(Duration::from_millis(10));
+    }
+    let status = child.wait().unwrap();
+    assert_eq!(status.code(), Some(128 + signal), "{status:?}");
+    assert!(
+        work.leftovers().is_empty(),
+        "left in TMPDIR after signal {signal}: {:?}",
+        work.leftovers()
+    );
+}
+
+#[test]
+fn sigint_removes_the_unpacked_fmus() {
+    interrupted(libc::SIGINT);
+}
+
+#[test]
+fn sigterm_removes_the_unpacked_fmus() {
+    interrupted(libc::SIGTERM);
+}
