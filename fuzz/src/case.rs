@@ -227,7 +227,8 @@ fn ty_name(t: VarType) -> &'static str {
     }
 }
 
-fn num(x: f64) -> String {
+/// A number as call lists show it (`inf`, `nan`, `DBL_MAX`, exponents for tiny and huge).
+pub fn num(x: f64) -> String {
     if x.is_nan() {
         "nan".into()
     } else if x.is_infinite() {
@@ -259,6 +260,19 @@ fn arrays_note(a: &Arrays) -> String {
 }
 
 fn names(md: &ModelDescription, vrs: &[u32]) -> String {
+    let all_of = |ty: VarType| vrs.len() > 2 && md.vrs(ty, |_| true) == vrs;
+    if all_of(VarType::Real) {
+        return "all Reals".into();
+    }
+    if all_of(VarType::Integer) {
+        return "all Integers".into();
+    }
+    if all_of(VarType::Boolean) {
+        return "all Booleans".into();
+    }
+    if vrs.len() > 2 && md.real_outputs() == vrs {
+        return "all Real outputs".into();
+    }
     vrs.iter()
         .map(|v| md.name(*v))
         .collect::<Vec<_>>()

@@ -4,7 +4,9 @@
 use crate::api::{
     self, accepted, status_name, Api, Callbacks, Component, EventInfo, Guarded, Status,
 };
-use crate::case::{Arrays, Call, Cb, Guid, Name, Resource, StatusFn, Tamper, TimeArg, VecKind};
+use crate::case::{
+    num, Arrays, Call, Cb, Guid, Name, Resource, StatusFn, Tamper, TimeArg, VecKind,
+};
 use crate::fmu::Fmu;
 use crate::md::{Causality, VarType, Variability};
 use std::ffi::{c_char, c_int, CStr, CString};
@@ -99,6 +101,8 @@ pub struct Exec<'a> {
     api: &'a Api,
     comp: Component,
     cs: bool,
+    /// Boxed so that each keeps its address while an instance holds a pointer to it.
+    #[allow(clippy::vec_box)]
     callbacks: Vec<Box<Callbacks>>,
     slots: Vec<Slot>,
     bufs: Vec<(Vec<u8>, Track)>,
@@ -216,7 +220,12 @@ impl<'a> Exec<'a> {
         if let Some((i, v)) = vals.iter().enumerate().find(|(_, v)| !v.is_finite()) {
             return fail(
                 "nonfinite-ok",
-                format!("{f} returned {} with {} = {v}", status_name(s), names(i)),
+                format!(
+                    "{f} returned {} with {} = {}",
+                    status_name(s),
+                    names(i),
+                    num(*v)
+                ),
             );
         }
         Ok(())
@@ -780,7 +789,12 @@ impl<'a> Exec<'a> {
                 if !t.is_finite() || !h.is_finite() {
                     return fail(
                         "nonfinite-time-accepted",
-                        format!("fmi2DoStep(t={t}, h={h}) returned {}", status_name(s)),
+                        format!(
+                            "fmi2DoStep(t={}, h={}) returned {}",
+                            num(t),
+                            num(*h),
+                            status_name(s)
+                        ),
                     );
                 }
                 if let Some(stop) = self.track.stop {
@@ -788,8 +802,11 @@ impl<'a> Exec<'a> {
                         return fail(
                             "stop-time",
                             format!(
-                                "fmi2DoStep(t={t}, h={h}) returned {} past stopTime = {stop}",
-                                status_name(s)
+                                "fmi2DoStep(t={}, h={}) returned {} past stopTime = {}",
+                                num(t),
+                                num(*h),
+                                status_name(s),
+                                num(stop)
                             ),
                         );
                     }
@@ -974,8 +991,8 @@ impl<'a> Exec<'a> {
                                 format!(
                                     "output {} read {} in Initialization Mode, {} right after fmi2ExitInitializationMode",
                                     self.fmu.md.name(vrs[i]),
-                                    before[i],
-                                    vals[i]
+                                    num(before[i]),
+                                    num(vals[i])
                                 ),
                             );
                         }
@@ -1108,10 +1125,13 @@ impl<'a> Exec<'a> {
                     return fail(
                         "bad-value-accepted",
                         format!(
-                            "fmi2Set{:?} returned {} for {} = {x} (declared range [{lo}, {hi}])",
+                            "fmi2Set{:?} returned {} for {} = {} (declared range [{}, {}])",
                             ty,
                             status_name(s),
-                            var.name
+                            var.name,
+                            num(*x),
+                            num(lo),
+                            num(hi)
                         ),
                     );
                 }
@@ -1153,7 +1173,7 @@ impl<'a> Exec<'a> {
             if !t.is_finite() {
                 return fail(
                     "nonfinite-time-accepted",
-                    format!("fmi2SetTime({t}) returned {}", status_name(s)),
+                    format!("fmi2SetTime({}) returned {}", num(t), status_name(s)),
                 );
             }
             self.track.time = t;
@@ -1287,7 +1307,7 @@ impl<'a> Exec<'a> {
                 }
                 b[p0 + 1..p0 + 9].copy_from_slice(&x.to_le_bytes());
                 if !x.is_finite() {
-                    why = Some(format!("time = {x}"));
+                    why = Some(format!("time = {}", num(*x)));
                 }
             }
             Tamper::Value { vr, v } => {
@@ -1319,8 +1339,11 @@ impl<'a> Exec<'a> {
                     };
                     if settable && (!v.is_finite() || *v < lo || *v > hi || bad_kind) {
                         why = Some(format!(
-                            "{} = {v} (fmi2Set would refuse it: declared range [{lo}, {hi}])",
-                            var.name
+                            "{} = {} (fmi2Set would refuse it: declared range [{}, {}])",
+                            var.name,
+                            num(*v),
+                            num(lo),
+                            num(hi)
                         ));
                     }
                 }

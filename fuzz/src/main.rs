@@ -46,7 +46,8 @@ fn default_dir() -> PathBuf {
     if let Some(d) = std::env::var_os("FMU_DIR").filter(|d| !d.is_empty()) {
         return PathBuf::from(d);
     }
-    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..");
+    let manifest = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let root = manifest.parent().unwrap_or(manifest).to_path_buf();
     match std::env::var_os("CARGO_TARGET_DIR").filter(|d| !d.is_empty()) {
         Some(d) => {
             let d = PathBuf::from(d);
@@ -203,14 +204,20 @@ fn main() -> ExitCode {
             args.cases,
             mix.join(", ")
         );
+        let dir_arg = match &args.dir {
+            Some(d) => format!(" --dir {}", d.display()),
+            None => String::new(),
+        };
         for (o, (n, ex)) in &by_oracle {
             failed = true;
             println!("  [{o}] {n} cases, e.g.");
             for e in ex {
                 println!(
-                    "    --fmu {name} --seed {} --case {} ({}): at call {} {}: {}",
-                    args.seed,
-                    e.case,
+                    "    cargo run --release -p fmi-fuzz -- --fmu {name} --seed {} --case {}{dir_arg}",
+                    args.seed, e.case
+                );
+                println!(
+                    "      ({} case) at call {} {}: {}",
                     e.kind.name(),
                     e.at,
                     e.call,
