@@ -23,7 +23,12 @@ impl<M: FmuModel> Instance<M> {
         if !t.is_finite() {
             return Err(error(format!("time {t} is not finite")));
         }
-        if let Some(t1) = self.core.stop_time.filter(|&t1| t > t1) {
+        // The same tolerance as for communication points: a sum of steps may land an ulp past.
+        if let Some(t1) = self
+            .core
+            .stop_time
+            .filter(|&t1| t > t1 && !super::cs::same_time(t, t1))
+        {
             return Err(error(format!(
                 "time {t} is after the stopTime {t1} given in fmi2SetupExperiment"
             )));
