@@ -7,11 +7,15 @@ use std::collections::BTreeMap;
 use std::path::PathBuf;
 use std::sync::OnceLock;
 
+use ballbot_fmu::master::fmu::LoadedFmu;
 use ballbot_fmu::master::record::Recording;
 use ballbot_fmu::master::scenarios::{self, FmuSet, RunOptions};
 use ballbot_fmu::master::signal::Signal;
+use ballbot_fmu::master::ssp;
 use ballbot_fmu::master::summary::Summary;
-use ballbot_fmu::master::system::{ComponentSpec, Connection, System, SystemSpec};
+use ballbot_fmu::master::system::{
+    ComponentSpec, Connection, JacobiStart, Ordering, System, SystemSpec,
+};
 
 const DEG: f64 = std::f64::consts::PI / 180.0;
 
@@ -384,4 +388,111 @@ fn speed_loops_fmu_settles_a_step_in_about_20_ms_fig6() {
         acc.iter().all(|a| a.abs() <= 2000.0 + 1e-9),
         "acceleration limit"
     );
+}
+
+/// The balance scenario's system with the given ordering, to `stop` seconds.
+fn balance_with(ordering: Ordering, stop: f64) -> Recording {
+    let mut s = scenarios::by_name("balance").unwrap();
+    s.stop_time = stop;
+    let mut spec = scenarios::system_spec(&s, fmus(), &RunOptions::default());
+    spec.ordering = ordering;
+    System::new(spec).unwrap().run().unwrap()
+}
+
+#[test]
+fn jacobi_start_from_initial_outputs_or_from_zero() {
+    let gs = balance_with(Ordering::GaussSeidel, 2.0);
+    let init = balance_with(Ordering::Jacobi(JacobiStart::InitialOutputs), 2.0);
+    let zero = balance_with(Ordering::Jacobi(JacobiStart::Zero), 2.0);
+    // Row 1 (t = 8 ms) holds the command of the controller's first sample (t = 0): from the
+    // initialized outputs it sees the 2 deg tilt, from zeros it sees an upright robot.
+    let u1 = |r: &Recording| r.column("u_x").unwrap()[1];
+    assert_eq!(
+        u1(&zero),
+        0.0,
+        "zero start: the first sample must see theta = 0"
+    );
+    assert!(
+        u1(&init) != 0.0,
+        "initial outputs: the first sample must see the tilt"
+    );
+    assert_eq!(u1(&init), u1(&gs), "the same first sample as Gauss-Seidel");
+    // Against Gauss-Seidel only the base step of delay per connection is left (measured 0.011
+    // deg); the zero start adds the late first correction (measured 0.063 deg in all).
+    let d_init = max_diff(&init, &gs, "theta_x");
+    let d_zero = max_diff(&zero, &gs, "theta_x");
+    assert!(d_init < 0.025 * DEG, "{} deg", d_init / DEG);
+    assert!(
+        d_zero > 2.0 * d_init && d_zero < 0.1 * DEG,
+        "{} deg",
+        d_zero / DEG
+    );
+}
+
+/// The SystemStructure.ssd of an .ssp file.
+fn ssd_text(path: &std::path::Path) -> String {
+    use std::io::Read;
+    let mut zip = zip::ZipArchive::new(std::fs::File::open(path).unwrap()).unwrap();
+    let mut s = String::new();
+    zip.by_name("SystemStructure.ssd")
+        .unwrap()
+        .read_to_string(&mut s)
+        .unwrap();
+    s
+}
+
+#[test]
+fn exported_ssp_binds_the_initial_state_and_names_every_connection() {
+    let s = scenarios::by_name("balance").unwrap();
+    let spec = scenarios::system_spec(&s, fmus(), &RunOptions::default());
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("balance.ssp");
+    ssp::write_ssp(&spec, &[], &path).unwrap();
+    let xml = ssd_text(&path);
+    let plant = LoadedFmu::load(&fmus().plant).unwrap();
+    if plant.variables.contains_key("theta_x_0") {
+        assert!(xml.contains(r#"<ssv:Parameter name="theta_x_0">"#), "{xml}");
+        assert!(!xml.contains(r#"<ssv:Parameter name="theta_x">"#), "{xml}");
+    }
+    let parsed = ssp::parse_ssd(&xml).unwrap();
+    assert_eq!(
+        parsed.connections.len(),
+        xml.matches("<ssd:Connection ").count(),
+        "every connection names its start element (libcosim needs it)"
+    );
+    // Read back, the file is the scenario: it starts from the tilt.
+    let mut back = ssp::read_ssp(&path, 1e-3).unwrap();
+    back.spec.stop_time = 0.1;
+    let rec = System::new(back.spec.clone()).unwrap().run().unwrap();
+    let theta0 = rec.column("theta_x").unwrap()[0];
+    assert!((theta0 - 2.0 * DEG).abs() < 1e-12, "theta_x(0) = {theta0}");
+
+    // System inputs on request: connections without startElement, read back as open inputs.
+    let with_inputs = dir.path().join("inputs.ssp");
+    ssp::write_ssp(&spec, &["y_ref"], &with_inputs).unwrap();
+    let xml = ssd_text(&with_inputs);
+    assert!(
+        xml.contains(r#"<ssd:Connection startConnector="y_ref" endElement="controller""#),
+        "{xml}"
+    );
+    assert_eq!(
+        ssp::parse_ssd(&xml).unwrap().connections,
+        parsed.connections
+    );
+    let e =
+        ssp::write_ssp(&spec, &["no_such_input"], &dir.path().join("x.ssp")).expect_err("refused");
+    assert!(e.contains("no_such_input"), "{e}");
+
+    // A start value given on both routes must agree.
+    let mut both = spec.clone();
+    let plant_spec = both
+        .components
+        .iter_mut()
+        .find(|c| c.name == "plant")
+        .unwrap();
+    if plant.variables.contains_key("theta_x_0") {
+        plant_spec.start.insert("theta_x_0".into(), 1.0 * DEG);
+        let e = ssp::write_ssp(&both, &[], &dir.path().join("both.ssp")).expect_err("refused");
+        assert!(e.contains("theta_x") && e.contains("theta_x_0"), "{e}");
+    }
 }

@@ -5,14 +5,12 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
-use ballbot_fmu::master::archive;
 use ballbot_fmu::master::plot::plot_scenario;
-use ballbot_fmu::master::run_size;
 use ballbot_fmu::master::scenarios::{self, FmuSet, RunOptions, Scenario};
 use ballbot_fmu::master::signal::Signal;
 use ballbot_fmu::master::ssp;
 use ballbot_fmu::master::summary::{markdown_table, Summary};
-use ballbot_fmu::master::system::{Ordering, System};
+use ballbot_fmu::master::system::{JacobiStart, Ordering, System};
 use ballbot_fmu::model::Params;
 use ballbot_fmu::output_guard::refuse_overwrite;
 
@@ -47,13 +45,9 @@ struct LoopArgs {
     /// Run BalanceController and SpeedLoops as Model Exchange FMUs (samples as time events).
     #[arg(long)]
     controllers_me: bool,
-    /// Base communication step [s]. A run may take at most 10^8 base steps.
+    /// Base communication step [s].
     #[arg(long, default_value_t = 1e-3)]
     step: f64,
-    /// Record every K-th base step (default 8: every 8 ms at the default step). The recording
-    /// is held in memory and may take at most 256 MiB; a longer run needs a larger K.
-    #[arg(long, value_name = "K", value_parser = clap::value_parser!(u64).range(1..))]
-    output_interval: Option<u64>,
     /// Plant parameters from this file (TOML, or JSON for .json; as `ballbot identify -o` writes,
     /// keys as the plant FMU's parameters, missing keys keep the defaults). The scenario's own plant
     /// settings apply on top; the controller keeps its gains.
@@ -80,13 +74,19 @@ enum Command {
         #[command(flatten)]
         args: LoopArgs,
     },
-    /// Write a scenario's three-FMU loop as an SSP 1.0 file (for FMPy's simulate_ssp or other
-    /// SSP tools). References x_ref, y_ref, theta_z_ref become system inputs.
+    /// Write a scenario's three-FMU loop as an SSP 1.0 file (FMPy's simulate_ssp, libcosim,
+    /// fmucontainer, OMSimulator). The initial state is bound to the plant's parameters theta_x_0,
+    /// ...; the references x_ref, y_ref, theta_z_ref stay at 0 unless --system-inputs.
     ExportSsp {
         /// Scenario whose start values go into the parameter bindings.
         scenario: String,
         /// The .ssp file to write.
         output: PathBuf,
+        /// Make x_ref, y_ref, theta_z_ref system input connectors (to drive them with FMPy's
+        /// simulate_ssp `input=`, OMSimulator or `ballbot ssp --input`). libcosim cannot read
+        /// such a file: it requires every connection to start at a component.
+        #[arg(long)]
+        system_inputs: bool,
         #[command(flatten)]
         args: LoopArgs,
     },
@@ -97,9 +97,14 @@ enum Command {
     Ssp {
         /// The .ssp file.
         file: PathBuf,
-        /// Jacobi ordering (FMPy's simulate_ssp algorithm) instead of Gauss-Seidel.
-        #[arg(long)]
-        jacobi: bool,
+        /// Jacobi ordering instead of Gauss-Seidel: every FMU steps at every base step on the
+        /// outputs of the previous one. START says what the connections carry into the first step:
+        /// `initial-outputs` (the default: the FMUs' outputs after initialization, and signals
+        /// without delay, as libcosim, OMSimulator and fmucontainer do) or `zero` (0 on every
+        /// connection and signals one step late: FMPy's simulate_ssp, bit for bit).
+        #[arg(long, value_name = "START", value_enum, num_args = 0..=1,
+              require_equals = true, default_missing_value = "initial-outputs")]
+        jacobi: Option<JacobiStart>,
         /// Drive a system input (e.g. y_ref=0.5) with a constant; repeatable. Inputs not given stay
         /// at 0.
         #[arg(long = "input", value_name = "NAME=VALUE", value_parser = parse_input)]
@@ -159,12 +164,8 @@ fn run_one(s: &Scenario, args: &LoopArgs) -> Result<Summary, String> {
         plant_me: args.plant_me,
         controllers_me: args.controllers_me,
         base_step: args.step,
-        record_every: args
-            .output_interval
-            .map_or(RunOptions::default().record_every, |k| k as usize),
+        ..RunOptions::default()
     };
-    run_size::check(&scenarios::system_spec(&s, &fmu_set(args), &opts))
-        .map_err(|e| format!("scenario {}: {e}", s.name))?;
     let csv = args.out.join(format!("{}.csv", s.name));
     let svg = args.out.join(format!("{}.svg", s.name));
     let mut inputs: Vec<&Path> = args.params.iter().map(PathBuf::as_path).collect();
@@ -219,7 +220,7 @@ fn parse_input(s: &str) -> Result<(String, f64), String> {
 
 fn run_ssp(
     file: &Path,
-    jacobi: bool,
+    jacobi: Option<JacobiStart>,
     inputs: &[(String, f64)],
     args: &LoopArgs,
 ) -> Result<(), String> {
@@ -242,20 +243,9 @@ fn run_ssp(
     for (name, v) in inputs {
         sys.spec.signals.insert(name.clone(), Signal::Constant(*v));
     }
-    if jacobi {
-        sys.spec.ordering = Ordering::Jacobi;
+    if let Some(start) = jacobi {
+        sys.spec.ordering = Ordering::Jacobi(start);
     }
-    if let Some(k) = args.output_interval {
-        sys.spec.record_every = k as usize;
-    }
-    run_size::check(&sys.spec).map_err(|e| {
-        let from = if args.stop.is_none() {
-            " (stop time from its DefaultExperiment)"
-        } else {
-            ""
-        };
-        format!("{}{from}: {e}", file.display())
-    })?;
     let stem = file
         .file_stem()
         .map_or("ssp".into(), |s| s.to_string_lossy().into_owned());
@@ -268,11 +258,6 @@ fn run_ssp(
 }
 
 fn main() -> ExitCode {
-    // First, before any thread starts: an interrupted run removes the FMUs it unpacked.
-    if let Err(e) = archive::install_interrupt_cleanup() {
-        eprintln!("ballbot: {e}");
-        return ExitCode::FAILURE;
-    }
     let cli = Cli::parse();
     let result = match cli.command {
         Command::List => {
@@ -301,6 +286,7 @@ fn main() -> ExitCode {
         Command::ExportSsp {
             scenario,
             output,
+            system_inputs,
             args,
         } => scenarios::by_name(&scenario).and_then(|s| {
             let s = prepared(&s, &args)?;
@@ -309,7 +295,12 @@ fn main() -> ExitCode {
             inputs.extend(args.params.as_deref());
             refuse_overwrite("export-ssp output", &output, &inputs)?;
             let spec = scenarios::system_spec(&s, &fmus, &RunOptions::default());
-            ssp::write_ssp(&spec, &["x_ref", "y_ref", "theta_z_ref"], &output)?;
+            let sys_in: &[&str] = if system_inputs {
+                &["x_ref", "y_ref", "theta_z_ref"]
+            } else {
+                &[]
+            };
+            ssp::write_ssp(&spec, sys_in, &output)?;
             println!("written: {}", output.display());
             Ok(())
         }),

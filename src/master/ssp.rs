@@ -1,12 +1,21 @@
 //! SSP 1.0 (System Structure and Parameterization) files of the loop: written for FMPy's
-//! `simulate_ssp` and other SSP tools, and read back by our master.
+//! `simulate_ssp`, libcosim, fmucontainer, OMSimulator and other SSP tools, and read back by our
+//! master.
 //!
 //! The `.ssd` lists the components (`resources/<model>.fmu`), their connectors, the connections and,
 //! per component, inline parameter values (`ssd:ParameterBindings/ssd:ParameterValues/ssv:ParameterSet`).
-//! Loop inputs that no FMU drives (references) are system connectors.
+//! What keeps the file portable:
+//! - A start value on a state output (`theta_x`) is bound to the FMU's initial-state parameter
+//!   of that name (`theta_x_0`) where the FMU has one: SSP tools apply parameter values to
+//!   parameters and inputs only (libcosim warns about and drops any other binding).
+//! - Every connection names its start and end element. Loop inputs that no FMU drives
+//!   (references) stay at their start values unless asked for as system connectors
+//!   ([`write_ssp`]'s `system_inputs`): a connection from a system connector has no
+//!   `startElement`, which SSP 1.0 allows and FMPy, OMSimulator and fmucontainer read, but
+//!   libcosim refuses the whole file.
 
 use std::collections::BTreeMap;
-use std::io::Write;
+use std::io::{Read, Write};
 use std::path::{Component, Path, PathBuf};
 
 use quick_xml::events::Event;
@@ -66,12 +75,59 @@ fn name_wiring(fmus: &[(String, LoadedFmu)]) -> Result<(Vec<Connection>, Vec<Ope
     Ok((conns, open))
 }
 
+/// The parameter bindings of one component: its start values, with a start value on an output
+/// moved to the FMU's parameter `<name>_0` where it has one (the initial-state parameters of
+/// BallbotPlant), so that tools that set only parameters and inputs apply it.
+fn bindings(
+    comp: &str,
+    f: &LoadedFmu,
+    start: &BTreeMap<String, f64>,
+) -> Result<Vec<(String, f64)>, String> {
+    let mut out: Vec<(String, f64)> = Vec::new();
+    for (name, &value) in start {
+        let v = f.var(name).map_err(|e| format!("{comp}: {e}"))?;
+        let target = match v.causality {
+            Causality::Parameter | Causality::Input => name.clone(),
+            _ => {
+                let p = format!("{name}_0");
+                match f.variables.get(&p) {
+                    Some(pv) if pv.causality == Causality::Parameter => p,
+                    _ => name.clone(),
+                }
+            }
+        };
+        match out.iter().find(|(n, _)| *n == target) {
+            Some((_, w)) if *w == value => {}
+            Some((_, w)) => {
+                return Err(format!(
+                    "{comp}: start values {name} = {value} and {target} = {w} differ (both set the \
+                     initial value of {target})"
+                ))
+            }
+            None => out.push((target, value)),
+        }
+    }
+    Ok(out)
+}
+
 /// Writes `path` (.ssp): the components of `spec` wired by name, their start values as inline
-/// parameter sets, and system connectors for the open inputs listed in `system_inputs`.
+/// parameter sets (see [`bindings`]), and system connectors for the open inputs listed in
+/// `system_inputs` (none for a file that libcosim reads too).
 pub fn write_ssp(spec: &SystemSpec, system_inputs: &[&str], path: &Path) -> Result<(), String> {
     let mut fmus = Vec::new();
     for c in &spec.components {
         fmus.push((c.name.clone(), LoadedFmu::load(&c.fmu)?));
+    }
+    for n in system_inputs {
+        if !fmus.iter().any(|(_, f)| {
+            f.variables
+                .get(*n)
+                .is_some_and(|v| v.causality == Causality::Input)
+        }) {
+            return Err(format!(
+                "system input {n:?} names no input of any component"
+            ));
+        }
     }
     let (conns, open) = name_wiring(&fmus)?;
     let mut x = String::new();
@@ -128,13 +184,20 @@ pub fn write_ssp(spec: &SystemSpec, system_inputs: &[&str], path: &Path) -> Resu
             ));
         }
         x.push_str("        </ssd:Connectors>\n");
-        if !c.start.is_empty() {
+        let binds = bindings(&c.name, f, &c.start)?;
+        if !binds.is_empty() {
             x.push_str("        <ssd:ParameterBindings>\n          <ssd:ParameterBinding>\n            <ssd:ParameterValues>\n");
             x.push_str(&format!("              <ssv:ParameterSet version=\"1.0\" name=\"{}\">\n                <ssv:Parameters>\n", esc(&c.name)));
-            for (name, value) in &c.start {
+            for (name, value) in &binds {
                 let v = f.var(name)?;
                 let elem = match v.kind {
-                    Kind::Integer => format!("<ssv:Integer value=\"{}\"/>", value.round() as i64),
+                    Kind::Integer if value.fract() != 0.0 || value.abs() > i32::MAX as f64 => {
+                        return Err(format!(
+                            "{}: start value {name} = {value} is not a value of this Integer variable",
+                            c.name
+                        ))
+                    }
+                    Kind::Integer => format!("<ssv:Integer value=\"{}\"/>", *value as i64),
                     Kind::Boolean => format!("<ssv:Boolean value=\"{}\"/>", *value != 0.0),
                     _ => format!("<ssv:Real value=\"{value:?}\"/>"),
                 };
@@ -300,10 +363,18 @@ pub struct SspSystem {
 
 /// Reads an `.ssp` into a system spec for our master (base step and recording left at defaults).
 pub fn read_ssp(path: &Path, base_step: f64) -> Result<SspSystem, String> {
-    // Size limits, unique names, paths inside the archive; removed on SIGINT/SIGTERM.
-    let mut zip = super::archive::Archive::open(path)?;
-    let dir = zip.extract("ballbot-ssp")?;
-    let xml = zip.read_text("SystemStructure.ssd", super::archive::MAX_ENTRY_BYTES)?;
+    let err = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
+    let file = std::fs::File::open(path).map_err(|e| err(&e))?;
+    let mut zip = zip::ZipArchive::new(file).map_err(|e| err(&e))?;
+    let dir = tempfile::Builder::new()
+        .prefix("ballbot-ssp")
+        .tempdir()
+        .map_err(|e| err(&e))?;
+    zip.extract(dir.path()).map_err(|e| err(&e))?;
+    let mut xml = String::new();
+    std::fs::File::open(dir.path().join("SystemStructure.ssd"))
+        .and_then(|mut f| f.read_to_string(&mut xml))
+        .map_err(|e| err(&format!("SystemStructure.ssd: {e}")))?;
     let ssd = parse_ssd(&xml)?;
     let components = ssd
         .components

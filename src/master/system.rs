@@ -60,11 +60,33 @@ pub enum Ordering {
     #[default]
     GaussSeidel,
     /// Every component steps at every base step on the outputs of the previous communication point
-    /// (one base step of delay per connection), with every connection at 0 for the first step: the
-    /// algorithm of FMPy's `simulate_ssp`. External signals count as connections too (in an SSP
+    /// (one base step of delay per connection); what the connections carry into the first step is
+    /// the [`JacobiStart`].
+    Jacobi(JacobiStart),
+}
+
+/// What a Jacobi master's connections carry into the first step, and when external signals reach
+/// the inputs.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
+pub enum JacobiStart {
+    /// The FMUs' outputs after initialization: connections (and external signals) are applied
+    /// before the components step, so the first step sees the initialized outputs and a signal's
+    /// value at the communication point. The algorithm of libcosim's fixed-step master,
+    /// OMSimulator and fmucontainer's parallel mode: a controller's sample at t = 0 sees the
+    /// initial state.
+    #[default]
+    InitialOutputs,
+    /// Every connection at 0 for the first step: connections are applied after the components
+    /// stepped, as in FMPy's `simulate_ssp`. External signals count as connections too (in an SSP
     /// file they are system inputs, connected to the components): a component sees a signal's value
     /// of the previous step, and 0 in the first.
-    Jacobi,
+    Zero,
+}
+
+impl Ordering {
+    fn is_jacobi(self) -> bool {
+        matches!(self, Ordering::Jacobi(_))
+    }
 }
 
 /// The whole experiment: components, wiring, external signals and timing.
@@ -147,7 +169,7 @@ impl System {
                 ));
             }
             let every = match sample_period(&fmu, cs) {
-                Some(p) if !cs.model_exchange && spec.ordering == Ordering::GaussSeidel => {
+                Some(p) if !cs.model_exchange && !spec.ordering.is_jacobi() => {
                     let n = (p / spec.base_step).round();
                     if n < 1.0 || ((n * spec.base_step - p).abs() > 1e-9 * p.max(1.0)) {
                         return Err(format!(
@@ -390,9 +412,9 @@ impl System {
             *v = self.comps[l.from].out_values[l.from_idx];
         }
         let h = self.spec.base_step;
-        let jacobi = self.spec.ordering == Ordering::Jacobi;
+        let delayed = self.spec.ordering == Ordering::Jacobi(JacobiStart::Zero);
         for (v, (_, s)) in vals[c.links.len()..].iter_mut().zip(&c.externals) {
-            *v = match (jacobi, t < 0.5 * h) {
+            *v = match (delayed, t < 0.5 * h) {
                 (false, _) => s.at(t),
                 (true, true) => 0.0,
                 (true, false) => s.at(t - h),
@@ -515,7 +537,7 @@ impl System {
         let steps = (self.spec.stop_time / h).round() as usize;
         let mut rec = Recording::new(self.columns());
         rec.push(self.row(0.0));
-        if self.spec.ordering == Ordering::Jacobi {
+        if self.spec.ordering == Ordering::Jacobi(JacobiStart::Zero) {
             // As FMPy's simulate_ssp, whose connectors start at 0: the first step sees zeros on
             // every connection, not the outputs after initialization.
             for c in &mut self.comps {
@@ -525,7 +547,7 @@ impl System {
         for n in 0..steps {
             // Integer step counting: t = n*h, never accumulated.
             let t = n as f64 * h;
-            let jacobi = self.spec.ordering == Ordering::Jacobi;
+            let jacobi = self.spec.ordering.is_jacobi();
             let mut stepped = Vec::new();
             for i in 0..self.comps.len() {
                 let every = self.comps[i].every;
@@ -535,7 +557,8 @@ impl System {
                 self.apply_inputs(i, t)?;
                 let substeps = self.spec.me_substeps.max(1);
                 let c = &mut self.comps[i];
-                let hi = every as f64 * h;
+                // A sampled component's last step ends at the stop time, not past it.
+                let hi = (every as f64 * h).min((steps - n) as f64 * h);
                 if c.inst.me().is_some() {
                     Self::me_step(c, t, hi, substeps)
                         .map_err(|e| format!("{} at t = {t}: {e}", c.name))?;

@@ -86,7 +86,7 @@ def fmpy_ssp(ssp_file):
 @pytest.fixture(scope="module")
 def master_jacobi(ssp_file, work):
     out = work / "jacobi"
-    run_ballbot("ssp", ssp_file, "--jacobi", "--stop", STOP, "--out", out)
+    run_ballbot("ssp", ssp_file, "--jacobi=zero", "--stop", STOP, "--out", out)
     return read_csv(out / "balance.csv")
 
 
@@ -121,7 +121,7 @@ def test_ssp_in_fmpy_matches_our_jacobi_master(fmpy_ssp, master_jacobi):
     ours = {n: master_jacobi[n][1:] for n in STATES}
     d = {n: float(np.max(np.abs(fm[f"plant.{n}"] - ours[n]))) for n in STATES}
     # FMPy's connectors all start at 0, so its controller's first sample (t = 0) sees theta = 0
-    # and commands nothing; `--jacobi` must do the same to be FMPy's algorithm.
+    # and commands nothing; `--jacobi=zero` must do the same to be FMPy's algorithm.
     first = (float(fm["controller.u_x"][0]), float(master_jacobi["u_x"][1]))
     assert first[0] == first[1], (
         f"first controller sample u_x: FMPy {first[0]}, ours {first[1]}: our Jacobi master "
@@ -137,9 +137,9 @@ def test_ssp_in_fmpy_matches_our_jacobi_master(fmpy_ssp, master_jacobi):
 def test_system_inputs_driven_alike_in_fmpy_and_our_master(work):
     """A reference on a system input: FMPy's `input=` and `ballbot ssp --input` give the same run."""
     ssp = work / "two_loop_lowpass.ssp"
-    run_ballbot("export-ssp", "two_loop_lowpass", ssp)
+    run_ballbot("export-ssp", "two_loop_lowpass", ssp, "--system-inputs")
     out = work / "tll"
-    run_ballbot("ssp", ssp, "--jacobi", "--stop", STOP, "--input", "y_ref=0.5", "--out", out)
+    run_ballbot("ssp", ssp, "--jacobi=zero", "--stop", STOP, "--input", "y_ref=0.5", "--out", out)
     ours = read_csv(out / "two_loop_lowpass.csv")
     params = ParameterSet(parameters=[Parameter(name="controller.mode", type="Integer", value=3)])
     fm = simulate_ssp(str(ssp), stop_time=STOP, step_size=H, parameter_set=params,
@@ -165,6 +165,22 @@ def test_ssp_jacobi_close_to_gauss_seidel(master_jacobi, master_gauss_seidel, sc
     for rec in (master_jacobi, master_gauss_seidel):
         assert np.max(np.abs(rec["theta_x"])) < 2.5 * DEG  # never leaves the start by much
         assert np.max(tail(rec, "theta_x", 4.0)) < 0.05 * DEG
+
+
+def test_jacobi_from_initial_outputs(ssp_file, work, master_jacobi, master_gauss_seidel):
+    """`--jacobi` alone is `--jacobi=initial-outputs`: the first step sees the initialized outputs
+    (libcosim's, OMSimulator's behaviour), so the controller's t = 0 sample sees the tilt."""
+    out = work / "jacobi_init"
+    run_ballbot("ssp", ssp_file, "--jacobi", "--stop", STOP, "--out", out)
+    init = read_csv(out / "balance.csv")
+    # Row 1 (t = 8 ms) holds the command of the controller's first sample (t = 0).
+    assert master_jacobi["u_x"][1] == 0.0, "zero start: the first sample sees theta = 0"
+    assert abs(init["u_x"][1]) > 0.0, "initial outputs: the first sample must see the 2 deg tilt"
+    # What is left against Gauss-Seidel is the base step of delay on every connection. Measured:
+    # theta_x 0.011 deg, y_k 0.2 mm (the zero start adds the rest of the 0.063 deg).
+    d = max_abs_diff(init, master_gauss_seidel, ["theta_x", "y_k"])
+    assert d["theta_x"] < 0.025 * DEG and d["y_k"] < 0.5e-3, d
+    assert np.max(tail(init, "theta_x", 4.0)) < 0.05 * DEG
 
 
 def test_hand_wired_fmpy_loop_matches_our_master(work, scenario_balance):
