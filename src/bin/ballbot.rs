@@ -5,7 +5,9 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+use ballbot_fmu::master::archive;
 use ballbot_fmu::master::plot::plot_scenario;
+use ballbot_fmu::master::run_size;
 use ballbot_fmu::master::scenarios::{self, FmuSet, RunOptions, Scenario};
 use ballbot_fmu::master::signal::Signal;
 use ballbot_fmu::master::ssp;
@@ -45,9 +47,13 @@ struct LoopArgs {
     /// Run BalanceController and SpeedLoops as Model Exchange FMUs (samples as time events).
     #[arg(long)]
     controllers_me: bool,
-    /// Base communication step [s].
+    /// Base communication step [s]. A run may take at most 10^8 base steps.
     #[arg(long, default_value_t = 1e-3)]
     step: f64,
+    /// Record every K-th base step (default 8: every 8 ms at the default step). The recording
+    /// is held in memory and may take at most 256 MiB; a longer run needs a larger K.
+    #[arg(long, value_name = "K", value_parser = clap::value_parser!(u64).range(1..))]
+    output_interval: Option<u64>,
     /// Plant parameters from this file (TOML, or JSON for .json; as `ballbot identify -o` writes,
     /// keys as the plant FMU's parameters, missing keys keep the defaults). The scenario's own plant
     /// settings apply on top; the controller keeps its gains.
@@ -164,8 +170,12 @@ fn run_one(s: &Scenario, args: &LoopArgs) -> Result<Summary, String> {
         plant_me: args.plant_me,
         controllers_me: args.controllers_me,
         base_step: args.step,
-        ..RunOptions::default()
+        record_every: args
+            .output_interval
+            .map_or(RunOptions::default().record_every, |k| k as usize),
     };
+    run_size::check(&scenarios::system_spec(&s, &fmu_set(args), &opts))
+        .map_err(|e| format!("scenario {}: {e}", s.name))?;
     let csv = args.out.join(format!("{}.csv", s.name));
     let svg = args.out.join(format!("{}.svg", s.name));
     let mut inputs: Vec<&Path> = args.params.iter().map(PathBuf::as_path).collect();
@@ -246,6 +256,17 @@ fn run_ssp(
     if let Some(start) = jacobi {
         sys.spec.ordering = Ordering::Jacobi(start);
     }
+    if let Some(k) = args.output_interval {
+        sys.spec.record_every = k as usize;
+    }
+    run_size::check(&sys.spec).map_err(|e| {
+        let from = if args.stop.is_none() {
+            " (stop time from its DefaultExperiment)"
+        } else {
+            ""
+        };
+        format!("{}{from}: {e}", file.display())
+    })?;
     let stem = file
         .file_stem()
         .map_or("ssp".into(), |s| s.to_string_lossy().into_owned());
@@ -258,6 +279,11 @@ fn run_ssp(
 }
 
 fn main() -> ExitCode {
+    // First, before any thread starts: an interrupted run removes the FMUs it unpacked.
+    if let Err(e) = archive::install_interrupt_cleanup() {
+        eprintln!("ballbot: {e}");
+        return ExitCode::FAILURE;
+    }
     let cli = Cli::parse();
     let result = match cli.command {
         Command::List => {

@@ -15,7 +15,7 @@
 //!   libcosim refuses the whole file.
 
 use std::collections::BTreeMap;
-use std::io::{Read, Write};
+use std::io::Write;
 use std::path::{Component, Path, PathBuf};
 
 use quick_xml::events::Event;
@@ -363,18 +363,10 @@ pub struct SspSystem {
 
 /// Reads an `.ssp` into a system spec for our master (base step and recording left at defaults).
 pub fn read_ssp(path: &Path, base_step: f64) -> Result<SspSystem, String> {
-    let err = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
-    let file = std::fs::File::open(path).map_err(|e| err(&e))?;
-    let mut zip = zip::ZipArchive::new(file).map_err(|e| err(&e))?;
-    let dir = tempfile::Builder::new()
-        .prefix("ballbot-ssp")
-        .tempdir()
-        .map_err(|e| err(&e))?;
-    zip.extract(dir.path()).map_err(|e| err(&e))?;
-    let mut xml = String::new();
-    std::fs::File::open(dir.path().join("SystemStructure.ssd"))
-        .and_then(|mut f| f.read_to_string(&mut xml))
-        .map_err(|e| err(&format!("SystemStructure.ssd: {e}")))?;
+    // Size limits, unique names, paths inside the archive; removed on SIGINT/SIGTERM.
+    let mut zip = super::archive::Archive::open(path)?;
+    let dir = zip.extract("ballbot-ssp")?;
+    let xml = zip.read_text("SystemStructure.ssd", super::archive::MAX_ENTRY_BYTES)?;
     let ssd = parse_ssd(&xml)?;
     let components = ssd
         .components
