@@ -1,7 +1,7 @@
 //! A recorded simulation: named columns over time, written as an FMPy-compatible CSV.
 
 use std::io::Write;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// `x` as a person would write it: the shorter of `{x}` and `{x:e}` (`1e-12`, not
 /// `0.000000000001`; `0.5`, not `5e-1`), for messages that quote a number.
@@ -11,6 +11,57 @@ pub fn short_number(x: f64) -> String {
         exp
     } else {
         plain
+    }
+}
+
+/// A CSV file written row by row as a run produces them, in the format of
+/// [`Recording::write_csv`]: a run streamed this way holds no rows in memory.
+pub struct CsvStream {
+    path: PathBuf,
+    w: std::io::BufWriter<std::fs::File>,
+    cells: usize,
+}
+
+impl CsvStream {
+    /// Creates `path` (and its directory) and writes the header `"time","a","b",...`.
+    pub fn create(path: &Path, columns: &[String]) -> Result<CsvStream, String> {
+        let err = |e: std::io::Error| format!("cannot write {}: {e}", path.display());
+        if let Some(dir) = path.parent() {
+            std::fs::create_dir_all(dir).map_err(err)?;
+        }
+        let mut w = std::io::BufWriter::new(std::fs::File::create(path).map_err(err)?);
+        let header: Vec<String> = std::iter::once("time")
+            .chain(columns.iter().map(String::as_str))
+            .map(|c| format!("\"{c}\""))
+            .collect();
+        writeln!(w, "{}", header.join(",")).map_err(err)?;
+        Ok(CsvStream {
+            path: path.to_path_buf(),
+            w,
+            cells: columns.len() + 1,
+        })
+    }
+
+    /// Appends one row `[time, columns...]`.
+    pub fn row(&mut self, r: &[f64]) -> Result<(), String> {
+        if r.len() != self.cells {
+            return Err(format!(
+                "{}: a row of {} values, expected {}",
+                self.path.display(),
+                r.len(),
+                self.cells
+            ));
+        }
+        let cells: Vec<String> = r.iter().map(|v| format!("{v}")).collect();
+        writeln!(self.w, "{}", cells.join(","))
+            .map_err(|e| format!("cannot write {}: {e}", self.path.display()))
+    }
+
+    /// Flushes the file.
+    pub fn finish(mut self) -> Result<(), String> {
+        self.w
+            .flush()
+            .map_err(|e| format!("cannot write {}: {e}", self.path.display()))
     }
 }
 
@@ -59,21 +110,11 @@ impl Recording {
 
     /// Writes `"time","a","b",...` then one row per sample (the header FMPy writes and reads).
     pub fn write_csv(&self, path: &Path) -> Result<(), String> {
-        let err = |e: std::io::Error| format!("cannot write {}: {e}", path.display());
-        if let Some(dir) = path.parent() {
-            std::fs::create_dir_all(dir).map_err(err)?;
-        }
-        let mut w = std::io::BufWriter::new(std::fs::File::create(path).map_err(err)?);
-        let header: Vec<String> = std::iter::once("time".to_string())
-            .chain(self.columns.iter().cloned())
-            .map(|c| format!("\"{c}\""))
-            .collect();
-        writeln!(w, "{}", header.join(",")).map_err(err)?;
+        let mut w = CsvStream::create(path, &self.columns)?;
         for r in &self.rows {
-            let cells: Vec<String> = r.iter().map(|v| format!("{v}")).collect();
-            writeln!(w, "{}", cells.join(",")).map_err(err)?;
+            w.row(r)?;
         }
-        w.flush().map_err(err)
+        w.finish()
     }
 
     /// Reads a CSV written by [`Recording::write_csv`] (or by FMPy).
