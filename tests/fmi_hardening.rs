@@ -331,24 +331,76 @@ fn tampered_states_with_a_valid_checksum_are_refused() {
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
 
-/// Values at the edges of the declared ranges: whatever a call answers, fmi2OK never comes with
-/// a non-finite Real.
+/// One ME step of explicit Euler (events at announced time events): Ok(false) when a call
+/// refused, Err when a call answered fmi2OK with a non-finite value.
+fn me_step(r: &Raw, nx: usize, t: f64, h: f64, next: &mut Option<f64>) -> Result<bool, String> {
+    let api = r.api;
+    let mut x = vec![0.0; nx];
+    let mut dx = vec![0.0; nx];
+    // SAFETY: a live instance and arrays of nx elements.
+    unsafe {
+        if next.is_some_and(|te| te <= t + 1e-12) {
+            let mut info = event_info();
+            if (api.fmi2EnterEventMode)(r.c) != OK
+                || (api.fmi2NewDiscreteStates)(r.c, &mut info) != OK
+            {
+                return Ok(false);
+            }
+            *next = (info.nextEventTimeDefined != 0).then_some(info.nextEventTime);
+            if (api.fmi2EnterContinuousTimeMode)(r.c) != OK {
+                return Ok(false);
+            }
+        }
+        if (api.fmi2GetContinuousStates)(r.c, x.as_mut_ptr(), nx) != OK
+            || (api.fmi2GetDerivatives)(r.c, dx.as_mut_ptr(), nx) != OK
+        {
+            return Ok(false);
+        }
+        if x.iter().chain(&dx).any(|v| !v.is_finite()) {
+            return Err("a state or derivative came back non-finite with fmi2OK".into());
+        }
+        for (xi, di) in x.iter_mut().zip(&dx) {
+            *xi += h * di;
+        }
+        if (api.fmi2SetTime)(r.c, t + h) != OK
+            || (api.fmi2SetContinuousStates)(r.c, x.as_ptr(), nx) != OK
+        {
+            return Ok(false);
+        }
+    }
+    Ok(true)
+}
+
+/// Hostile values: those the fuzzer found to give NaN with fmi2OK (1e-300, 1e300) and the edges
+/// of the declared ranges. Each may be refused when set or at initialization; once accepted,
+/// no later call answers fmi2OK with a non-finite Real, in ME (Euler) or CS.
 #[test]
 fn accepted_values_never_come_back_as_nan_with_ok() {
-    let extremes: &[(&str, &[(&str, f64)])] = &[
+    let cases: &[(&str, &[(&str, f64)])] = &[
+        ("BalanceController", &[("beta", 1e-300)]),
         ("BalanceController", &[("beta", 0.17453292519943295)]),
         ("BalanceController", &[("alpha", 0.017453292519943295)]),
+        ("BallbotPlant", &[("alpha", 1e-300), ("theta_x", 0.5)]),
+        ("BallbotPlant", &[("g", 1e300), ("theta_x", 0.5)]),
+        ("BallbotPlant", &[("G_x", 1e300), ("psi_ddot_1", 1.0)]),
+        ("BallbotPlant", &[("Q_z", 1e300), ("omega_z", 1.0)]),
+        ("BallbotPlant", &[("B_vk", 1e300), ("v_y", 1.0)]),
+        (
+            "BallbotPlant",
+            &[("d_k", 1e300), ("d_r", 1e300), ("v_y", 1.0)],
+        ),
         (
             "BallbotPlant",
             &[("alpha", 0.017453292519943295), ("theta_x", 1.0)],
         ),
         (
             "BallbotPlant",
-            &[("G_x", 1e4), ("Q_z", 1e4), ("B_vk", 1e4), ("theta_x", 1.0)],
-        ),
-        (
-            "BallbotPlant",
-            &[("d_k", 1e4), ("d_r", 1e4), ("g", 100.0), ("v_y", 1e3)],
+            &[
+                ("G_x", 1e4),
+                ("Q_z", 1e4),
+                ("B_vk", 1e4),
+                ("psi_ddot_1", 1e3),
+            ],
         ),
         (
             "BallbotPlant",
@@ -356,47 +408,46 @@ fn accepted_values_never_come_back_as_nan_with_ok() {
         ),
     ];
     let mut failures = Vec::new();
-    for &(name, values) in extremes {
+    for &(name, values) in cases {
         let f = fmu(name);
         let api = api(f).unwrap();
+        let nx = f
+            .info
+            .variables
+            .iter()
+            .filter(|v| v.derivative_of.is_some())
+            .count();
+        let reals: Vec<u32> = (0..f.info.variables.len() as u32)
+            .filter(|&i| f.info.variables[i as usize].ty == VarType::Real)
+            .collect();
         for cs in [false, true] {
             let r = Raw::new(api, f, cs);
             let vrs: Vec<u32> = values.iter().map(|(n, _)| r.vr(n)).collect();
             let xs: Vec<f64> = values.iter().map(|(_, x)| *x).collect();
-            assert_eq!(
-                r.set_real(&vrs, &xs),
-                OK,
-                "{name} {values:?}: {}",
-                r.last_message()
-            );
-            if init_with_stop(&r, None).is_err() {
-                continue; // refused at initialization: fine
+            if r.set_real(&vrs, &xs) != OK || init_with_stop(&r, None).is_err() {
+                continue; // refused when set or at initialization: what the range is for
             }
-            let reals: Vec<u32> = (0..f.info.variables.len() as u32)
-                .filter(|&i| f.info.variables[i as usize].ty == VarType::Real)
-                .collect();
-            for k in 0..200 {
-                let s = if cs {
-                    r.do_step(k as f64 * 1e-3, 1e-3)
+            let mut next = Some(0.0);
+            for k in 0..300 {
+                let t = k as f64 * 1e-3;
+                let went_on = if cs {
+                    Ok(r.do_step(t, 1e-3) == OK)
                 } else {
-                    let mut info = event_info();
-                    // SAFETY: a live instance.
-                    unsafe {
-                        if k == 0 {
-                            (api.fmi2NewDiscreteStates)(r.c, &mut info);
-                            (api.fmi2EnterContinuousTimeMode)(r.c);
-                        }
-                        (api.fmi2SetTime)(r.c, k as f64 * 1e-4)
-                    }
+                    me_step(&r, nx, t, 1e-3, &mut next)
                 };
-                if s != OK {
-                    break;
+                let kind = if cs { "CS" } else { "ME" };
+                match went_on {
+                    Ok(true) => {}
+                    Ok(false) => break,
+                    Err(e) => {
+                        failures.push(format!("{name} {kind} {values:?} step {k}: {e}"));
+                        break;
+                    }
                 }
                 let (s, v) = r.get_real(&reals);
                 if s == OK && v.iter().any(|x| !x.is_finite()) {
                     failures.push(format!(
-                        "{name} {} {values:?}: fmi2GetReal OK with a non-finite value at step {k}",
-                        if cs { "CS" } else { "ME" }
+                        "{name} {kind} {values:?}: fmi2GetReal OK with a non-finite value at step {k}"
                     ));
                     break;
                 }
