@@ -115,6 +115,8 @@ pub struct Exec<'a> {
     /// The importer switched log categories off (fmi2SetDebugLogging(fmi2False, ...)), so an
     /// fmi2Error need not come with a message.
     quiet: bool,
+    /// The last call that returned fmi2Error, while the instance is still in the Error state.
+    error_after: Option<String>,
     /// Lines describing what each FMI call returned (repro mode).
     pub trace: Option<Vec<String>>,
 }
@@ -146,6 +148,7 @@ impl<'a> Exec<'a> {
             after_exit: None,
             null_comp: false,
             quiet: false,
+            error_after: None,
             trace: trace.then(Vec::new),
         }
     }
@@ -191,6 +194,9 @@ impl<'a> Exec<'a> {
                 ),
             );
         }
+        if s == api::ERROR && !self.null_comp {
+            self.error_after = Some(f.to_string());
+        }
         if self.null_comp {
             if accepted(s) {
                 return fail(
@@ -221,10 +227,13 @@ impl<'a> Exec<'a> {
             return fail(
                 "nonfinite-ok",
                 format!(
-                    "{f} returned {} with {} = {}",
+                    "{f} returned {} with {} = {}{}",
                     status_name(s),
                     names(i),
-                    num(*v)
+                    num(*v),
+                    self.error_after.as_ref().map_or(String::new(), |e| format!(
+                        " (in the Error state since {e} returned fmi2Error)"
+                    ))
                 ),
             );
         }
@@ -380,6 +389,7 @@ impl<'a> Exec<'a> {
                 });
                 self.track = Track::default();
                 self.quiet = false;
+                self.error_after = None;
                 self.in_init = false;
                 self.cs = *ty == 1;
                 if !c.is_null() {
@@ -495,6 +505,7 @@ impl<'a> Exec<'a> {
                 if accepted(s) && !self.null_comp {
                     self.track = Track::default();
                     self.in_init = false;
+                    self.error_after = None;
                 }
                 Ok(())
             }
@@ -559,6 +570,7 @@ impl<'a> Exec<'a> {
                     }
                     self.track = self.slots[*slot].track.clone();
                     self.in_init = false;
+                    self.error_after = None;
                 }
                 Ok(())
             }
