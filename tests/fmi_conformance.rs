@@ -277,3 +277,46 @@ fn declared_dependencies_cover_every_nonzero_partial_derivative() {
         Ok(())
     });
 }
+
+/// A copy of an FMU can carry other start values in `resources/start_values.ssv`; fmi2Instantiate
+/// applies them (and refuses a file naming an unknown variable, saying which).
+#[test]
+fn start_values_shipped_in_the_resources_are_applied() {
+    let f = common::registry()
+        .iter()
+        .find(|f| f.info.name == "BallbotPlant")
+        .unwrap();
+    let api = Api::load(&library(f).unwrap()).unwrap();
+    let guid = ballbot_fmu::fmi::xml::guid(f.info).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let ssv = |body: &str| {
+        let text = format!(
+            r#"<?xml version="1.0" encoding="UTF-8"?>
+<ssv:ParameterSet xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues" version="1.0" name="start">
+<ssv:Parameters>{body}</ssv:Parameters></ssv:ParameterSet>"#
+        );
+        std::fs::write(dir.path().join("start_values.ssv"), text).unwrap();
+    };
+    let uri = format!("file://{}", dir.path().display());
+    ssv(r#"<ssv:Parameter name="theta_x_0"><ssv:Real value="0.0349"/></ssv:Parameter>"#);
+    let sink = common::raw::Sink::default();
+    let c = common::raw::instantiate(&api, "p", fmi2CoSimulation, &guid, Some(&uri), &sink);
+    assert!(!c.is_null(), "{:?}", sink.take());
+    let r = Raw {
+        api: &api,
+        c,
+        sink: Box::new(common::raw::Sink::default()),
+        fmu: f,
+    };
+    assert_eq!(r.init(0.0), fmi2Status::fmi2OK);
+    assert_eq!(r.get_real(&[r.vr("theta_x")]).1[0], 0.0349);
+    ssv(r#"<ssv:Parameter name="theta_q"><ssv:Real value="1"/></ssv:Parameter>"#);
+    let c = common::raw::instantiate(&api, "p", fmi2CoSimulation, &guid, Some(&uri), &sink);
+    assert!(c.is_null());
+    let log = sink.take();
+    assert!(
+        log.iter()
+            .any(|l| l.message.contains("start_values.ssv") && l.message.contains("theta_q")),
+        "{log:?}"
+    );
+}

@@ -225,8 +225,15 @@ pub unsafe fn instantiate<M: FmuModel>(
         // SAFETY: fmuGUID and fmuResourceLocation are NULL or NUL-terminated strings.
         let result = unsafe { build::<M>(name, fmu_type, guid, resource_location) };
         match result {
-            Ok((guid, cs, dir)) => {
-                let inst = Box::new(Instance::<M>::new(logger, guid, cs, dir));
+            Ok((guid, cs, dir, start_values)) => {
+                let n = start_values.len();
+                let inst = Box::new(Instance::<M>::new(logger, guid, cs, dir, start_values));
+                if n > 0 {
+                    inst.log_event(&format!(
+                        "{n} start values from resources/{}",
+                        super::start_values::FILE
+                    ));
+                }
                 inst.log_event(&format!(
                     "instantiated {} for {}",
                     M::INFO.name,
@@ -251,13 +258,18 @@ pub unsafe fn instantiate<M: FmuModel>(
     built.unwrap_or(std::ptr::null_mut())
 }
 
-/// The checks of fmi2Instantiate: the GUID, the interface type and the resource location.
+/// What fmi2Instantiate found: the GUID, Co-Simulation or not, the resource folder and the
+/// start values shipped in it.
+type Built = (String, bool, Option<std::path::PathBuf>, Vec<(usize, f64)>);
+
+/// The checks of fmi2Instantiate: the GUID, the interface type, the resource location and the
+/// start values in the resources.
 unsafe fn build<M: FmuModel>(
     name: &str,
     fmu_type: fmi2Type,
     guid: fmi2String,
     resource_location: fmi2String,
-) -> Answer<(String, bool, Option<std::path::PathBuf>)> {
+) -> Answer<Built> {
     if name.trim().is_empty() {
         return Err(error(
             "instanceName is empty, blank or NULL (it needs a visible character)",
@@ -296,14 +308,18 @@ unsafe fn build<M: FmuModel>(
         // SAFETY: by this function's contract.
         let loc = unsafe { c_str(resource_location, "fmuResourceLocation") }?;
         if loc.is_empty() {
-            return Ok((ours, cs, None));
+            return Ok((ours, cs, None, Vec::new()));
         }
         Some(
             super::uri::file_uri_to_path(loc)
                 .map_err(|e| error(format!("fmuResourceLocation: {e}")))?,
         )
     };
-    Ok((ours, cs, dir))
+    let start_values = match &dir {
+        Some(d) => super::start_values::load(info, d).map_err(error)?,
+        None => Vec::new(),
+    };
+    Ok((ours, cs, dir, start_values))
 }
 
 pub unsafe fn free_instance<M: FmuModel>(c: fmi2Component) {

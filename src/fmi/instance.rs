@@ -58,11 +58,15 @@ pub struct Core<M> {
 
 impl<M: FmuModel> Core<M> {
     /// The state right after fmi2Instantiate (and fmi2Reset).
-    pub fn fresh() -> Core<M> {
+    pub fn fresh(start_values: &[(usize, f64)]) -> Core<M> {
+        let mut values: Vec<f64> = M::INFO.variables.iter().map(|v| v.start).collect();
+        for &(vr, x) in start_values {
+            values[vr] = x;
+        }
         Core {
             state: State::Instantiated,
             time: 0.0,
-            values: M::INFO.variables.iter().map(|v| v.start).collect(),
+            values,
             model: M::new(),
             dirty: true,
             start_time: 0.0,
@@ -84,6 +88,8 @@ pub struct Instance<M: FmuModel> {
     pub resource_dir: Option<PathBuf>,
     /// (state vr, derivative vr) of the continuous states.
     pub states: Vec<(usize, usize)>,
+    /// Start values from the FMU's resources (start_values.rs), applied at instantiation and reset.
+    start_values: Vec<(usize, f64)>,
     pub core: Core<M>,
     /// Initialization Mode: the model and values fmi2ExitInitializationMode would produce from
     /// what has been set so far, computed on the first read and dropped by every set. Getters read
@@ -97,6 +103,7 @@ impl<M: FmuModel> Instance<M> {
         guid: String,
         co_simulation: bool,
         resource_dir: Option<PathBuf>,
+        start_values: Vec<(usize, f64)>,
     ) -> Instance<M> {
         Instance {
             logger,
@@ -104,7 +111,8 @@ impl<M: FmuModel> Instance<M> {
             co_simulation,
             resource_dir,
             states: continuous_states(&M::INFO),
-            core: Core::fresh(),
+            core: Core::fresh(&start_values),
+            start_values,
             preview: None,
         }
     }
@@ -401,7 +409,7 @@ impl<M: FmuModel> Instance<M> {
     }
 
     pub fn reset(&mut self) -> Answer {
-        self.core = Core::fresh();
+        self.core = Core::fresh(&self.start_values);
         self.preview = None;
         self.log_event("reset");
         Ok(())

@@ -17,6 +17,7 @@ pub mod me;
 pub mod model;
 pub mod registry;
 pub mod snapshot;
+pub mod start_values;
 pub mod units;
 pub mod uri;
 pub mod xml;
