@@ -688,9 +688,7 @@ fn interrupted(signal: libc::c_int) {
         "--out",
         out.to_str().unwrap(),
         "--stop",
-        "20000",
-        "--output-interval",
-        "100000",
+        "2000",
     ]);
     let t0 = Instant::now();
     while work.leftovers().len() < 3 {
