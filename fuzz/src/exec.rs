@@ -115,7 +115,7 @@ pub struct Exec<'a> {
     /// The importer switched log categories off (fmi2SetDebugLogging(fmi2False, ...)), so an
     /// fmi2Error need not come with a message.
     quiet: bool,
-    /// The last call that returned fmi2Error, while the instance is still in the Error state.
+    /// The first call that returned fmi2Error, while the instance is still in the Error state.
     error_after: Option<String>,
     /// Lines describing what each FMI call returned (repro mode).
     pub trace: Option<Vec<String>>,
@@ -194,7 +194,7 @@ impl<'a> Exec<'a> {
                 ),
             );
         }
-        if s == api::ERROR && !self.null_comp {
+        if s == api::ERROR && !self.null_comp && self.error_after.is_none() {
             self.error_after = Some(f.to_string());
         }
         if self.null_comp {
