@@ -58,6 +58,31 @@ impl Fmu {
             .map_err(|e| format!("cannot create a temporary directory: {e}"))?;
         std::fs::create_dir_all(dir.path().join("resources"))
             .map_err(|e| format!("cannot create the resources directory: {e}"))?;
+        // The resources, as an importer unpacks them (only plain relative names).
+        let names: Vec<String> = zip
+            .file_names()
+            .filter_map(|n| n.ok().map(|n| n.into_owned()))
+            .filter(|n| n.starts_with("resources/") && !n.ends_with('/'))
+            .collect();
+        for n in names {
+            let rel = Path::new(&n);
+            if rel
+                .components()
+                .any(|c| !matches!(c, std::path::Component::Normal(_)))
+            {
+                return Err(format!(
+                    "{}: archive entry {n:?} is not a plain relative path",
+                    path.display()
+                ));
+            }
+            let bytes = entry(&mut zip, &n, path)?;
+            let to = dir.path().join(rel);
+            if let Some(parent) = to.parent() {
+                std::fs::create_dir_all(parent)
+                    .map_err(|e| format!("{}: {e}", parent.display()))?;
+            }
+            std::fs::write(&to, bytes).map_err(|e| format!("{}: {e}", to.display()))?;
+        }
         let mut loaded: Vec<(String, Rc<Api>)> = Vec::new();
         let mut load = |id: &str| -> Result<Rc<Api>, String> {
             if let Some((_, a)) = loaded.iter().find(|(i, _)| i == id) {

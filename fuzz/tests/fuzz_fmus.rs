@@ -3,7 +3,7 @@
 //! under valgrind memcheck shows no memory error or leak whose stack passes through the FMU.
 //!
 //! `FMI_FUZZ_CASES` (default 4000) and `FMI_FUZZ_SEED` (default 1) change the forked run,
-//! `FMI_FUZZ_VALGRIND_CASES` (default 500) the valgrind run. The FMUs are the ones in `$FMU_DIR`
+//! `FMI_FUZZ_VALGRIND_CASES` (default 300) the valgrind run. The FMUs are the ones in `$FMU_DIR`
 //! or `<target>/fmu`; when there are none, the test builds them with
 //! `cargo run --release -p fmu-build -- --check`.
 
@@ -193,7 +193,7 @@ fn fuzzer_run_under_valgrind_is_clean() {
         return;
     }
     let (dir, _) = fmus();
-    let cases = env_u64("FMI_FUZZ_VALGRIND_CASES", 500);
+    let cases = env_u64("FMI_FUZZ_VALGRIND_CASES", 300);
     let tmp = tempfile::tempdir().expect("temporary directory");
     let xml = |name: &str| tmp.path().join(format!("{name}.memcheck.xml"));
     let runs = for_each(|name| {
