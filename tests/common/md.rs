@@ -113,10 +113,8 @@ impl ModelDescription {
                         derivative: attrs.get("derivative").and_then(|v| v.parse().ok()),
                     });
                 }
-                "Outputs" | "Derivatives" | "InitialUnknowns" => {
-                    if !empty {
-                        section = name.clone();
-                    }
+                "Outputs" | "Derivatives" | "InitialUnknowns" if !empty => {
+                    section = name.clone();
                 }
                 "Unknown" => {
                     let u = Unknown {
