@@ -7,6 +7,7 @@ use clap::{Parser, Subcommand};
 
 use ballbot_fmu::master::archive;
 use ballbot_fmu::master::plot::plot_scenario;
+use ballbot_fmu::master::record::CsvStream;
 use ballbot_fmu::master::run_size;
 use ballbot_fmu::master::scenarios::{self, FmuSet, RunOptions, Scenario};
 use ballbot_fmu::master::signal::Signal;
@@ -259,7 +260,8 @@ fn run_ssp(
     if let Some(k) = args.output_interval {
         sys.spec.record_every = k as usize;
     }
-    run_size::check(&sys.spec).map_err(|e| {
+    // The results stream to the CSV file, so only the number of steps is limited here.
+    run_size::estimate(&sys.spec).map_err(|e| {
         let from = if args.stop.is_none() {
             " (stop time from its DefaultExperiment)"
         } else {
@@ -272,8 +274,11 @@ fn run_ssp(
         .map_or("ssp".into(), |s| s.to_string_lossy().into_owned());
     let csv = args.out.join(format!("{stem}.csv"));
     refuse_overwrite("ssp result", &csv, &[file])?;
-    let rec = System::new(sys.spec.clone())?.run()?;
-    rec.write_csv(&csv)?;
+    let mut system =
+        System::new(sys.spec.clone()).map_err(|e| format!("{}: {e}", file.display()))?;
+    let mut out = CsvStream::create(&csv, &system.columns())?;
+    system.run_with(|row| out.row(&row))?;
+    out.finish()?;
     println!("written: {}", csv.display());
     Ok(())
 }

@@ -497,7 +497,7 @@ impl System {
 
     /// Column names of the recording: each output once, prefixed by its component where two
     /// components have an output of the same name.
-    fn columns(&self) -> Vec<String> {
+    pub fn columns(&self) -> Vec<String> {
         let mut count: BTreeMap<&str, usize> = BTreeMap::new();
         for c in &self.comps {
             for (n, _) in &c.outputs {
@@ -533,10 +533,24 @@ impl System {
 
     /// Runs to the stop time and returns the recording.
     pub fn run(&mut self) -> Result<Recording, String> {
+        let mut rec = Recording::new(self.columns());
+        self.run_with(|row| {
+            rec.push(row);
+            Ok(())
+        })?;
+        Ok(rec)
+    }
+
+    /// Runs to the stop time, handing each recorded row `[time, columns...]` (see
+    /// [`System::columns`]) to `sink` as it is made, so a long run can stream to disk instead of
+    /// holding its results.
+    pub fn run_with(
+        &mut self,
+        mut sink: impl FnMut(Vec<f64>) -> Result<(), String>,
+    ) -> Result<(), String> {
         let h = self.spec.base_step;
         let steps = (self.spec.stop_time / h).round() as usize;
-        let mut rec = Recording::new(self.columns());
-        rec.push(self.row(0.0));
+        sink(self.row(0.0))?;
         if self.spec.ordering == Ordering::Jacobi(JacobiStart::Zero) {
             // As FMPy's simulate_ssp, whose connectors start at 0: the first step sees zeros on
             // every connection, not the outputs after initialization.
@@ -580,12 +594,12 @@ impl System {
                 Self::read_outputs(&mut self.comps[i])?;
             }
             if (n + 1) % self.spec.record_every.max(1) == 0 {
-                rec.push(self.row((n + 1) as f64 * h));
+                sink(self.row((n + 1) as f64 * h))?;
             }
         }
         for c in &mut self.comps {
             c.inst.terminate().map_err(|e| format!("{}: {e}", c.name))?;
         }
-        Ok(rec)
+        Ok(())
     }
 }
