@@ -282,6 +282,20 @@ impl<M: FmuModel> Instance<M> {
         }
         self.prepare_read(f)?;
         let values = self.readable();
+        // After a refused call (Error state) values may have become non-finite: they are
+        // refused, never handed out with fmi2OK.
+        for k in 0..n {
+            let i = vr_at(k) as usize;
+            if !values[i].is_finite() {
+                return Err(error(format!(
+                    "{}: \"{}\" is {} (left so by an earlier refused call; state {})",
+                    f.name(),
+                    M::INFO.variables[i].name,
+                    values[i],
+                    self.core.state.name()
+                )));
+            }
+        }
         for k in 0..n {
             out(k, values[vr_at(k) as usize]);
         }

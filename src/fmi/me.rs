@@ -124,6 +124,14 @@ impl<M: FmuModel> Instance<M> {
         self.check_nx(f, x.len())?;
         self.prepare_read(f)?;
         let values = self.readable();
+        if let Some(&(s, _)) = self.states.iter().find(|&&(s, _)| !values[s].is_finite()) {
+            return Err(error(format!(
+                "{}: state \"{}\" is {}",
+                f.name(),
+                M::INFO.variables[s].name,
+                values[s]
+            )));
+        }
         for (&(s, _), xi) in self.states.iter().zip(x) {
             *xi = values[s];
         }
