@@ -734,3 +734,26 @@ fn sigint_removes_the_unpacked_fmus() {
 fn sigterm_removes_the_unpacked_fmus() {
     interrupted(libc::SIGTERM);
 }
+
+#[test]
+fn negative_times_get_the_range_message_not_a_parse_error() {
+    let work = Work::new();
+    let dir = work.fmu_dir(None);
+    let (d, o) = (dir.to_str().unwrap(), work.path("out"));
+    for (opt, v) in [("--stop", "-1"), ("--step", "-1e-3")] {
+        work.refused(
+            &[
+                "scenario",
+                "balance",
+                "--fmu-dir",
+                d,
+                "--out",
+                o.to_str().unwrap(),
+                opt,
+                v,
+            ],
+            &[opt, "must be a positive number of seconds"],
+            QUICK,
+        );
+    }
+}

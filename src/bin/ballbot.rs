@@ -35,7 +35,7 @@ struct LoopArgs {
     #[arg(long)]
     fmu_dir: Option<PathBuf>,
     /// Override the stop time [s] (the scenario's, or the SSP file's DefaultExperiment, else 10 s).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     stop: Option<f64>,
     /// Use this controller FMU instead of BalanceController.fmu (wired by variable names; the
     /// scenario's controller parameters are then not set).
@@ -49,10 +49,11 @@ struct LoopArgs {
     #[arg(long)]
     controllers_me: bool,
     /// Base communication step [s]. A run may take at most 10^8 base steps.
-    #[arg(long, default_value_t = 1e-3)]
+    #[arg(long, default_value_t = 1e-3, allow_hyphen_values = true)]
     step: f64,
-    /// Record every K-th base step (default 8: every 8 ms at the default step). The recording
-    /// is held in memory and may take at most 256 MiB; a longer run needs a larger K.
+    /// Record every K-th base step (default 8: every 8 ms at the default step). A scenario's
+    /// recording is held in memory and may take at most 256 MiB; a longer run needs a larger K
+    /// (`ballbot ssp` streams its rows to the CSV file instead).
     #[arg(long, value_name = "K", value_parser = clap::value_parser!(u64).range(1..))]
     output_interval: Option<u64>,
     /// Plant parameters from this file (TOML, or JSON for .json; as `ballbot identify -o` writes,
