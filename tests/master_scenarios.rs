@@ -496,3 +496,132 @@ fn exported_ssp_binds_the_initial_state_and_names_every_connection() {
         assert!(e.contains("theta_x") && e.contains("theta_x_0"), "{e}");
     }
 }
+
+/// The bytes of entry `name` of the zip at `path`.
+fn zip_entry(path: &std::path::Path, name: &str) -> Vec<u8> {
+    use std::io::Read;
+    let mut zip = zip::ZipArchive::new(std::fs::File::open(path).unwrap()).unwrap();
+    let mut b = Vec::new();
+    zip.by_name(name).unwrap().read_to_end(&mut b).unwrap();
+    b
+}
+
+/// For importers that apply no parameter binding (FMPy's `simulate_ssp`), each component with
+/// start values runs a copy of its FMU that carries them in `resources/start_values.ssv`: the file
+/// read back with every start value dropped still starts from the tilt, and runs exactly as with
+/// them. The archive is reproducible.
+#[test]
+fn exported_ssp_carries_fmu_copies_with_the_start_values() {
+    use fmi::traits::FmiImport;
+    let s = scenarios::by_name("balance").unwrap();
+    let spec = scenarios::system_spec(&s, fmus(), &RunOptions::default());
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("balance.ssp");
+    ssp::write_ssp(&spec, &[], &path).unwrap();
+    let again = dir.path().join("again.ssp");
+    ssp::write_ssp(&spec, &[], &again).unwrap();
+    assert!(
+        std::fs::read(&path).unwrap() == std::fs::read(&again).unwrap(),
+        "two exports of the same scenario differ"
+    );
+
+    let mut back = ssp::read_ssp(&path, 1e-3).unwrap();
+    back.spec.stop_time = 0.5;
+    let plant = back
+        .spec
+        .components
+        .iter()
+        .find(|c| c.name == "plant")
+        .unwrap();
+    // The copy: the start value in its resources and as `start` in its modelDescription.xml,
+    // under the GUID of the FMU as built (the library checks it).
+    let ssv = String::from_utf8(zip_entry(&plant.fmu, "resources/start_values.ssv")).unwrap();
+    let tilt = *plant.start.values().next().unwrap();
+    assert!(
+        ssv.contains(&format!("<ssv:Real value=\"{tilt:?}\"/>")),
+        "{ssv}"
+    );
+    let copied = LoadedFmu::load(&plant.fmu).unwrap();
+    let built = LoadedFmu::load(&fmus().plant).unwrap();
+    let name = plant.start.keys().next().unwrap();
+    assert_eq!(copied.var(name).unwrap().start, Some(tilt));
+    assert_eq!(
+        copied.import.model_description().guid,
+        built.import.model_description().guid
+    );
+    // A component without start values runs the FMU as built.
+    let sl = back
+        .spec
+        .components
+        .iter()
+        .find(|c| c.name == "speed_loops")
+        .unwrap();
+    assert!(sl.start.is_empty());
+    assert!(std::fs::read(&sl.fmu).unwrap() == std::fs::read(&fmus().speed_loops).unwrap());
+
+    let with = System::new(back.spec.clone()).unwrap().run().unwrap();
+    let mut bare = back.spec.clone();
+    for c in &mut bare.components {
+        c.start.clear();
+    }
+    let without = System::new(bare).unwrap().run().unwrap();
+    let theta0 = without.column("theta_x").unwrap()[0];
+    assert!((theta0 - 2.0 * DEG).abs() < 1e-12, "theta_x(0) = {theta0}");
+    for col in ["theta_x", "y_k", "u_x", "psi_dot_1"] {
+        assert_eq!(
+            with.column(col).unwrap(),
+            without.column(col).unwrap(),
+            "{col}"
+        );
+    }
+}
+
+/// Components of one model with different start values get a copy each; one without start values
+/// keeps the FMU as built.
+#[test]
+fn components_of_one_model_get_a_copy_each() {
+    let osc = fmu("Oscillator");
+    let comp = |name: &str, x: Option<f64>| ComponentSpec {
+        name: name.into(),
+        fmu: osc.clone(),
+        model_exchange: false,
+        start: x
+            .map(|x| BTreeMap::from([("x".to_string(), x)]))
+            .unwrap_or_default(),
+    };
+    let spec = SystemSpec {
+        components: vec![
+            comp("a", Some(0.25)),
+            comp("b", Some(-0.5)),
+            comp("c", None),
+        ],
+        connections: None,
+        signals: BTreeMap::new(),
+        base_step: 1e-3,
+        stop_time: 0.01,
+        record_every: 1,
+        me_substeps: 1,
+        ordering: Default::default(),
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("osc.ssp");
+    ssp::write_ssp(&spec, &[], &path).unwrap();
+    let parsed = ssp::parse_ssd(&ssd_text(&path)).unwrap();
+    let sources: Vec<&str> = parsed.components.iter().map(|c| c.1.as_str()).collect();
+    assert_eq!(
+        sources,
+        [
+            "resources/Oscillator_a.fmu",
+            "resources/Oscillator_b.fmu",
+            "resources/Oscillator.fmu"
+        ]
+    );
+    let mut back = ssp::read_ssp(&path, 1e-3).unwrap();
+    for c in &mut back.spec.components {
+        c.start.clear();
+    }
+    let rec = System::new(back.spec).unwrap().run().unwrap();
+    let x0 = |c: &str| rec.column(&format!("{c}.x")).unwrap()[0];
+    // Each copy starts from its own value; the FMU as built from its default (1).
+    assert_eq!((x0("a"), x0("b"), x0("c")), (0.25, -0.5, 1.0));
+}

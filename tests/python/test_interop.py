@@ -70,8 +70,9 @@ def test_exported_ssp_declares_only_driven_inputs(ssp_file):
 
 @pytest.fixture(scope="module")
 def fmpy_ssp(ssp_file):
-    """FMPy's simulate_ssp on our .ssp; the start values go in as a parameter_set (FMPy reads the
-    .ssd's inline parameter values but does not apply them)."""
+    """FMPy's simulate_ssp on our .ssp with the start values also given as a parameter_set (FMPy
+    applies no binding of the .ssd; the FMU copies in the file carry the same values, so the
+    parameter_set sets them again; without it: test_third_party.py)."""
     if open_input_connectors(ssp_file):
         pytest.fail("FMPy cannot run the exported SSP: see test_exported_ssp_declares_only_driven_inputs")
     params = ParameterSet(

@@ -107,6 +107,56 @@ def test_exported_ssp_is_portable(ssp_file):
             )
 
 
+def embedded_fmus(ssp, dest):
+    """The FMUs the file carries, unpacked to `dest`: {component: (path, its ssd:Component)}."""
+    out = {}
+    with zipfile.ZipFile(ssp) as z:
+        for comp in ssd_root(ssp).iterfind(".//ssd:Component", SSD):
+            path = dest / comp.get("source").replace("/", "_")
+            path.write_bytes(z.read(comp.get("source")))
+            out[comp.get("name")] = (path, comp)
+    return out
+
+
+def test_embedded_fmus_carry_the_bindings_as_their_start_values(ssp_file, work):
+    """For importers that apply no binding (FMPy's simulate_ssp): each component with bindings
+    runs a copy of its FMU whose resources/start_values.ssv holds the same values and whose
+    modelDescription.xml declares them as `start`, with the GUID of the original."""
+    dest = work / "embedded"
+    dest.mkdir()
+    copies = 0
+    for name, (path, comp) in embedded_fmus(ssp_file, dest).items():
+        binds = {p.get("name"): p[0].get("value") for p in comp.iterfind(".//ssv:Parameter", SSD)}
+        md = read_model_description(str(path), validate=False)
+        original = read_model_description(str(fmu_dir() / f"{md.modelName}.fmu"), validate=False)
+        assert md.guid == original.guid, (name, md.guid, original.guid)
+        with zipfile.ZipFile(path) as z:
+            if not binds:
+                # No start values: the FMU as built, unchanged.
+                assert "resources/start_values.ssv" not in z.namelist(), name
+                assert path.read_bytes() == (fmu_dir() / f"{md.modelName}.fmu").read_bytes(), name
+                continue
+            ssv_text = z.read("resources/start_values.ssv")
+        copies += 1
+        ssv = {p.get("name"): p[0].get("value") for p in ET.fromstring(ssv_text).iterfind(".//ssv:Parameter", SSD)}
+        assert ssv == binds, (name, ssv, binds)
+        start = {v.name: v.start for v in md.modelVariables}
+        for n, value in binds.items():
+            assert float(start[n]) == float(value), f"{name}.{n}: start {start[n]}, binding {value}"
+    assert copies == 2, "the plant (theta_x_0) and the controller (mode) have bindings in balance"
+
+
+def test_fmutool_check_reports_no_error_on_the_embedded_copies(ssp_file, work):
+    dest = work / "embedded_check"
+    dest.mkdir()
+    for name, (path, _) in embedded_fmus(ssp_file, dest).items():
+        p = subprocess.run([bin_script("fmutool"), "-input", str(path), "-check"], capture_output=True, text=True, timeout=120)
+        log = p.stdout + p.stderr
+        errors = [line for line in log.splitlines() if line.startswith(("ERROR", "CRITICAL"))]
+        assert p.returncode == 0 and not errors, f"fmutool -check {name}:\n{log[-4000:]}"
+        assert "No semantic error against the FMI-2 standard" in log, log[-4000:]
+
+
 # --- libcosim --------------------------------------------------------------------------------
 
 
@@ -244,15 +294,28 @@ def test_libcosim_runs_the_exported_ssp_from_the_tilt(ssp_file, libcosim_by_name
 # --- FMPy's simulate_ssp ---------------------------------------------------------------------
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "FMPy's simulate_ssp applies no parameter binding of the file (only its parameter_set argument), "
-    "so the tilt can reach the plant only through the FMU itself: needs a start-value mechanism inside "
-    "the FMU (e.g. a parameter set in the embedded FMU's resources read at fmi2Instantiate); see "
-    "docs/INTEROP.md"))
-def test_fmpy_simulate_ssp_starts_from_the_tilt_without_arguments(ssp_file):
-    r = simulate_ssp(str(ssp_file), stop_time=0.02, step_size=H)
+@pytest.fixture(scope="module")
+def master_jacobi_zero(ssp_file, work):
+    """Our master on the exported file with FMPy's algorithm (Jacobi, connections start at 0)."""
+    out = work / "jacobi_zero"
+    run_ballbot("ssp", ssp_file, "--jacobi=zero", "--stop", STOP, "--out", out)
+    return read_csv(out / "balance.csv")
+
+
+def test_fmpy_simulate_ssp_starts_from_the_tilt_without_arguments(ssp_file, master_jacobi_zero):
+    """simulate_ssp applies no binding of the file; the start values reach the FMUs through the
+    copies the file carries (resources/start_values.ssv, applied by fmi2Instantiate)."""
+    r = simulate_ssp(str(ssp_file), stop_time=STOP, step_size=H)
     # Row 0 holds the values after the first step (t = 1 ms): the plant fell from 2 deg, not 0.
-    theta = float(r["plant.theta_x"][0])
-    assert abs(theta - TILT0) < 0.05 * DEG, (
-        f"FMPy's simulate_ssp started the plant at theta_x = {theta / DEG:.4f} deg, not 2 deg"
+    theta = r["plant.theta_x"]
+    assert abs(float(theta[0]) - TILT0) < 0.05 * DEG, (
+        f"FMPy's simulate_ssp started the plant at theta_x = {float(theta[0]) / DEG:.4f} deg, not 2 deg"
     )
+    # And it balances (LQR, the controller's mode 2 from its copy too).
+    late = np.abs(theta[r["time"] + H >= 4.0])
+    assert np.max(np.abs(theta)) < 2.5 * DEG and np.max(late) < 0.05 * DEG, np.max(late) / DEG
+    # The same run as FMPy with the values given as a parameter_set, i.e. as our master with
+    # FMPy's algorithm: row k of FMPy holds the values at (k+1)*H. Measured: bit-identical.
+    k = np.rint(master_jacobi_zero["time"][1:] / H).astype(int) - 1
+    d = {n: float(np.max(np.abs(r[f"plant.{n}"][k] - master_jacobi_zero[n][1:]))) for n in STATES}
+    assert max(d.values()) < 1e-9, d
