@@ -418,24 +418,13 @@ fn bad_parameter_is_refused_at_exit_initialization() {
     let f = oscillator();
     let api = load(f).unwrap();
     let r = Raw::new(&api, f, true);
-    assert_eq!(
-        r.set_real(&[r.vr("lever")], &[-0.1]),
-        OK,
-        "{:?}",
-        r.log()
-    );
+    assert_eq!(r.set_real(&[r.vr("lever")], &[-0.1]), OK, "{:?}", r.log());
     // SAFETY: live instance.
     unsafe {
         assert_eq!((api.fmi2SetupExperiment)(r.c, 0, 0.0, 0.0, 0, 0.0), OK);
         assert_eq!((api.fmi2EnterInitializationMode)(r.c), OK);
         let s = (api.fmi2ExitInitializationMode)(r.c);
-        refused(
-            "bad parameter",
-            &r,
-            s,
-            &["lever", "-0.1", "must be > 0"],
-        )
-        .unwrap();
+        refused("bad parameter", &r, s, &["lever", "-0.1", "must be > 0"]).unwrap();
     }
 }
 
