@@ -142,11 +142,18 @@ fn steps_past_a_defined_stop_time_are_refused() {
             refused("11th step", &r, r.do_step(0.01, 1e-3), &["stopTime 0.01"])?;
         }
         if f.info.model_exchange {
+            // Model Exchange may be evaluated past stopTime (integrators overshoot and
+            // interpolate back): accepted.
             let r = Raw::new(api, f, false);
             init_with_stop(&r, Some(0.01))?;
             // SAFETY: a live instance.
-            let s = unsafe { (api.fmi2SetTime)(r.c, 0.02) };
-            refused("setTime past stop", &r, s, &["stopTime 0.01"])?;
+            let s = unsafe { (api.fmi2SetTime)(r.c, 0.0101) };
+            if s != OK {
+                return Err(format!(
+                    "setTime just past stop refused: {}",
+                    r.last_message()
+                ));
+            }
         }
         Ok(())
     });

@@ -23,16 +23,8 @@ impl<M: FmuModel> Instance<M> {
         if !t.is_finite() {
             return Err(error(format!("time {t} is not finite")));
         }
-        // The same tolerance as for communication points: a sum of steps may land an ulp past.
-        if let Some(t1) = self
-            .core
-            .stop_time
-            .filter(|&t1| t > t1 && !super::cs::same_time(t, t1))
-        {
-            return Err(error(format!(
-                "time {t} is after the stopTime {t1} given in fmi2SetupExperiment"
-            )));
-        }
+        // No stopTime check here, unlike fmi2DoStep: integrators (CVODE in FMPy, say) evaluate
+        // the right-hand side past the end of their interval and interpolate back.
         self.core.time = t;
         self.core.dirty = true;
         Ok(())
