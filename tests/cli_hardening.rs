@@ -11,13 +11,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
-fn fmu(name: &str) -> PathBuf {
-    let f = common::registry()
-        .iter()
-        .find(|f| f.info.name == name)
-        .expect("in the registry");
-    common::fmu_path(f).unwrap_or_else(|e| panic!("building {name}: {e}"))
-}
+use common::packaged as fmu;
 
 /// A scratch directory for one test, with an empty `tmp/` to serve as the binary's TMPDIR.
 struct Work {
@@ -361,51 +355,20 @@ fn runs_too_large_to_record_are_refused_before_they_start() {
     let (d, out) = (dir.to_str().unwrap(), work.path("out"));
     let o = out.to_str().unwrap();
     let t0 = Instant::now();
-    work.refused(
-        &[
-            "scenario",
-            "balance",
-            "--fmu-dir",
-            d,
-            "--out",
-            o,
-            "--step",
-            "1e-12",
-        ],
-        &["base steps", "--step", "--stop"],
-        QUICK,
-    );
-    work.refused(
-        &[
-            "scenario",
-            "balance",
-            "--fmu-dir",
-            d,
-            "--out",
-            o,
-            "--stop",
-            "1e12",
-        ],
-        &["base steps", "--step", "--stop"],
-        QUICK,
-    );
-    // Within the step limit, but a recording of every step would not fit in memory.
-    work.refused(
-        &[
-            "scenario",
-            "balance",
-            "--fmu-dir",
-            d,
-            "--out",
-            o,
-            "--stop",
-            "50000",
-            "--output-interval",
-            "1",
-        ],
-        &["rows", "MiB", "--output-interval K (now 1)"],
-        QUICK,
-    );
+    let cases: [(&[&str], &[&str]); 3] = [
+        (&["--step", "1e-12"], &["base steps", "--step", "--stop"]),
+        (&["--stop", "1e12"], &["base steps", "--step", "--stop"]),
+        // Within the step limit, but a recording of every step would not fit in memory.
+        (
+            &["--stop", "50000", "--output-interval", "1"],
+            &["rows", "MiB", "--output-interval K (now 1)"],
+        ),
+    ];
+    for (extra, expect) in cases {
+        let mut args = vec!["scenario", "balance", "--fmu-dir", d, "--out", o];
+        args.extend_from_slice(extra);
+        work.refused(&args, expect, QUICK);
+    }
     // An SSP file whose DefaultExperiment runs for 10^12 s.
     let ssp = exported_ssp(&work, &dir);
     let long = work.path("long.ssp");

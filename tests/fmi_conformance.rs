@@ -282,10 +282,7 @@ fn declared_dependencies_cover_every_nonzero_partial_derivative() {
 /// applies them (and refuses a file naming an unknown variable, saying which).
 #[test]
 fn start_values_shipped_in_the_resources_are_applied() {
-    let f = common::registry()
-        .iter()
-        .find(|f| f.info.name == "BallbotPlant")
-        .unwrap();
+    let f = common::named("BallbotPlant");
     let api = Api::load(&library(f).unwrap()).unwrap();
     let guid = ballbot_fmu::fmi::xml::guid(f.info).unwrap();
     let dir = tempfile::tempdir().unwrap();

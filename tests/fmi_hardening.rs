@@ -9,7 +9,7 @@ use ballbot_fmu::fmi::ffi::*;
 use ballbot_fmu::fmi::registry::vr_of;
 use ballbot_fmu::fmi::{Fmu, VarType};
 use common::raw::{instantiate, Api, Raw, Sink};
-use common::{for_each_fmu, library, registry};
+use common::{for_each_fmu, library};
 use std::ptr::null_mut;
 use std::sync::mpsc;
 use std::time::Duration;
@@ -23,9 +23,7 @@ fn api(f: &Fmu) -> Result<&'static Api, String> {
     Ok(Box::leak(Box::new(Api::load(&library(f)?)?)))
 }
 
-fn fmu(name: &str) -> &'static Fmu {
-    registry().iter().find(|f| f.info.name == name).unwrap()
-}
+use common::named as fmu;
 
 /// Moves an instance to the thread of [`bounded`] and back.
 struct Moved<T>(T);

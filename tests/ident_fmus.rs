@@ -19,13 +19,7 @@ use ballbot_fmu::master::scenarios::FmuSet;
 use ballbot_fmu::model::Params;
 use common::ident::{assert_table4_recovered, rel};
 
-fn fmu(name: &str) -> std::path::PathBuf {
-    let f = common::registry()
-        .iter()
-        .find(|f| f.info.name == name)
-        .expect("in the registry");
-    common::fmu_path(f).unwrap_or_else(|e| panic!("building {name}: {e}"))
-}
+use common::packaged as fmu;
 
 fn fmus() -> FmuSet {
     FmuSet {

@@ -4,7 +4,6 @@
 mod common;
 
 use std::collections::BTreeMap;
-use std::path::PathBuf;
 use std::sync::OnceLock;
 
 use ballbot_fmu::master::fmu::LoadedFmu;
@@ -19,13 +18,7 @@ use ballbot_fmu::master::system::{
 
 const DEG: f64 = std::f64::consts::PI / 180.0;
 
-fn fmu(name: &str) -> PathBuf {
-    let f = common::registry()
-        .iter()
-        .find(|f| f.info.name == name)
-        .expect("in the registry");
-    common::fmu_path(f).unwrap_or_else(|e| panic!("building {name}: {e}"))
-}
+use common::packaged as fmu;
 
 fn fmus() -> &'static FmuSet {
     static SET: OnceLock<FmuSet> = OnceLock::new();

@@ -93,6 +93,37 @@ pub fn check_settable(v: &Var, s: State) -> Result<(), String> {
     ))
 }
 
+/// `Err(reason)` if `x` cannot be a value of `v` at all: not finite, a fraction for an Integer,
+/// other than 0 or 1 for a Boolean.
+pub fn check_kind(v: &Var, x: f64) -> Result<(), String> {
+    if !x.is_finite() {
+        return Err("is not finite".into());
+    }
+    match v.ty {
+        VarType::Integer if x.fract() != 0.0 => Err("is not an integer".into()),
+        VarType::Boolean if x != 0.0 && x != 1.0 => Err("is not 0 or 1".into()),
+        _ => Ok(()),
+    }
+}
+
+/// `Err(reason)` if `x` lies outside the declared min/max of `v`.
+pub fn check_range(v: &Var, x: f64) -> Result<(), String> {
+    if v.min.is_some_and(|m| x < m) || v.max.is_some_and(|m| x > m) {
+        return Err(format!(
+            "is outside its range [{}, {}]",
+            v.min.unwrap_or(f64::NEG_INFINITY),
+            v.max.unwrap_or(f64::INFINITY)
+        ));
+    }
+    Ok(())
+}
+
+/// What a value set from outside (fmi2Set*, a restored state, a start-value file) must pass:
+/// [`check_kind`] and [`check_range`].
+pub fn check_value(v: &Var, x: f64) -> Result<(), String> {
+    check_kind(v, x).and_then(|()| check_range(v, x))
+}
+
 /// The continuous states of Model Exchange: (state vr, derivative vr), in declaration order of
 /// the derivatives.
 pub fn continuous_states(info: &ModelInfo) -> Vec<(usize, usize)> {

@@ -1,7 +1,7 @@
 //! One FMU instance and the safe, generic implementation of the common FMI 2.0 functions.
 //! The C entry points (entry.rs) only turn pointers into slices and call these.
 
-use super::access::{check_settable, continuous_states, type_name};
+use super::access::{check_settable, check_value, continuous_states, type_name};
 use super::ffi::fmi2Status;
 use super::fsm::{Func, State};
 use super::logging::{Category, Logger};
@@ -321,22 +321,9 @@ impl<M: FmuModel> Instance<M> {
             let x = value_at(k);
             check_settable(v, state)
                 .map_err(|why| error(format!("{}: cannot set \"{}\": {why}", f.name(), v.name)))?;
-            if !x.is_finite() {
-                return Err(error(format!(
-                    "{}: value {x} for \"{}\" is not finite",
-                    f.name(),
-                    v.name
-                )));
-            }
-            if v.min.is_some_and(|m| x < m) || v.max.is_some_and(|m| x > m) {
-                return Err(error(format!(
-                    "{}: value {x} for \"{}\" is outside its range [{}, {}]",
-                    f.name(),
-                    v.name,
-                    v.min.unwrap_or(f64::NEG_INFINITY),
-                    v.max.unwrap_or(f64::INFINITY)
-                )));
-            }
+            check_value(v, x).map_err(|why| {
+                error(format!("{}: value {x} for \"{}\" {why}", f.name(), v.name))
+            })?;
             retune |= v.causality == Causality::Parameter
                 && v.variability == Variability::Tunable
                 && matches!(state, State::EventMode | State::StepComplete);

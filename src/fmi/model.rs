@@ -311,15 +311,17 @@ pub type ModelResult<T = ()> = Result<T, String>;
 /// so that every call returns in bounded time (about a second at most for these models).
 pub const MAX_WORK_PER_CALL: u64 = 1_000_000;
 
-/// `Ok` when `n` units of work fit into one call; otherwise a message naming `what` and the remedy.
-pub fn check_work(n: f64, what: &str, remedy: &str) -> ModelResult {
+/// `Ok` when `n` units of work fit into one call; otherwise the message `explain` gives: what the
+/// work is and the remedy. The message is only built when needed, so the check costs nothing
+/// on the step path.
+pub fn check_work(n: f64, explain: impl FnOnce() -> (String, String)) -> ModelResult {
     if n.is_finite() && n <= MAX_WORK_PER_CALL as f64 {
-        Ok(())
-    } else {
-        Err(format!(
-            "this call would take {n:.3e} {what}, more than the limit of {MAX_WORK_PER_CALL} per call: {remedy}"
-        ))
+        return Ok(());
     }
+    let (what, remedy) = explain();
+    Err(format!(
+        "this call would take {n:.3e} {what}, more than the limit of {MAX_WORK_PER_CALL} per call: {remedy}"
+    ))
 }
 
 /// A model the layer can export. The struct holds only the model's internal (discrete) state; it is

@@ -12,9 +12,10 @@
 //! | p | payload: postcard encoding of the instance's [`Core`] (state machine, time, values, model) |
 //! | 4 | CRC-32 (IEEE) of all bytes before it |
 
+use super::access::{check_kind, check_value};
 use super::fsm::State;
 use super::instance::{error, Answer, Core, Instance};
-use super::model::{Causality, FmuModel, VarType};
+use super::model::{Causality, FmuModel};
 
 pub const MAGIC: &[u8; 8] = b"RSFMI2ST";
 pub const FORMAT_VERSION: u16 = 1;
@@ -116,13 +117,14 @@ impl<M: FmuModel> Instance<M> {
             ));
         }
         for (v, &x) in M::INFO.variables.iter().zip(&core.values) {
-            let integral = v.ty == VarType::Real || x.fract() == 0.0;
-            let boolean = v.ty != VarType::Boolean || x == 0.0 || x == 1.0;
-            let settable = matches!(v.causality, Causality::Parameter | Causality::Input);
-            let in_range =
-                !settable || !(v.min.is_some_and(|m| x < m) || v.max.is_some_and(|m| x > m));
-            if !(x.is_finite() && integral && boolean && in_range) {
-                return bad(format!("\"{}\" = {x}", v.name));
+            // Parameters and inputs as fmi2Set* checks them; everything else by kind only.
+            let checked = if matches!(v.causality, Causality::Parameter | Causality::Input) {
+                check_value(v, x)
+            } else {
+                check_kind(v, x)
+            };
+            if let Err(why) = checked {
+                return bad(format!("\"{}\" = {x} {why}", v.name));
             }
         }
         if let Some((path, x)) = super::finite::non_finite_in(&core.model) {

@@ -4,7 +4,7 @@
 //! of an FMU can carry other defaults (an initial state, a parameter set) to importers that set
 //! nothing themselves, such as FMPy's `simulate_ssp` (docs/FMI.md, "Start values in the resources").
 
-use super::access::check_settable;
+use super::access::{check_settable, check_value};
 use super::fsm::State;
 use super::model::{ModelInfo, VarType};
 use quick_xml::events::Event;
@@ -106,14 +106,7 @@ fn checked(info: &ModelInfo, name: &str, ty: &str, raw: &str) -> Result<(usize, 
     }
     check_settable(v, State::Instantiated)
         .map_err(|why| format!("parameter {name}: cannot be given a start value: {why}"))?;
-    let in_range = !(v.min.is_some_and(|m| x < m) || v.max.is_some_and(|m| x > m));
-    if !x.is_finite() || !in_range {
-        return Err(format!(
-            "parameter {name}: {x} is not finite or outside [{}, {}]",
-            v.min.unwrap_or(f64::NEG_INFINITY),
-            v.max.unwrap_or(f64::INFINITY)
-        ));
-    }
+    check_value(v, x).map_err(|why| format!("parameter {name}: {x} {why}"))?;
     Ok((vr, x))
 }
 

@@ -219,11 +219,12 @@ impl FmuModel for Oscillator {
         let t_end = t + h;
         let n = v[vr::SUBSTEPS].max(1.0);
         // Each sample time inside the step splits one sub-step in two.
-        check_work(
-            n + (h / v[vr::SAMPLE_PERIOD]).ceil(),
-            "RK4 sub-steps",
-            "take shorter communication steps or raise sample_period",
-        )?;
+        check_work(n + (h / v[vr::SAMPLE_PERIOD]).ceil(), || {
+            (
+                "RK4 sub-steps".into(),
+                "take shorter communication steps or raise sample_period".into(),
+            )
+        })?;
         let dt_max = h / n;
         let mut tc = t;
         while tc < t_end - 1e-12 * t_end.abs().max(1.0) {

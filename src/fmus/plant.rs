@@ -359,14 +359,15 @@ impl FmuModel for BallbotPlant {
         // Integer sub-step count, so sub-step times are t + k*dt without accumulated drift.
         let max_step = v[CS_MAX_STEP];
         let n = (h / max_step).ceil().max(1.0);
-        check_work(
-            n,
-            &format!("RK4 sub-steps of cs_max_step = {max_step} s"),
-            &format!(
-                "take communication steps of at most {} s, or raise cs_max_step",
-                max_step * MAX_WORK_PER_CALL as f64
-            ),
-        )?;
+        check_work(n, || {
+            (
+                format!("RK4 sub-steps of cs_max_step = {max_step} s"),
+                format!(
+                    "take communication steps of at most {} s, or raise cs_max_step",
+                    max_step * MAX_WORK_PER_CALL as f64
+                ),
+            )
+        })?;
         let n = n as usize;
         let dt = h / n as f64;
         // J and J^-T once per communication step, not per right-hand-side evaluation.

@@ -60,11 +60,12 @@ impl SampleClock {
     /// The samples due up to `t_end` must fit into one call ([`MAX_WORK_PER_CALL`]).
     fn check_work(&self, t_end: f64, remedy: &str) -> ModelResult {
         let due = ((t_end - self.next_time()) / self.period).ceil().max(0.0);
-        check_work(
-            due,
-            &format!("samples of period {} s", self.period),
-            &format!("{remedy} (at most {MAX_WORK_PER_CALL} samples each)"),
-        )
+        check_work(due, || {
+            (
+                format!("samples of period {} s", self.period),
+                format!("{remedy} (at most {MAX_WORK_PER_CALL} samples each)"),
+            )
+        })
     }
 
     /// A clock restored from an FMU state must run at `period` and have its next sample within

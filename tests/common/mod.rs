@@ -77,9 +77,19 @@ pub fn for_each_fmu(check: impl Fn(&Fmu) -> Result<(), String>) {
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
 
-pub fn oscillator() -> &'static Fmu {
+/// The registry entry of the FMU called `name`.
+pub fn named(name: &str) -> &'static Fmu {
     registry()
         .iter()
-        .find(|f| f.info.name == "Oscillator")
-        .expect("the Oscillator test model is in the registry")
+        .find(|f| f.info.name == name)
+        .unwrap_or_else(|| panic!("{name} is not in the registry"))
+}
+
+/// The packaged .fmu of the FMU called `name` (built on first use).
+pub fn packaged(name: &str) -> PathBuf {
+    fmu_path(named(name)).unwrap_or_else(|e| panic!("building {name}: {e}"))
+}
+
+pub fn oscillator() -> &'static Fmu {
+    named("Oscillator")
 }

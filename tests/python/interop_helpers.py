@@ -20,6 +20,12 @@ import pytest
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 DEG = np.pi / 180.0
 LOOP_FMUS = ("BalanceController", "SpeedLoops", "BallbotPlant")
+# The balance scenario as the interop tests run it: 5 s at a 1 ms base step from a 2 deg tilt.
+STOP = 5.0
+H = 1e-3
+TILT0 = 2.0 * DEG
+# The plant's state outputs compared between masters.
+STATES = ["theta_x", "omega_x", "y_k", "v_y", "theta_y", "x_k", "theta_z", "psi_dot_1", "psi_dot_2", "psi_dot_3"]
 
 
 def target_dir() -> pathlib.Path:

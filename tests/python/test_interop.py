@@ -26,13 +26,20 @@ from fmpy.fmi2 import FMU2Slave
 from fmpy.ssp.simulation import simulate_ssp
 from fmpy.ssp.ssd import Parameter, ParameterSet
 
-from interop_helpers import DEG, ROOT, loop_fmus, max_abs_diff, pythonfmu_env, read_csv, run_ballbot
+from interop_helpers import (
+    H,
+    STATES,
+    STOP,
+    TILT0,
+    DEG,
+    ROOT,
+    loop_fmus,
+    max_abs_diff,
+    pythonfmu_env,
+    read_csv,
+    run_ballbot,
+)
 
-STOP = 5.0
-H = 1e-3
-TILT0 = 2.0 * DEG
-# The plant's state outputs compared between masters.
-STATES = ["theta_x", "omega_x", "y_k", "v_y", "theta_y", "x_k", "theta_z", "psi_dot_1", "psi_dot_2", "psi_dot_3"]
 
 
 @pytest.fixture(scope="module")

@@ -18,15 +18,21 @@ import pytest
 from fmpy import read_model_description
 from fmpy.ssp.simulation import simulate_ssp
 
-from interop_helpers import DEG, fmu_dir, loop_fmus, max_abs_diff, read_csv, run_ballbot
+from interop_helpers import (
+    H,
+    STATES,
+    STOP,
+    TILT0,
+    DEG,
+    fmu_dir,
+    loop_fmus,
+    max_abs_diff,
+    read_csv,
+    run_ballbot,
+)
 
-STOP = 5.0
-H = 1e-3
 NS = 1_000_000  # libcosim counts time in nanoseconds: 1 ms
 RECORD_EVERY = 8  # our master records every 8th base step
-TILT0 = 2.0 * DEG
-# Plant outputs compared between masters.
-STATES = ["theta_x", "omega_x", "y_k", "v_y", "theta_y", "x_k", "theta_z", "psi_dot_1", "psi_dot_2", "psi_dot_3"]
 
 
 @pytest.fixture(scope="module")
