@@ -10,7 +10,7 @@ use serde::{Deserialize, Serialize};
 
 use ballbot_model::model::dynamics::Plant;
 use ballbot_model::model::jacobian::jacobians;
-use ballbot_model::model::kinematics::{wheel_angles, wheel_jacobian_inv, wheel_speeds};
+use ballbot_model::model::kinematics::wheel_jacobian_inv;
 use ballbot_model::model::params::Params;
 use ballbot_model::model::state::{idx, Inputs, StateVector, N_INPUTS, N_STATES};
 use fmu_export::declare_variables;
@@ -192,18 +192,25 @@ pub struct BallbotPlant {
 }
 
 impl BallbotPlant {
-    fn equations(&mut self) -> Plant {
+    fn equations(&mut self) -> &Plant {
         let params = &self.params;
-        *self.equations.get_or_insert_with(|| Plant::new(params))
+        self.equations.get_or_insert_with(|| Plant::new(params))
     }
 
-    /// Writes derivatives and outputs for the state `x` and inputs `u`.
-    fn write_outputs(&mut self, v: &mut Values, x: &StateVector, u: &Inputs) {
+    /// Writes the outputs (encoders and energy) for the state in `v`: what an importer reads
+    /// after a Co-Simulation step. The derivatives are left to [`FmuModel::derivatives`].
+    fn write_outputs(&mut self, v: &mut Values) {
+        let x = state_from_values(v);
+        let x0 = self.x0;
         let plant = self.equations();
-        DERIVATIVES.set(v, plant.derivatives(x, u).into());
-        PSI.set(v, wheel_angles(&self.params, x, &self.x0).into());
-        PSI_DOT.set(v, wheel_speeds(&self.params, x).into());
-        v[ENERGY] = plant.energy(x);
+        let (psi, psi_dot, energy) = (
+            plant.wheel_angles(&x, &x0),
+            plant.wheel_speeds(&x),
+            plant.energy(&x),
+        );
+        PSI.set(v, psi.into());
+        PSI_DOT.set(v, psi_dot.into());
+        v[ENERGY] = energy;
     }
 
     /// Linear functional of [x; u] (19 entries) that a value reference represents, if it is one the
@@ -297,7 +304,7 @@ impl FmuModel for BallbotPlant {
     /// Co-Simulation is the layer's RK4 on the equations below at sub-steps of at most cs_max_step.
     const CS_MAX_STEP: Option<usize> = Some(CS_MAX_STEP);
 
-    fn initialize(v: &mut Values, _t: f64) -> ModelResult<Self> {
+    fn initialize(v: &mut Values, t: f64) -> ModelResult<Self> {
         let params = Self::checked_params(v)?;
         let x0 = initial_state(v)?;
         STATES.set(v, x0.into());
@@ -306,7 +313,7 @@ impl FmuModel for BallbotPlant {
             x0,
             equations: None,
         };
-        model.write_outputs(v, &x0, &inputs_from_values(v));
+        model.evaluate(v, t);
         Ok(model)
     }
 
@@ -317,9 +324,13 @@ impl FmuModel for BallbotPlant {
         Ok(())
     }
 
-    fn evaluate(&mut self, v: &mut Values, _t: f64) {
-        let (x, u) = (state_from_values(v), inputs_from_values(v));
-        self.write_outputs(v, &x, &u);
+    fn evaluate(&mut self, v: &mut Values, t: f64) {
+        self.derivatives(v, t);
+        self.write_outputs(v);
+    }
+
+    fn outputs(&mut self, v: &mut Values, _t: f64) {
+        self.write_outputs(v);
     }
 
     fn derivatives(&mut self, v: &mut Values, _t: f64) {

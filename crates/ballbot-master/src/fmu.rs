@@ -670,18 +670,18 @@ impl LoadedFmu {
         let made = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
             match (&self.import, me) {
                 (FmuImport::V2(i), true) => i
-                    .instantiate_me(name, false, true)
+                    .instantiate_me(name, false, LOGGING_ON)
                     .map(ImportedInstance::Me),
                 (FmuImport::V2(i), false) => i
-                    .instantiate_cs(name, false, true)
+                    .instantiate_cs(name, false, LOGGING_ON)
                     .map(ImportedInstance::Cs),
                 (FmuImport::V3(i), true) => i
-                    .instantiate_me(name, false, true)
+                    .instantiate_me(name, false, LOGGING_ON)
                     .map(ImportedInstance::Me3),
                 // No event mode, no early return, no intermediate variables: the master steps
                 // FMI 3.0 Co-Simulation exactly as FMI 2.0 (docs/INTEROP.md).
                 (FmuImport::V3(i), false) => i
-                    .instantiate_cs(name, false, true, false, false, &[])
+                    .instantiate_cs(name, false, LOGGING_ON, false, false, &[])
                     .map(ImportedInstance::Cs3),
             }
         }));
@@ -702,6 +702,11 @@ impl LoadedFmu {
         }
     }
 }
+
+/// The master instantiates every FMU with debug logging off: FMUs then report what goes wrong
+/// (errors always; warnings too in ours, docs/FMI.md), which `fmu_log` keeps for the failure
+/// message, and no call pays for formatting messages of categories nobody reads.
+const LOGGING_ON: bool = false;
 
 /// A CS or ME instance, FMI 2.0 or 3.0, with the calls the master makes on any of them.
 pub enum ImportedInstance {

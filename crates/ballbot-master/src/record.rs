@@ -20,6 +20,25 @@ pub struct CsvStream {
     path: PathBuf,
     w: std::io::BufWriter<std::fs::File>,
     cells: usize,
+    /// The row being written, kept between rows so that writing allocates nothing.
+    line: String,
+}
+
+/// A CSV cell for `v`: whole numbers without a fraction (`0`, `-3`), others in ryu's shortest
+/// round-trip form (`0.035`, `1e-12`), non-finite values as `NaN`, `inf`, `-inf` (as Rust writes them;
+/// Python and pandas read them).
+fn number_cell(digits: &mut ryu::Buffer, v: f64) -> &str {
+    if !v.is_finite() {
+        return if v.is_nan() {
+            "NaN"
+        } else if v > 0.0 {
+            "inf"
+        } else {
+            "-inf"
+        };
+    }
+    let s = digits.format_finite(v);
+    s.strip_suffix(".0").unwrap_or(s)
 }
 
 impl CsvStream {
@@ -39,6 +58,7 @@ impl CsvStream {
             path: path.to_path_buf(),
             w,
             cells: columns.len() + 1,
+            line: String::new(),
         })
     }
 
@@ -52,9 +72,21 @@ impl CsvStream {
                 self.cells
             ));
         }
-        let cells: Vec<String> = r.iter().map(|v| format!("{v}")).collect();
-        writeln!(self.w, "{}", cells.join(","))
-            .map_err(|e| format!("cannot write {}: {e}", self.path.display()))
+        // Shortest round-trip digits (ryu), so a value read back is the value recorded; the
+        // standard formatter gives the same digits at several times the cost.
+        let mut line = std::mem::take(&mut self.line);
+        line.clear();
+        let mut digits = ryu::Buffer::new();
+        for (k, &v) in r.iter().enumerate() {
+            if k > 0 {
+                line.push(',');
+            }
+            line.push_str(number_cell(&mut digits, v));
+        }
+        line.push('\n');
+        let written = self.w.write_all(line.as_bytes());
+        self.line = line;
+        written.map_err(|e| format!("cannot write {}: {e}", self.path.display()))
     }
 
     /// Flushes the file.

@@ -140,6 +140,8 @@ struct Component {
     links: Vec<Link>,
     externals: Vec<(u32, Signal)>,
     outputs: Vec<(String, u32)>,
+    /// The value references of `outputs`, read after every step.
+    out_vrs: Vec<u32>,
     out_values: Vec<f64>,
     /// Inputs set at every step (links, then externals) and their values.
     in_vrs: Vec<u32>,
@@ -208,6 +210,7 @@ impl System {
                 .map(|v| (v.name.clone(), v.vr))
                 .collect();
             let n_out = outputs.len();
+            let out_vrs = outputs.iter().map(|o| o.1).collect();
             let n_states = if cs.model_exchange { fmu.n_states() } else { 0 };
             comps.push(Component {
                 name: cs.name.clone(),
@@ -219,6 +222,7 @@ impl System {
                 in_vrs: Vec::new(),
                 in_vals: Vec::new(),
                 outputs,
+                out_vrs,
                 out_values: vec![0.0; n_out],
                 states: vec![0.0; n_states],
                 next_event: None,
@@ -411,9 +415,8 @@ impl System {
     }
 
     fn read_outputs(c: &mut Component) -> Result<(), String> {
-        let vrs: Vec<u32> = c.outputs.iter().map(|o| o.1).collect();
         c.inst
-            .get_real(&vrs, &mut c.out_values)
+            .get_real(&c.out_vrs, &mut c.out_values)
             .map_err(|e| format!("{}: {e}", c.name))?;
         if let Some(k) = c.out_values.iter().position(|v| !v.is_finite()) {
             return Err(format!(
@@ -539,22 +542,23 @@ impl System {
         cols
     }
 
-    fn row(&self, t: f64) -> Vec<f64> {
-        let mut r = vec![t];
+    /// Fills `r` with the recorded row at `t`: time, every component's outputs, the signals.
+    fn row_into(&self, t: f64, r: &mut Vec<f64>) {
+        r.clear();
+        r.push(t);
         for c in &self.comps {
             r.extend_from_slice(&c.out_values);
         }
         for s in self.spec.signals.values() {
             r.push(s.at(t));
         }
-        r
     }
 
     /// Runs to the stop time and returns the recording.
     pub fn run(&mut self) -> Result<Recording, String> {
         let mut rec = Recording::new(self.columns());
         self.run_with(|row| {
-            rec.push(row);
+            rec.push(row.to_vec());
             Ok(())
         })?;
         Ok(rec)
@@ -562,14 +566,17 @@ impl System {
 
     /// Runs to the stop time, handing each recorded row `[time, columns...]` (see
     /// [`System::columns`]) to `sink` as it is made, so a long run can stream to disk instead of
-    /// holding its results.
+    /// holding its results. The loop allocates nothing per step.
     pub fn run_with(
         &mut self,
-        mut sink: impl FnMut(Vec<f64>) -> Result<(), String>,
+        mut sink: impl FnMut(&[f64]) -> Result<(), String>,
     ) -> Result<(), String> {
         let h = self.spec.base_step;
         let steps = (self.spec.stop_time / h).round() as usize;
-        sink(self.row(0.0))?;
+        let mut row = Vec::with_capacity(self.columns().len() + 1);
+        self.row_into(0.0, &mut row);
+        sink(&row)?;
+        let mut stepped = Vec::with_capacity(self.comps.len());
         if self.spec.ordering == Ordering::Jacobi(JacobiStart::Zero) {
             // As FMPy's simulate_ssp, whose connectors start at 0: the first step sees zeros on
             // every connection, not the outputs after initialization.
@@ -581,7 +588,7 @@ impl System {
             // Integer step counting: t = n*h, never accumulated.
             let t = n as f64 * h;
             let jacobi = self.spec.ordering.is_jacobi();
-            let mut stepped = Vec::new();
+            stepped.clear();
             for i in 0..self.comps.len() {
                 let every = self.comps[i].every;
                 if n % every != 0 {
@@ -609,11 +616,12 @@ impl System {
                     Self::read_outputs(c)?;
                 }
             }
-            for i in stepped {
+            for &i in &stepped {
                 Self::read_outputs(&mut self.comps[i])?;
             }
             if (n + 1) % self.spec.record_every.max(1) == 0 {
-                sink(self.row((n + 1) as f64 * h))?;
+                self.row_into((n + 1) as f64 * h, &mut row);
+                sink(&row)?;
             }
         }
         for c in &mut self.comps {

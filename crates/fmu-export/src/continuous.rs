@@ -8,7 +8,8 @@ use crate::{check_work, FmuModel, ModelResult, Values, MAX_WORK_PER_CALL};
 
 /// The default [`FmuModel::do_step`]: RK4 from `t` to `t + h` at sub-steps of at most the
 /// value of the model's [`FmuModel::CS_MAX_STEP`] parameter, derivatives from
-/// [`FmuModel::derivatives`]; leaves the states and every output ([`FmuModel::evaluate`]) at `t + h`.
+/// [`FmuModel::derivatives`]; leaves the states at `t + h`. Outputs are not computed here: the
+/// instance computes them when they are read ([`FmuModel::outputs`], [`FmuModel::evaluate`]).
 pub fn rk4_do_step<M: FmuModel>(m: &mut M, v: &mut Values, t: f64, h: f64) -> ModelResult {
     let vars = M::INFO.variables;
     let n = match M::CS_MAX_STEP {
@@ -31,37 +32,146 @@ pub fn rk4_do_step<M: FmuModel>(m: &mut M, v: &mut Values, t: f64, h: f64) -> Mo
     };
     let dt = h / n as f64;
     let (cached, count) = &StatePairs::<M>::PAIRS;
-    let scanned;
-    let pairs: &[(usize, usize)] = if *count <= MAX_CACHED {
-        &cached[..*count]
+    if *count <= MAX_CACHED {
+        // The common case: the stage vectors and the copy kept for a refusal live on the stack,
+        // so a step allocates nothing.
+        let mut scratch = [0.0; 5 * MAX_CACHED];
+        match StatePairs::<M>::CONTIGUOUS {
+            Some((states, derivatives)) => {
+                let block = Block {
+                    states,
+                    derivatives,
+                    n: *count,
+                };
+                integrate(m, v, block, &mut scratch, t, dt, n)
+            }
+            None => integrate(m, v, &cached[..*count], &mut scratch, t, dt, n),
+        }
     } else {
-        scanned = continuous_states(&M::INFO);
-        &scanned
-    };
-    // One allocation per communication step: the stage vectors and, since a refused step leaves
-    // the values as they were, a copy of them.
-    let nx = pairs.len();
-    let mut buf = vec![0.0; 5 * nx + v.len()];
-    let (stages, before) = buf.split_at_mut(5 * nx);
-    before.copy_from_slice(v);
-    for k in 0..n {
-        rk4_sub_step(m, v, pairs, stages, t + k as f64 * dt, dt);
+        let pairs = continuous_states(&M::INFO);
+        let mut scratch = vec![0.0; 5 * pairs.len()];
+        integrate(m, v, &pairs[..], &mut scratch, t, dt, n)
     }
-    if let Some(&(s, _)) = pairs.iter().find(|&&(s, _)| !v[s].is_finite()) {
-        v.copy_from_slice(before);
+}
+
+/// Where the `i`-th continuous state and its derivative sit among the values.
+trait Slots: Copy {
+    fn len(self) -> usize;
+    fn state(self, i: usize) -> usize;
+    fn derivative(self, i: usize) -> usize;
+}
+
+/// States and derivatives declared as two blocks of consecutive value references (the usual
+/// declaration), so that their positions are arithmetic rather than a table lookup.
+#[derive(Clone, Copy)]
+struct Block {
+    states: usize,
+    derivatives: usize,
+    n: usize,
+}
+
+impl Slots for Block {
+    #[inline(always)]
+    fn len(self) -> usize {
+        self.n
+    }
+    #[inline(always)]
+    fn state(self, i: usize) -> usize {
+        self.states + i
+    }
+    #[inline(always)]
+    fn derivative(self, i: usize) -> usize {
+        self.derivatives + i
+    }
+}
+
+/// (state, derivative) value references, in any order.
+impl Slots for &[(usize, usize)] {
+    #[inline(always)]
+    fn len(self) -> usize {
+        <[_]>::len(self)
+    }
+    #[inline(always)]
+    fn state(self, i: usize) -> usize {
+        self[i].0
+    }
+    #[inline(always)]
+    fn derivative(self, i: usize) -> usize {
+        self[i].1
+    }
+}
+
+/// `n` RK4 sub-steps of `dt` from `t`, each `x + (k1 + (k2 + k3) 2 + k4) dt/6` element by element
+/// in exactly that order (the results are compared bit for bit with the model's own
+/// integrator). Each stage is one pass over the states: read the stage's derivative, fold it into
+/// the sums, write the next stage's point. A refused step leaves the values as they were: RK4
+/// writes only the states and their derivatives, so those are what the scratch keeps.
+fn integrate<M: FmuModel, S: Slots>(
+    m: &mut M,
+    v: &mut Values,
+    slots: S,
+    scratch: &mut [f64],
+    t: f64,
+    dt: f64,
+    n: usize,
+) -> ModelResult {
+    let nx = slots.len();
+    let (saved_x, rest) = scratch[..5 * nx].split_at_mut(nx);
+    let (saved_dx, rest) = rest.split_at_mut(nx);
+    let (x, rest) = rest.split_at_mut(nx);
+    let (k1_k23, k2_k3) = rest.split_at_mut(nx);
+    for i in 0..nx {
+        saved_x[i] = v[slots.state(i)];
+        saved_dx[i] = v[slots.derivative(i)];
+    }
+    let half = 0.5 * dt;
+    for k in 0..n {
+        let tk = t + k as f64 * dt;
+        for (i, xi) in x.iter_mut().enumerate() {
+            *xi = v[slots.state(i)];
+        }
+        m.derivatives(v, tk);
+        for i in 0..nx {
+            let k1 = v[slots.derivative(i)];
+            k1_k23[i] = k1;
+            v[slots.state(i)] = x[i] + k1 * half;
+        }
+        m.derivatives(v, tk + half);
+        for i in 0..nx {
+            let k2 = v[slots.derivative(i)];
+            k2_k3[i] = k2;
+            v[slots.state(i)] = x[i] + k2 * half;
+        }
+        m.derivatives(v, tk + half);
+        for i in 0..nx {
+            let k3 = v[slots.derivative(i)];
+            k1_k23[i] += (k2_k3[i] + k3) * 2.0;
+            v[slots.state(i)] = x[i] + k3 * dt;
+        }
+        m.derivatives(v, tk + dt);
+        for i in 0..nx {
+            let k4 = v[slots.derivative(i)];
+            v[slots.state(i)] = x[i] + (k1_k23[i] + k4) * (dt / 6.0);
+        }
+    }
+    if let Some(i) = (0..nx).find(|&i| !v[slots.state(i)].is_finite()) {
+        let name = M::INFO.variables[slots.state(i)].name;
+        for i in 0..nx {
+            v[slots.state(i)] = saved_x[i];
+            v[slots.derivative(i)] = saved_dx[i];
+        }
         return Err(format!(
-            "state {} became non-finite at t = {}",
-            vars[s].name,
-            t + h
+            "state {name} became non-finite at t = {}",
+            t + n as f64 * dt
         ));
     }
-    m.evaluate(v, t + h);
     Ok(())
 }
 
-/// The most continuous states the default integrator handles without scanning the declaration
-/// on every step.
-const MAX_CACHED: usize = 64;
+/// The most continuous states the default integrator keeps on the stack (and finds without
+/// scanning the declaration on every step); larger models use a vector per step. Small on
+/// purpose: the stack buffer is zeroed on every step.
+const MAX_CACHED: usize = 16;
 
 /// (state, derivative) value references of `M`'s continuous states, computed at compile time.
 struct StatePairs<M>(std::marker::PhantomData<M>);
@@ -82,46 +192,23 @@ impl<M: FmuModel> StatePairs<M> {
         }
         (out, n)
     };
-}
 
-/// One step of size `dt` from `t`: `x + (k1 + (k2 + k3) 2 + k4) dt/6`, element by element in
-/// exactly that order (the results are compared bit for bit with the model's own integrator).
-/// `stages` holds x, k1, k2, k3, k4 (`pairs.len()` each).
-fn rk4_sub_step<M: FmuModel>(
-    m: &mut M,
-    v: &mut Values,
-    pairs: &[(usize, usize)],
-    stages: &mut [f64],
-    t: f64,
-    dt: f64,
-) {
-    let nx = pairs.len();
-    let (x, k) = stages.split_at_mut(nx);
-    for (xi, &(s, _)) in x.iter_mut().zip(pairs) {
-        *xi = v[s];
-    }
-    let half = 0.5 * dt;
-    for (j, (offset, weight)) in [(0.0, 0.0), (half, half), (half, half), (dt, dt)]
-        .into_iter()
-        .enumerate()
-    {
-        if j > 0 {
-            let previous = &k[(j - 1) * nx..j * nx];
-            for ((&(s, _), &xi), &ki) in pairs.iter().zip(&*x).zip(previous) {
-                v[s] = xi + ki * weight;
-            }
+    /// The first state and the first derivative, if the (cached) states are consecutive value
+    /// references and so are their derivatives.
+    const CONTIGUOUS: Option<(usize, usize)> = {
+        let (pairs, n) = Self::PAIRS;
+        let mut k = 1;
+        let mut ok = n > 0 && n <= MAX_CACHED;
+        while ok && k < n {
+            ok = pairs[k].0 == pairs[0].0 + k && pairs[k].1 == pairs[0].1 + k;
+            k += 1;
         }
-        m.derivatives(v, t + offset);
-        for (ki, &(_, d)) in k[j * nx..(j + 1) * nx].iter_mut().zip(pairs) {
-            *ki = v[d];
+        if ok {
+            Some(pairs[0])
+        } else {
+            None
         }
-    }
-    let (k1, rest) = k.split_at(nx);
-    let (k2, rest) = rest.split_at(nx);
-    let (k3, k4) = rest.split_at(nx);
-    for (i, &(s, _)) in pairs.iter().enumerate() {
-        v[s] = x[i] + (k1[i] + (k2[i] + k3[i]) * 2.0 + k4[i]) * (dt / 6.0);
-    }
+    };
 }
 
 #[cfg(test)]
@@ -182,6 +269,8 @@ mod tests {
         let dt: f64 = 0.25 / 3.0;
         let g = 1.0 - dt + dt * dt / 2.0 - dt.powi(3) / 6.0 + dt.powi(4) / 24.0;
         assert!((v[X] - g.powi(3)).abs() < 1e-15, "{}", v[X]);
+        // The step leaves outputs to the instance, which evaluates them when they are read.
+        m.evaluate(&mut v, 0.25);
         assert_eq!(v[DER_X], -v[X]);
         v[H] = 1e-12;
         let e = m.do_step(&mut v, 0.25, 1.0).unwrap_err();

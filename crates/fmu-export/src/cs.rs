@@ -6,7 +6,7 @@ use super::ffi::{
     fmi2Terminated,
 };
 use super::fsm::Func;
-use super::instance::{discard, error, non_finite_value, FmiResult, Instance};
+use super::instance::{discard, error, non_finite_value, FmiResult, Freshness, Instance};
 use super::model::FmuModel;
 
 /// Relative tolerance for "currentCommunicationPoint equals the instance's time".
@@ -83,7 +83,8 @@ impl<M: FmuModel> Instance<M> {
                 t + h
             )));
         }
-        c.dirty = false;
+        // The step leaves outputs and derivatives to be computed when they are read.
+        c.freshness = Freshness::Stale;
         c.time = t + h;
         c.last_successful_time = c.time;
         c.last_step = Some(h);

@@ -35,6 +35,21 @@ pub fn discard(message: impl Into<String>) -> Refusal {
     }
 }
 
+/// How much of what [`FmuModel::evaluate`] computes is up to date with the states, inputs,
+/// parameters and time. Derived values are computed when they are read, not when their inputs
+/// change: a Co-Simulation step leaves them [`Freshness::Stale`], and a read of outputs only
+/// computes [`FmuModel::outputs`]. (In an FMU state this field takes the byte the earlier `dirty`
+/// flag took: `All` is false, `Stale` is true.)
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Freshness {
+    /// Derivatives and outputs.
+    All,
+    /// Nothing: something they depend on changed.
+    Stale,
+    /// The outputs, not the derivatives.
+    Outputs,
+}
+
 /// The data of an instance that an FMU state (fmi2GetFMUstate) captures: the state machine, time,
 /// all values and the model, which exists from initialization on.
 #[derive(Clone, Serialize, Deserialize)]
@@ -43,8 +58,8 @@ pub struct InstanceData<M> {
     pub time: f64,
     pub values: Vec<f64>,
     pub model: Option<M>,
-    /// States, inputs, parameters or time changed since the last `evaluate` (Model Exchange).
-    pub dirty: bool,
+    /// Which derived values are up to date with the states, inputs, parameters and time.
+    pub freshness: Freshness,
     pub start_time: f64,
     pub stop_time: Option<f64>,
     pub tolerance: Option<f64>,
@@ -68,7 +83,7 @@ impl<M: FmuModel> InstanceData<M> {
             time: 0.0,
             values,
             model: None,
-            dirty: true,
+            freshness: Freshness::Stale,
             start_time: 0.0,
             stop_time: None,
             tolerance: None,
@@ -216,27 +231,40 @@ impl<M: FmuModel> Instance<M> {
 
     /// Recompute derivatives and outputs if anything they depend on changed: in Model Exchange
     /// in its live modes, in Co-Simulation between steps (so outputs with direct feedthrough see
-    /// inputs set after the step). A non-finite result is refused, naming the variable.
-    pub fn refresh(&mut self, f: Func) -> FmiResult {
+    /// inputs set after the step). `outputs_only`: the caller reads no derivative, so a
+    /// Co-Simulation instance computes only [`FmuModel::outputs`]. A non-finite result is
+    /// refused, naming the variable.
+    pub fn refresh(&mut self, f: Func, outputs_only: bool) -> FmiResult {
         let live = match self.data.state {
             State::EventMode | State::ContinuousTimeMode => self.is_me(),
             State::StepComplete => self.co_simulation,
             _ => false,
         };
-        if live && self.data.dirty {
-            let c = &mut self.data;
-            Self::model_of(&mut c.model, f)?.evaluate(&mut c.values, c.time);
-            c.dirty = false;
-            non_finite_value::<M>(&c.values).map_or(Ok(()), |(name, x)| {
-                Err(error(format!(
-                    "{}: \"{name}\" evaluated to {x} at t = {}; the parameters, states or inputs are \
-                     outside the range the model can compute",
-                    f.name(),
-                    c.time
-                )))
-            })?;
+        let outputs_only = outputs_only && self.co_simulation;
+        let c = &mut self.data;
+        let wanted = if outputs_only {
+            Freshness::Outputs
+        } else {
+            Freshness::All
+        };
+        if !live || c.freshness == Freshness::All || c.freshness == wanted {
+            return Ok(());
         }
-        Ok(())
+        let model = Self::model_of(&mut c.model, f)?;
+        if outputs_only {
+            model.outputs(&mut c.values, c.time);
+        } else {
+            model.evaluate(&mut c.values, c.time);
+        }
+        c.freshness = wanted;
+        non_finite_value::<M>(&c.values).map_or(Ok(()), |(name, x)| {
+            Err(error(format!(
+                "{}: \"{name}\" evaluated to {x} at t = {}; the parameters, states or inputs are \
+                 outside the range the model can compute",
+                f.name(),
+                c.time
+            )))
+        })
     }
 
     /// What fmi2ExitInitializationMode makes of the current values: the initialized model and
@@ -256,6 +284,12 @@ impl<M: FmuModel> Instance<M> {
     /// Bring the values getters read up to date (see `preview`; refreshed where the mode calls
     /// for it). Read them with [`Instance::readable`] afterwards.
     pub fn prepare_read(&mut self, f: Func) -> FmiResult {
+        self.prepare_read_of(f, false)
+    }
+
+    /// [`Instance::prepare_read`] for a read of values that holds no derivative when
+    /// `outputs_only`.
+    fn prepare_read_of(&mut self, f: Func, outputs_only: bool) -> FmiResult {
         if self.data.state == State::InitializationMode {
             if self.preview.is_none() {
                 let p = self
@@ -265,7 +299,7 @@ impl<M: FmuModel> Instance<M> {
             }
             return Ok(());
         }
-        self.refresh(f)
+        self.refresh(f, outputs_only)
     }
 
     /// The values getters read: in Initialization Mode the preview of initialization.
@@ -321,10 +355,12 @@ impl<M: FmuModel> Instance<M> {
         vr_at: impl Fn(usize) -> u32,
         mut out: impl FnMut(usize, f64),
     ) -> FmiResult {
+        let mut outputs_only = true;
         for k in 0..n {
-            self.var_of(vr_at(k), ty, f)?;
+            let i = self.var_of(vr_at(k), ty, f)?;
+            outputs_only &= M::INFO.variables[i].derivative_of.is_none();
         }
-        self.prepare_read(f)?;
+        self.prepare_read_of(f, outputs_only)?;
         let values = self.readable();
         // After a refused call (Error state) values may have become non-finite: they are
         // refused, never handed out with fmi2OK.
@@ -386,7 +422,7 @@ impl<M: FmuModel> Instance<M> {
             }
             c.model = Some(model);
         }
-        self.data.dirty = true;
+        self.data.freshness = Freshness::Stale;
         self.preview = None;
         Ok(())
     }
@@ -419,7 +455,7 @@ impl<M: FmuModel> Instance<M> {
         c.last_successful_time = start;
         c.stop_time = stop;
         c.tolerance = tolerance;
-        c.dirty = true;
+        c.freshness = Freshness::Stale;
         Ok(())
     }
 
@@ -439,7 +475,7 @@ impl<M: FmuModel> Instance<M> {
         let c = &mut self.data;
         c.model = Some(model);
         c.values = values;
-        c.dirty = true;
+        c.freshness = Freshness::Stale;
         c.last_successful_time = c.time;
         c.state = if self.co_simulation {
             State::StepComplete
@@ -513,6 +549,17 @@ impl<M: FmuModel> Instance<M> {
 
 /// The first Real value that is not finite, with its variable's name.
 pub fn non_finite_value<M: FmuModel>(values: &[f64]) -> Option<(&'static str, f64)> {
+    // Integer and Boolean values are stored as small whole numbers, so the common case (all
+    // finite) is one pass over the values; the name is looked up only when one is not.
+    // A value is not finite when its exponent bits are all ones; or-ing that test over all
+    // values, without early exit, lets the compiler vectorize the common case.
+    const EXPONENT: u64 = 0x7ff0_0000_0000_0000;
+    if !values
+        .iter()
+        .fold(false, |bad, x| bad | (x.to_bits() & EXPONENT == EXPONENT))
+    {
+        return None;
+    }
     values
         .iter()
         .zip(M::INFO.variables)

@@ -73,16 +73,23 @@ pub struct Logger {
 }
 
 impl Logger {
-    /// `logging_on` switches every category on; otherwise only errors and fatal errors are logged
-    /// (so a failing call always explains itself).
+    /// `logging_on` switches every category on; otherwise only the status categories are
+    /// (warnings, discards, errors, fatal errors), so that a failing or doubtful call always
+    /// explains itself while nothing is formatted for the others.
     pub fn new(
         callbacks: fmi2CallbackFunctions,
         instance_name: CString,
         logging_on: bool,
     ) -> Logger {
         let mut enabled = [logging_on; Category::ALL.len()];
-        enabled[Category::StatusError.index()] = true;
-        enabled[Category::StatusFatal.index()] = true;
+        for c in [
+            Category::StatusWarning,
+            Category::StatusDiscard,
+            Category::StatusError,
+            Category::StatusFatal,
+        ] {
+            enabled[c.index()] = true;
+        }
         Logger {
             callbacks,
             instance_name,
@@ -194,9 +201,11 @@ mod tests {
     }
 
     #[test]
-    fn errors_are_on_by_default_events_are_not() {
+    fn status_messages_are_on_by_default_events_are_not() {
         let l = quiet();
         assert!(l.is_enabled(Category::StatusError));
+        assert!(l.is_enabled(Category::StatusWarning));
+        assert!(!l.is_enabled(Category::Calls));
         assert!(!l.is_enabled(Category::Events));
     }
 

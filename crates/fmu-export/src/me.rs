@@ -3,7 +3,7 @@
 
 use super::ffi::{fmi2EventInfo, fmi2False, fmi2True};
 use super::fsm::{Func, State};
-use super::instance::{error, non_finite_value, FmiResult, Instance};
+use super::instance::{error, non_finite_value, FmiResult, Freshness, Instance};
 use super::model::FmuModel;
 
 impl<M: FmuModel> Instance<M> {
@@ -26,7 +26,7 @@ impl<M: FmuModel> Instance<M> {
         // No stopTime check here, unlike fmi2DoStep: integrators (CVODE in FMPy, say) evaluate
         // the right-hand side past the end of their interval and interpolate back.
         self.data.time = t;
-        self.data.dirty = true;
+        self.data.freshness = Freshness::Stale;
         Ok(())
     }
 
@@ -68,7 +68,7 @@ impl<M: FmuModel> Instance<M> {
             )));
         }
         c.next_event = next;
-        c.dirty = true;
+        c.freshness = Freshness::Stale;
         let changed = self
             .states
             .iter()
@@ -109,7 +109,7 @@ impl<M: FmuModel> Instance<M> {
         for (&(s, _), &xi) in self.states.iter().zip(x) {
             self.data.values[s] = xi;
         }
-        self.data.dirty = true;
+        self.data.freshness = Freshness::Stale;
         Ok(())
     }
 

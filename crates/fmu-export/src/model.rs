@@ -386,6 +386,14 @@ pub trait FmuModel: Clone + Send + Serialize + DeserializeOwned + 'static {
     /// Compute derivatives and continuous outputs from the current states and inputs in `v`.
     fn evaluate(&mut self, v: &mut Values, t: f64);
 
+    /// The outputs (and other continuous values an importer may read) from the current states and
+    /// inputs, without the derivatives: what a Co-Simulation importer reads after a step. The
+    /// default is [`evaluate`](FmuModel::evaluate); a model whose derivatives cost more than its
+    /// outputs computes only these, and the instance evaluates the derivatives when they are read.
+    fn outputs(&mut self, v: &mut Values, t: f64) {
+        self.evaluate(v, t);
+    }
+
     /// The right-hand side for an integrator: the derivatives from the states and inputs in `v`.
     /// The default computes everything [`evaluate`](FmuModel::evaluate) does; a model whose
     /// outputs cost more than its derivatives computes only these.

@@ -122,10 +122,16 @@ impl<const N: usize> Group<N> {
             .then(|| vr - self.first)
     }
 
+    #[inline]
     pub fn get(self, v: &Values) -> [f64; N] {
-        std::array::from_fn(|i| v[self.first + i])
+        // One bounds check for the block instead of one per member.
+        let block: &[f64; N] = v[self.first..self.first + N]
+            .try_into()
+            .expect("a range of N values converts to [f64; N]");
+        *block
     }
 
+    #[inline]
     pub fn set(self, v: &mut Values, x: [f64; N]) {
         v[self.first..self.first + N].copy_from_slice(&x);
     }

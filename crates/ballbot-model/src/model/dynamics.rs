@@ -18,7 +18,9 @@
 //! sgn(s) is regularized as tanh(s / coulomb_speed) so the right-hand side stays smooth: adaptive
 //! and Model Exchange integrators then need no switching events and the Jacobians exist everywhere.
 
-use super::kinematics::{wheel_jacobian, wheel_jacobian_inv};
+use super::kinematics::{
+    virtual_wheel_angles, virtual_wheel_speeds, wheel_jacobian, wheel_jacobian_inv,
+};
 use super::params::Params;
 use super::state::{idx, Inputs, StateVector};
 use nalgebra::{Matrix3, Vector2, Vector3};
@@ -63,6 +65,8 @@ pub struct Plant {
     pub p: Params,
     /// J of eq. 8.
     pub j: Matrix3<f64>,
+    /// J^-1: omni-wheel speeds from virtual wheel speeds.
+    pub j_inv: Matrix3<f64>,
     /// J^-T: virtual torques from motor torques.
     pub j_inv_t: Matrix3<f64>,
     m11: f64,
@@ -87,10 +91,12 @@ pub struct PlanePartials {
 
 impl Plant {
     pub fn new(p: &Params) -> Self {
+        let j_inv = wheel_jacobian_inv(p.alpha, p.beta);
         Plant {
             p: *p,
             j: wheel_jacobian(p.alpha, p.beta),
-            j_inv_t: wheel_jacobian_inv(p.alpha, p.beta).transpose(),
+            j_inv,
+            j_inv_t: j_inv.transpose(),
             m11: p.j_k / (p.r_k * p.r_k) + p.j_w / (p.r_w * p.r_w) + p.m_k + p.m_b,
             m22: p.j_b + p.m_b * p.l * p.l + p.j_w * p.r_k * p.r_k / (p.r_w * p.r_w),
             m12_wheel: p.j_w * p.r_k / (p.r_w * p.r_w),
@@ -107,8 +113,16 @@ impl Plant {
     /// Virtual wheel torques of all three planes: [tau_x, tau_y, tau_z] = G psi_ddot_v + J^-T tau_r.
     #[inline]
     pub fn virtual_torques(&self, u: &Inputs) -> Vector3<f64> {
-        let a = self.j * u.psi_ddot;
-        let t = self.j_inv_t * u.tau;
+        // Written out rather than nalgebra's generic product: this runs four times per RK4 step.
+        let mv = |m: &Matrix3<f64>, x: &Vector3<f64>| {
+            Vector3::new(
+                m[(0, 0)] * x[0] + m[(0, 1)] * x[1] + m[(0, 2)] * x[2],
+                m[(1, 0)] * x[0] + m[(1, 1)] * x[1] + m[(1, 2)] * x[2],
+                m[(2, 0)] * x[0] + m[(2, 1)] * x[1] + m[(2, 2)] * x[2],
+            )
+        };
+        let a = mv(&self.j, &u.psi_ddot);
+        let t = mv(&self.j_inv_t, &u.tau);
         Vector3::new(
             self.p.g_x * a[0] + t[0],
             self.p.g_y * a[1] + t[1],
@@ -193,6 +207,17 @@ impl Plant {
         d[idx::THETA_Z] = x[idx::OMEGA_Z];
         d[idx::OMEGA_Z] = self.p.q_z * (tau[2] + u.t_z);
         d
+    }
+
+    /// Omni-wheel speeds psi_dot_1..3, as [`super::kinematics::wheel_speeds`] computes them (same
+    /// operations, so the same bits) without rebuilding J^-1.
+    pub fn wheel_speeds(&self, x: &StateVector) -> Vector3<f64> {
+        self.j_inv * virtual_wheel_speeds(&self.p, x)
+    }
+
+    /// Omni-wheel angles psi_1..3, zero at `x0`, as [`super::kinematics::wheel_angles`] computes them.
+    pub fn wheel_angles(&self, x: &StateVector, x0: &StateVector) -> Vector3<f64> {
+        self.j_inv * virtual_wheel_angles(&self.p, x, x0)
     }
 
     /// Sum of the three planar mechanical energies: 0.5 qdot^T M qdot + M_b g l cos(theta) per

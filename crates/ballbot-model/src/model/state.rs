@@ -57,6 +57,7 @@ pub struct Inputs {
 
 impl Inputs {
     /// `[psi_ddot_1, psi_ddot_2, psi_ddot_3, tau_1, tau_2, tau_3, F_x, F_y, T_z]`.
+    #[inline]
     pub fn to_vector(&self) -> SVector<f64, N_INPUTS> {
         SVector::<f64, N_INPUTS>::from([
             self.psi_ddot[0],
@@ -72,6 +73,7 @@ impl Inputs {
     }
 
     /// Inverse of [`Inputs::to_vector`].
+    #[inline]
     pub fn from_vector(u: &SVector<f64, N_INPUTS>) -> Self {
         Inputs {
             psi_ddot: Vector3::new(u[0], u[1], u[2]),

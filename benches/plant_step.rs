@@ -1,0 +1,243 @@
+//! The plant's step against its anchor, in one process: the packaged BallbotPlant.fmu's
+//! `fmi2DoStep` over 1 ms (the zip unpacked and dlopen'ed by the `fmi` crate, every call through
+//! the exported C symbols, as a master sees it) against a hand-written C RK4 step of the same
+//! equations (crates/plant-c-reference, gcc -O2) and the Rust model's own RK4 step.
+//!
+//! Method: rounds; in each round every contender runs the same 2000 steps (2 s of a tilted,
+//! driven ballbot from the same initial state), one contender after the other, and the round's
+//! time per step is taken. The table gives the median over the rounds and the median of the
+//! per-round ratios. Each round also checks that all contenders end in the same state (1e-12):
+//! the same classic RK4 at the same step, so the ratio compares equal work.
+//!
+//! `cargo run --release -q -p fmu-build && cargo bench --bench plant_step` (same CARGO_TARGET_DIR
+//! or FMU_DIR). `ROUNDS=n` changes the number of rounds (default 31). Results: BENCHMARKS.md.
+
+use std::hint::black_box;
+use std::time::Instant;
+
+use ballbot_fmu::fmus::plant::start_values;
+use ballbot_fmu::model::{Inputs, Params, Plant, StateVector, N_INPUTS};
+use ballbot_fmu::sim::rk4_step;
+use fmi::fmi2::import::Fmi2Import;
+use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
+use fmi::traits::{FmiImport, FmiInstance};
+use plant_c_reference::PlantC;
+
+const H: f64 = 1e-3;
+const STEPS: usize = 2000;
+/// Initial state (model order) and the held inputs: tilted about both axes and turning, driven by
+/// wheel accelerations and a torque, so every term of the equations is exercised.
+const X0: [f64; 10] = [0.035, 0.0, 0.0, 0.0, -0.02, 0.1, 0.0, 0.0, 0.0, 0.3];
+const U: [f64; 9] = [0.8, -0.3, 0.1, 0.02, 0.0, -0.01, 0.0, 0.0, 0.0];
+const STATE_NAMES: [&str; 10] = [
+    "theta_x", "omega_x", "y_k", "v_y", "theta_y", "omega_y", "x_k", "v_x", "theta_z", "omega_z",
+];
+const INPUT_NAMES: [&str; 9] = [
+    "psi_ddot_1",
+    "psi_ddot_2",
+    "psi_ddot_3",
+    "tau_1",
+    "tau_2",
+    "tau_3",
+    "F_x",
+    "F_y",
+    "T_z",
+];
+const OUTPUT_NAMES: [&str; 16] = [
+    "theta_x",
+    "theta_y",
+    "theta_z",
+    "omega_x",
+    "omega_y",
+    "omega_z",
+    "x_k",
+    "y_k",
+    "v_x",
+    "v_y",
+    "psi_1",
+    "psi_2",
+    "psi_3",
+    "psi_dot_1",
+    "psi_dot_2",
+    "psi_dot_3",
+];
+
+fn vrs(import: &Fmi2Import, names: &[&str]) -> Vec<u32> {
+    let vars = &import.model_description().model_variables.variables;
+    names
+        .iter()
+        .map(|n| {
+            vars.iter()
+                .find(|v| v.name == *n)
+                .unwrap_or_else(|| panic!("BallbotPlant has no variable {n}"))
+                .value_reference
+        })
+        .collect()
+}
+
+/// The FMU contender: one CS instance, reset to X0 before each round (outside the timing).
+struct FmuPlant {
+    inst: InstanceCS,
+    states: Vec<u32>,
+    inputs: Vec<u32>,
+    outputs: Vec<u32>,
+    initial: Vec<u32>,
+}
+
+impl FmuPlant {
+    fn new(import: &Fmi2Import) -> FmuPlant {
+        let inst = import
+            .instantiate_cs("bench", false, false)
+            .expect("fmi2Instantiate");
+        let initial: Vec<String> = STATE_NAMES.iter().map(|n| format!("{n}_0")).collect();
+        let initial: Vec<&str> = initial.iter().map(String::as_str).collect();
+        FmuPlant {
+            inst,
+            states: vrs(import, &STATE_NAMES),
+            inputs: vrs(import, &INPUT_NAMES),
+            outputs: vrs(import, &OUTPUT_NAMES),
+            initial: vrs(import, &initial),
+        }
+    }
+
+    fn start(&mut self) {
+        Common::reset(&mut self.inst).expect("fmi2Reset");
+        self.inst
+            .set_real(&self.initial, &X0)
+            .expect("fmi2SetReal x0");
+        FmiInstance::enter_initialization_mode(&mut self.inst, None, 0.0, None).expect("init");
+        self.inst.set_real(&self.inputs, &U).expect("fmi2SetReal u");
+        FmiInstance::exit_initialization_mode(&mut self.inst).expect("exit init");
+    }
+
+    fn state(&mut self) -> [f64; 10] {
+        let mut x = [0.0; 10];
+        self.inst
+            .get_real(&self.states, &mut x)
+            .expect("fmi2GetReal");
+        x
+    }
+}
+
+fn median(v: &mut [f64]) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+fn max_diff(a: &[f64; 10], b: &[f64; 10]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max)
+}
+
+fn main() {
+    // `cargo bench` passes `--bench`; a plain `cargo test --benches` run passes nothing and only
+    // checks that the bench starts.
+    if !std::env::args().any(|a| a == "--bench") {
+        return;
+    }
+    let rounds: usize = std::env::var("ROUNDS")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(31);
+    let path = fmu_build::fmu_dir().join("BallbotPlant.fmu");
+    assert!(
+        path.is_file(),
+        "{} not found: run `cargo run --release -p fmu-build` first",
+        path.display()
+    );
+    let import: Fmi2Import = fmi::import::from_path(&path).expect("load BallbotPlant.fmu");
+    let mut fmu = FmuPlant::new(&import);
+    let params = Params::default();
+    let named = start_values(&params);
+    let c_model = PlantC::new(std::array::from_fn(|i| named[i].1));
+    let plant = Plant::new(&params);
+    let u = Inputs::from_vector(&nalgebra::SVector::<f64, { N_INPUTS }>::from(U));
+
+    let names = [
+        "C RK4 step (gcc -O2, crates/plant-c-reference)",
+        "Rust model RK4 step (ballbot_model::sim::rk4_step + Plant::derivatives)",
+        "fmi2DoStep 1 ms (BallbotPlant.fmu)",
+        "fmi2SetReal 9 + fmi2DoStep + fmi2GetReal 16",
+    ];
+    let mut per_step: Vec<Vec<f64>> = vec![Vec::new(); names.len()];
+    let mut ratio_step = Vec::new();
+    let mut ratio_comm = Vec::new();
+    let mut worst = 0.0f64;
+    let mut y = [0.0; 16];
+    for _ in 0..rounds {
+        let mut x_c = X0;
+        let t0 = Instant::now();
+        for _ in 0..STEPS {
+            c_model.rk4_step(black_box(&mut x_c), &U, H);
+        }
+        let c = t0.elapsed().as_secs_f64() / STEPS as f64;
+
+        let mut x_r = StateVector::from(X0);
+        let t0 = Instant::now();
+        for k in 0..STEPS {
+            x_r = rk4_step(
+                |_, x| plant.derivatives(x, &u),
+                k as f64 * H,
+                black_box(&x_r),
+                H,
+            );
+        }
+        let r = t0.elapsed().as_secs_f64() / STEPS as f64;
+
+        fmu.start();
+        let t0 = Instant::now();
+        for k in 0..STEPS {
+            fmu.inst
+                .do_step(black_box(k as f64 * H), H, true)
+                .expect("fmi2DoStep");
+        }
+        let f = t0.elapsed().as_secs_f64() / STEPS as f64;
+        let x_f = fmu.state();
+
+        fmu.start();
+        let t0 = Instant::now();
+        for k in 0..STEPS {
+            fmu.inst.set_real(&fmu.inputs, black_box(&U)).expect("set");
+            fmu.inst.do_step(k as f64 * H, H, true).expect("fmi2DoStep");
+            fmu.inst.get_real(&fmu.outputs, &mut y).expect("get");
+            black_box(y[0]);
+        }
+        let s = t0.elapsed().as_secs_f64() / STEPS as f64;
+        let x_s = fmu.state();
+
+        let x_r: [f64; 10] = x_r.into();
+        let d = max_diff(&x_c, &x_f)
+            .max(max_diff(&x_r, &x_f))
+            .max(max_diff(&x_s, &x_f));
+        assert!(
+            d <= 1e-12,
+            "the contenders disagree by {d:e}: not the same integration"
+        );
+        worst = worst.max(d);
+        for (v, t) in per_step.iter_mut().zip([c, r, f, s]) {
+            v.push(t);
+        }
+        ratio_step.push(f / c);
+        ratio_comm.push(s / c);
+    }
+    println!("plant step, {rounds} rounds of {STEPS} steps of {H} s, medians:");
+    for (name, v) in names.iter().zip(&mut per_step) {
+        let m = median(v);
+        let lo = v[v.len() / 10];
+        let hi = v[v.len() - 1 - v.len() / 10];
+        println!(
+            "  {name:<74} {:>7.1} ns  (10-90 %: {:.1}-{:.1})",
+            m * 1e9,
+            lo * 1e9,
+            hi * 1e9
+        );
+    }
+    println!(
+        "  ratio fmi2DoStep / C step: {:.2}   (set + step + get) / C step: {:.2}",
+        median(&mut ratio_step),
+        median(&mut ratio_comm)
+    );
+    println!("  largest state difference between contenders: {worst:.1e}");
+}
