@@ -360,8 +360,8 @@ fn runs_too_large_to_record_are_refused_before_they_start() {
         (&["--stop", "1e12"], &["base steps", "--step", "--stop"]),
         // Within the step limit, but a recording of every step would not fit in memory.
         (
-            &["--stop", "50000", "--output-interval", "1"],
-            &["rows", "MiB", "--output-interval K (now 1)"],
+            &["--stop", "50000", "--output-interval", "0.001"],
+            &["rows", "MiB", "--output-interval SECONDS (now 1e-3 s)"],
         ),
     ];
     for (extra, expect) in cases {
@@ -408,8 +408,8 @@ fn output_interval_sets_the_recording_rate() {
     let o = out.to_str().unwrap();
     for (k, rows) in [
         (None, 1000 / 8 + 1),
-        (Some("4"), 1000 / 4 + 1),
-        (Some("1"), 1001),
+        (Some("0.004"), 1000 / 4 + 1),
+        (Some("0.001"), 1001),
     ] {
         let mut args = vec![
             "scenario",

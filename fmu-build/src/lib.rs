@@ -236,8 +236,11 @@ pub fn package(
         ("documentation/index.html", html.as_bytes()),
     ];
     for (name, data) in entries {
+        // The library is stored, not deflated: an importer unpacks it every time it loads the
+        // FMU, and inflating a megabyte costs more than the rest of a short run (BENCHMARKS.md).
         let o = if name == binary {
             opts.unix_permissions(0o755)
+                .compression_method(zip::CompressionMethod::Stored)
         } else {
             opts
         };

@@ -52,11 +52,13 @@ struct LoopArgs {
     /// Base communication step [s]. A run may take at most 10^8 base steps.
     #[arg(long, default_value_t = 1e-3, allow_hyphen_values = true)]
     step: f64,
-    /// Record every K-th base step (default 8: every 8 ms at the default step). A scenario's
-    /// recording is held in memory and may take at most 256 MiB; a longer run needs a larger K
-    /// (`ballbot ssp` streams its rows to the CSV file instead).
-    #[arg(long, value_name = "K", value_parser = clap::value_parser!(u64).range(1..))]
-    output_interval: Option<u64>,
+    /// Interval between recorded rows [s], as FMPy's output_interval: a whole multiple of
+    /// --step (default 0.008 s, the balance controller's sample period; every base step where
+    /// 0.008 s is not a multiple of --step). A scenario's recording is held in memory and may take at most
+    /// 256 MiB; a longer run needs a longer interval (`ballbot ssp` streams its rows to the CSV
+    /// file instead).
+    #[arg(long, value_name = "SECONDS", allow_hyphen_values = true)]
+    output_interval: Option<f64>,
     /// Plant parameters from this file (TOML, or JSON for .json; as `ballbot identify -o` writes,
     /// keys as the plant FMU's parameters, missing keys keep the defaults). The scenario's own plant
     /// settings apply on top; the controller keeps its gains.
@@ -169,15 +171,24 @@ fn prepared(s: &Scenario, args: &LoopArgs) -> Result<Scenario, String> {
     Ok(s)
 }
 
+/// Base steps per recorded row: `--output-interval`, else the default interval where it is a
+/// whole multiple of the base step, else every step.
+fn recording_steps(args: &LoopArgs, base_step: f64) -> Result<usize, String> {
+    match args.output_interval {
+        Some(interval) => run_size::record_every(interval, base_step),
+        None => {
+            Ok(run_size::record_every(run_size::DEFAULT_OUTPUT_INTERVAL, base_step).unwrap_or(1))
+        }
+    }
+}
+
 fn run_one(s: &Scenario, args: &LoopArgs) -> Result<Summary, String> {
     let s = prepared(s, args)?;
     let opts = RunOptions {
         plant_me: args.plant_me,
         controllers_me: args.controllers_me,
         base_step: args.step,
-        record_every: args
-            .output_interval
-            .map_or(RunOptions::default().record_every, |k| k as usize),
+        record_every: recording_steps(args, args.step)?,
     };
     run_size::check(&scenarios::system_spec(&s, &fmu_set(args), &opts))
         .map_err(|e| format!("scenario {}: {e}", s.name))?;
@@ -261,9 +272,7 @@ fn run_ssp(
     if let Some(start) = jacobi {
         sys.spec.ordering = Ordering::Jacobi(start);
     }
-    if let Some(k) = args.output_interval {
-        sys.spec.record_every = k as usize;
-    }
+    sys.spec.record_every = recording_steps(args, sys.spec.base_step)?;
     // The results stream to the CSV file, so only the number of steps is limited here.
     run_size::estimate(&sys.spec).map_err(|e| {
         let from = if args.stop.is_none() {
@@ -281,7 +290,7 @@ fn run_ssp(
     let mut system =
         System::new(sys.spec.clone()).map_err(|e| format!("{}: {e}", file.display()))?;
     let mut out = CsvStream::create(&csv, &system.columns())?;
-    system.run_with(|row| out.row(&row))?;
+    system.run_with(|row| out.row(row))?;
     out.finish()?;
     println!("written: {}", csv.display());
     Ok(())

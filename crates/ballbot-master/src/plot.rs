@@ -15,6 +15,46 @@ struct Panel<'a> {
 
 const DEG: f64 = 180.0 / std::f64::consts::PI;
 
+/// Points per curve a panel can show: two (a column's lowest and highest) per pixel column of
+/// a panel about this wide. Longer recordings are thinned to this, so a plot's size does not grow
+/// with the run's length.
+const PANEL_COLUMNS: usize = 500;
+
+/// `(t, y)` thinned to at most `2 * columns` points: the time axis cut into `columns` equal
+/// buckets, each kept as its lowest and its highest point, in time order. The drawn envelope is
+/// the full curve's (every peak stays); a curve short enough is returned whole.
+fn decimate(t: &[f64], y: &[f64], columns: usize) -> Vec<(f64, f64)> {
+    let n = t.len().min(y.len());
+    if n <= 2 * columns || columns == 0 {
+        return t.iter().copied().zip(y.iter().copied()).take(n).collect();
+    }
+    let (t0, t1) = (t[0], t[n - 1]);
+    let width = (t1 - t0) / columns as f64;
+    let mut out = Vec::with_capacity(2 * columns);
+    let mut k = 0;
+    while k < n {
+        let bucket = (((t[k] - t0) / width) as usize).min(columns - 1);
+        let (mut lo, mut hi) = (k, k);
+        let mut j = k + 1;
+        while j < n && (((t[j] - t0) / width) as usize).min(columns - 1) == bucket {
+            if y[j] < y[lo] {
+                lo = j;
+            }
+            if y[j] > y[hi] {
+                hi = j;
+            }
+            j += 1;
+        }
+        let (a, b) = if lo <= hi { (lo, hi) } else { (hi, lo) };
+        out.push((t[a], y[a]));
+        if b != a {
+            out.push((t[b], y[b]));
+        }
+        k = j;
+    }
+    out
+}
+
 /// Writes `path` (SVG) with the standard panels; curves whose column is missing are skipped.
 pub fn plot_scenario(rec: &Recording, title: &str, path: &Path) -> Result<(), String> {
     let panels = [
@@ -106,7 +146,7 @@ pub fn plot_scenario(rec: &Recording, title: &str, path: &Path) -> Result<(), St
             let color = colors[k % colors.len()];
             chart
                 .draw_series(LineSeries::new(
-                    time.iter().copied().zip(v.iter().copied()),
+                    decimate(&time, v, PANEL_COLUMNS),
                     color.stroke_width(2),
                 ))
                 .map_err(|e| err(&e))?
@@ -124,4 +164,30 @@ pub fn plot_scenario(rec: &Recording, title: &str, path: &Path) -> Result<(), St
     }
     root.present().map_err(|e| err(&e))?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::decimate;
+
+    #[test]
+    fn decimation_bounds_the_points_and_keeps_every_peak() {
+        let n = 100_000;
+        let t: Vec<f64> = (0..n).map(|k| k as f64 * 1e-3).collect();
+        let mut y: Vec<f64> = t.iter().map(|t| (7.0 * t).sin()).collect();
+        y[31_337] = 5.0;
+        y[77_777] = -4.0;
+        let d = decimate(&t, &y, 500);
+        assert!(d.len() <= 1000, "{}", d.len());
+        assert!(d.windows(2).all(|w| w[0].0 < w[1].0), "time order");
+        assert!(d.contains(&(t[31_337], 5.0)) && d.contains(&(t[77_777], -4.0)));
+        let (lo, hi) = d
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
+                (a.min(p.1), b.max(p.1))
+            });
+        assert_eq!((lo, hi), (-4.0, 5.0));
+        // A short curve is drawn as it is.
+        assert_eq!(decimate(&t[..800], &y[..800], 500).len(), 800);
+    }
 }

@@ -24,10 +24,10 @@ pub struct CsvStream {
     line: String,
 }
 
-/// A CSV cell for `v`: whole numbers without a fraction (`0`, `-3`), others in ryu's shortest
+/// A CSV cell for `v`: whole numbers without a fraction (`0`, `-3`), others in zmij's shortest
 /// round-trip form (`0.035`, `1e-12`), non-finite values as `NaN`, `inf`, `-inf` (as Rust writes them;
 /// Python and pandas read them).
-fn number_cell(digits: &mut ryu::Buffer, v: f64) -> &str {
+fn number_cell(digits: &mut zmij::Buffer, v: f64) -> &str {
     if !v.is_finite() {
         return if v.is_nan() {
             "NaN"
@@ -72,11 +72,11 @@ impl CsvStream {
                 self.cells
             ));
         }
-        // Shortest round-trip digits (ryu), so a value read back is the value recorded; the
+        // Shortest round-trip digits (zmij), so a value read back is the value recorded; the
         // standard formatter gives the same digits at several times the cost.
         let mut line = std::mem::take(&mut self.line);
         line.clear();
-        let mut digits = ryu::Buffer::new();
+        let mut digits = zmij::Buffer::new();
         for (k, &v) in r.iter().enumerate() {
             if k > 0 {
                 line.push(',');

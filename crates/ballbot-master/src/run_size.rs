@@ -4,7 +4,8 @@
 //! `record_every` steps (the columns are the components' Real outputs and the external signals).
 //! [`check`] refuses a run of more than [`MAX_BASE_STEPS`] steps, or one whose recording would
 //! take more than [`MAX_RECORDING_BYTES`] of memory, with a message naming the options that change
-//! it (`--stop`, `--step`, `--output-interval`). It reads only the model descriptions, so it
+//! it (`--stop`, `--step`, `--output-interval`); [`record_every`] turns an interval in seconds
+//! into base steps. It reads only the model descriptions, so it
 //! answers in milliseconds, before any FMU is instantiated.
 
 use super::fmu::read_description;
@@ -17,6 +18,37 @@ pub const MAX_BASE_STEPS: f64 = 1e8;
 pub const MAX_RECORDING_BYTES: u64 = 256 << 20;
 /// Memory of one recorded row besides its values (the row's vector and its allocation).
 const ROW_OVERHEAD_BYTES: u64 = 40;
+
+/// The recording interval of the scenarios when none is given: the balance controller's sample
+/// period, so a recording holds every controller sample and nothing in between repeats one.
+pub const DEFAULT_OUTPUT_INTERVAL: f64 = 0.008;
+
+/// Base steps per recorded row for a recording interval of `interval` seconds (FMPy's
+/// `output_interval`) at base step `base_step`: the interval must be a positive whole multiple of
+/// the base step.
+pub fn record_every(interval: f64, base_step: f64) -> Result<usize, String> {
+    if !(interval.is_finite() && interval > 0.0) {
+        return Err(format!(
+            "--output-interval {}: must be a positive number of seconds",
+            short_number(interval)
+        ));
+    }
+    let k = (interval / base_step).round();
+    if k < 1.0 || (k * base_step - interval).abs() > 1e-9 * interval.max(1.0) {
+        return Err(format!(
+            "--output-interval {} s is not a whole multiple of the base step {} s",
+            short_number(interval),
+            short_number(base_step)
+        ));
+    }
+    if k > MAX_BASE_STEPS {
+        return Err(format!(
+            "--output-interval {} s: more than {MAX_BASE_STEPS:.0e} base steps",
+            short_number(interval)
+        ));
+    }
+    Ok(k as usize)
+}
 
 /// The estimate of a run.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -47,7 +79,7 @@ pub fn estimate(spec: &SystemSpec) -> Result<RunSize, String> {
         ));
     }
     if spec.record_every == 0 {
-        return Err("--output-interval 0: record at least every base step (K >= 1)".into());
+        return Err("--output-interval: record at least every base step".into());
     }
     let steps = (stop / h).round();
     if steps > MAX_BASE_STEPS {
@@ -81,13 +113,13 @@ pub fn check(spec: &SystemSpec) -> Result<RunSize, String> {
     if size.bytes > MAX_RECORDING_BYTES {
         return Err(format!(
             "the recording would hold {} rows x {} values (about {} MiB), more than the limit of \
-             {} MiB: record every K-th base step with --output-interval K (now {}), or use a \
+             {} MiB: record less often with --output-interval SECONDS (now {} s), or use a \
              shorter --stop or a larger --step",
             size.rows,
             size.values_per_row,
             size.bytes >> 20,
             MAX_RECORDING_BYTES >> 20,
-            spec.record_every
+            short_number(spec.record_every as f64 * spec.base_step)
         ));
     }
     Ok(size)

@@ -1,7 +1,7 @@
 //! Which variable may be set in which state (the footnotes of the FMI 2.0.4 state tables), the
 //! standard's default `initial`, and the checks on the declaration itself.
 
-use super::fsm::State;
+use super::fsm::{State, ALL_STATES};
 use super::model::{Causality, Initial, ModelInfo, Var, VarType, Variability};
 
 /// The `initial` a variable effectively has: the declared one, or the standard's default for
@@ -125,6 +125,53 @@ pub fn check_range(v: &Var, x: f64) -> Result<(), String> {
 /// [`check_kind`] and [`check_range`].
 pub fn check_value(v: &Var, x: f64) -> Result<(), String> {
     check_kind(v, x).and_then(|()| check_range(v, x))
+}
+
+/// What fmi2Get* and fmi2Set* check of one variable, worked out once per instance from its
+/// declaration, so that a call with good arguments costs a few comparisons per value. A value
+/// that fails them goes through [`check_settable`] and [`check_value`], which name the reason.
+#[derive(Clone, Copy, Debug)]
+pub struct ValueRules {
+    pub ty: VarType,
+    /// Bit `1 << state` is set for each [`State`] in which the variable may be set.
+    settable_in: u32,
+    /// A tunable parameter: setting it after initialization retunes the model.
+    pub tunable: bool,
+    /// A derivative of a continuous state.
+    pub derivative: bool,
+    min: f64,
+    max: f64,
+}
+
+impl ValueRules {
+    pub fn of(v: &Var) -> ValueRules {
+        let settable_in = ALL_STATES
+            .iter()
+            .filter(|&&s| check_settable(v, s).is_ok())
+            .fold(0, |bits, &s| bits | 1 << s as u32);
+        ValueRules {
+            ty: v.ty,
+            settable_in,
+            tunable: v.causality == Causality::Parameter && v.variability == Variability::Tunable,
+            derivative: v.derivative_of.is_some(),
+            min: v.min.unwrap_or(f64::NEG_INFINITY),
+            max: v.max.unwrap_or(f64::INFINITY),
+        }
+    }
+
+    /// Whether `x` may be set in state `s`: what [`check_settable`] and [`check_value`] accept.
+    #[inline]
+    pub fn accepts(&self, s: State, x: f64) -> bool {
+        self.settable_in & (1 << s as u32) != 0
+            && x.is_finite()
+            && x >= self.min
+            && x <= self.max
+            && match self.ty {
+                VarType::Real => true,
+                VarType::Integer => x.fract() == 0.0 && x.abs() <= i32::MAX as f64,
+                VarType::Boolean => x == 0.0 || x == 1.0,
+            }
+    }
 }
 
 /// The continuous states of Model Exchange: (state vr, derivative vr), in declaration order of
@@ -320,6 +367,45 @@ fn check_combination(v: &Var) -> Result<(), String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The quick test of fmi2Set* accepts exactly what the full checks accept, in every state,
+    /// at the edges of ranges and kinds.
+    #[test]
+    fn value_rules_agree_with_the_full_checks() {
+        let vars = [
+            Var::parameter("k", 1.0, "N/m", "").min(0.0).max(10.0),
+            Var::parameter("c", 1.0, "", "").tunable(),
+            Var::input("u", "", ""),
+            Var::state_output("x", "", ""),
+            Var::int_parameter("n", 3, "").min(1.0).max(5.0),
+            Var::bool_parameter("on", true, ""),
+        ];
+        let values = [
+            0.0,
+            1.0,
+            -1.0,
+            0.5,
+            3.0,
+            10.0,
+            10.5,
+            1e300,
+            -1e300,
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            i32::MAX as f64,
+            2.5e9,
+        ];
+        for v in &vars {
+            let rules = ValueRules::of(v);
+            for s in ALL_STATES {
+                for x in values {
+                    let full = check_settable(v, s).is_ok() && check_value(v, x).is_ok();
+                    assert_eq!(rules.accepts(s, x), full, "{} = {x} in {s:?}", v.name);
+                }
+            }
+        }
+    }
 
     #[test]
     fn parameter_set_only_before_init_unless_tunable() {

@@ -6,7 +6,7 @@ use super::ffi::{
     fmi2Terminated,
 };
 use super::fsm::Func;
-use super::instance::{discard, error, non_finite_value, FmiResult, Freshness, Instance};
+use super::instance::{discard, error, non_finite_of, FmiResult, Freshness, Instance};
 use super::model::FmuModel;
 
 /// Relative tolerance for "currentCommunicationPoint equals the instance's time".
@@ -76,7 +76,7 @@ impl<M: FmuModel> Instance<M> {
         Self::model_of(&mut c.model, f)?
             .do_step(&mut c.values, t, h)
             .map_err(|e| error(format!("{}: {e}", f.name())))?;
-        if let Some((name, x)) = non_finite_value::<M>(&c.values) {
+        if let Some((name, x)) = non_finite_of::<M>(&c.values, &self.computed) {
             return Err(error(format!(
                 "{}: \"{name}\" became {x} in the step from t = {t} to {}",
                 f.name(),

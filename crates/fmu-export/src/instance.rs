@@ -1,11 +1,11 @@
 //! One FMU instance and the safe, generic implementation of the common FMI 2.0 functions.
 //! The C entry points (entry.rs) only turn pointers into slices and call these.
 
-use super::access::{check_settable, check_value, continuous_states, type_name};
+use super::access::{check_settable, check_value, continuous_states, type_name, ValueRules};
 use super::ffi::fmi2Status;
 use super::fsm::{Func, State};
 use super::logging::{Category, Logger};
-use super::model::{Causality, FmuModel, VarType, Variability};
+use super::model::{Causality, FmuModel, VarType};
 use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
 
@@ -103,6 +103,11 @@ pub struct Instance<M: FmuModel> {
     resource_dir: Option<PathBuf>,
     /// (state vr, derivative vr) of the continuous states.
     pub(super) states: Vec<(usize, usize)>,
+    /// Per value reference, what getting and setting it checks.
+    rules: Vec<ValueRules>,
+    /// The outputs and locals: the values a step, an event or an evaluation can change
+    /// (parameters and inputs change only through checked sets).
+    pub(super) computed: Vec<u32>,
     /// Start values from the FMU's resources (start_values.rs), applied at instantiation and reset.
     start_values: Vec<(usize, f64)>,
     pub(super) data: InstanceData<M>,
@@ -126,6 +131,15 @@ impl<M: FmuModel> Instance<M> {
             co_simulation,
             resource_dir,
             states: continuous_states(&M::INFO),
+            rules: M::INFO.variables.iter().map(ValueRules::of).collect(),
+            computed: (0..M::INFO.variables.len() as u32)
+                .filter(|&i| {
+                    matches!(
+                        M::INFO.variables[i as usize].causality,
+                        Causality::Output | Causality::Local
+                    )
+                })
+                .collect(),
             data: InstanceData::fresh(&start_values),
             start_values,
             preview: None,
@@ -257,7 +271,7 @@ impl<M: FmuModel> Instance<M> {
             model.evaluate(&mut c.values, c.time);
         }
         c.freshness = wanted;
-        non_finite_value::<M>(&c.values).map_or(Ok(()), |(name, x)| {
+        non_finite_of::<M>(&c.values, &self.computed).map_or(Ok(()), |(name, x)| {
             Err(error(format!(
                 "{}: \"{name}\" evaluated to {x} at t = {}; the parameters, states or inputs are \
                  outside the range the model can compute",
@@ -357,27 +371,30 @@ impl<M: FmuModel> Instance<M> {
     ) -> FmiResult {
         let mut outputs_only = true;
         for k in 0..n {
-            let i = self.var_of(vr_at(k), ty, f)?;
-            outputs_only &= M::INFO.variables[i].derivative_of.is_none();
+            let vr = vr_at(k);
+            match self.rules.get(vr as usize) {
+                Some(r) if r.ty == ty => outputs_only &= !r.derivative,
+                _ => {
+                    self.var_of(vr, ty, f)?;
+                }
+            }
         }
         self.prepare_read_of(f, outputs_only)?;
         let values = self.readable();
-        // After a refused call (Error state) values may have become non-finite: they are
-        // refused, never handed out with fmi2OK.
         for k in 0..n {
             let i = vr_at(k) as usize;
-            if !values[i].is_finite() {
+            let x = values[i];
+            // After a refused call (Error state) values may have become non-finite: they are
+            // refused, never handed out with fmi2OK.
+            if !x.is_finite() {
                 return Err(error(format!(
-                    "{}: \"{}\" is {} (left so by an earlier refused call; state {})",
+                    "{}: \"{}\" is {x} (left so by an earlier refused call; state {})",
                     f.name(),
                     M::INFO.variables[i].name,
-                    values[i],
                     self.data.state.name()
                 )));
             }
-        }
-        for k in 0..n {
-            out(k, values[vr_at(k) as usize]);
+            out(k, x);
         }
         Ok(())
     }
@@ -394,19 +411,25 @@ impl<M: FmuModel> Instance<M> {
     ) -> FmiResult {
         let vars = M::INFO.variables;
         let state = self.data.state;
+        let after_init = matches!(state, State::EventMode | State::StepComplete);
         let mut retune = false;
         for k in 0..n {
-            let i = self.var_of(vr_at(k), ty, f)?;
-            let v = &vars[i];
-            let x = value_at(k);
-            check_settable(v, state)
-                .map_err(|why| error(format!("{}: cannot set \"{}\": {why}", f.name(), v.name)))?;
-            check_value(v, x).map_err(|why| {
-                error(format!("{}: value {x} for \"{}\" {why}", f.name(), v.name))
-            })?;
-            retune |= v.causality == Causality::Parameter
-                && v.variability == Variability::Tunable
-                && matches!(state, State::EventMode | State::StepComplete);
+            let (vr, x) = (vr_at(k), value_at(k));
+            match self.rules.get(vr as usize) {
+                Some(r) if r.ty == ty && r.accepts(state, x) => retune |= r.tunable && after_init,
+                _ => {
+                    // The full checks, for the message (or a value the quick test is unsure of).
+                    let i = self.var_of(vr, ty, f)?;
+                    let v = &vars[i];
+                    check_settable(v, state).map_err(|why| {
+                        error(format!("{}: cannot set \"{}\": {why}", f.name(), v.name))
+                    })?;
+                    check_value(v, x).map_err(|why| {
+                        error(format!("{}: value {x} for \"{}\" {why}", f.name(), v.name))
+                    })?;
+                    retune |= self.rules[i].tunable && after_init;
+                }
+            }
         }
         let before = retune.then(|| self.data.values.clone());
         for k in 0..n {
@@ -545,6 +568,14 @@ impl<M: FmuModel> Instance<M> {
         }
         Ok(())
     }
+}
+
+/// The first non-finite value among the value references `of`, if any, with its variable's name.
+pub fn non_finite_of<M: FmuModel>(values: &[f64], of: &[u32]) -> Option<(&'static str, f64)> {
+    of.iter()
+        .map(|&i| i as usize)
+        .find(|&i| !values[i].is_finite())
+        .map(|i| (M::INFO.variables[i].name, values[i]))
 }
 
 /// The first Real value that is not finite, with its variable's name.

@@ -3,7 +3,7 @@
 
 use super::ffi::{fmi2EventInfo, fmi2False, fmi2True};
 use super::fsm::{Func, State};
-use super::instance::{error, non_finite_value, FmiResult, Freshness, Instance};
+use super::instance::{error, non_finite_of, FmiResult, Freshness, Instance};
 use super::model::FmuModel;
 
 impl<M: FmuModel> Instance<M> {
@@ -61,7 +61,7 @@ impl<M: FmuModel> Instance<M> {
                 )));
             }
         }
-        if let Some((name, x)) = non_finite_value::<M>(&c.values) {
+        if let Some((name, x)) = non_finite_of::<M>(&c.values, &self.computed) {
             return Err(error(format!(
                 "the event update at t = {t} gave the non-finite value {x} for \"{name}\"; the \
                  parameters or inputs are outside the range the model can compute"
