@@ -48,6 +48,12 @@ impl GaussianNoise {
         ((self.next_u64() >> 11) + 1) as f64 * (1.0 / (1u64 << 53) as f64)
     }
 
+    /// The next uniform number in (0, 1], from the same stream (for samplers built on it, such as
+    /// the sweeps' Monte Carlo designs).
+    pub fn uniform(&mut self) -> f64 {
+        self.unit()
+    }
+
     /// The next standard normal number (mean 0, variance 1).
     pub fn standard_normal(&mut self) -> f64 {
         if let Some(z) = self.spare.take() {

@@ -1,0 +1,270 @@
+//! A sweep ready to run: the checked file with its names matched to the FMUs, the scenario as
+//! every run starts from, and one run through the three FMUs with its metrics.
+
+use std::collections::BTreeMap;
+
+use ballbot_master::record::Recording;
+use ballbot_master::scenarios::{self, FmuSet, RunOptions, Scenario};
+use ballbot_master::summary::summarize;
+use ballbot_master::system::System;
+use ballbot_model::model::Params;
+
+use crate::design::Design;
+use crate::row::{RunMetrics, Status, SweepRow};
+use crate::spec::{Criteria, DesignSpec, SweepSpec};
+use crate::target::{apply, FmuParameters, Target};
+use crate::uncertainty::ParamUncertainty;
+
+/// Everything a worker needs to make run `i`.
+#[derive(Clone, Debug)]
+pub struct Plan {
+    pub scenario: Scenario,
+    pub fmus: FmuSet,
+    pub opts: RunOptions,
+    pub design: Design,
+    pub criteria: Criteria,
+    /// Set in every run, before the design's values.
+    fixed: Vec<(Target, f64)>,
+    /// The targets of the design's names.
+    targets: Vec<Target>,
+}
+
+/// What stops a run that fell (it is not an error of the run).
+const FELL: &str = "the body fell";
+
+const RAD: f64 = std::f64::consts::PI / 180.0;
+
+impl Plan {
+    /// Matches `spec` to the FMUs of `fmus`: every name must be a parameter of the plant or
+    /// controller FMU (or `added_mass`), an identification's files must load and match the plant.
+    /// Nothing runs before all of this holds.
+    pub fn new(spec: &SweepSpec, fmus: &FmuSet) -> Result<Plan, String> {
+        let mut scenario =
+            scenarios::by_name(&spec.scenario).map_err(|e| format!("scenario: {e}"))?;
+        let known = FmuParameters::read(fmus)?;
+        let design = match &spec.design {
+            DesignSpec::Grid(axes) => Design::grid(axes.clone()),
+            DesignSpec::MonteCarlo { runs, draws } => {
+                Design::monte_carlo(*runs, spec.seed, draws.clone())
+            }
+            DesignSpec::Identification {
+                runs,
+                params,
+                uncertainty,
+            } => {
+                let p = Params::load(params)
+                    .map_err(|e| format!("identification.params {}: {e}", params.display()))?;
+                let at = format!("identification.uncertainty {}", uncertainty.display());
+                let u = ParamUncertainty::load(uncertainty)
+                    .map_err(|e| format!("identification.uncertainty: {e}"))?;
+                for name in &u.parameters {
+                    if !known.plant.contains(name) {
+                        return Err(format!(
+                            "{at}: {name:?} is not a parameter of the plant FMU"
+                        ));
+                    }
+                }
+                for (name, _) in p.fields() {
+                    if !known.plant.contains(name) {
+                        return Err(format!(
+                            "identification.params {}: {name:?} is not a parameter of the plant FMU",
+                            params.display()
+                        ));
+                    }
+                }
+                scenario = scenario.with_plant_params(&p);
+                Design::identification(*runs, spec.seed, &p, &u, &at)?
+            }
+        };
+        let what = match &spec.design {
+            DesignSpec::Grid(_) => "grid",
+            DesignSpec::MonteCarlo { .. } => "monte_carlo.parameter",
+            DesignSpec::Identification { .. } => "identification",
+        };
+        let targets = design
+            .names
+            .iter()
+            .enumerate()
+            .map(|(k, n)| known.resolve(&format!("{what}[{k}] ({n})"), n))
+            .collect::<Result<Vec<_>, _>>()?;
+        let mut fixed = Vec::new();
+        for (k, v) in &spec.fixed {
+            let t = known.resolve(&format!("fixed.{k}"), k)?;
+            if targets.contains(&t) {
+                return Err(format!("fixed.{k}: the design already varies it"));
+            }
+            fixed.push((t, *v));
+        }
+        if let Some(m) = spec.mode {
+            scenario.controller.retain(|(k, _)| *k != "mode");
+            scenario.controller.push(("mode", m));
+        }
+        if let Some(t) = spec.stop_time {
+            scenario.stop_time = t;
+        }
+        Ok(Plan {
+            scenario,
+            fmus: fmus.clone(),
+            opts: RunOptions::default(),
+            design,
+            criteria: spec.criteria.clone(),
+            fixed,
+            targets,
+        })
+    }
+
+    /// Makes run `i` through the FMUs. Nothing the run meets is an error of the sweep: it is the
+    /// row's status and note.
+    pub fn run(&self, i: usize) -> SweepRow {
+        let values = match self.design.point(i) {
+            Ok(v) => v,
+            Err(e) => {
+                return SweepRow {
+                    run: i,
+                    values: vec![f64::NAN; self.design.names.len()],
+                    metrics: None,
+                    status: Status::Error,
+                    note: e,
+                }
+            }
+        };
+        let (metrics, status, note) = match self.simulate(&values) {
+            Ok((m, note)) => {
+                let status = self.judge(&m);
+                let note = match status {
+                    Status::Failed | Status::Fell if note.is_empty() => self.why(&m),
+                    _ => note,
+                };
+                (Some(m), status, note)
+            }
+            Err(e) => (None, Status::Error, e),
+        };
+        SweepRow {
+            run: i,
+            values,
+            metrics,
+            status,
+            note,
+        }
+    }
+
+    fn simulate(&self, values: &[f64]) -> Result<(RunMetrics, String), String> {
+        let mut spec = scenarios::system_spec(&self.scenario, &self.fmus, &self.opts);
+        let mut plant = BTreeMap::new();
+        let mut controller = BTreeMap::new();
+        for c in &spec.components {
+            match c.name.as_str() {
+                "plant" => plant = c.start.clone(),
+                "controller" => controller = c.start.clone(),
+                _ => {}
+            }
+        }
+        let all: Vec<(&Target, f64)> = self
+            .fixed
+            .iter()
+            .map(|(t, v)| (t, *v))
+            .chain(self.targets.iter().zip(values.iter().copied()))
+            .collect();
+        // Direct settings first: an added mass moves the body's values as they then are.
+        for (t, v) in all.iter().filter(|(t, _)| **t != Target::AddedMass) {
+            apply(t, *v, &mut plant, &mut controller);
+        }
+        for (t, v) in all.iter().filter(|(t, _)| **t == Target::AddedMass) {
+            apply(t, *v, &mut plant, &mut controller);
+        }
+        for c in &mut spec.components {
+            match c.name.as_str() {
+                "plant" => c.start = plant.clone(),
+                "controller" => c.start = controller.clone(),
+                _ => {}
+            }
+        }
+        let mut sys = System::new(spec)?;
+        let cols = sys.columns();
+        let index = |n: &str| {
+            cols.iter()
+                .position(|c| c == n)
+                .map(|k| k + 1)
+                .ok_or_else(|| format!("the loop has no output {n}"))
+        };
+        let (ix, iy) = (index("theta_x")?, index("theta_y")?);
+        let limit = self.criteria.fall_tilt_deg * RAD;
+        let mut rec = Recording::new(cols);
+        let mut fall = None;
+        let result = sys.run_with(|row| {
+            let tilted = row[ix].abs().max(row[iy].abs()) > limit;
+            let t = row[0];
+            rec.push(row);
+            if tilted {
+                fall = Some(t);
+                Err(FELL.into())
+            } else {
+                Ok(())
+            }
+        });
+        match result {
+            Err(_) if fall.is_some() => {}
+            Err(e) => return Err(e),
+            Ok(()) => {}
+        }
+        let s = summarize(self.scenario.name, &rec)?;
+        Ok((
+            RunMetrics {
+                peak_tilt_deg: s.peak_tilt_deg,
+                settling_time_s: if fall.is_some() {
+                    None
+                } else {
+                    s.settling_time_s
+                },
+                final_position_error_m: s.final_position_error_m,
+                final_heading_error_deg: s.final_heading_error_deg,
+                peak_wheel_speed: s.peak_wheel_speed,
+                fall_time_s: fall,
+            },
+            String::new(),
+        ))
+    }
+
+    fn judge(&self, m: &RunMetrics) -> Status {
+        let c = &self.criteria;
+        if m.fall_time_s.is_some() {
+            Status::Fell
+        } else if m.final_position_error_m > c.max_final_position_error_m
+            || m.final_heading_error_deg > c.max_final_heading_error_deg
+            || (c.require_settled && m.settling_time_s.is_none())
+            || !(m.peak_tilt_deg.is_finite() && m.final_position_error_m.is_finite())
+        {
+            Status::Failed
+        } else {
+            Status::Ok
+        }
+    }
+
+    /// The criteria a run missed, in words.
+    fn why(&self, m: &RunMetrics) -> String {
+        let c = &self.criteria;
+        if let Some(t) = m.fall_time_s {
+            return format!("tilt beyond {} deg at t = {t} s", c.fall_tilt_deg);
+        }
+        let mut w = Vec::new();
+        if m.final_position_error_m > c.max_final_position_error_m {
+            w.push(format!(
+                "final position error above {} m",
+                c.max_final_position_error_m
+            ));
+        }
+        if m.final_heading_error_deg > c.max_final_heading_error_deg {
+            w.push(format!(
+                "final heading error above {} deg",
+                c.max_final_heading_error_deg
+            ));
+        }
+        if c.require_settled && m.settling_time_s.is_none() {
+            w.push("not settled".into());
+        }
+        if w.is_empty() {
+            w.push("a metric is not finite".into());
+        }
+        w.join("; ")
+    }
+}

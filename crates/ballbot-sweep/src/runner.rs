@@ -1,0 +1,51 @@
+//! Runs a list of runs on worker threads. Each run loads its own FMU instances (the FMUs are
+//! per-instance thread-safe); the rows come back to the calling thread in the order they finish.
+
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::mpsc;
+
+use crate::plan::Plan;
+use crate::row::SweepRow;
+
+/// Runs `pending` on `jobs` threads and hands every finished row to `on_row` on this thread.
+/// An error of `on_row` (the table cannot be written) stops the workers after their current run
+/// and is returned.
+pub fn run_parallel(
+    plan: &Plan,
+    pending: &[usize],
+    jobs: usize,
+    mut on_row: impl FnMut(SweepRow) -> Result<(), String>,
+) -> Result<(), String> {
+    let next = AtomicUsize::new(0);
+    let stop = AtomicBool::new(false);
+    let (tx, rx) = mpsc::channel::<SweepRow>();
+    std::thread::scope(|s| {
+        for w in 0..jobs.clamp(1, pending.len().max(1)) {
+            let (tx, next, stop) = (tx.clone(), &next, &stop);
+            std::thread::Builder::new()
+                .name(format!("sweep-worker-{w}"))
+                .spawn_scoped(s, move || loop {
+                    if stop.load(Ordering::Relaxed) {
+                        break;
+                    }
+                    let k = next.fetch_add(1, Ordering::Relaxed);
+                    let Some(&i) = pending.get(k) else { break };
+                    if tx.send(plan.run(i)).is_err() {
+                        break;
+                    }
+                })
+                .map_err(|e| format!("cannot start a sweep worker: {e}"))?;
+        }
+        drop(tx);
+        let mut result = Ok(());
+        for row in rx {
+            if result.is_ok() {
+                if let Err(e) = on_row(row) {
+                    stop.store(true, Ordering::Relaxed);
+                    result = Err(e);
+                }
+            }
+        }
+        result
+    })
+}

@@ -1,0 +1,135 @@
+//! What a sweep's parameter name sets: a plant or controller parameter of the FMUs (checked
+//! against their model descriptions), or the derived `added_mass` of section VI-C.
+
+use std::collections::{BTreeMap, BTreeSet};
+
+use ballbot_master::fmu::LoadedFmu;
+use ballbot_master::scenarios::FmuSet;
+use ballbot_model::model::Params;
+use fmi::schema::fmi2::Causality;
+
+/// Where one value goes.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Target {
+    Plant(String),
+    Controller(String),
+    /// A point mass [kg] on top of the body at [`ADDED_MASS_HEIGHT`]: sets M_b, l and J_b.
+    AddedMass,
+}
+
+/// The derived parameter's name.
+pub const ADDED_MASS: &str = "added_mass";
+/// Height of the added mass above the ball centre [m], as the `added_mass` scenario assumes
+/// (the top plate of the robot; the paper does not give it).
+pub const ADDED_MASS_HEIGHT: f64 = 0.40;
+
+/// The parameter names of the plant and the controller FMU.
+#[derive(Clone, Debug)]
+pub struct FmuParameters {
+    pub plant: BTreeSet<String>,
+    pub controller: BTreeSet<String>,
+}
+
+impl FmuParameters {
+    /// Loads the two FMUs once to read their parameters (and so checks they load at all).
+    pub fn read(fmus: &FmuSet) -> Result<FmuParameters, String> {
+        let names = |path| -> Result<BTreeSet<String>, String> {
+            let f = LoadedFmu::load(path)?;
+            Ok(f.variables
+                .values()
+                .filter(|v| v.causality == Causality::Parameter)
+                .map(|v| v.name.clone())
+                .collect())
+        };
+        Ok(FmuParameters {
+            plant: names(&fmus.plant)?,
+            controller: names(&fmus.controller)?,
+        })
+    }
+
+    /// The target of `name` (`plant.X`, `controller.X`, a bare name of one of them, or
+    /// `added_mass`); `at` names the field in messages.
+    pub fn resolve(&self, at: &str, name: &str) -> Result<Target, String> {
+        if name == ADDED_MASS {
+            return Ok(Target::AddedMass);
+        }
+        if let Some(n) = name.strip_prefix("plant.") {
+            return if self.plant.contains(n) {
+                Ok(Target::Plant(n.into()))
+            } else {
+                Err(format!("{at}: the plant FMU has no parameter {n:?}"))
+            };
+        }
+        if let Some(n) = name.strip_prefix("controller.") {
+            return if self.controller.contains(n) {
+                Ok(Target::Controller(n.into()))
+            } else {
+                Err(format!("{at}: the controller FMU has no parameter {n:?}"))
+            };
+        }
+        match (self.plant.contains(name), self.controller.contains(name)) {
+            (true, false) => Ok(Target::Plant(name.into())),
+            (false, true) => Ok(Target::Controller(name.into())),
+            (true, true) => Err(format!(
+                "{at}: {name:?} is a parameter of both the plant and the controller; write plant.{name} or controller.{name}"
+            )),
+            (false, false) => Err(format!(
+                "{at}: unknown parameter {name:?}: neither the plant nor the controller FMU has it (nor is it {ADDED_MASS:?})"
+            )),
+        }
+    }
+}
+
+/// Puts `value` into the start values of the plant or the controller; an added mass moves the
+/// plant's body mass, centre-of-mass height and inertia (parallel-axis theorem) from the values
+/// already there (else the defaults), so it applies after the direct settings.
+pub fn apply(
+    target: &Target,
+    value: f64,
+    plant: &mut BTreeMap<String, f64>,
+    controller: &mut BTreeMap<String, f64>,
+) {
+    match target {
+        Target::Plant(n) => {
+            plant.insert(n.clone(), value);
+        }
+        Target::Controller(n) => {
+            controller.insert(n.clone(), value);
+        }
+        Target::AddedMass => {
+            let d = Params::default();
+            let get = |k: &str, default: f64| plant.get(k).copied().unwrap_or(default);
+            let (m_b, l, j_b) = (get("M_b", d.m_b), get("l", d.l), get("J_b", d.j_b));
+            let m = m_b + value;
+            let l_new = (m_b * l + value * ADDED_MASS_HEIGHT) / m;
+            let j_new =
+                j_b + m_b * (l - l_new).powi(2) + value * (ADDED_MASS_HEIGHT - l_new).powi(2);
+            plant.insert("M_b".into(), m);
+            plant.insert("l".into(), l_new);
+            plant.insert("J_b".into(), j_new);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn added_mass_of_zero_changes_nothing_and_half_a_kilo_matches_the_scenario() {
+        let (mut p, mut c) = (BTreeMap::new(), BTreeMap::new());
+        apply(&Target::AddedMass, 0.0, &mut p, &mut c);
+        assert_eq!(p["M_b"], 2.160);
+        assert!((p["l"] - 0.19).abs() < 1e-15 && (p["J_b"] - 0.07).abs() < 1e-15);
+        let s = ballbot_master::scenarios::by_name("added_mass").unwrap();
+        let (mut p, mut c) = (BTreeMap::new(), BTreeMap::new());
+        apply(&Target::AddedMass, 0.5, &mut p, &mut c);
+        for (k, v) in s
+            .plant
+            .iter()
+            .filter(|(k, _)| ["M_b", "l", "J_b"].contains(k))
+        {
+            assert!((p[*k] - v).abs() < 1e-12, "{k}: {} vs {v}", p[*k]);
+        }
+    }
+}
