@@ -10,3 +10,4 @@ pub use ballbot_model::{control, model, sim};
 pub use fmu_export;
 
 pub mod identify;
+pub mod sweep;

@@ -102,6 +102,8 @@ enum Command {
     /// Identify the plant parameters from multisine experiments (section IV): synthetic data, or
     /// experiment CSVs; prints the estimates table and writes a parameter file.
     Identify(Box<ballbot_fmu::identify::IdentifyArgs>),
+    /// Run a robustness sweep (grid or Monte Carlo) of a scenario through the FMUs (docs/SWEEPS.md).
+    Sweep(Box<ballbot_fmu::sweep::SweepArgs>),
     /// Simulate an SSP file in our master (components in file order, Gauss-Seidel or Jacobi).
     Ssp {
         /// The .ssp file.
@@ -348,6 +350,7 @@ fn main() -> ExitCode {
         Command::Identify(args) => {
             ballbot_fmu::identify::run(&args).map(|report| println!("{report}"))
         }
+        Command::Sweep(args) => ballbot_fmu::sweep::run(&args).map(|report| println!("{report}")),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

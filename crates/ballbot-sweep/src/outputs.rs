@@ -32,8 +32,11 @@ pub fn write_outputs(plan: &Plan, rows: &[SweepRow], out: &Path) -> Result<(), S
             (&names[0], &names[1]),
             (xs, ys),
             rows,
-            plan.criteria.fall_tilt_deg,
-            &format!("{}: peak tilt, stability boundary", plan.scenario.name),
+            plan.heat_map_metric,
+            &format!(
+                "{}: {} and the stability boundary",
+                plan.scenario.name, plan.heat_map_metric
+            ),
         )?,
         _ if names.len() >= 2 => {
             let top: Vec<usize> = stats

@@ -23,6 +23,8 @@ pub struct Plan {
     pub opts: RunOptions,
     pub design: Design,
     pub criteria: Criteria,
+    /// The metric of a 2-D grid's heat map.
+    pub heat_map_metric: &'static str,
     /// Set in every run, before the design's values.
     fixed: Vec<(Target, f64)>,
     /// The targets of the design's names.
@@ -108,6 +110,7 @@ impl Plan {
             opts: RunOptions::default(),
             design,
             criteria: spec.criteria.clone(),
+            heat_map_metric: spec.heat_map_metric,
             fixed,
             targets,
         })

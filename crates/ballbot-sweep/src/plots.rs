@@ -39,21 +39,43 @@ fn edges(v: &[f64]) -> Vec<f64> {
     e
 }
 
-/// A heat map of the peak tilt over a 2-D grid (run = i + nx * j), fallen cells at the top of the
-/// scale, and the stability boundary as a black line between ok and not-ok cells.
+/// A heat map of `metric` over a 2-D grid (run = i + nx * j), on a scale from the smallest to
+/// the largest value; cells without the metric (not settled, fell, error) in the outcome's colour;
+/// the stability boundary as a black line between ok and not-ok cells; fallen cells crossed.
 pub fn heat_map(
     path: &Path,
     names: (&str, &str),
     axes: (&[f64], &[f64]),
     rows: &[SweepRow],
-    fall_tilt_deg: f64,
+    metric: &str,
     title: &str,
 ) -> Result<(), String> {
     let e = err(path);
     let (xs, ys) = axes;
     let (nx, ny) = (xs.len(), ys.len());
     let (ex, ey) = (edges(xs), edges(ys));
-    let row_of = |i: usize, j: usize| rows.iter().find(|r| r.run == i + nx * j);
+    let by_run: std::collections::BTreeMap<usize, &SweepRow> =
+        rows.iter().map(|r| (r.run, r)).collect();
+    let row_of = |i: usize, j: usize| by_run.get(&(i + nx * j)).copied();
+    let value = |r: &SweepRow| {
+        r.metrics
+            .as_ref()
+            .and_then(|m| m.quantity(metric))
+            .filter(|v| v.is_finite())
+    };
+    let (lo, hi) = rows
+        .iter()
+        .filter_map(value)
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+            (a.min(v), b.max(v))
+        });
+    let (lo, hi) = if !lo.is_finite() {
+        (0.0, 1.0)
+    } else if hi - lo < 1e-12 {
+        (lo - 0.5, hi + 0.5)
+    } else {
+        (lo, hi)
+    };
     let root = SVGBackend::new(path, (900, 720)).into_drawing_area();
     root.fill(&WHITE).map_err(|x| e(&x))?;
     let (main, bar) = root.split_horizontally(790);
@@ -76,11 +98,10 @@ pub fn heat_map(
     for j in 0..ny {
         for i in 0..nx {
             let color = match row_of(i, j) {
-                None => WHITE,
-                Some(r) => match (&r.metrics, r.status) {
-                    (_, Status::Error) | (None, _) => outcome_color(Status::Error),
-                    (_, Status::Fell) => scale_color(1.0),
-                    (Some(m), _) => scale_color(m.peak_tilt_deg / fall_tilt_deg),
+                None => WHITE.to_rgba(),
+                Some(r) => match value(r) {
+                    Some(v) => scale_color((v - lo) / (hi - lo)).to_rgba(),
+                    None => outcome_color(r.status).mix(0.5),
                 },
             };
             cells.push(Rectangle::new(
@@ -110,30 +131,44 @@ pub fn heat_map(
         .map_err(|x| e(&x))?
         .label("stability boundary (ok | not ok)")
         .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], BLACK.stroke_width(4)));
+    let marked = |s: Status| {
+        (0..ny)
+            .flat_map(|j| (0..nx).map(move |i| (i, j)))
+            .filter(move |&(i, j)| row_of(i, j).is_some_and(|r| r.status == s))
+            .collect::<Vec<_>>()
+    };
     chart
         .draw_series(
-            (0..ny)
-                .flat_map(|j| (0..nx).map(move |i| (i, j)))
-                .filter(|&(i, j)| row_of(i, j).is_some_and(|r| r.status == Status::Fell))
+            marked(Status::Fell)
+                .into_iter()
                 .map(|(i, j)| Cross::new((xs[i], ys[j]), 5, BLACK.stroke_width(1))),
         )
         .map_err(|x| e(&x))?
         .label("fell over")
         .legend(|(x, y)| Cross::new((x + 8, y), 5, BLACK.stroke_width(1)));
     chart
+        .draw_series(
+            marked(Status::Failed)
+                .into_iter()
+                .map(|(i, j)| Circle::new((xs[i], ys[j]), 4, BLACK.stroke_width(1))),
+        )
+        .map_err(|x| e(&x))?
+        .label("missed a criterion")
+        .legend(|(x, y)| Circle::new((x + 8, y), 4, BLACK.stroke_width(1)));
+    chart
         .configure_series_labels()
         .background_style(WHITE.mix(0.85))
         .border_style(BLACK)
         .draw()
         .map_err(|x| e(&x))?;
-    // The colour bar of the peak tilt.
+    // The colour bar of the metric.
     let mut cb = ChartBuilder::on(&bar)
         .margin_top(50)
         .margin_bottom(52)
         .margin_right(8)
         .y_label_area_size(50)
-        .caption("peak tilt [deg]", ("sans-serif", 13))
-        .build_cartesian_2d(0.0..1.0, 0.0..fall_tilt_deg)
+        .caption(metric, ("sans-serif", 11))
+        .build_cartesian_2d(0.0..1.0, lo..hi)
         .map_err(|x| e(&x))?;
     cb.configure_mesh()
         .disable_mesh()
@@ -143,7 +178,7 @@ pub fn heat_map(
     cb.draw_series((0..100).map(|k| {
         let (a, b) = (k as f64 / 100.0, (k + 1) as f64 / 100.0);
         Rectangle::new(
-            [(0.0, a * fall_tilt_deg), (1.0, b * fall_tilt_deg)],
+            [(0.0, lo + a * (hi - lo)), (1.0, lo + b * (hi - lo))],
             scale_color(a).filled(),
         )
     }))

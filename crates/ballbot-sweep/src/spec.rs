@@ -23,6 +23,8 @@ pub struct SweepFile {
     /// What counts as a success.
     #[serde(default)]
     pub criteria: Criteria,
+    /// The metric a 2-D grid's heat map shows (default "peak_tilt_deg"; any metric column).
+    pub heat_map_metric: Option<String>,
     /// A full-factorial grid, one axis per entry (the first axis varies fastest).
     #[serde(default)]
     pub grid: Vec<GridAxis>,
@@ -151,6 +153,7 @@ pub struct SweepSpec {
     pub seed: u64,
     pub fixed: Vec<(String, f64)>,
     pub criteria: Criteria,
+    pub heat_map_metric: &'static str,
     pub design: DesignSpec,
 }
 
@@ -424,6 +427,19 @@ impl SweepSpec {
                 return Err(format!("{k} = {v}: must be a positive number"));
             }
         }
+        let heat_map_metric = match &f.heat_map_metric {
+            None => "peak_tilt_deg",
+            Some(m) => crate::row::QUANTITIES
+                .iter()
+                .copied()
+                .find(|q| q == m)
+                .ok_or_else(|| {
+                    format!(
+                        "heat_map_metric = {m:?}: expected one of {}",
+                        crate::row::QUANTITIES.join(", ")
+                    )
+                })?,
+        };
         let mut fixed = Vec::new();
         for (k, v) in &f.fixed {
             fixed.push((k.clone(), finite(&format!("fixed.{k}"), *v)?));
@@ -504,6 +520,7 @@ impl SweepSpec {
             seed: f.seed.unwrap_or(1),
             fixed,
             criteria: f.criteria,
+            heat_map_metric,
             design,
         })
     }
