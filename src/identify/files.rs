@@ -1,6 +1,8 @@
 //! The files `ballbot identify` writes: refused before any work if they would overwrite an input
 //! or land in a missing directory, then the experiment records of a synthetic run, the parameter
-//! file (`-o`) and the Fig. 20/21-style validation curves and plots (`--out-dir`).
+//! file (`-o`) with its uncertainty file beside it (standard errors and correlation, which
+//! `ballbot sweep` draws from, docs/SWEEPS.md) and the Fig. 20/21-style validation curves and
+//! plots (`--out-dir`).
 
 use super::args::IdentifyArgs;
 use ballbot_ident::experiment::SyntheticData;
@@ -8,6 +10,7 @@ use ballbot_ident::validation::to_recording;
 use ballbot_ident::validation_plot::validation_svg;
 use ballbot_ident::Report;
 use ballbot_master::output_guard::{parent_exists, refuse_overwrite};
+use ballbot_sweep::uncertainty::{beside, ParamUncertainty};
 use std::path::Path;
 
 /// Refuses, before any work, outputs that would overwrite an input or land in a missing directory.
@@ -28,6 +31,7 @@ pub fn check_outputs(args: &IdentifyArgs) -> Result<(), String> {
     if let Some(o) = &args.output {
         refuse_overwrite("-o", o, &inputs)?;
         parent_exists("-o", o)?;
+        refuse_overwrite("the uncertainty file beside -o", &beside(o), &inputs)?;
     }
     if let Some(dir) = &args.out_dir {
         // The files --out-dir writes: validation_* always, experiment_* for synthetic runs.
@@ -70,11 +74,42 @@ pub fn write_experiments(dir: &Path, d: &SyntheticData) -> Result<(), String> {
     Ok(())
 }
 
+/// The free parameters' standard errors and correlation, by their plant names.
+pub fn uncertainty(report: &Report) -> Result<ParamUncertainty, String> {
+    let names = &report.correlation_params;
+    let std_errors = names
+        .iter()
+        .map(|p| {
+            report
+                .rows
+                .iter()
+                .find(|r| r.param == *p)
+                .and_then(|r| r.std_error)
+                .ok_or_else(|| format!("no standard error for the free parameter {}", p.name()))
+        })
+        .collect::<Result<Vec<f64>, String>>()?;
+    let n = names.len();
+    let c = &report.correlation;
+    if c.nrows() != n || c.ncols() != n {
+        return Err(format!(
+            "the correlation matrix is {} x {} for {n} free parameters",
+            c.nrows(),
+            c.ncols()
+        ));
+    }
+    Ok(ParamUncertainty {
+        parameters: names.iter().map(|p| p.name().to_string()).collect(),
+        std_errors,
+        correlation: (0..n).map(|i| (0..n).map(|j| c[(i, j)]).collect()).collect(),
+    })
+}
+
 /// The parameter file of `-o` (TOML, JSON for .json, loadable by `Params::load` and the plant FMU)
 /// and `validation_<plane>_<kind>.csv` and `.svg` in `--out-dir`.
 pub fn write_outputs(args: &IdentifyArgs, report: &Report) -> Result<(), String> {
     if let Some(path) = &args.output {
         report.params.save(path).map_err(|e| e.to_string())?;
+        uncertainty(report)?.save(&beside(path))?;
     }
     if let Some(dir) = args
         .out_dir

@@ -122,7 +122,8 @@ impl Design {
             mean.push(v);
         }
         let n = mean.len();
-        let corr = DMatrix::from_fn(n, n, |i, j| u.correlation[i][j]);
+        // Symmetric to the last bit: a file's matrix may differ from its transpose by rounding.
+        let corr = DMatrix::from_fn(n, n, |i, j| 0.5 * (u.correlation[i][j] + u.correlation[j][i]));
         let chol = corr.cholesky().ok_or_else(|| {
             format!(
                 "{at}: the correlation matrix is not positive definite (a parameter combination \
