@@ -80,7 +80,8 @@ impl FmuParameters {
     }
 }
 
-/// Puts `value` into the start values of the plant or the controller; an added mass moves the
+/// Puts `value` into the start values of the plant or the controller (a plant parameter `X_0`
+/// replaces the scenario's start value of the state `X`); an added mass moves the
 /// plant's body mass, centre-of-mass height and inertia (parallel-axis theorem) from the values
 /// already there (else the defaults), so it applies after the direct settings.
 pub fn apply(
@@ -91,6 +92,11 @@ pub fn apply(
 ) {
     match target {
         Target::Plant(n) => {
+            // An initial-state parameter (theta_x_0, ...) replaces the scenario's start value of
+            // that state: the plant refuses two different initial values (docs/INTERFACE.md).
+            if let Some(state) = n.strip_suffix("_0") {
+                plant.remove(state);
+            }
             plant.insert(n.clone(), value);
         }
         Target::Controller(n) => {
