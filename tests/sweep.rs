@@ -74,7 +74,11 @@ fn same_seed_same_table_for_any_chunking_and_any_jobs() {
     let whole = temp_dir("whole");
     let r = execute(&p, &whole, None, 1, false, &mut |_| {}).unwrap();
     assert_eq!(r.rows.len(), 12);
-    assert!(r.rows.iter().all(|r| r.status == Status::Ok), "{:?}", r.rows);
+    assert!(
+        r.rows.iter().all(|r| r.status == Status::Ok),
+        "{:?}",
+        r.rows
+    );
     let reference = table(&whole);
     assert_eq!(reference.lines().count(), 13);
 
@@ -160,21 +164,36 @@ fn bad_names_and_values_are_refused_naming_the_field() {
         format!("scenario = \"balance\"\n[[grid]]\nname = \"{name}\"\nvalues = [1.0, 2.0]\n")
     };
     let e = plan(&grid("B_xx")).unwrap_err();
-    assert!(e.contains("grid[0] (B_xx)") && e.contains("unknown parameter"), "{e}");
+    assert!(
+        e.contains("grid[0] (B_xx)") && e.contains("unknown parameter"),
+        "{e}"
+    );
     let e = plan(&grid("plant.Kp")).unwrap_err();
     assert!(e.contains("plant FMU has no parameter \"Kp\""), "{e}");
     let e = plan(&grid("controller.B_vk")).unwrap_err();
-    assert!(e.contains("controller FMU has no parameter \"B_vk\""), "{e}");
+    assert!(
+        e.contains("controller FMU has no parameter \"B_vk\""),
+        "{e}"
+    );
     // Names of either FMU resolve: a controller gain and a plant parameter.
     assert!(plan(&grid("controller.mode")).is_ok());
     let e = plan(&grid("B_vk").replace("balance", "no_such")).unwrap_err();
     assert!(e.contains("scenario") && e.contains("no_such"), "{e}");
     let e = plan(&format!("{}[fixed]\nB_vk = 2.0\n", grid("B_vk"))).unwrap_err();
-    assert!(e.contains("fixed.B_vk") && e.contains("already varies"), "{e}");
+    assert!(
+        e.contains("fixed.B_vk") && e.contains("already varies"),
+        "{e}"
+    );
     let e = plan(&MONTE_CARLO.replace("std = 0.05", "std = -0.05")).unwrap_err();
-    assert!(e.contains("monte_carlo.parameter[1] (J_w).std = -0.05"), "{e}");
+    assert!(
+        e.contains("monte_carlo.parameter[1] (J_w).std = -0.05"),
+        "{e}"
+    );
     let e = plan(&MONTE_CARLO.replace("high = 15.0", "high = 0.5")).unwrap_err();
-    assert!(e.contains("monte_carlo.parameter[0] (B_vk)") && e.contains("below high"), "{e}");
+    assert!(
+        e.contains("monte_carlo.parameter[0] (B_vk)") && e.contains("below high"),
+        "{e}"
+    );
 
     // A value the plant refuses is the run's error, not the sweep's: the other runs go on.
     let p = plan(

@@ -31,7 +31,10 @@ const SWEEP: &str = "scenario = \"balance\"\nmode = \"lqr\"\nstop_time = 2.0\nse
                      [identification]\nruns = 6\nparams = \"ident.toml\"\n";
 
 #[test]
-#[cfg_attr(debug_assertions, ignore = "slow in debug: cargo test --release --test sweep_identification")]
+#[cfg_attr(
+    debug_assertions,
+    ignore = "slow in debug: cargo test --release --test sweep_identification"
+)]
 fn identify_writes_the_uncertainty_and_a_sweep_draws_from_it() {
     let dir = temp_dir("files");
     let params = dir.join("ident.toml");
@@ -57,7 +60,11 @@ fn identify_writes_the_uncertainty_and_a_sweep_draws_from_it() {
     assert_eq!(plan.design.names, u.parameters);
     let r = execute(&plan, &dir.join("out"), None, 2, false, &mut |_| {}).unwrap();
     assert_eq!(r.rows.len(), 6);
-    assert!(r.rows.iter().all(|r| r.status == Status::Ok), "{:?}", r.rows);
+    assert!(
+        r.rows.iter().all(|r| r.status == Status::Ok),
+        "{:?}",
+        r.rows
+    );
     // The draws scatter around the estimates by about their standard errors.
     let est = report.params.fields();
     for (k, name) in u.parameters.iter().enumerate() {
@@ -75,7 +82,10 @@ fn identify_writes_the_uncertainty_and_a_sweep_draws_from_it() {
     bad.parameters[0] = "J_q".into();
     bad.save(&beside(&params)).unwrap();
     let e = Plan::new(&SweepSpec::parse(SWEEP, &dir).unwrap(), &fmus()).unwrap_err();
-    assert!(e.contains("identification.uncertainty") && e.contains("\"J_q\""), "{e}");
+    assert!(
+        e.contains("identification.uncertainty") && e.contains("\"J_q\""),
+        "{e}"
+    );
     // So is a negative standard error.
     let mut bad = u;
     bad.std_errors[1] = -1.0;
@@ -85,16 +95,32 @@ fn identify_writes_the_uncertainty_and_a_sweep_draws_from_it() {
     // And a parameter file with a key the plant does not have.
     std::fs::write(&params, "J_w = 0.4\nJ_x = 1.0\n").unwrap();
     let e = Plan::new(&SweepSpec::parse(SWEEP, &dir).unwrap(), &fmus()).unwrap_err();
-    assert!(e.contains("identification.params") && e.contains("J_x"), "{e}");
+    assert!(
+        e.contains("identification.params") && e.contains("J_x"),
+        "{e}"
+    );
 }
 
 /// The file as written by hand (save() refuses nothing, so this is the same format).
 fn toml_of(u: &ParamUncertainty) -> String {
-    let list = |v: &[f64]| v.iter().map(|x| format!("{x:?}")).collect::<Vec<_>>().join(", ");
+    let list = |v: &[f64]| {
+        v.iter()
+            .map(|x| format!("{x:?}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
     format!(
         "parameters = [{}]\nstd_errors = [{}]\ncorrelation = [{}]\n",
-        u.parameters.iter().map(|p| format!("{p:?}")).collect::<Vec<_>>().join(", "),
+        u.parameters
+            .iter()
+            .map(|p| format!("{p:?}"))
+            .collect::<Vec<_>>()
+            .join(", "),
         list(&u.std_errors),
-        u.correlation.iter().map(|r| format!("[{}]", list(r))).collect::<Vec<_>>().join(", ")
+        u.correlation
+            .iter()
+            .map(|r| format!("[{}]", list(r)))
+            .collect::<Vec<_>>()
+            .join(", ")
     )
 }

@@ -26,14 +26,20 @@ values = [0.0, 0.5, 1.0, 1.5, 2.0]
 const RUNS: usize = 60;
 
 fn temp_dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("ballbot-sweep-resume-{name}-{}", std::process::id()));
+    let d = std::env::temp_dir().join(format!(
+        "ballbot-sweep-resume-{name}-{}",
+        std::process::id()
+    ));
     let _ = std::fs::remove_dir_all(&d);
     std::fs::create_dir_all(&d).unwrap();
     d
 }
 
 fn sweep(file: &Path, out: &Path, extra: &[&str]) -> Command {
-    let fmu_dir = common::packaged("BallbotPlant").parent().unwrap().to_path_buf();
+    let fmu_dir = common::packaged("BallbotPlant")
+        .parent()
+        .unwrap()
+        .to_path_buf();
     common::packaged("SpeedLoops");
     common::packaged("BalanceController");
     let mut c = Command::new(env!("CARGO_BIN_EXE_ballbot"));
@@ -60,8 +66,14 @@ fn rows_in(out: &Path) -> usize {
 fn interrupt_after(mut child: Child, out: &Path, n: usize, signal: i32) {
     let start = Instant::now();
     while rows_in(out) < n {
-        assert!(child.try_wait().unwrap().is_none(), "the sweep ended before it was interrupted");
-        assert!(start.elapsed() < Duration::from_secs(300), "no rows after 300 s");
+        assert!(
+            child.try_wait().unwrap().is_none(),
+            "the sweep ended before it was interrupted"
+        );
+        assert!(
+            start.elapsed() < Duration::from_secs(300),
+            "no rows after 300 s"
+        );
         std::thread::sleep(Duration::from_millis(10));
     }
     // SAFETY: kill() with the pid of our own child process and a valid signal number.
@@ -72,7 +84,10 @@ fn interrupt_after(mut child: Child, out: &Path, n: usize, signal: i32) {
 }
 
 #[test]
-#[cfg_attr(debug_assertions, ignore = "slow in debug: cargo test --release --test sweep_resume")]
+#[cfg_attr(
+    debug_assertions,
+    ignore = "slow in debug: cargo test --release --test sweep_resume"
+)]
 fn an_interrupted_sweep_resumes_to_the_table_of_an_uninterrupted_one() {
     let dir = temp_dir("files");
     let file = dir.join("grid.toml");
@@ -86,7 +101,12 @@ fn an_interrupted_sweep_resumes_to_the_table_of_an_uninterrupted_one() {
 
     let out = temp_dir("interrupted");
     // Ctrl-C after a few rows.
-    interrupt_after(sweep(&file, &out, &[]).spawn().unwrap(), &out, 3, libc::SIGINT);
+    interrupt_after(
+        sweep(&file, &out, &[]).spawn().unwrap(),
+        &out,
+        3,
+        libc::SIGINT,
+    );
     let after_int = rows_in(&out);
     assert!((3..RUNS).contains(&after_int), "{after_int} rows");
     // Without --resume the table is not touched.
@@ -107,7 +127,10 @@ fn an_interrupted_sweep_resumes_to_the_table_of_an_uninterrupted_one() {
     let text = std::fs::read_to_string(out.join("runs.csv")).unwrap();
     let whole_lines = &text[..text.rfind('\n').map_or(0, |k| k + 1)];
     for line in whole_lines.lines() {
-        assert!(reference.lines().any(|l| l == line), "not a finished row: {line:?}");
+        assert!(
+            reference.lines().any(|l| l == line),
+            "not a finished row: {line:?}"
+        );
     }
     // Resumed to the end: the same table, and the kept rows were not run again.
     let o = sweep(&file, &out, &["--resume"]).output().unwrap();
@@ -118,7 +141,10 @@ fn an_interrupted_sweep_resumes_to_the_table_of_an_uninterrupted_one() {
             && said.contains(&format!("{after_kill} kept")),
         "{said}"
     );
-    assert_eq!(std::fs::read_to_string(out.join("runs.csv")).unwrap(), reference);
+    assert_eq!(
+        std::fs::read_to_string(out.join("runs.csv")).unwrap(),
+        reference
+    );
     assert_eq!(
         std::fs::read_to_string(out.join("summary.md")).unwrap(),
         std::fs::read_to_string(whole.join("summary.md")).unwrap()

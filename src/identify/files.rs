@@ -100,7 +100,9 @@ pub fn uncertainty(report: &Report) -> Result<ParamUncertainty, String> {
     Ok(ParamUncertainty {
         parameters: names.iter().map(|p| p.name().to_string()).collect(),
         std_errors,
-        correlation: (0..n).map(|i| (0..n).map(|j| c[(i, j)]).collect()).collect(),
+        correlation: (0..n)
+            .map(|i| (0..n).map(|j| c[(i, j)]).collect())
+            .collect(),
     })
 }
 

@@ -123,7 +123,9 @@ impl Design {
         }
         let n = mean.len();
         // Symmetric to the last bit: a file's matrix may differ from its transpose by rounding.
-        let corr = DMatrix::from_fn(n, n, |i, j| 0.5 * (u.correlation[i][j] + u.correlation[j][i]));
+        let corr = DMatrix::from_fn(n, n, |i, j| {
+            0.5 * (u.correlation[i][j] + u.correlation[j][i])
+        });
         let chol = corr.cholesky().ok_or_else(|| {
             format!(
                 "{at}: the correlation matrix is not positive definite (a parameter combination \
@@ -140,6 +142,15 @@ impl Design {
                 factor: se * chol.l(),
             },
         })
+    }
+
+    /// What the design is, in words (for titles).
+    pub fn kind(&self) -> &'static str {
+        match self.sampler {
+            Sampler::Grid(_) => "grid",
+            Sampler::MonteCarlo(_) => "Monte Carlo",
+            Sampler::Normal { .. } => "Monte Carlo from the identification",
+        }
     }
 
     pub fn runs(&self) -> usize {

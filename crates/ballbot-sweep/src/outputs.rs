@@ -7,6 +7,7 @@ use crate::plan::Plan;
 use crate::plots::{heat_map, histograms, scatter};
 use crate::row::SweepRow;
 use crate::statistics::SweepStatistics;
+use crate::target::label;
 
 pub const SUMMARY_FILE: &str = "summary.md";
 pub const HEAT_MAP_FILE: &str = "heat_map.svg";
@@ -17,7 +18,12 @@ pub const SCATTER_FILE: &str = "scatter.svg";
 pub fn write_outputs(plan: &Plan, rows: &[SweepRow], out: &Path) -> Result<(), String> {
     let names = &plan.design.names;
     let stats = SweepStatistics::new(names, rows);
-    let title = format!("{} sweep of {}", plan.scenario.name, names.join(" x "));
+    let title = format!(
+        "{}: {} over {}",
+        plan.scenario.name,
+        plan.design.kind(),
+        names.join(", ")
+    );
     let path = out.join(SUMMARY_FILE);
     std::fs::write(&path, stats.markdown(&title))
         .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
@@ -29,7 +35,7 @@ pub fn write_outputs(plan: &Plan, rows: &[SweepRow], out: &Path) -> Result<(), S
     match plan.design.grid_axes() {
         Some([xs, ys]) => heat_map(
             &out.join(HEAT_MAP_FILE),
-            (&names[0], &names[1]),
+            (&label(&names[0]), &label(&names[1])),
             (xs, ys),
             rows,
             plan.heat_map_metric,
@@ -53,7 +59,7 @@ pub fn write_outputs(plan: &Plan, rows: &[SweepRow], out: &Path) -> Result<(), S
             let (a, b) = (top[0], top[1]);
             scatter(
                 &out.join(SCATTER_FILE),
-                (&names[a], &names[b]),
+                (&label(&names[a]), &label(&names[b])),
                 (a, b),
                 rows,
                 &format!(

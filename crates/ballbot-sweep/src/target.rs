@@ -80,6 +80,31 @@ impl FmuParameters {
     }
 }
 
+/// The unit of a plant parameter or of `added_mass`, for axis labels (docs/INTERFACE.md).
+pub fn unit(name: &str) -> Option<&'static str> {
+    let n = name.strip_prefix("plant.").unwrap_or(name);
+    Some(match n {
+        ADDED_MASS | "M_k" | "M_b" => "kg",
+        "J_k" | "J_b" | "J_w" | "G_x" | "G_y" | "G_z" => "kg.m2",
+        "Q_z" => "1/(kg.m2)",
+        "B_vk" => "N.s/m",
+        "b_r" => "N.m.s/rad",
+        "d_k" => "N",
+        "d_r" => "N.m",
+        "r_k" | "r_w" | "l" | "x_k_0" | "y_k_0" => "m",
+        "alpha" | "beta" | "theta_x_0" | "theta_y_0" | "theta_z_0" => "rad",
+        "g" => "m/s2",
+        "v_x_0" | "v_y_0" => "m/s",
+        "omega_x_0" | "omega_y_0" | "omega_z_0" => "rad/s",
+        _ => return None,
+    })
+}
+
+/// `name [unit]`, or the name alone when the unit is not known.
+pub fn label(name: &str) -> String {
+    unit(name).map_or(name.to_string(), |u| format!("{name} [{u}]"))
+}
+
 /// Puts `value` into the start values of the plant or the controller (a plant parameter `X_0`
 /// replaces the scenario's start value of the state `X`); an added mass moves the
 /// plant's body mass, centre-of-mass height and inertia (parallel-axis theorem) from the values
