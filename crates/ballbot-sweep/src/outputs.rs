@@ -62,10 +62,17 @@ pub fn write_outputs(plan: &Plan, rows: &[SweepRow], out: &Path) -> Result<(), S
                 (&label(&names[a]), &label(&names[b])),
                 (a, b),
                 rows,
-                &format!(
-                    "{}: the two parameters most correlated with failure",
-                    plan.scenario.name
-                ),
+                &if stats.influence.is_empty() {
+                    format!(
+                        "{}: the first two parameters (every run has the same outcome)",
+                        plan.scenario.name
+                    )
+                } else {
+                    format!(
+                        "{}: the two parameters most correlated with failure",
+                        plan.scenario.name
+                    )
+                },
             )?
         }
         _ => {}
