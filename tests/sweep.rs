@@ -209,3 +209,54 @@ fn bad_names_and_values_are_refused_naming_the_field() {
     let e = execute(&p, &d, None, 1, false, &mut |_| {}).unwrap_err();
     assert!(e.contains("--resume"), "{e}");
 }
+
+#[test]
+fn a_disturbance_grid_grows_the_tilt_until_the_robot_falls() {
+    let text = r#"
+scenario = "push"
+stop_time = 4.0
+
+[criteria]
+# 2 s after the push the ball is still on its way back: judge the fall only.
+max_final_position_error_m = 1.0
+
+[[grid]]
+name = "signal.F_y"
+values = [0.0, 10.0, 30.0, 300.0]
+"#;
+    let p = plan(text).unwrap();
+    let d = temp_dir("push-force");
+    let r = execute(&p, &d, None, 2, false, &mut |_| {}).unwrap();
+    let tilt: Vec<f64> = r
+        .rows
+        .iter()
+        .map(|r| r.metrics.as_ref().unwrap().peak_tilt_deg)
+        .collect();
+    assert!(
+        tilt[0] < 1e-6 && tilt[0] < tilt[1] && tilt[1] < tilt[2],
+        "{tilt:?}"
+    );
+    assert_eq!(
+        r.rows.iter().map(|r| r.status).collect::<Vec<_>>(),
+        [Status::Ok, Status::Ok, Status::Ok, Status::Fell]
+    );
+    // The push starts at t = 2 s: the fall comes after it, and stops the run there.
+    let fall = r.rows[3].metrics.as_ref().unwrap().fall_time_s.unwrap();
+    assert!(fall > 2.0 && fall < 4.0, "{fall}");
+    assert!(
+        r.rows[3].note.contains("tilt beyond 20 deg"),
+        "{}",
+        r.rows[3].note
+    );
+    let summary = std::fs::read_to_string(d.join("summary.md")).unwrap();
+    assert!(
+        summary.contains("3 ok, 0 failed, 1 fell, 0 error"),
+        "{summary}"
+    );
+    // A signal the scenario does not have is refused, naming the field and the signals it has.
+    let e = plan(&text.replace("signal.F_y", "signal.F_x")).unwrap_err();
+    assert!(
+        e.contains("grid[0] (signal.F_x)") && e.contains("its signals: F_y"),
+        "{e}"
+    );
+}

@@ -12,7 +12,7 @@ use ballbot_model::model::Params;
 use crate::design::Design;
 use crate::row::{RunMetrics, Status, SweepRow};
 use crate::spec::{Criteria, DesignSpec, SweepSpec};
-use crate::target::{apply, FmuParameters, Target};
+use crate::target::{apply, signal_target, FmuParameters, Target, SIGNAL_PREFIX};
 use crate::uncertainty::ParamUncertainty;
 
 /// Everything a worker needs to make run `i`.
@@ -83,15 +83,19 @@ impl Plan {
             DesignSpec::MonteCarlo { .. } => "monte_carlo.parameter",
             DesignSpec::Identification { .. } => "identification",
         };
+        let resolve = |at: &str, n: &str| match n.strip_prefix(SIGNAL_PREFIX) {
+            Some(input) => signal_target(at, input, &scenario.signals),
+            None => known.resolve(at, n),
+        };
         let targets = design
             .names
             .iter()
             .enumerate()
-            .map(|(k, n)| known.resolve(&format!("{what}[{k}] ({n})"), n))
+            .map(|(k, n)| resolve(&format!("{what}[{k}] ({n})"), n))
             .collect::<Result<Vec<_>, _>>()?;
         let mut fixed = Vec::new();
         for (k, v) in &spec.fixed {
-            let t = known.resolve(&format!("fixed.{k}"), k)?;
+            let t = resolve(&format!("fixed.{k}"), k)?;
             if targets.contains(&t) {
                 return Err(format!("fixed.{k}: the design already varies it"));
             }
@@ -170,10 +174,10 @@ impl Plan {
             .collect();
         // Direct settings first: an added mass moves the body's values as they then are.
         for (t, v) in all.iter().filter(|(t, _)| **t != Target::AddedMass) {
-            apply(t, *v, &mut plant, &mut controller);
+            apply(t, *v, &mut plant, &mut controller, &mut spec.signals);
         }
         for (t, v) in all.iter().filter(|(t, _)| **t == Target::AddedMass) {
-            apply(t, *v, &mut plant, &mut controller);
+            apply(t, *v, &mut plant, &mut controller, &mut spec.signals);
         }
         for c in &mut spec.components {
             match c.name.as_str() {

@@ -5,6 +5,7 @@ use std::collections::{BTreeMap, BTreeSet};
 
 use ballbot_master::fmu::LoadedFmu;
 use ballbot_master::scenarios::FmuSet;
+use ballbot_master::signal::Signal;
 use ballbot_model::model::Params;
 use fmi::schema::fmi2::Causality;
 
@@ -15,6 +16,46 @@ pub enum Target {
     Controller(String),
     /// A point mass [kg] on top of the body at [`ADDED_MASS_HEIGHT`]: sets M_b, l and J_b.
     AddedMass,
+    /// The size of the scenario's signal on this input (a disturbance or a reference), see
+    /// [`resize`].
+    Signal(String),
+}
+
+/// The prefix of a signal's size: `signal.F_y` is the push of the `push` scenario.
+pub const SIGNAL_PREFIX: &str = "signal.";
+
+/// The target of `signal.INPUT` in a scenario with `signals`; `at` names the field.
+pub fn signal_target(at: &str, input: &str, signals: &[(&str, Signal)]) -> Result<Target, String> {
+    match signals.iter().find(|(k, _)| *k == input) {
+        Some((_, s)) if resize(&mut s.clone(), 1.0) => Ok(Target::Signal(input.into())),
+        Some(_) => Err(format!(
+            "{at}: the scenario's signal on {input} has no single size to vary"
+        )),
+        None => {
+            let names: Vec<&str> = signals.iter().map(|(k, _)| *k).collect();
+            Err(format!(
+                "{at}: the scenario has no signal on {input:?} (its signals: {})",
+                if names.is_empty() {
+                    "none".to_string()
+                } else {
+                    names.join(", ")
+                }
+            ))
+        }
+    }
+}
+
+/// Sets the size of a signal: a constant's value, a step's value after the step, a pulse's
+/// amplitude, a ramp's end value. False for a signal without one size (sums, sample lists).
+pub fn resize(s: &mut Signal, value: f64) -> bool {
+    match s {
+        Signal::Constant(c) => *c = value,
+        Signal::Step { after, .. } => *after = value,
+        Signal::Pulse { amplitude, .. } => *amplitude = value,
+        Signal::Ramp { to, .. } => *to = value,
+        Signal::Sum(_) | Signal::Samples { .. } => return false,
+    }
+    true
 }
 
 /// The derived parameter's name.
@@ -105,7 +146,8 @@ pub fn label(name: &str) -> String {
     unit(name).map_or(name.to_string(), |u| format!("{name} [{u}]"))
 }
 
-/// Puts `value` into the start values of the plant or the controller (a plant parameter `X_0`
+/// Puts `value` into the start values of the plant or the controller or into the signals (a
+/// plant parameter `X_0`
 /// replaces the scenario's start value of the state `X`); an added mass moves the
 /// plant's body mass, centre-of-mass height and inertia (parallel-axis theorem) from the values
 /// already there (else the defaults), so it applies after the direct settings.
@@ -114,8 +156,14 @@ pub fn apply(
     value: f64,
     plant: &mut BTreeMap<String, f64>,
     controller: &mut BTreeMap<String, f64>,
+    signals: &mut BTreeMap<String, Signal>,
 ) {
     match target {
+        Target::Signal(input) => {
+            if let Some(s) = signals.get_mut(input) {
+                resize(s, value);
+            }
+        }
         Target::Plant(n) => {
             // An initial-state parameter (theta_x_0, ...) replaces the scenario's start value of
             // that state: the plant refuses two different initial values (docs/INTERFACE.md).
@@ -147,14 +195,49 @@ mod tests {
     use super::*;
 
     #[test]
+    fn signal_sizes() {
+        let mut s = Signal::Pulse {
+            at: 2.0,
+            width: 0.1,
+            amplitude: 10.0,
+        };
+        assert!(resize(&mut s, 25.0));
+        assert_eq!(
+            s,
+            Signal::Pulse {
+                at: 2.0,
+                width: 0.1,
+                amplitude: 25.0
+            }
+        );
+        assert!(!resize(&mut Signal::Sum(vec![]), 1.0));
+        let push = ballbot_master::scenarios::by_name("push").unwrap();
+        assert_eq!(
+            signal_target("f", "F_y", &push.signals).unwrap(),
+            Target::Signal("F_y".into())
+        );
+        let e = signal_target("grid[0] (signal.F_x)", "F_x", &push.signals).unwrap_err();
+        assert!(
+            e.contains("grid[0] (signal.F_x)") && e.contains("its signals: F_y"),
+            "{e}"
+        );
+    }
+
+    #[test]
     fn added_mass_of_zero_changes_nothing_and_half_a_kilo_matches_the_scenario() {
-        let (mut p, mut c) = (BTreeMap::new(), BTreeMap::new());
-        apply(&Target::AddedMass, 0.0, &mut p, &mut c);
+        let (mut p, mut c, mut s) = (BTreeMap::new(), BTreeMap::new(), BTreeMap::new());
+        apply(&Target::AddedMass, 0.0, &mut p, &mut c, &mut s);
         assert_eq!(p["M_b"], 2.160);
         assert!((p["l"] - 0.19).abs() < 1e-15 && (p["J_b"] - 0.07).abs() < 1e-15);
         let s = ballbot_master::scenarios::by_name("added_mass").unwrap();
         let (mut p, mut c) = (BTreeMap::new(), BTreeMap::new());
-        apply(&Target::AddedMass, 0.5, &mut p, &mut c);
+        apply(
+            &Target::AddedMass,
+            0.5,
+            &mut p,
+            &mut c,
+            &mut BTreeMap::new(),
+        );
         for (k, v) in s
             .plant
             .iter()
