@@ -94,6 +94,9 @@ def run_sweep(sweep_file, chunks: int, out, client=None, scheduler: str | None =
         raise ValueError(f"chunks = {chunks}: must be at least 1")
     sweep_file = str(pathlib.Path(sweep_file).resolve())
     out = pathlib.Path(out)
+    # A bad file is refused here, naming the field, before any task starts.
+    check = [_ballbot(merge_ballbot or ballbot), "sweep", sweep_file, "--check"]
+    _call(check + (["--fmu-dir", str(fmu_dir)] if fmu_dir else []), "check")
     own = None
     if client is None:
         if scheduler is None:

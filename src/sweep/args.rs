@@ -31,6 +31,9 @@ pub struct SweepArgs {
     /// $FMU_DIR, else $CARGO_TARGET_DIR/fmu, else target/fmu).
     #[arg(long)]
     pub fmu_dir: Option<PathBuf>,
+    /// Only check the file against the FMUs and print the number of runs; run nothing.
+    #[arg(long, conflicts_with_all = ["merge", "resume", "chunk"])]
+    pub check: bool,
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,

@@ -32,6 +32,16 @@ pub fn run(args: &SweepArgs) -> Result<String, String> {
     let spec = SweepSpec::load(&args.file)?;
     let plan = Plan::new(&spec, &FmuSet::in_dir(&fmu_dir(args)))
         .map_err(|e| format!("{}: {e}", args.file.display()))?;
+    if args.check {
+        return Ok(format!(
+            "{}: {} runs of {} ({} over {})",
+            args.file.display(),
+            plan.design.runs(),
+            plan.scenario.name,
+            plan.design.kind(),
+            plan.design.names.join(", ")
+        ));
+    }
     let out = args.out.clone().unwrap_or_else(|| {
         let stem = args
             .file

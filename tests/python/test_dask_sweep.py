@@ -70,5 +70,7 @@ def test_dask_table_equals_the_local_table_byte_for_byte(client, tmp_path):
 def test_a_bad_sweep_is_an_error_naming_the_field(client, tmp_path):
     sweep = tmp_path / "bad.toml"
     sweep.write_text(SWEEP.replace('name = "B_vk"', 'name = "B_xx"'))
-    with pytest.raises(SweepFailed, match=r"monte_carlo.parameter\[0\] \(B_xx\)"):
+    with pytest.raises(SweepFailed, match=r"(?s)check: .*monte_carlo.parameter\[0\] \(B_xx\)"):
         run_sweep(sweep, chunks=2, out=tmp_path / "out", client=client, ballbot=ballbot_bin(), fmu_dir=loop_fmus())
+    # Refused on the client: no task ran, nothing was written.
+    assert not (tmp_path / "out").exists()
