@@ -30,7 +30,7 @@ pub fn write_outputs(plan: &Plan, rows: &[SweepRow], out: &Path) -> Result<(), S
     histograms(
         &out.join(HISTOGRAMS_FILE),
         rows,
-        &format!("{title}: metrics by outcome"),
+        &format!("{title}: metrics (green ok, orange failed, red fell, grey error)"),
     )?;
     match plan.design.grid_axes() {
         Some([xs, ys]) => heat_map(
