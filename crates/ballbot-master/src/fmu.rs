@@ -621,6 +621,14 @@ impl LoadedFmu {
         }
     }
 
+    /// The directory the FMU is unpacked in (removed when the FMU is dropped).
+    pub fn import_dir(&self) -> &Path {
+        match &self.import {
+            FmuImport::V2(i) => i.archive_path(),
+            FmuImport::V3(i) => i.archive_path(),
+        }
+    }
+
     /// The FMI version of the FMU: "2.0" or "3.0".
     pub fn fmi_version(&self) -> &'static str {
         match &self.import {

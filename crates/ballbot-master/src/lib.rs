@@ -3,6 +3,7 @@
 
 pub mod archive;
 pub mod fmu;
+pub mod fmu_cache;
 pub mod fmu_log;
 pub mod output_guard;
 pub mod plot;

@@ -12,10 +12,12 @@
 
 use std::collections::BTreeMap;
 use std::path::PathBuf;
+use std::sync::Arc;
 
 use fmi::schema::fmi2::Causality;
 
 use super::fmu::{self, ImportedInstance, Kind, LoadedFmu};
+use super::fmu_cache;
 use super::record::Recording;
 use super::signal::Signal;
 
@@ -134,7 +136,7 @@ struct Link {
 
 struct Component {
     name: String,
-    fmu: LoadedFmu,
+    fmu: Arc<LoadedFmu>,
     inst: ImportedInstance,
     every: usize,
     links: Vec<Link>,
@@ -176,7 +178,7 @@ impl System {
         }
         let mut comps = Vec::new();
         for cs in &spec.components {
-            let fmu = LoadedFmu::load(&cs.fmu)?;
+            let fmu = fmu_cache::shared(&cs.fmu)?;
             if cs.model_exchange && !fmu.supports_me() {
                 return Err(format!(
                     "{} ({}) does not support Model Exchange",

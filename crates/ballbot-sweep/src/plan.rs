@@ -201,7 +201,7 @@ impl Plan {
         let result = sys.run_with(|row| {
             let tilted = row[ix].abs().max(row[iy].abs()) > limit;
             let t = row[0];
-            rec.push(row);
+            rec.push(row.to_vec());
             if tilted {
                 fall = Some(t);
                 Err(FELL.into())

@@ -1,0 +1,57 @@
+//! Systems in one process share a loaded FMU while the file is unchanged and one of them lives
+//! (crates/ballbot-master/src/fmu_cache.rs), and each still gets its own instances.
+
+mod common;
+
+use std::sync::Arc;
+
+use ballbot_fmu::master::fmu_cache::shared;
+use common::packaged;
+
+#[test]
+fn a_loaded_fmu_is_shared_while_in_use_and_reloaded_after() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("BallbotPlant.fmu");
+    std::fs::copy(packaged("BallbotPlant"), &path).unwrap();
+
+    let a = shared(&path).unwrap();
+    let b = shared(&path).unwrap();
+    assert!(
+        Arc::ptr_eq(&a, &b),
+        "the same unchanged file is loaded once"
+    );
+    // Two instances of the shared library are independent.
+    let mut i = a.instantiate("one", false).unwrap();
+    let mut j = b.instantiate("two", false).unwrap();
+    i.enter_initialization(0.0, 1.0).unwrap();
+    j.enter_initialization(0.0, 1.0).unwrap();
+    let vr = a.var("theta_x_0").unwrap().vr;
+    i.set_real(&[vr], &[0.1]).unwrap();
+    i.exit_initialization().unwrap();
+    j.exit_initialization().unwrap();
+    let th = a.var("theta_x").unwrap().vr;
+    let (mut x, mut y) = ([0.0], [0.0]);
+    i.get_real(&[th], &mut x).unwrap();
+    j.get_real(&[th], &mut y).unwrap();
+    assert_eq!((x[0], y[0]), (0.1, 0.0));
+    drop((i, j));
+
+    // A changed file is loaded afresh, even while the old one is in use.
+    let unpacked = a.import_dir().to_path_buf();
+    let later =
+        std::fs::metadata(&path).unwrap().modified().unwrap() + std::time::Duration::from_secs(5);
+    std::fs::File::options()
+        .write(true)
+        .open(&path)
+        .unwrap()
+        .set_modified(later)
+        .unwrap();
+    let c = shared(&path).unwrap();
+    assert!(!Arc::ptr_eq(&a, &c), "a changed file is not the cached one");
+
+    // When the last user lets go, the FMU is unloaded and its directory removed.
+    drop((a, b));
+    assert!(!unpacked.exists(), "{} left behind", unpacked.display());
+    let d = shared(&path).unwrap();
+    assert!(Arc::ptr_eq(&c, &d));
+}
