@@ -9,7 +9,9 @@ and their ratio. Also times FMPy's loop inside this process (interpreter start a
 excluded) to show what the process start costs.
 
 Usage (after `cargo run --release -p fmu-build` and `cargo build --release --bin ballbot`):
-    .venv/bin/python benches/loop_ratio.py [--stop 60] [--reps 5]
+    .venv/bin/python benches/loop_ratio.py [--stop 60] [--reps 5] [--before BIN --before-fmu-dir DIR]
+`--before` adds another ballbot binary (with its own FMUs), an earlier version say, to the same
+rounds; each run is checked to write the same CSV rows as ours (`--output-interval` of 8 ms).
 Results: BENCHMARKS.md, section "FMUs and the co-simulation loop".
 """
 
@@ -44,6 +46,13 @@ def machine():
     return f"{model}, nproc {os.cpu_count()}, {platform.system()} {platform.release()}, Python {platform.python_version()}"
 
 
+def values(csv_path):
+    """The CSV's rows as numbers (the two versions may spell a number differently)."""
+    with open(csv_path) as f:
+        next(f)
+        return [[float(x) for x in line.split(",")] for line in f]
+
+
 def timed(cmd):
     t0 = time.perf_counter()
     p = subprocess.run(cmd, capture_output=True, text=True)
@@ -59,6 +68,8 @@ def main():
     ap.add_argument("--reps", type=int, default=5)
     ap.add_argument("--fmu-dir", default=os.environ.get("FMU_DIR") or str(target_dir() / "fmu"))
     ap.add_argument("--ballbot", default=os.environ.get("BALLBOT_BIN") or str(target_dir() / "release" / "ballbot"))
+    ap.add_argument("--before", help="an earlier ballbot binary to time in the same rounds")
+    ap.add_argument("--before-fmu-dir", help="the FMUs of --before (default: --fmu-dir)")
     a = ap.parse_args()
     for f in ["BallbotPlant.fmu", "SpeedLoops.fmu", "BalanceController.fmu"]:
         if not (pathlib.Path(a.fmu_dir) / f).is_file():
@@ -66,10 +77,19 @@ def main():
     if not pathlib.Path(a.ballbot).is_file():
         sys.exit(f"no ballbot binary at {a.ballbot}: run `cargo build --release --bin ballbot` first")
 
-    ours, fmpy, fmpy_in = [], [], []
+    ours, fmpy, fmpy_in, before = [], [], [], []
     with tempfile.TemporaryDirectory(prefix="loop_ratio") as d:
         for r in range(a.reps):
             ours.append(timed([a.ballbot, "scenario", "balance", "--stop", str(a.stop), "--fmu-dir", a.fmu_dir, "--out", d]))
+            if a.before:
+                ours_rows = values(f"{d}/balance.csv")
+                os.remove(f"{d}/balance.csv")
+                os.remove(f"{d}/balance.svg")
+                before.append(timed([a.before, "scenario", "balance", "--stop", str(a.stop), "--fmu-dir", a.before_fmu_dir or a.fmu_dir, "--out", d]))
+                if values(f"{d}/balance.csv") != ours_rows:
+                    sys.exit("--before wrote other results than ours")
+            os.remove(f"{d}/balance.csv")
+            os.remove(f"{d}/balance.svg")
             fmpy.append(timed([sys.executable, str(ROOT / "examples" / "fmpy_loop.py"), "--stop", str(a.stop), "--fmu-dir", a.fmu_dir, "--out", f"{d}/fmpy.csv"]))
             t0 = time.perf_counter()
             fmpy_loop.run_loop(a.fmu_dir, stop=a.stop)
@@ -83,6 +103,9 @@ def main():
     print(f"  examples/fmpy_loop.py    : {mf:.3f} s  ({mf / steps * 1e6:.2f} us per base step)")
     print(f"  FMPy loop in-process     : {mi:.3f} s")
     print(f"  ratio FMPy / ballbot     : {mf / mo:.1f} (process to process), {mi / mo:.1f} (in-process FMPy)")
+    if before:
+        mb = statistics.median(before)
+        print(f"  --before ({a.before})   : {mb:.3f} s  ({mb / steps * 1e6:.2f} us per base step), {mb / mo:.1f} x ours")
 
 
 if __name__ == "__main__":

@@ -10,7 +10,9 @@
 //! the same classic RK4 at the same step, so the ratio compares equal work.
 //!
 //! `cargo run --release -q -p fmu-build && cargo bench --bench plant_step` (same CARGO_TARGET_DIR
-//! or FMU_DIR). `ROUNDS=n` changes the number of rounds (default 31). Results: BENCHMARKS.md.
+//! or FMU_DIR). `ROUNDS=n` changes the number of rounds (default 31); `BEFORE_FMU_DIR=dir` adds
+//! the BallbotPlant.fmu in `dir` (an earlier version, say) as one more contender in the same
+//! rounds. Results: BENCHMARKS.md.
 
 use std::hint::black_box;
 use std::time::Instant;
@@ -149,6 +151,11 @@ fn main() {
     );
     let import: Fmi2Import = fmi::import::from_path(&path).expect("load BallbotPlant.fmu");
     let mut fmu = FmuPlant::new(&import);
+    let before_import: Option<Fmi2Import> = std::env::var_os("BEFORE_FMU_DIR").map(|d| {
+        let p = std::path::Path::new(&d).join("BallbotPlant.fmu");
+        fmi::import::from_path(&p).unwrap_or_else(|e| panic!("load {}: {e}", p.display()))
+    });
+    let mut before = before_import.as_ref().map(FmuPlant::new);
     let params = Params::default();
     let named = start_values(&params);
     let c_model = PlantC::new(std::array::from_fn(|i| named[i].1));
@@ -160,6 +167,7 @@ fn main() {
         "Rust model RK4 step (ballbot_model::sim::rk4_step + Plant::derivatives)",
         "fmi2DoStep 1 ms (BallbotPlant.fmu)",
         "fmi2SetReal 9 + fmi2DoStep + fmi2GetReal 16",
+        "fmi2DoStep 1 ms, BEFORE_FMU_DIR's BallbotPlant.fmu",
     ];
     let mut per_step: Vec<Vec<f64>> = vec![Vec::new(); names.len()];
     let mut ratio_step = Vec::new();
@@ -207,6 +215,19 @@ fn main() {
         let s = t0.elapsed().as_secs_f64() / STEPS as f64;
         let x_s = fmu.state();
 
+        if let Some(b) = &mut before {
+            b.start();
+            let t0 = Instant::now();
+            for k in 0..STEPS {
+                b.inst
+                    .do_step(black_box(k as f64 * H), H, true)
+                    .expect("fmi2DoStep");
+            }
+            per_step[4].push(t0.elapsed().as_secs_f64() / STEPS as f64);
+            let x_b = b.state();
+            assert!(max_diff(&x_b, &fmu.state()) <= 1e-12, "the earlier FMU computes otherwise");
+        }
+
         let x_r: [f64; 10] = x_r.into();
         let d = max_diff(&x_c, &x_f)
             .max(max_diff(&x_r, &x_f))
@@ -224,6 +245,9 @@ fn main() {
     }
     println!("plant step, {rounds} rounds of {STEPS} steps of {H} s, medians:");
     for (name, v) in names.iter().zip(&mut per_step) {
+        if v.is_empty() {
+            continue;
+        }
         let m = median(v);
         let lo = v[v.len() / 10];
         let hi = v[v.len() - 1 - v.len() / 10];
@@ -239,5 +263,17 @@ fn main() {
         median(&mut ratio_step),
         median(&mut ratio_comm)
     );
+    if let Some(c) = before_ratio(&per_step) {
+        println!("  ratio BEFORE_FMU_DIR's fmi2DoStep / this fmi2DoStep: {c:.2}");
+    }
     println!("  largest state difference between contenders: {worst:.1e}");
+}
+
+/// Median of the per-round ratios of the earlier FMU's step to this one's, if it ran.
+fn before_ratio(per_step: &[Vec<f64>]) -> Option<f64> {
+    if per_step[4].is_empty() {
+        return None;
+    }
+    let mut r: Vec<f64> = per_step[4].iter().zip(&per_step[2]).map(|(b, f)| b / f).collect();
+    Some(median(&mut r))
 }

@@ -24,6 +24,12 @@ impl<M: FmuModel> Inst<M> {
     fn get(&self, name: &str) -> f64 {
         self.v[vr::<M>(name)]
     }
+    /// A Co-Simulation step, then the outputs an importer would read after it (the FMU layer
+    /// computes them when read, docs/FMI.md).
+    fn step(&mut self, t: f64, h: f64) {
+        self.m.do_step(&mut self.v, t, h).unwrap();
+        self.m.outputs(&mut self.v, t + h);
+    }
 }
 
 fn vr<M: FmuModel>(name: &str) -> usize {
@@ -73,13 +79,13 @@ impl Loop {
             let t = k as f64 * h;
             if k % 8 == 0 {
                 wire(&self.p, &mut self.c);
-                self.c.m.do_step(&mut self.c.v, t, 8.0 * h).unwrap();
+                self.c.step(t, 8.0 * h);
             }
             wire(&self.c, &mut self.s);
             wire(&self.p, &mut self.s);
-            self.s.m.do_step(&mut self.s.v, t, h).unwrap();
+            self.s.step(t, h);
             wire(&self.s, &mut self.p);
-            self.p.m.do_step(&mut self.p.v, t, h).unwrap();
+            self.p.step(t, h);
             each(t + h, self);
         }
     }

@@ -181,7 +181,10 @@ pub fn simulate_cs<M: FmuModel>(spec: &TestSpec) -> Result<Table, String> {
         let t = t0 + k as f64 * spec.step;
         apply(&mut v, t);
         model.do_step(&mut v, t, spec.step)?;
-        record(&mut table, &v, t0 + (k + 1) as f64 * spec.step);
+        // What an importer reads after the step: the instance evaluates outputs when read.
+        let t1 = t0 + (k + 1) as f64 * spec.step;
+        model.evaluate(&mut v, t1);
+        record(&mut table, &v, t1);
     }
     Ok(table)
 }

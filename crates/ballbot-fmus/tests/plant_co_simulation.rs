@@ -71,6 +71,8 @@ fn plant_steps_are_bit_identical_to_classic_rk4_at_cs_max_step() {
             }
         }
     }
+    // The step leaves derivatives and outputs to be computed when read (docs/FMI.md).
+    model.evaluate(&mut v, t);
     let dx = plant.derivatives(&x, &u);
     assert_eq!(v[vr("der(omega_x)")].to_bits(), dx[1].to_bits());
 }
