@@ -10,7 +10,8 @@
 //! - [`input`]: how the recorded controller output reached the plant (held, or through the speed
 //!   loops).
 //! - [`param`]: the parameters identification can estimate.
-//! - [`plane`]: the planar sub-models and their data; [`plane_simulation`]: their re-simulation.
+//! - [`plane`]: the planar sub-models and their data; [`plane_simulation`]: their re-simulation;
+//!   [`plane_sensitivity`]: the same with the derivatives of the outputs (the fit's Jacobian).
 //! - [`fit`]: the output-error fit (eq. 17) with Levenberg-Marquardt, one file per part of it;
 //!   it reports its progress through a callback ([`fit::FitProgress`]) and draws nothing.
 //! - [`identifiability`]: sensitivity SVD, the scaling invariance, identifiable combinations.
@@ -30,6 +31,7 @@ pub mod metrics;
 pub mod multisine;
 pub mod param;
 pub mod plane;
+pub mod plane_sensitivity;
 pub mod plane_simulation;
 pub mod procedure;
 pub mod report;

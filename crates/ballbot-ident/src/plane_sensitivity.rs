@@ -1,0 +1,489 @@
+//! Forward sensitivities of a planar sub-model: the derivatives of its outputs with respect to the
+//! initial state and to the parameters, integrated alongside the state in the same steps, so one
+//! simulation gives the outputs and their Jacobian (docs/IDENTIFICATION.md, "Speed").
+//!
+//! For a vertical plane every sensitivity column s = dx/dtheta obeys s' = A(x) s + f_theta(x), with
+//! A = df/dx from `Plant::plane_partials` and f_theta the parameter partials of eq. 5 derived below,
+//! and is advanced by the same RK4 stages as the state. RK4 applied to the state and its
+//! variational equation together is exactly the derivative of the RK4 map itself, so these are the
+//! derivatives of what [`crate::plane_simulation::simulate`] computes (up to rounding), not of the
+//! continuous model. The heading plane's exact double integration is linear in its initial state
+//! and in Q_z G_z, and is differentiated the same way. The state itself follows the very operations
+//! of `simulate`, so the outputs agree with it bit for bit.
+
+use crate::param::Param;
+use crate::plane::{PlaneModel, CHANNELS};
+use crate::plane_simulation::{outputs, InputSteps};
+use ballbot_model::model::dynamics::Plant;
+use nalgebra::Vector2;
+
+/// What a sensitivity column differentiates by.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Direction {
+    /// Initial-state component i of the plane's state.
+    State(usize),
+    /// A model parameter (a column of zeros if the plane does not depend on it).
+    Parameter(Param),
+}
+
+/// Output sensitivities of one simulation: for channel c and column j, d y_c[k] / d direction_j
+/// for every sample k.
+#[derive(Clone, Debug, Default)]
+pub struct OutputSensitivities {
+    samples: usize,
+    columns: usize,
+    /// Channel-major, then column, then sample.
+    values: Vec<f64>,
+}
+
+impl OutputSensitivities {
+    fn reset(&mut self, samples: usize, columns: usize) {
+        self.samples = samples;
+        self.columns = columns;
+        self.values.clear();
+        self.values.resize(CHANNELS * columns * samples, 0.0);
+    }
+
+    pub fn samples(&self) -> usize {
+        self.samples
+    }
+
+    pub fn columns(&self) -> usize {
+        self.columns
+    }
+
+    /// d y_c / d direction_j over the samples.
+    pub fn series(&self, c: usize, j: usize) -> &[f64] {
+        let start = (c * self.columns + j) * self.samples;
+        &self.values[start..start + self.samples]
+    }
+
+    fn set(&mut self, c: usize, j: usize, k: usize, v: f64) {
+        self.values[(c * self.columns + j) * self.samples + k] = v;
+    }
+}
+
+/// The mass-matrix constants of eq. 2 that the parameter partials need (those of `Plant`, which
+/// keeps them private).
+#[derive(Clone, Copy)]
+struct MassConstants {
+    m11: f64,
+    m22: f64,
+    m12_wheel: f64,
+    mbl: f64,
+}
+
+impl MassConstants {
+    fn new(plant: &Plant) -> Self {
+        let p = &plant.p;
+        MassConstants {
+            m11: p.j_k / (p.r_k * p.r_k) + p.j_w / (p.r_w * p.r_w) + p.m_k + p.m_b,
+            m22: p.j_b + p.m_b * p.l * p.l + p.j_w * p.r_k * p.r_k / (p.r_w * p.r_w),
+            m12_wheel: p.j_w * p.r_k / (p.r_w * p.r_w),
+            mbl: p.m_b * p.l,
+        }
+    }
+}
+
+/// The state-dependent part of M(theta) at one RK4 stage, shared by all parameter columns.
+#[derive(Clone, Copy)]
+struct StageGeometry {
+    sin: f64,
+    cos: f64,
+    m12: f64,
+    det: f64,
+}
+
+impl StageGeometry {
+    fn new(mc: &MassConstants, th: f64) -> Self {
+        let (sin, cos) = th.sin_cos();
+        let m12 = mc.mbl * cos - mc.m12_wheel;
+        StageGeometry {
+            sin,
+            cos,
+            m12,
+            det: mc.m11 * mc.m22 - m12 * m12,
+        }
+    }
+}
+
+/// d [pos'', theta''] / d q at one state of a vertical plane, by d(M^-1 r)/dq = M^-1 (dr/dq -
+/// dM/dq qdd) with M, r of eq. 2-5 (no push force in the identification experiments).
+#[allow(clippy::too_many_arguments)]
+#[inline]
+fn parameter_partial(
+    plant: &Plant,
+    mc: &MassConstants,
+    geo: &StageGeometry,
+    q: Param,
+    gain: Param,
+    om: f64,
+    v: f64,
+    u: f64,
+    qdd: &Vector2<f64>,
+) -> Vector2<f64> {
+    let p = &plant.p;
+    let StageGeometry { sin, cos, m12, det } = *geo;
+    // dM/dq qdd with dM = [[d11, d12], [d12, d22]].
+    let dm =
+        |d11: f64, d12: f64, d22: f64| (d11 * qdd[0] + d12 * qdd[1], d12 * qdd[0] + d22 * qdd[1]);
+    let rw2 = p.r_w * p.r_w;
+    let (r0, r1, (a0, a1)) = match q {
+        Param::Jk => (0.0, 0.0, dm(1.0 / (p.r_k * p.r_k), 0.0, 0.0)),
+        Param::Jb => (0.0, 0.0, dm(0.0, 0.0, 1.0)),
+        Param::Jw => (0.0, 0.0, dm(1.0 / rw2, -p.r_k / rw2, p.r_k * p.r_k / rw2)),
+        Param::Bvk => (-v, 0.0, (0.0, 0.0)),
+        Param::L => (
+            p.m_b * sin * om * om,
+            p.m_b * p.g * sin,
+            dm(0.0, p.m_b * cos, 2.0 * p.m_b * p.l),
+        ),
+        g if g == gain => (u / p.r_w, -p.r_k / p.r_w * u, (0.0, 0.0)),
+        _ => return Vector2::zeros(),
+    };
+    let (w0, w1) = (r0 - a0, r1 - a1);
+    Vector2::new(
+        (mc.m22 * w0 - m12 * w1) / det,
+        (mc.m11 * w1 - m12 * w0) / det,
+    )
+}
+
+/// Re-simulates one plane like [`crate::plane_simulation::simulate`] (same arguments, same
+/// outputs into `out`) and writes the output sensitivities to `directions` into `sens`. Returns
+/// false if the state became non-finite.
+pub fn simulate_with_sensitivities(
+    plant: &Plant,
+    plane: PlaneModel,
+    x0: &[f64],
+    input: InputSteps,
+    substeps: usize,
+    directions: &[Direction],
+    out: &mut [Vec<f64>; CHANNELS],
+    sens: &mut OutputSensitivities,
+) -> bool {
+    let InputSteps { u, steps, dt } = input;
+    let steps = steps.max(1);
+    let samples = u.len() / steps;
+    let cols = directions.len();
+    for o in out.iter_mut() {
+        o.clear();
+        o.reserve(samples);
+    }
+    sens.reset(samples, cols);
+    let p = &plant.p;
+    let mut x = [0.0; 4];
+    for (xi, v) in x.iter_mut().zip(x0) {
+        *xi = *v;
+    }
+    // Column j of the state sensitivity, initially the unit vector of its initial-state component.
+    let mut s: Vec<[f64; 4]> = directions
+        .iter()
+        .map(|d| {
+            let mut e = [0.0; 4];
+            if let Direction::State(i) = *d {
+                if i < plane.n_states() {
+                    e[i] = 1.0;
+                }
+            }
+            e
+        })
+        .collect();
+    let mc = MassConstants::new(plant);
+    let gain = plane.gain();
+    let params: Vec<Option<Param>> = directions
+        .iter()
+        .map(|d| match *d {
+            Direction::Parameter(q) if plane.depends_on(q) => Some(q),
+            _ => None,
+        })
+        .collect();
+    let h_in = dt / steps as f64;
+    // Scratch of the RK4 stages, allocated once per simulation.
+    let mut stage_s = vec![[0.0; 4]; cols];
+    let mut ks: [Vec<[f64; 4]>; 4] = std::array::from_fn(|_| vec![[0.0; 4]; cols]);
+    for (k, uk) in u.chunks_exact(steps).enumerate() {
+        let y = outputs(p, plane, &x);
+        for c in 0..CHANNELS {
+            out[c].push(y[c]);
+        }
+        for (j, sj) in s.iter().enumerate() {
+            let (d0, d1, d2) = match plane {
+                PlaneModel::Heading => (sj[0], sj[1], p.r_k / p.r_w * sj[0]),
+                _ => (sj[0], sj[1], (sj[2] - p.r_k * sj[0]) / p.r_w),
+            };
+            sens.set(0, j, k, d0);
+            sens.set(1, j, k, d1);
+            sens.set(2, j, k, d2);
+        }
+        match plane {
+            PlaneModel::Yz | PlaneModel::Xz => {
+                let g = gain.get(p);
+                let n = substeps.max(1).div_ceil(steps);
+                let h = h_in / n as f64;
+                for &uj in uk {
+                    let tau = g * uj;
+                    for _ in 0..n {
+                        rk4_with_sensitivities(
+                            plant,
+                            &mc,
+                            gain,
+                            tau,
+                            uj,
+                            h,
+                            &params,
+                            &mut x,
+                            &mut s,
+                            &mut stage_s,
+                            &mut ks,
+                        );
+                    }
+                }
+            }
+            PlaneModel::Heading => {
+                for &uj in uk {
+                    let acc = p.q_z * p.g_z * uj;
+                    x[0] += x[1] * h_in + 0.5 * acc * h_in * h_in;
+                    x[1] += acc * h_in;
+                    for (sj, q) in s.iter_mut().zip(&params) {
+                        let dacc = match q {
+                            Some(Param::Gz) => p.q_z * uj,
+                            Some(Param::Qz) => p.g_z * uj,
+                            _ => 0.0,
+                        };
+                        sj[0] += sj[1] * h_in + 0.5 * dacc * h_in * h_in;
+                        sj[1] += dacc * h_in;
+                    }
+                }
+            }
+        }
+        if !x.iter().all(|v| v.is_finite()) {
+            return false;
+        }
+    }
+    true
+}
+
+/// One RK4 step of a vertical plane's state and sensitivity columns. The state's arithmetic is
+/// that of `plane_simulation::rk4`, operation for operation.
+#[allow(clippy::too_many_arguments)]
+#[inline]
+fn rk4_with_sensitivities(
+    plant: &Plant,
+    mc: &MassConstants,
+    gain: Param,
+    tau: f64,
+    u: f64,
+    h: f64,
+    params: &[Option<Param>],
+    x: &mut [f64; 4],
+    s: &mut [[f64; 4]],
+    stage_s: &mut [[f64; 4]],
+    ks: &mut [Vec<[f64; 4]>; 4],
+) {
+    let add = |a: &[f64; 4], k: &[f64; 4], c: f64| {
+        [
+            a[0] + c * k[0],
+            a[1] + c * k[1],
+            a[2] + c * k[2],
+            a[3] + c * k[3],
+        ]
+    };
+    let mut kx = [[0.0; 4]; 4];
+    let mut xs = *x;
+    stage_s.copy_from_slice(s);
+    for stage in 0..4 {
+        let pp = plant.plane_partials(xs[0], xs[1], xs[3], tau, 0.0);
+        let a = pp.qdd;
+        kx[stage] = [xs[1], a[1], xs[3], a[0]];
+        let geo = StageGeometry::new(mc, xs[0]);
+        for (j, sj) in stage_s.iter().enumerate() {
+            let mut f = [
+                sj[1],
+                pp.d_theta[1] * sj[0] + pp.d_omega[1] * sj[1] + pp.d_vel[1] * sj[3],
+                sj[3],
+                pp.d_theta[0] * sj[0] + pp.d_omega[0] * sj[1] + pp.d_vel[0] * sj[3],
+            ];
+            if let Some(q) = params[j] {
+                let d = parameter_partial(plant, mc, &geo, q, gain, xs[1], xs[3], u, &a);
+                f[1] += d[1];
+                f[3] += d[0];
+            }
+            ks[stage][j] = f;
+        }
+        if stage < 3 {
+            let c = if stage < 2 { 0.5 * h } else { h };
+            xs = add(x, &kx[stage], c);
+            for (j, sj) in stage_s.iter_mut().enumerate() {
+                *sj = add(&s[j], &ks[stage][j], c);
+            }
+        }
+    }
+    for i in 0..4 {
+        x[i] += h / 6.0 * (kx[0][i] + 2.0 * kx[1][i] + 2.0 * kx[2][i] + kx[3][i]);
+    }
+    for (j, sj) in s.iter_mut().enumerate() {
+        for i in 0..4 {
+            sj[i] += h / 6.0 * (ks[0][j][i] + 2.0 * ks[1][j][i] + 2.0 * ks[2][j][i] + ks[3][j][i]);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::plane_simulation::simulate;
+    use ballbot_model::model::Params;
+
+    fn input(n: usize, steps: usize) -> Vec<f64> {
+        // A few rad/s2 of a two-tone excitation, as the multisine drives the wheels.
+        (0..n * steps)
+            .map(|i| {
+                let t = i as f64 * 0.008 / steps as f64;
+                30.0 * (6.0 * t).sin() + 12.0 * (17.0 * t).cos()
+            })
+            .collect()
+    }
+
+    fn all_directions(plane: PlaneModel) -> Vec<Direction> {
+        (0..plane.n_states())
+            .map(Direction::State)
+            .chain(Param::ALL.into_iter().map(Direction::Parameter))
+            .collect()
+    }
+
+    /// Outputs of `simulate` from `x0` at `p`.
+    fn outputs_at(
+        p: &Params,
+        plane: PlaneModel,
+        x0: &[f64],
+        u: &[f64],
+        steps: usize,
+    ) -> [Vec<f64>; 3] {
+        let mut out: [Vec<f64>; 3] = Default::default();
+        let input = InputSteps {
+            u,
+            steps,
+            dt: 0.008,
+        };
+        assert!(simulate(&Plant::new(p), plane, x0, input, 2, &mut out));
+        out
+    }
+
+    #[test]
+    fn outputs_are_those_of_simulate_bit_for_bit() {
+        let p = Params::default();
+        for (plane, steps) in [
+            (PlaneModel::Yz, 1),
+            (PlaneModel::Xz, 8),
+            (PlaneModel::Heading, 8),
+        ] {
+            let u = input(250, steps);
+            let x0 = [0.01, -0.05, 0.02, 0.1];
+            let expect = outputs_at(&p, plane, &x0[..plane.n_states()], &u, steps);
+            let mut out: [Vec<f64>; 3] = Default::default();
+            let mut sens = OutputSensitivities::default();
+            let input = InputSteps {
+                u: &u,
+                steps,
+                dt: 0.008,
+            };
+            let dirs = all_directions(plane);
+            assert!(simulate_with_sensitivities(
+                &Plant::new(&p),
+                plane,
+                &x0[..plane.n_states()],
+                input,
+                2,
+                &dirs,
+                &mut out,
+                &mut sens
+            ));
+            assert_eq!(out, expect, "{plane:?}");
+        }
+    }
+
+    /// Every column against central differences of `simulate` (relative 1e-6 of the column's
+    /// largest value), for both input models, and zero where the plane does not depend on it.
+    #[test]
+    fn sensitivities_match_central_differences() {
+        let p = Params::default();
+        for (plane, steps) in [
+            (PlaneModel::Yz, 1),
+            (PlaneModel::Xz, 8),
+            (PlaneModel::Heading, 1),
+        ] {
+            let nx = plane.n_states();
+            let u = input(250, steps);
+            let x0 = [0.01, -0.05, 0.02, 0.1];
+            let dirs = all_directions(plane);
+            let mut out: [Vec<f64>; 3] = Default::default();
+            let mut sens = OutputSensitivities::default();
+            let input = InputSteps {
+                u: &u,
+                steps,
+                dt: 0.008,
+            };
+            assert!(simulate_with_sensitivities(
+                &Plant::new(&p),
+                plane,
+                &x0[..nx],
+                input,
+                2,
+                &dirs,
+                &mut out,
+                &mut sens
+            ));
+            for (j, d) in dirs.iter().enumerate() {
+                let (plus, minus, h) = match *d {
+                    Direction::State(i) => {
+                        let h = 1e-6;
+                        let (mut a, mut b) = (x0, x0);
+                        a[i] += h;
+                        b[i] -= h;
+                        (
+                            outputs_at(&p, plane, &a[..nx], &u, steps),
+                            outputs_at(&p, plane, &b[..nx], &u, steps),
+                            h,
+                        )
+                    }
+                    Direction::Parameter(q) => {
+                        let v = q.get(&p);
+                        let h = 1e-6 * v;
+                        let (mut a, mut b) = (p, p);
+                        q.set(&mut a, v + h);
+                        q.set(&mut b, v - h);
+                        (
+                            outputs_at(&a, plane, &x0[..nx], &u, steps),
+                            outputs_at(&b, plane, &x0[..nx], &u, steps),
+                            h,
+                        )
+                    }
+                };
+                for c in 0..CHANNELS {
+                    let an = sens.series(c, j);
+                    let fd: Vec<f64> = (0..an.len())
+                        .map(|k| (plus[c][k] - minus[c][k]) / (2.0 * h))
+                        .collect();
+                    let scale = fd.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+                    if let Direction::Parameter(q) = *d {
+                        if !plane.depends_on(q) {
+                            assert!(an.iter().all(|v| *v == 0.0), "{plane:?} {q:?}");
+                            assert_eq!(scale, 0.0, "{plane:?} {q:?}");
+                            continue;
+                        }
+                    }
+                    let err = an
+                        .iter()
+                        .zip(&fd)
+                        .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+                    // A column without response (the position does not move the tilt) must be
+                    // exactly zero on both sides.
+                    assert!(
+                        err <= 1e-6 * scale,
+                        "{plane:?} {d:?} channel {c}: error {err:e} of {scale:e}"
+                    );
+                }
+            }
+        }
+    }
+}
