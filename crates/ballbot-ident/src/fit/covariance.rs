@@ -1,5 +1,5 @@
 //! Statistics at the estimate: the covariance sigma^2 (J^T J)^-1 with J the Jacobian in the
-//! physical parameters by central differences, sigma^2 = SSR / (m - n) with the initial states
+//! physical parameters from the forward sensitivities (the initial states projected out), sigma^2 = SSR / (m - n) with the initial states
 //! counted in n, and the correlations.
 //!
 //! They are computed without the smoothing filter: the filter correlates neighbouring residuals,
@@ -20,13 +20,16 @@ pub fn covariance(
     free: &[Param],
 ) -> Result<(DMatrix<f64>, f64), String> {
     let raw = ev.unfiltered();
-    let r = raw.residuals(p);
+    let (r, states) = raw.residuals_with_states(p);
     let dof = r.len() as f64 - (free.len() + raw.n_nuisance()) as f64;
     if dof <= 0.0 {
         return Err("identification: fewer residuals than parameters".into());
     }
     let sigma2 = r.iter().map(|v| v * v).sum::<f64>() / dof;
-    let jl = raw.log_jacobian(p, free);
+    let mut jl = raw.jacobian_at_states(p, &states, free);
+    for (j, &q) in free.iter().enumerate() {
+        jl.column_mut(j).scale_mut(q.get(p));
+    }
     let info = jl.transpose() * &jl;
     let n = free.len();
     // Invert in log units, where the matrix is well scaled; directions whose eigenvalue is below

@@ -6,9 +6,8 @@ use super::bounds::Bound;
 use super::covariance::{correlation, covariance};
 use super::options::FitOptions;
 use super::progress::FitProgress;
-use super::variable_projection::Evaluator;
+use super::variable_projection::{Evaluator, SegmentStates};
 use crate::param::Param;
-use ballbot_model::model::dynamics::Plant;
 use ballbot_model::model::Params;
 use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt};
 use nalgebra::{DMatrix, DVector, Dyn, Owned};
@@ -44,8 +43,9 @@ struct BoundedProblem<'a> {
     free: &'a [Param],
     bounds: &'a [Bound],
     z: DVector<f64>,
-    /// Residuals at the z they were computed for (LM asks for the Jacobian where it has them).
-    cache: RefCell<Option<(DVector<f64>, DVector<f64>)>>,
+    /// Residuals at the z they were computed for, with the segments' fitted initial states (LM
+    /// asks for the Jacobian where it has the residuals, so it needs no new inner fits).
+    cache: RefCell<Option<(DVector<f64>, DVector<f64>, SegmentStates)>>,
     jacobians: Cell<usize>,
     /// In a RefCell: LM calls the problem through `&self`.
     progress: RefCell<&'a mut dyn FnMut(FitProgress)>,
@@ -61,14 +61,20 @@ impl BoundedProblem<'_> {
     }
 
     fn residuals_at(&self, z: &DVector<f64>) -> DVector<f64> {
-        if let Some((zc, rc)) = &*self.cache.borrow() {
+        self.evaluate_at(z).0
+    }
+
+    /// Residuals and segment states at `z`, from the cache if they were computed there.
+    fn evaluate_at(&self, z: &DVector<f64>) -> (DVector<f64>, SegmentStates) {
+        if let Some((zc, rc, sc)) = &*self.cache.borrow() {
             if zc == z {
-                return rc.clone();
+                return (rc.clone(), sc.clone());
             }
         }
-        let r = DVector::from_vec(self.ev.residuals(&self.params_at(z)));
-        *self.cache.borrow_mut() = Some((z.clone(), r.clone()));
-        r
+        let (r, states) = self.ev.residuals_with_states(&self.params_at(z));
+        let r = DVector::from_vec(r);
+        *self.cache.borrow_mut() = Some((z.clone(), r.clone(), states.clone()));
+        (r, states)
     }
 
     fn report(&self, event: FitProgress) {
@@ -93,31 +99,14 @@ impl LeastSquaresProblem<f64, Dyn, Dyn> for BoundedProblem<'_> {
         Some(self.residuals_at(&self.z))
     }
 
-    /// Forward differences in the physical parameters (relative step 1e-6), chained with dp/dz;
-    /// only the data sets that depend on a parameter are re-simulated for its column.
+    /// From the forward sensitivities in the physical parameters (see
+    /// [`super::variable_projection`]), chained with dp/dz.
     fn jacobian(&self) -> Option<DMatrix<f64>> {
-        let r0 = self.residuals_at(&self.z);
+        let (r0, states) = self.evaluate_at(&self.z);
         let p0 = self.params_at(&self.z);
-        let m = r0.len();
-        let mut jac = DMatrix::zeros(m, self.free.len());
-        for (j, &q) in self.free.iter().enumerate() {
-            let v = q.get(&p0);
-            let h = 1e-6 * v.abs().max(1e-12);
-            let mut pp = p0;
-            q.set(&mut pp, v + h);
-            let plant = Plant::new(&pp);
-            let dpdz = self.bounds[j].slope(self.z[j]);
-            let mut row = 0;
-            for (i, (plane, len)) in self.ev.set_layout().enumerate() {
-                if plane.depends_on(q) {
-                    let mut a = Vec::with_capacity(len);
-                    self.ev.set_residuals(i, &plant, &mut a);
-                    for k in 0..len {
-                        jac[(row + k, j)] = (a[k] - r0[row + k]) / h * dpdz;
-                    }
-                }
-                row += len;
-            }
+        let mut jac = self.ev.jacobian_at_states(&p0, &states, self.free);
+        for j in 0..self.free.len() {
+            jac.column_mut(j).scale_mut(self.bounds[j].slope(self.z[j]));
         }
         let k = self.jacobians.get() + 1;
         self.jacobians.set(k);

@@ -11,6 +11,7 @@
 //!   inside it, so the outer problem sees only the physical parameters.
 //! - [`bounds`]: the smooth reparametrization that keeps a parameter inside its bounds.
 //! - [`least_squares`]: the Levenberg-Marquardt problem on top of these, and [`fit`].
+//! - `parallel`: the segments spread over the cores, results in a fixed order.
 //! - [`mod@covariance`]: standard errors and correlations at the estimate.
 //! - [`progress`]: what a running fit reports to its caller (the library draws nothing).
 //!
@@ -22,6 +23,7 @@ pub mod bounds;
 pub mod covariance;
 pub mod least_squares;
 pub mod options;
+mod parallel;
 pub mod progress;
 pub mod segments;
 pub mod variable_projection;

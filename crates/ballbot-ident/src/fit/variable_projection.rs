@@ -11,12 +11,21 @@
 //! Gauss-Newton steps on fixed sensitivities the inner fit stopped short of its optimum, and
 //! parameters that make the model less unstable then fitted "better" than the true ones (a biased
 //! local minimum in synthetic tests); re-linearizing fixed that.
+//!
+//! The sensitivities come from [`crate::plane_sensitivity`]: one simulation gives a segment's
+//! residuals with their derivatives by the initial state (the Gauss-Newton matrix) and by the
+//! parameters. The Jacobian of the projected residuals is Kaufman's, (I - P) dr/dp with P the
+//! projection onto the initial-state directions at the fitted state: the derivative of the
+//! residuals of a converged inner fit, without the terms of second order that the residuals
+//! multiply. Segments are independent and computed on all cores ([`super::parallel`]).
 
 use super::options::FitOptions;
+use super::parallel::{default_threads, map_in_order};
 use super::segments::{Channels, Segment, SegmentedRecord};
 use crate::filter::zero_phase_moving_average;
 use crate::param::Param;
 use crate::plane::{PlaneData, PlaneModel, CHANNELS};
+use crate::plane_sensitivity::{simulate_with_sensitivities, Direction, OutputSensitivities};
 use crate::plane_simulation::simulate;
 use ballbot_model::model::dynamics::Plant;
 use ballbot_model::model::Params;
@@ -28,6 +37,8 @@ pub struct Evaluator {
     sets: Vec<SegmentedRecord>,
     substeps: usize,
     filter_window: usize,
+    /// Threads the segments are spread over (results do not depend on it).
+    threads: usize,
 }
 
 /// Residual value that replaces a non-finite simulated sample (a simulation that blew up): large,
@@ -38,7 +49,13 @@ const BLOWN_UP: f64 = 1e4;
 #[derive(Default)]
 struct SimulationBuffers {
     sim: Channels,
+    sens: OutputSensitivities,
 }
+
+/// The fitted initial state of every segment, data set after data set: where the residuals were
+/// computed, so that their Jacobian there needs no new inner fit.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct SegmentStates(Vec<[f64; 4]>);
 
 impl Evaluator {
     /// Cuts every data set into segments of `opts.segment_seconds` (a remainder shorter than half a
@@ -64,7 +81,15 @@ impl Evaluator {
             sets,
             substeps: opts.substeps,
             filter_window: opts.filter_window,
+            threads: default_threads(),
         })
+    }
+
+    /// The same evaluator on `threads` threads (at least one); the results are bit-identical
+    /// whatever the number.
+    pub fn with_threads(mut self, threads: usize) -> Self {
+        self.threads = threads.max(1);
+        self
     }
 
     /// The same data and segments without the smoothing filter.
@@ -73,6 +98,7 @@ impl Evaluator {
             filter_window: 1,
             sets: self.sets.iter().map(SegmentedRecord::unfiltered).collect(),
             substeps: self.substeps,
+            threads: self.threads,
         }
     }
 
@@ -102,41 +128,46 @@ impl Evaluator {
         self.sets.iter().any(|s| s.data.plane.depends_on(q))
     }
 
-    /// The planes of the data sets with their number of residuals, in residual order.
-    pub(crate) fn set_layout(&self) -> impl Iterator<Item = (PlaneModel, usize)> + '_ {
-        self.sets.iter().map(|s| (s.data.plane, s.residual_count()))
+    /// Every segment as (data set, segment) indices, in residual order.
+    fn segment_index(&self) -> Vec<(usize, usize)> {
+        self.sets
+            .iter()
+            .enumerate()
+            .flat_map(|(i, set)| (0..set.segments.len()).map(move |g| (i, g)))
+            .collect()
     }
 
-    /// Appends the residuals of data set `i` at parameters `p` to `out`.
-    pub(crate) fn set_residuals(&self, i: usize, plant: &Plant, out: &mut Vec<f64>) {
-        let set = &self.sets[i];
-        let mut work = SimulationBuffers::default();
-        for seg in &set.segments {
-            self.segment_residuals(set, seg, plant, &mut work, out);
+    /// All residuals with the fitted initial state of every segment.
+    pub(crate) fn residuals_with_states(&self, p: &Params) -> (Vec<f64>, SegmentStates) {
+        let plant = Plant::new(p);
+        let fits = map_in_order(&self.segment_index(), self.threads, |&(i, g)| {
+            let set = &self.sets[i];
+            let mut work = SimulationBuffers::default();
+            self.fit_segment(set, &set.segments[g], &plant, &mut work)
+        });
+        let mut out = Vec::with_capacity(self.len());
+        let mut states = Vec::with_capacity(fits.len());
+        for (e, x) in fits {
+            out.extend_from_slice(&e);
+            states.push(x);
         }
+        (out, SegmentStates(states))
     }
 
     /// All residuals, data set after data set, segment after segment, channel-major in a segment.
     pub fn residuals(&self, p: &Params) -> Vec<f64> {
-        let plant = Plant::new(p);
-        let mut out = Vec::with_capacity(self.len());
-        for i in 0..self.sets.len() {
-            self.set_residuals(i, &plant, &mut out);
-        }
-        out
+        self.residuals_with_states(p).0
     }
 
     /// Simulated (filtered) outputs with fitted segment initial states, per data set and channel,
     /// for plots and fit measures.
     pub fn simulated(&self, p: &Params) -> Vec<(PlaneModel, Channels, Channels)> {
-        let plant = Plant::new(p);
+        let r = self.residuals(p);
         let mut res = Vec::new();
-        for (i, set) in self.sets.iter().enumerate() {
-            let mut r = Vec::with_capacity(set.residual_count());
-            self.set_residuals(i, &plant, &mut r);
+        let mut off = 0;
+        for set in &self.sets {
             let mut sim: Channels = Default::default();
             let mut meas: Channels = Default::default();
-            let mut off = 0;
             for seg in &set.segments {
                 for c in 0..CHANNELS {
                     for k in 0..seg.len {
@@ -182,13 +213,26 @@ impl Evaluator {
         let d = &set.data;
         let u = d.inputs(seg.start, seg.len);
         let ok = simulate(plant, d.plane, x0, u, self.substeps, &mut work.sim);
+        self.weigh(set, seg, ok, &work.sim, e);
+    }
+
+    /// `e` = the weighted filtered errors of the simulated outputs `sim` (BLOWN_UP where the
+    /// simulation failed or the error is not finite, clamped to +-BLOWN_UP).
+    fn weigh(
+        &self,
+        set: &SegmentedRecord,
+        seg: &Segment,
+        ok: bool,
+        sim: &Channels,
+        e: &mut Vec<f64>,
+    ) {
         e.clear();
         for c in 0..CHANNELS {
-            if !ok || work.sim[c].len() != seg.len {
+            if !ok || sim[c].len() != seg.len {
                 e.extend(std::iter::repeat_n(BLOWN_UP, seg.len));
                 continue;
             }
-            let f = zero_phase_moving_average(&work.sim[c], self.filter_window);
+            let f = zero_phase_moving_average(&sim[c], self.filter_window);
             e.extend(f.iter().zip(&seg.y[c]).map(|(s, m)| {
                 let r = (s - m) / set.scale[c];
                 if r.is_finite() {
@@ -200,40 +244,76 @@ impl Evaluator {
         }
     }
 
-    /// Variable projection for one segment: fit its initial state, append its residuals.
+    /// Like [`Self::segment_error`], and `d` = the derivatives of `e` by `directions` (one column
+    /// each; zero rows where `e` is clamped or the simulation failed, as a finite difference of
+    /// the clamped residual would see them).
+    #[allow(clippy::too_many_arguments)]
+    fn segment_error_and_derivatives(
+        &self,
+        set: &SegmentedRecord,
+        seg: &Segment,
+        plant: &Plant,
+        x0: &[f64; 4],
+        directions: &[Direction],
+        work: &mut SimulationBuffers,
+        e: &mut Vec<f64>,
+        d: &mut DMatrix<f64>,
+    ) {
+        let data = &set.data;
+        let u = data.inputs(seg.start, seg.len);
+        let ok = simulate_with_sensitivities(
+            plant,
+            data.plane,
+            x0,
+            u,
+            self.substeps,
+            directions,
+            &mut work.sim,
+            &mut work.sens,
+        );
+        self.weigh(set, seg, ok, &work.sim, e);
+        let m = e.len();
+        *d = DMatrix::zeros(m, directions.len());
+        if !ok || work.sens.samples() != seg.len {
+            return;
+        }
+        for j in 0..directions.len() {
+            let mut col = d.column_mut(j);
+            for c in 0..CHANNELS {
+                let f = zero_phase_moving_average(work.sens.series(c, j), self.filter_window);
+                let rows = c * seg.len..(c + 1) * seg.len;
+                for ((row, v), r) in rows.clone().zip(&f).zip(&e[rows]) {
+                    let w = v / set.scale[c];
+                    if r.abs() < BLOWN_UP && w.is_finite() {
+                        col[row] = w;
+                    }
+                }
+            }
+        }
+    }
+
+    /// Variable projection for one segment: fit its initial state; its residuals and that state.
     ///
-    /// Gauss-Newton from the measured guess: the sensitivities (finite differences with steps of
-    /// 1e-6 in rad, rad/s, m, m/s) are computed at the first two iterates and reused for the third;
-    /// a step that does not lower the segment's cost ends the iteration.
-    fn segment_residuals(
+    /// Gauss-Newton from the measured guess: the sensitivities to the initial state are computed
+    /// at the first two iterates and reused for the third; a step that does not lower the
+    /// segment's cost ends the iteration.
+    fn fit_segment(
         &self,
         set: &SegmentedRecord,
         seg: &Segment,
         plant: &Plant,
         work: &mut SimulationBuffers,
-        out: &mut Vec<f64>,
-    ) {
+    ) -> (Vec<f64>, [f64; 4]) {
         let nx = set.data.plane.n_states();
+        let states: Vec<Direction> = (0..nx).map(Direction::State).collect();
         let mut x = Self::x0_guess(set, seg, &plant.p);
         let mut e = Vec::new();
-        self.segment_error(set, seg, plant, &x, work, &mut e);
+        let mut phi = DMatrix::zeros(0, 0);
+        self.segment_error_and_derivatives(set, seg, plant, &x, &states, work, &mut e, &mut phi);
         let mut cost: f64 = e.iter().map(|v| v * v).sum();
-        let m = e.len();
-        let mut phi = DMatrix::zeros(m, nx);
-        let mut ei = Vec::new();
         let mut trial = Vec::new();
+        let mut phi_trial = DMatrix::zeros(0, 0);
         for it in 0..3 {
-            if it < 2 {
-                for i in 0..nx {
-                    let h = 1e-6;
-                    let mut xp = x;
-                    xp[i] += h;
-                    self.segment_error(set, seg, plant, &xp, work, &mut ei);
-                    for r in 0..m {
-                        phi[(r, i)] = (ei[r] - e[r]) / h;
-                    }
-                }
-            }
             let g = phi.transpose() * DVector::from_column_slice(&e);
             let gram = phi.transpose() * &phi;
             let step = match gram.clone().cholesky() {
@@ -250,7 +330,21 @@ impl Evaluator {
             for i in 0..nx {
                 xn[i] -= step[i];
             }
-            self.segment_error(set, seg, plant, &xn, work, &mut trial);
+            // The first trial's sensitivities are those of the second iterate.
+            if it == 0 {
+                self.segment_error_and_derivatives(
+                    set,
+                    seg,
+                    plant,
+                    &xn,
+                    &states,
+                    work,
+                    &mut trial,
+                    &mut phi_trial,
+                );
+            } else {
+                self.segment_error(set, seg, plant, &xn, work, &mut trial);
+            }
             let c: f64 = trial.iter().map(|v| v * v).sum();
             if c.is_nan() || c >= cost {
                 break;
@@ -258,36 +352,103 @@ impl Evaluator {
             x = xn;
             cost = c;
             std::mem::swap(&mut e, &mut trial);
+            if it == 0 {
+                std::mem::swap(&mut phi, &mut phi_trial);
+            }
         }
-        out.extend_from_slice(&e);
+        (e, x)
     }
 
-    /// Jacobian of the residuals with respect to ln p_j for each `q` in `params` (central
-    /// differences with a relative step of 1e-5), i.e. the scaled sensitivity matrix.
-    pub fn log_jacobian(&self, p: &Params, params: &[Param]) -> DMatrix<f64> {
-        let m = self.len();
+    /// Jacobian of one segment's projected residuals by `params` (physical units) at its fitted
+    /// initial state `x`: (I - P) dr/dp, P the projection onto the initial-state sensitivities.
+    fn segment_jacobian(
+        &self,
+        set: &SegmentedRecord,
+        seg: &Segment,
+        plant: &Plant,
+        x: &[f64; 4],
+        params: &[Param],
+        work: &mut SimulationBuffers,
+    ) -> DMatrix<f64> {
+        let plane = set.data.plane;
+        let nx = plane.n_states();
+        let used: Vec<usize> = (0..params.len())
+            .filter(|&j| plane.depends_on(params[j]))
+            .collect();
+        let m = CHANNELS * seg.len;
         let mut jac = DMatrix::zeros(m, params.len());
+        if used.is_empty() {
+            return jac;
+        }
+        let directions: Vec<Direction> = (0..nx)
+            .map(Direction::State)
+            .chain(used.iter().map(|&j| Direction::Parameter(params[j])))
+            .collect();
+        let mut e = Vec::new();
+        let mut d = DMatrix::zeros(0, 0);
+        self.segment_error_and_derivatives(set, seg, plant, x, &directions, work, &mut e, &mut d);
+        let phi = d.columns(0, nx);
+        let dp = d.columns(nx, used.len());
+        let gram = phi.transpose() * phi;
+        let rhs = phi.transpose() * dp;
+        let coef = match gram.clone().cholesky() {
+            Some(ch) => ch.solve(&rhs),
+            None => match gram.pseudo_inverse(1e-12) {
+                Ok(pinv) => pinv * rhs,
+                Err(_) => DMatrix::zeros(nx, used.len()),
+            },
+        };
+        let projected = dp - phi * coef;
+        for (k, &j) in used.iter().enumerate() {
+            jac.set_column(j, &projected.column(k));
+        }
+        jac
+    }
+
+    /// Jacobian of the residuals by `params` (physical units) at the segment states `states`
+    /// that [`Self::residuals_with_states`] returned for the same `p`.
+    pub(crate) fn jacobian_at_states(
+        &self,
+        p: &Params,
+        states: &SegmentStates,
+        params: &[Param],
+    ) -> DMatrix<f64> {
+        let plant = Plant::new(p);
+        let index = self.segment_index();
+        assert_eq!(
+            index.len(),
+            states.0.len(),
+            "segment states of another evaluator"
+        );
+        let items: Vec<((usize, usize), [f64; 4])> =
+            index.into_iter().zip(states.0.iter().copied()).collect();
+        let blocks = map_in_order(&items, self.threads, |&((i, g), x)| {
+            let set = &self.sets[i];
+            let mut work = SimulationBuffers::default();
+            self.segment_jacobian(set, &set.segments[g], &plant, &x, params, &mut work)
+        });
+        let mut jac = DMatrix::zeros(self.len(), params.len());
+        let mut row = 0;
+        for b in blocks {
+            jac.view_mut((row, 0), (b.nrows(), b.ncols())).copy_from(&b);
+            row += b.nrows();
+        }
+        jac
+    }
+
+    /// Jacobian of the residuals with respect to p_j for each `q` in `params` (physical units),
+    /// from the forward sensitivities (module doc).
+    pub fn jacobian(&self, p: &Params, params: &[Param]) -> DMatrix<f64> {
+        let (_, states) = self.residuals_with_states(p);
+        self.jacobian_at_states(p, &states, params)
+    }
+
+    /// Jacobian of the residuals with respect to ln p_j for each `q` in `params`, i.e. the scaled
+    /// sensitivity matrix.
+    pub fn log_jacobian(&self, p: &Params, params: &[Param]) -> DMatrix<f64> {
+        let mut jac = self.jacobian(p, params);
         for (j, &q) in params.iter().enumerate() {
-            let v = q.get(p);
-            let h = 1e-5;
-            let mut pp = *p;
-            q.set(&mut pp, v * (1.0 + h));
-            let mut pm = *p;
-            q.set(&mut pm, v * (1.0 - h));
-            let (plus, minus) = (Plant::new(&pp), Plant::new(&pm));
-            let mut row = 0;
-            for (i, (plane, len)) in self.set_layout().enumerate() {
-                if plane.depends_on(q) {
-                    let mut a = Vec::with_capacity(len);
-                    let mut b = Vec::with_capacity(len);
-                    self.set_residuals(i, &plus, &mut a);
-                    self.set_residuals(i, &minus, &mut b);
-                    for k in 0..len {
-                        jac[(row + k, j)] = (a[k] - b[k]) / (2.0 * h);
-                    }
-                }
-                row += len;
-            }
+            jac.column_mut(j).scale_mut(q.get(p));
         }
         jac
     }
