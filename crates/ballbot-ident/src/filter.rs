@@ -23,24 +23,45 @@ pub fn zero_phase_moving_average(x: &[f64], w: usize) -> Vec<f64> {
     ext.extend((1..=pad).rev().map(|i| 2.0 * x[0] - x[i]));
     ext.extend_from_slice(x);
     ext.extend((1..=pad).map(|i| 2.0 * x[n - 1] - x[n - 1 - i]));
-    let fwd = causal_moving_average(&ext, w);
-    let mut back: Vec<f64> = fwd.into_iter().rev().collect();
-    back = causal_moving_average(&back, w);
-    back.reverse();
-    back[pad..pad + n].to_vec()
+    causal_moving_average_in_place(&mut ext, w);
+    backward_moving_average(&ext, w, pad, n)
 }
 
-/// y[k] = mean(x[k-w+1..=k]), with the first samples averaging what exists (k + 1 < w). Only the
-/// padded part sees those short windows.
-fn causal_moving_average(x: &[f64], w: usize) -> Vec<f64> {
-    let mut out = Vec::with_capacity(x.len());
+/// x[k] = mean(x[k-w+1..=k]) in place, with the first samples averaging what exists (k + 1 < w).
+/// Only the padded part sees those short windows.
+fn causal_moving_average_in_place(x: &mut [f64], w: usize) {
     let mut sum = 0.0;
+    // The window's oldest input, which the output has overwritten: kept in a ring of w values.
+    let mut ring = vec![0.0; w];
+    let mut slot = 0;
     for k in 0..x.len() {
-        sum += x[k];
+        let v = x[k];
+        sum += v;
         if k >= w {
-            sum -= x[k - w];
+            sum -= ring[slot];
         }
-        out.push(sum / (k + 1).min(w) as f64);
+        ring[slot] = v;
+        slot = if slot + 1 == w { 0 } else { slot + 1 };
+        x[k] = sum / (k + 1).min(w) as f64;
+    }
+}
+
+/// The causal moving average of `x` run backward (from the last sample), samples
+/// `start..start + len` of the result: the second pass of the zero-phase filter without reversing
+/// the signal twice (same additions in the same order, so the same rounding).
+fn backward_moving_average(x: &[f64], w: usize, start: usize, len: usize) -> Vec<f64> {
+    let n = x.len();
+    let mut out = vec![0.0; len];
+    let mut sum = 0.0;
+    for k in 0..n - start {
+        let i = n - 1 - k;
+        sum += x[i];
+        if k >= w {
+            sum -= x[i + w];
+        }
+        if i < start + len {
+            out[i - start] = sum / (k + 1).min(w) as f64;
+        }
     }
     out
 }
@@ -103,6 +124,46 @@ mod tests {
             .collect();
         let y = zero_phase_moving_average(&x, 5);
         assert!(y[10..90].iter().all(|v| v.abs() < 0.05));
+    }
+
+    /// The filter as defined in the module doc, by reversing the signal: the in-place passes must
+    /// give the same values bit for bit.
+    fn reference(x: &[f64], w: usize) -> Vec<f64> {
+        let causal = |x: &[f64]| -> Vec<f64> {
+            let mut sum = 0.0;
+            (0..x.len())
+                .map(|k| {
+                    sum += x[k];
+                    if k >= w {
+                        sum -= x[k - w];
+                    }
+                    sum / (k + 1).min(w) as f64
+                })
+                .collect()
+        };
+        let n = x.len();
+        let pad = (3 * (w - 1)).min(n - 1);
+        let mut ext: Vec<f64> = (1..=pad).rev().map(|i| 2.0 * x[0] - x[i]).collect();
+        ext.extend_from_slice(x);
+        ext.extend((1..=pad).map(|i| 2.0 * x[n - 1] - x[n - 1 - i]));
+        let mut back: Vec<f64> = causal(&ext).into_iter().rev().collect();
+        back = causal(&back);
+        back.reverse();
+        back[pad..pad + n].to_vec()
+    }
+
+    #[test]
+    fn same_as_the_two_reversals() {
+        for (n, w) in [(250, 5), (3, 5), (7, 5), (100, 2), (40, 9)] {
+            let x: Vec<f64> = (0..n)
+                .map(|i| (0.37 * i as f64).sin() * 1e-3 + 0.1)
+                .collect();
+            assert_eq!(
+                zero_phase_moving_average(&x, w),
+                reference(&x, w),
+                "n {n} w {w}"
+            );
+        }
     }
 
     #[test]

@@ -64,23 +64,38 @@ impl OutputSensitivities {
 }
 
 /// The mass-matrix constants of eq. 2 that the parameter partials need (those of `Plant`, which
-/// keeps them private).
+/// keeps them private) and the geometry ratios of dM/dq and dr/dq, computed once per simulation
+/// (no division in the inner loop).
 #[derive(Clone, Copy)]
 struct MassConstants {
     m11: f64,
     m22: f64,
     m12_wheel: f64,
     mbl: f64,
+    /// 1 / r_k^2, 1 / r_w^2, r_k / r_w^2, r_k^2 / r_w^2, 1 / r_w, r_k / r_w.
+    inv_rk2: f64,
+    inv_rw2: f64,
+    rk_rw2: f64,
+    rk2_rw2: f64,
+    inv_rw: f64,
+    rk_rw: f64,
 }
 
 impl MassConstants {
     fn new(plant: &Plant) -> Self {
         let p = &plant.p;
+        let rw2 = p.r_w * p.r_w;
         MassConstants {
-            m11: p.j_k / (p.r_k * p.r_k) + p.j_w / (p.r_w * p.r_w) + p.m_k + p.m_b,
-            m22: p.j_b + p.m_b * p.l * p.l + p.j_w * p.r_k * p.r_k / (p.r_w * p.r_w),
-            m12_wheel: p.j_w * p.r_k / (p.r_w * p.r_w),
+            m11: p.j_k / (p.r_k * p.r_k) + p.j_w / rw2 + p.m_k + p.m_b,
+            m22: p.j_b + p.m_b * p.l * p.l + p.j_w * p.r_k * p.r_k / rw2,
+            m12_wheel: p.j_w * p.r_k / rw2,
             mbl: p.m_b * p.l,
+            inv_rk2: 1.0 / (p.r_k * p.r_k),
+            inv_rw2: 1.0 / rw2,
+            rk_rw2: p.r_k / rw2,
+            rk2_rw2: p.r_k * p.r_k / rw2,
+            inv_rw: 1.0 / p.r_w,
+            rk_rw: p.r_k / p.r_w,
         }
     }
 }
@@ -91,7 +106,7 @@ struct StageGeometry {
     sin: f64,
     cos: f64,
     m12: f64,
-    det: f64,
+    inv_det: f64,
 }
 
 impl StageGeometry {
@@ -102,7 +117,7 @@ impl StageGeometry {
             sin,
             cos,
             m12,
-            det: mc.m11 * mc.m22 - m12 * m12,
+            inv_det: 1.0 / (mc.m11 * mc.m22 - m12 * m12),
         }
     }
 }
@@ -123,34 +138,43 @@ fn parameter_partial(
     qdd: &Vector2<f64>,
 ) -> Vector2<f64> {
     let p = &plant.p;
-    let StageGeometry { sin, cos, m12, det } = *geo;
+    let StageGeometry {
+        sin,
+        cos,
+        m12,
+        inv_det,
+    } = *geo;
     // dM/dq qdd with dM = [[d11, d12], [d12, d22]].
     let dm =
         |d11: f64, d12: f64, d22: f64| (d11 * qdd[0] + d12 * qdd[1], d12 * qdd[0] + d22 * qdd[1]);
-    let rw2 = p.r_w * p.r_w;
     let (r0, r1, (a0, a1)) = match q {
-        Param::Jk => (0.0, 0.0, dm(1.0 / (p.r_k * p.r_k), 0.0, 0.0)),
+        Param::Jk => (0.0, 0.0, dm(mc.inv_rk2, 0.0, 0.0)),
         Param::Jb => (0.0, 0.0, dm(0.0, 0.0, 1.0)),
-        Param::Jw => (0.0, 0.0, dm(1.0 / rw2, -p.r_k / rw2, p.r_k * p.r_k / rw2)),
+        Param::Jw => (0.0, 0.0, dm(mc.inv_rw2, -mc.rk_rw2, mc.rk2_rw2)),
         Param::Bvk => (-v, 0.0, (0.0, 0.0)),
         Param::L => (
             p.m_b * sin * om * om,
             p.m_b * p.g * sin,
             dm(0.0, p.m_b * cos, 2.0 * p.m_b * p.l),
         ),
-        g if g == gain => (u / p.r_w, -p.r_k / p.r_w * u, (0.0, 0.0)),
+        g if g == gain => (u * mc.inv_rw, -mc.rk_rw * u, (0.0, 0.0)),
         _ => return Vector2::zeros(),
     };
     let (w0, w1) = (r0 - a0, r1 - a1);
     Vector2::new(
-        (mc.m22 * w0 - m12 * w1) / det,
-        (mc.m11 * w1 - m12 * w0) / det,
+        (mc.m22 * w0 - m12 * w1) * inv_det,
+        (mc.m11 * w1 - m12 * w0) * inv_det,
     )
 }
+
+/// Sensitivity columns integrated together (the state plus all nine parameters fit in one pass);
+/// more directions are done in several passes over the same state trajectory.
+const MAX_COLUMNS: usize = 13;
 
 /// Re-simulates one plane like [`crate::plane_simulation::simulate`] (same arguments, same
 /// outputs into `out`) and writes the output sensitivities to `directions` into `sens`. Returns
 /// false if the state became non-finite.
+#[allow(clippy::too_many_arguments)]
 pub fn simulate_with_sensitivities(
     plant: &Plant,
     plane: PlaneModel,
@@ -161,59 +185,83 @@ pub fn simulate_with_sensitivities(
     out: &mut [Vec<f64>; CHANNELS],
     sens: &mut OutputSensitivities,
 ) -> bool {
+    let samples = input.u.len() / input.steps.max(1);
+    sens.reset(samples, directions.len());
+    let mut ok = true;
+    let mut first = 0;
+    loop {
+        let cols = (directions.len() - first).min(MAX_COLUMNS);
+        ok &= simulate_columns(
+            plant,
+            plane,
+            x0,
+            input,
+            substeps,
+            &directions[first..first + cols],
+            first,
+            out,
+            sens,
+        );
+        first += cols;
+        if first >= directions.len() {
+            break ok;
+        }
+    }
+}
+
+/// [`simulate_with_sensitivities`] for at most MAX_COLUMNS directions, written to the columns
+/// from `first` on.
+#[allow(clippy::too_many_arguments)]
+fn simulate_columns(
+    plant: &Plant,
+    plane: PlaneModel,
+    x0: &[f64],
+    input: InputSteps,
+    substeps: usize,
+    directions: &[Direction],
+    first: usize,
+    out: &mut [Vec<f64>; CHANNELS],
+    sens: &mut OutputSensitivities,
+) -> bool {
     let InputSteps { u, steps, dt } = input;
     let steps = steps.max(1);
     let samples = u.len() / steps;
-    let cols = directions.len();
+    let cols = directions.len().min(MAX_COLUMNS);
     for o in out.iter_mut() {
         o.clear();
         o.reserve(samples);
     }
-    sens.reset(samples, cols);
     let p = &plant.p;
     let mut x = [0.0; 4];
     for (xi, v) in x.iter_mut().zip(x0) {
         *xi = *v;
     }
     // Column j of the state sensitivity, initially the unit vector of its initial-state component.
-    let mut s: Vec<[f64; 4]> = directions
-        .iter()
-        .map(|d| {
-            let mut e = [0.0; 4];
-            if let Direction::State(i) = *d {
-                if i < plane.n_states() {
-                    e[i] = 1.0;
-                }
-            }
-            e
-        })
-        .collect();
+    let mut s = [[0.0; 4]; MAX_COLUMNS];
+    let mut params = [None; MAX_COLUMNS];
+    for (j, d) in directions.iter().take(cols).enumerate() {
+        match *d {
+            Direction::State(i) if i < plane.n_states() => s[j][i] = 1.0,
+            Direction::Parameter(q) if plane.depends_on(q) => params[j] = Some(q),
+            _ => {}
+        }
+    }
     let mc = MassConstants::new(plant);
     let gain = plane.gain();
-    let params: Vec<Option<Param>> = directions
-        .iter()
-        .map(|d| match *d {
-            Direction::Parameter(q) if plane.depends_on(q) => Some(q),
-            _ => None,
-        })
-        .collect();
     let h_in = dt / steps as f64;
-    // Scratch of the RK4 stages, allocated once per simulation.
-    let mut stage_s = vec![[0.0; 4]; cols];
-    let mut ks: [Vec<[f64; 4]>; 4] = std::array::from_fn(|_| vec![[0.0; 4]; cols]);
     for (k, uk) in u.chunks_exact(steps).enumerate() {
         let y = outputs(p, plane, &x);
         for c in 0..CHANNELS {
             out[c].push(y[c]);
         }
-        for (j, sj) in s.iter().enumerate() {
+        for (j, sj) in s[..cols].iter().enumerate() {
             let (d0, d1, d2) = match plane {
-                PlaneModel::Heading => (sj[0], sj[1], p.r_k / p.r_w * sj[0]),
-                _ => (sj[0], sj[1], (sj[2] - p.r_k * sj[0]) / p.r_w),
+                PlaneModel::Heading => (sj[0], sj[1], mc.rk_rw * sj[0]),
+                _ => (sj[0], sj[1], (sj[2] - p.r_k * sj[0]) * mc.inv_rw),
             };
-            sens.set(0, j, k, d0);
-            sens.set(1, j, k, d1);
-            sens.set(2, j, k, d2);
+            sens.set(0, first + j, k, d0);
+            sens.set(1, first + j, k, d1);
+            sens.set(2, first + j, k, d2);
         }
         match plane {
             PlaneModel::Yz | PlaneModel::Xz => {
@@ -230,11 +278,9 @@ pub fn simulate_with_sensitivities(
                             tau,
                             uj,
                             h,
-                            &params,
+                            &params[..cols],
                             &mut x,
-                            &mut s,
-                            &mut stage_s,
-                            &mut ks,
+                            &mut s[..cols],
                         );
                     }
                 }
@@ -244,7 +290,7 @@ pub fn simulate_with_sensitivities(
                     let acc = p.q_z * p.g_z * uj;
                     x[0] += x[1] * h_in + 0.5 * acc * h_in * h_in;
                     x[1] += acc * h_in;
-                    for (sj, q) in s.iter_mut().zip(&params) {
+                    for (sj, q) in s[..cols].iter_mut().zip(&params) {
                         let dacc = match q {
                             Some(Param::Gz) => p.q_z * uj,
                             Some(Param::Qz) => p.g_z * uj,
@@ -263,8 +309,8 @@ pub fn simulate_with_sensitivities(
     true
 }
 
-/// One RK4 step of a vertical plane's state and sensitivity columns. The state's arithmetic is
-/// that of `plane_simulation::rk4`, operation for operation.
+/// One RK4 step of a vertical plane's state and sensitivity columns (at most MAX_COLUMNS). The
+/// state's arithmetic is that of `plane_simulation::rk4`, operation for operation.
 #[allow(clippy::too_many_arguments)]
 #[inline]
 fn rk4_with_sensitivities(
@@ -277,8 +323,6 @@ fn rk4_with_sensitivities(
     params: &[Option<Param>],
     x: &mut [f64; 4],
     s: &mut [[f64; 4]],
-    stage_s: &mut [[f64; 4]],
-    ks: &mut [Vec<[f64; 4]>; 4],
 ) {
     let add = |a: &[f64; 4], k: &[f64; 4], c: f64| {
         [
@@ -288,23 +332,29 @@ fn rk4_with_sensitivities(
             a[3] + c * k[3],
         ]
     };
+    let cols = s.len().min(MAX_COLUMNS).min(params.len());
+    let any_parameter = params.iter().any(Option::is_some);
     let mut kx = [[0.0; 4]; 4];
+    let mut ks = [[[0.0; 4]; MAX_COLUMNS]; 4];
+    let mut stage_s = [[0.0; 4]; MAX_COLUMNS];
+    stage_s[..cols].copy_from_slice(&s[..cols]);
     let mut xs = *x;
-    stage_s.copy_from_slice(s);
     for stage in 0..4 {
         let pp = plant.plane_partials(xs[0], xs[1], xs[3], tau, 0.0);
         let a = pp.qdd;
         kx[stage] = [xs[1], a[1], xs[3], a[0]];
-        let geo = StageGeometry::new(mc, xs[0]);
-        for (j, sj) in stage_s.iter().enumerate() {
+        // Only parameter columns need M(theta) itself (the inner fit's have none).
+        let geo = any_parameter.then(|| StageGeometry::new(mc, xs[0]));
+        for j in 0..cols {
+            let sj = &stage_s[j];
             let mut f = [
                 sj[1],
                 pp.d_theta[1] * sj[0] + pp.d_omega[1] * sj[1] + pp.d_vel[1] * sj[3],
                 sj[3],
                 pp.d_theta[0] * sj[0] + pp.d_omega[0] * sj[1] + pp.d_vel[0] * sj[3],
             ];
-            if let Some(q) = params[j] {
-                let d = parameter_partial(plant, mc, &geo, q, gain, xs[1], xs[3], u, &a);
+            if let (Some(q), Some(geo)) = (params[j], &geo) {
+                let d = parameter_partial(plant, mc, geo, q, gain, xs[1], xs[3], u, &a);
                 f[1] += d[1];
                 f[3] += d[0];
             }
@@ -313,17 +363,18 @@ fn rk4_with_sensitivities(
         if stage < 3 {
             let c = if stage < 2 { 0.5 * h } else { h };
             xs = add(x, &kx[stage], c);
-            for (j, sj) in stage_s.iter_mut().enumerate() {
-                *sj = add(&s[j], &ks[stage][j], c);
+            for j in 0..cols {
+                stage_s[j] = add(&s[j], &ks[stage][j], c);
             }
         }
     }
     for i in 0..4 {
         x[i] += h / 6.0 * (kx[0][i] + 2.0 * kx[1][i] + 2.0 * kx[2][i] + kx[3][i]);
     }
-    for (j, sj) in s.iter_mut().enumerate() {
+    let h6 = h / 6.0;
+    for j in 0..cols {
         for i in 0..4 {
-            sj[i] += h / 6.0 * (ks[0][j][i] + 2.0 * ks[1][j][i] + 2.0 * ks[2][j][i] + ks[3][j][i]);
+            s[j][i] += h6 * (ks[0][j][i] + 2.0 * ks[1][j][i] + 2.0 * ks[2][j][i] + ks[3][j][i]);
         }
     }
 }
@@ -399,6 +450,51 @@ mod tests {
                 &mut sens
             ));
             assert_eq!(out, expect, "{plane:?}");
+        }
+    }
+
+    /// More directions than one pass integrates: the same columns as one at a time.
+    #[test]
+    fn many_directions_in_several_passes() {
+        let p = Params::default();
+        let plant = Plant::new(&p);
+        let u = input(100, 1);
+        let input = InputSteps {
+            u: &u,
+            steps: 1,
+            dt: 0.008,
+        };
+        let x0 = [0.01, -0.05, 0.02, 0.1];
+        let mut dirs = all_directions(PlaneModel::Yz);
+        dirs.extend(all_directions(PlaneModel::Yz).into_iter().rev());
+        let mut out: [Vec<f64>; 3] = Default::default();
+        let mut many = OutputSensitivities::default();
+        assert!(simulate_with_sensitivities(
+            &plant,
+            PlaneModel::Yz,
+            &x0,
+            input,
+            2,
+            &dirs,
+            &mut out,
+            &mut many
+        ));
+        assert_eq!(many.columns(), 26);
+        for (j, d) in dirs.iter().enumerate() {
+            let mut one = OutputSensitivities::default();
+            assert!(simulate_with_sensitivities(
+                &plant,
+                PlaneModel::Yz,
+                &x0,
+                input,
+                2,
+                &[*d],
+                &mut out,
+                &mut one
+            ));
+            for c in 0..CHANNELS {
+                assert_eq!(many.series(c, j), one.series(c, 0), "{d:?}");
+            }
         }
     }
 
