@@ -3,7 +3,7 @@
 //! simulation gives the outputs and their Jacobian (docs/IDENTIFICATION.md, "Speed").
 //!
 //! For a vertical plane every sensitivity column s = dx/dtheta obeys s' = A(x) s + f_theta(x), with
-//! A = df/dx from `Plant::plane_partials` and f_theta the parameter partials of eq. 5 derived below,
+//! A = df/dx as in `Plant::plane_partials` and f_theta the parameter partials of eq. 5 derived below,
 //! and is advanced by the same RK4 stages as the state. RK4 applied to the state and its
 //! variational equation together is exactly the derivative of the RK4 map itself, so these are the
 //! derivatives of what [`crate::plane_simulation::simulate`] computes (up to rounding), not of the
@@ -14,7 +14,7 @@
 use crate::param::Param;
 use crate::plane::{PlaneModel, CHANNELS};
 use crate::plane_simulation::{outputs, InputSteps};
-use ballbot_model::model::dynamics::Plant;
+use ballbot_model::model::dynamics::{smooth_sign, smooth_sign_slope, Plant};
 use nalgebra::Vector2;
 
 /// What a sensitivity column differentiates by.
@@ -109,16 +109,90 @@ struct StageGeometry {
     inv_det: f64,
 }
 
-impl StageGeometry {
-    fn new(mc: &MassConstants, th: f64) -> Self {
-        let (sin, cos) = th.sin_cos();
-        let m12 = mc.mbl * cos - mc.m12_wheel;
-        StageGeometry {
-            sin,
-            cos,
+/// The accelerations of a vertical plane at one RK4 stage with their state partials (the
+/// columns of A) and the geometry the parameter partials reuse: one sin_cos per stage.
+struct StageDerivatives {
+    /// [pos'', theta''], bit for bit `Plant::plane_accel`.
+    qdd: Vector2<f64>,
+    d_theta: Vector2<f64>,
+    d_omega: Vector2<f64>,
+    d_vel: Vector2<f64>,
+    geo: StageGeometry,
+}
+
+/// `Plant::plane_accel` (no push force) with `Plant::plane_partials`' state derivatives. The
+/// accelerations repeat `plane_accel`'s operations in its order so that the state stays that of
+/// `plane_simulation::simulate` (checked by a test); the partials multiply by 1 / det instead of
+/// dividing.
+#[inline]
+fn stage_derivatives(
+    plant: &Plant,
+    mc: &MassConstants,
+    th: f64,
+    om: f64,
+    v: f64,
+    tau: f64,
+) -> StageDerivatives {
+    let p = &plant.p;
+    let force = 0.0;
+    let (s, c) = th.sin_cos();
+    let d_ball = p.b_vk * v + coulomb(p.d_k, v, p.coulomb_speed);
+    let d_body = p.b_r * om + coulomb(p.d_r, om, p.coulomb_speed);
+    let r0 = tau / p.r_w + mc.mbl * s * om * om - d_ball + force;
+    let r1 = -p.r_k / p.r_w * tau + mc.mbl * p.g * s - d_body + force * p.l * c;
+    let m12 = mc.mbl * c - mc.m12_wheel;
+    let det = mc.m11 * mc.m22 - m12 * m12;
+    let qdd = Vector2::new(
+        (mc.m22 * r0 - m12 * r1) / det,
+        (mc.m11 * r1 - m12 * r0) / det,
+    );
+    let inv_det = 1.0 / det;
+    let minv = |w0: f64, w1: f64| {
+        Vector2::new(
+            (mc.m22 * w0 - m12 * w1) * inv_det,
+            (mc.m11 * w1 - m12 * w0) * inv_det,
+        )
+    };
+    // dM/dth qdd = [-mbl s qdd1, -mbl s qdd0]; dr/dth, dr/dom, dr/dv of eq. 5.
+    let d_theta = minv(
+        mc.mbl * c * om * om + mc.mbl * s * qdd[1],
+        mc.mbl * p.g * c - force * p.l * s + mc.mbl * s * qdd[0],
+    );
+    let d_omega = minv(
+        2.0 * mc.mbl * s * om,
+        -(p.b_r + coulomb_slope(p.d_r, om, p.coulomb_speed)),
+    );
+    let d_vel = minv(-(p.b_vk + coulomb_slope(p.d_k, v, p.coulomb_speed)), 0.0);
+    StageDerivatives {
+        qdd,
+        d_theta,
+        d_omega,
+        d_vel,
+        geo: StageGeometry {
+            sin: s,
+            cos: c,
             m12,
-            inv_det: 1.0 / (mc.m11 * mc.m22 - m12 * m12),
-        }
+            inv_det,
+        },
+    }
+}
+
+/// The model's regularized Coulomb force d sgn(s), zero without computing the tanh when d is.
+#[inline]
+fn coulomb(d: f64, s: f64, scale: f64) -> f64 {
+    if d == 0.0 {
+        0.0
+    } else {
+        d * smooth_sign(s, scale)
+    }
+}
+
+#[inline]
+fn coulomb_slope(d: f64, s: f64, scale: f64) -> f64 {
+    if d == 0.0 {
+        0.0
+    } else {
+        d * smooth_sign_slope(s, scale)
     }
 }
 
@@ -191,17 +265,20 @@ pub fn simulate_with_sensitivities(
     let mut first = 0;
     loop {
         let cols = (directions.len() - first).min(MAX_COLUMNS);
-        ok &= simulate_columns(
-            plant,
-            plane,
-            x0,
-            input,
-            substeps,
-            &directions[first..first + cols],
-            first,
-            out,
-            sens,
-        );
+        let dirs = &directions[first..first + cols];
+        // Fixed column counts let the compiler unroll the column loops: the inner fit's four
+        // initial-state columns, those plus a vertical plane's six parameters, or all.
+        ok &= match cols {
+            0..=4 => {
+                simulate_columns::<4>(plant, plane, x0, input, substeps, dirs, first, out, sens)
+            }
+            5..=10 => {
+                simulate_columns::<10>(plant, plane, x0, input, substeps, dirs, first, out, sens)
+            }
+            _ => simulate_columns::<MAX_COLUMNS>(
+                plant, plane, x0, input, substeps, dirs, first, out, sens,
+            ),
+        };
         first += cols;
         if first >= directions.len() {
             break ok;
@@ -209,10 +286,10 @@ pub fn simulate_with_sensitivities(
     }
 }
 
-/// [`simulate_with_sensitivities`] for at most MAX_COLUMNS directions, written to the columns
-/// from `first` on.
+/// [`simulate_with_sensitivities`] for at most N directions, written to the columns from `first`
+/// on (the columns beyond the directions are integrated as zeros and not written).
 #[allow(clippy::too_many_arguments)]
-fn simulate_columns(
+fn simulate_columns<const N: usize>(
     plant: &Plant,
     plane: PlaneModel,
     x0: &[f64],
@@ -226,7 +303,7 @@ fn simulate_columns(
     let InputSteps { u, steps, dt } = input;
     let steps = steps.max(1);
     let samples = u.len() / steps;
-    let cols = directions.len().min(MAX_COLUMNS);
+    let cols = directions.len().min(N);
     for o in out.iter_mut() {
         o.clear();
         o.reserve(samples);
@@ -237,8 +314,8 @@ fn simulate_columns(
         *xi = *v;
     }
     // Column j of the state sensitivity, initially the unit vector of its initial-state component.
-    let mut s = [[0.0; 4]; MAX_COLUMNS];
-    let mut params = [None; MAX_COLUMNS];
+    let mut s = [[0.0; 4]; N];
+    let mut params = [None; N];
     for (j, d) in directions.iter().take(cols).enumerate() {
         match *d {
             Direction::State(i) if i < plane.n_states() => s[j][i] = 1.0,
@@ -272,15 +349,7 @@ fn simulate_columns(
                     let tau = g * uj;
                     for _ in 0..n {
                         rk4_with_sensitivities(
-                            plant,
-                            &mc,
-                            gain,
-                            tau,
-                            uj,
-                            h,
-                            &params[..cols],
-                            &mut x,
-                            &mut s[..cols],
+                            plant, &mc, gain, tau, uj, h, &params, &mut x, &mut s,
                         );
                     }
                 }
@@ -309,20 +378,20 @@ fn simulate_columns(
     true
 }
 
-/// One RK4 step of a vertical plane's state and sensitivity columns (at most MAX_COLUMNS). The
-/// state's arithmetic is that of `plane_simulation::rk4`, operation for operation.
+/// One RK4 step of a vertical plane's state and N sensitivity columns. The state's arithmetic is
+/// that of `plane_simulation::rk4`, operation for operation.
 #[allow(clippy::too_many_arguments)]
 #[inline]
-fn rk4_with_sensitivities(
+fn rk4_with_sensitivities<const N: usize>(
     plant: &Plant,
     mc: &MassConstants,
     gain: Param,
     tau: f64,
     u: f64,
     h: f64,
-    params: &[Option<Param>],
+    params: &[Option<Param>; N],
     x: &mut [f64; 4],
-    s: &mut [[f64; 4]],
+    s: &mut [[f64; 4]; N],
 ) {
     let add = |a: &[f64; 4], k: &[f64; 4], c: f64| {
         [
@@ -332,20 +401,15 @@ fn rk4_with_sensitivities(
             a[3] + c * k[3],
         ]
     };
-    let cols = s.len().min(MAX_COLUMNS).min(params.len());
-    let any_parameter = params.iter().any(Option::is_some);
     let mut kx = [[0.0; 4]; 4];
-    let mut ks = [[[0.0; 4]; MAX_COLUMNS]; 4];
-    let mut stage_s = [[0.0; 4]; MAX_COLUMNS];
-    stage_s[..cols].copy_from_slice(&s[..cols]);
+    let mut ks = [[[0.0; 4]; N]; 4];
+    let mut stage_s = *s;
     let mut xs = *x;
     for stage in 0..4 {
-        let pp = plant.plane_partials(xs[0], xs[1], xs[3], tau, 0.0);
+        let pp = stage_derivatives(plant, mc, xs[0], xs[1], xs[3], tau);
         let a = pp.qdd;
         kx[stage] = [xs[1], a[1], xs[3], a[0]];
-        // Only parameter columns need M(theta) itself (the inner fit's have none).
-        let geo = any_parameter.then(|| StageGeometry::new(mc, xs[0]));
-        for j in 0..cols {
+        for j in 0..N {
             let sj = &stage_s[j];
             let mut f = [
                 sj[1],
@@ -353,8 +417,8 @@ fn rk4_with_sensitivities(
                 sj[3],
                 pp.d_theta[0] * sj[0] + pp.d_omega[0] * sj[1] + pp.d_vel[0] * sj[3],
             ];
-            if let (Some(q), Some(geo)) = (params[j], &geo) {
-                let d = parameter_partial(plant, mc, geo, q, gain, xs[1], xs[3], u, &a);
+            if let Some(q) = params[j] {
+                let d = parameter_partial(plant, mc, &pp.geo, q, gain, xs[1], xs[3], u, &a);
                 f[1] += d[1];
                 f[3] += d[0];
             }
@@ -363,7 +427,7 @@ fn rk4_with_sensitivities(
         if stage < 3 {
             let c = if stage < 2 { 0.5 * h } else { h };
             xs = add(x, &kx[stage], c);
-            for j in 0..cols {
+            for j in 0..N {
                 stage_s[j] = add(&s[j], &ks[stage][j], c);
             }
         }
@@ -372,7 +436,7 @@ fn rk4_with_sensitivities(
         x[i] += h / 6.0 * (kx[0][i] + 2.0 * kx[1][i] + 2.0 * kx[2][i] + kx[3][i]);
     }
     let h6 = h / 6.0;
-    for j in 0..cols {
+    for j in 0..N {
         for i in 0..4 {
             s[j][i] += h6 * (ks[0][j][i] + 2.0 * ks[1][j][i] + 2.0 * ks[2][j][i] + ks[3][j][i]);
         }
@@ -422,11 +486,17 @@ mod tests {
 
     #[test]
     fn outputs_are_those_of_simulate_bit_for_bit() {
-        let p = Params::default();
-        for (plane, steps) in [
-            (PlaneModel::Yz, 1),
-            (PlaneModel::Xz, 8),
-            (PlaneModel::Heading, 8),
+        // Also with Pham's Coulomb friction, which the defaults leave out.
+        let coulomb = Params {
+            d_k: 0.8,
+            d_r: 0.05,
+            ..Params::default()
+        };
+        for (p, plane, steps) in [
+            (Params::default(), PlaneModel::Yz, 1),
+            (Params::default(), PlaneModel::Xz, 8),
+            (Params::default(), PlaneModel::Heading, 8),
+            (coulomb, PlaneModel::Yz, 1),
         ] {
             let u = input(250, steps);
             let x0 = [0.01, -0.05, 0.02, 0.1];
