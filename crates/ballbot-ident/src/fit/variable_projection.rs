@@ -453,3 +453,85 @@ impl Evaluator {
         jac
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::experiment::{closed_loop_experiment, ExperimentConfig, SensorNoise};
+    use crate::input::InputModel;
+
+    /// Noise-free 10 s records of a vertical plane and the heading at the true parameters.
+    fn data(truth: &Params, noise: SensorNoise) -> Vec<PlaneData> {
+        [PlaneModel::Yz, PlaneModel::Heading]
+            .into_iter()
+            .map(|plane| {
+                let cfg = ExperimentConfig::paper(plane, 5, 3, noise);
+                let rec = closed_loop_experiment(truth, &cfg).unwrap();
+                PlaneData::from_recording(&rec, plane, truth, &InputModel::Held).unwrap()
+            })
+            .collect()
+    }
+
+    /// Where the residuals vanish (noise-free data, true parameters) the projected Jacobian is the
+    /// derivative of the residual function itself: it must match central differences of
+    /// `residuals`, inner fits included, column by column (seen: 1e-6 of the column at most).
+    #[test]
+    fn jacobian_matches_central_differences_of_the_residuals() {
+        let truth = Params::default();
+        let ev =
+            Evaluator::new(&data(&truth, SensorNoise::none()), &FitOptions::default()).unwrap();
+        let params = [
+            Param::Jk,
+            Param::Jw,
+            Param::Gx,
+            Param::Bvk,
+            Param::L,
+            Param::Gz,
+            Param::Gy,
+        ];
+        let jac = ev.jacobian(&truth, &params);
+        for (j, &q) in params.iter().enumerate() {
+            let v = q.get(&truth);
+            let h = 1e-5 * v;
+            let (mut pp, mut pm) = (truth, truth);
+            q.set(&mut pp, v + h);
+            q.set(&mut pm, v - h);
+            let (a, b) = (ev.residuals(&pp), ev.residuals(&pm));
+            let col = jac.column(j);
+            let scale = col.amax();
+            let err = (0..a.len())
+                .map(|k| ((a[k] - b[k]) / (2.0 * h) - col[k]).abs())
+                .fold(0.0, f64::max);
+            if q == Param::Gy {
+                // Neither plane depends on G_y.
+                assert_eq!(scale, 0.0);
+                assert!(a == b);
+                continue;
+            }
+            assert!(scale > 0.0, "{q:?}");
+            assert!(err < 1e-5 * scale, "{q:?}: error {err:e} of {scale:e}");
+        }
+    }
+
+    /// Residuals, segment states and Jacobians are the same bits on one thread and on several.
+    #[test]
+    fn bit_identical_whatever_the_thread_count() {
+        let truth = Params::default();
+        let data = data(&truth, SensorNoise::realistic(2));
+        let ev = Evaluator::new(&data, &FitOptions::default()).unwrap();
+        let p = Params {
+            j_w: 1.1 * truth.j_w,
+            ..truth
+        };
+        let params = [Param::Jb, Param::Jw, Param::Gx, Param::Gz];
+        let one = ev.clone().with_threads(1);
+        let (r1, s1) = one.residuals_with_states(&p);
+        let j1 = one.jacobian(&p, &params);
+        for threads in [2, 5] {
+            let many = ev.clone().with_threads(threads);
+            let (r, s) = many.residuals_with_states(&p);
+            assert!(r == r1 && s == s1, "{threads} threads");
+            assert!(many.jacobian(&p, &params) == j1, "{threads} threads");
+        }
+    }
+}
