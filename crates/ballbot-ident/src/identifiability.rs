@@ -49,8 +49,8 @@ impl Identifiability {
 
     /// Combinations the data do not determine: directions with s_k / s_max below `tol` and, when
     /// the singular values are noise-scaled, those with a relative standard error 1 / s_k above 1
-    /// (undetermined to within a factor e; finite differences leave an exact invariance at some
-    /// 1e-6 of s_max rather than at rounding level when the segments are long).
+    /// (undetermined to within a factor e; a less accurate Jacobian, such as finite differences,
+    /// leaves an exact invariance at some 1e-6 of s_max rather than at rounding level).
     pub fn null_directions(&self, tol: f64) -> Vec<DVector<f64>> {
         let scaled = self.sigma.is_some();
         self.relative_singular_values()

@@ -4,7 +4,7 @@
 //! A vertical plane is open-loop unstable (a pole at +3.6 rad/s), so one simulation of a whole
 //! record from the measured inputs diverges from the data for any parameter error or noise. Every
 //! segment therefore starts from its own initial state: for given parameters, up to three
-//! Gauss-Newton steps (sensitivities by finite differences) fit the segment's initial state to its
+//! Gauss-Newton steps (on the initial-state sensitivities) fit the segment's initial state to its
 //! data, starting from the filtered measurements; the outer problem sees only the physical
 //! parameters. The inner fit must really converge: within 2 s the unstable mode grows 1300-fold,
 //! so a small initial-state error drives the simulated body to large angles. With only two
@@ -17,7 +17,7 @@
 //! parameters. The Jacobian of the projected residuals is Kaufman's, (I - P) dr/dp with P the
 //! projection onto the initial-state directions at the fitted state: the derivative of the
 //! residuals of a converged inner fit, without the terms of second order that the residuals
-//! multiply. Segments are independent and computed on all cores ([`super::parallel`]).
+//! multiply. Segments are independent and computed on all cores (`parallel.rs`).
 
 use super::options::FitOptions;
 use super::parallel::{default_threads, map_in_order};
