@@ -4,7 +4,7 @@
 //! A vertical plane is open-loop unstable (a pole at +3.6 rad/s), so one simulation of a whole
 //! record from the measured inputs diverges from the data for any parameter error or noise. Every
 //! segment therefore starts from its own initial state: for given parameters, up to three
-//! Gauss-Newton steps (on the initial-state sensitivities) fit the segment's initial state to its
+//! Gauss-Newton steps (sensitivities by finite differences) fit the segment's initial state to its
 //! data, starting from the filtered measurements; the outer problem sees only the physical
 //! parameters. The inner fit must really converge: within 2 s the unstable mode grows 1300-fold,
 //! so a small initial-state error drives the simulated body to large angles. With only two
@@ -12,9 +12,9 @@
 //! parameters that make the model less unstable then fitted "better" than the true ones (a biased
 //! local minimum in synthetic tests); re-linearizing fixed that.
 //!
-//! The sensitivities come from [`crate::plane_sensitivity`]: one simulation gives a segment's
-//! residuals with their derivatives by the initial state (the Gauss-Newton matrix) and by the
-//! parameters. The Jacobian of the projected residuals is Kaufman's, (I - P) dr/dp with P the
+//! The Jacobian's sensitivities come from [`crate::plane_sensitivity`]: one simulation gives a
+//! segment's residuals with their derivatives by the initial state and by the parameters. The
+//! Jacobian of the projected residuals is Kaufman's, (I - P) dr/dp with P the
 //! projection onto the initial-state directions at the fitted state: the derivative of the
 //! residuals of a converged inner fit, without the terms of second order that the residuals
 //! multiply. Segments are independent and computed on all cores (`parallel.rs`).
@@ -294,9 +294,15 @@ impl Evaluator {
 
     /// Variable projection for one segment: fit its initial state; its residuals and that state.
     ///
-    /// Gauss-Newton from the measured guess: the sensitivities to the initial state are computed
-    /// at the first two iterates and reused for the third; a step that does not lower the
-    /// segment's cost ends the iteration.
+    /// Gauss-Newton from the measured guess: the sensitivities (finite differences with steps of
+    /// 1e-6 in rad, rad/s, m, m/s) are computed at the first two iterates and reused for the third;
+    /// a step that does not lower the segment's cost ends the iteration.
+    ///
+    /// The inner fit keeps its finite differences although [`crate::plane_sensitivity`] has the
+    /// exact initial-state sensitivities: they define the residual function, whose value is the
+    /// fit's result. On records at rounding level (a record of another plane, noise-free) the
+    /// fixed absolute steps make the inner fit fail, so the outer fit runs to a bound and the run
+    /// stops with what to check; exact sensitivities would fit the rounding noise instead.
     fn fit_segment(
         &self,
         set: &SegmentedRecord,
@@ -305,15 +311,26 @@ impl Evaluator {
         work: &mut SimulationBuffers,
     ) -> (Vec<f64>, [f64; 4]) {
         let nx = set.data.plane.n_states();
-        let states: Vec<Direction> = (0..nx).map(Direction::State).collect();
         let mut x = Self::x0_guess(set, seg, &plant.p);
         let mut e = Vec::new();
-        let mut phi = DMatrix::zeros(0, 0);
-        self.segment_error_and_derivatives(set, seg, plant, &x, &states, work, &mut e, &mut phi);
+        self.segment_error(set, seg, plant, &x, work, &mut e);
         let mut cost: f64 = e.iter().map(|v| v * v).sum();
+        let m = e.len();
+        let mut phi = DMatrix::zeros(m, nx);
+        let mut ei = Vec::new();
         let mut trial = Vec::new();
-        let mut phi_trial = DMatrix::zeros(0, 0);
         for it in 0..3 {
+            if it < 2 {
+                for i in 0..nx {
+                    let h = 1e-6;
+                    let mut xp = x;
+                    xp[i] += h;
+                    self.segment_error(set, seg, plant, &xp, work, &mut ei);
+                    for r in 0..m {
+                        phi[(r, i)] = (ei[r] - e[r]) / h;
+                    }
+                }
+            }
             let g = phi.transpose() * DVector::from_column_slice(&e);
             let gram = phi.transpose() * &phi;
             let step = match gram.clone().cholesky() {
@@ -330,21 +347,7 @@ impl Evaluator {
             for i in 0..nx {
                 xn[i] -= step[i];
             }
-            // The first trial's sensitivities are those of the second iterate.
-            if it == 0 {
-                self.segment_error_and_derivatives(
-                    set,
-                    seg,
-                    plant,
-                    &xn,
-                    &states,
-                    work,
-                    &mut trial,
-                    &mut phi_trial,
-                );
-            } else {
-                self.segment_error(set, seg, plant, &xn, work, &mut trial);
-            }
+            self.segment_error(set, seg, plant, &xn, work, &mut trial);
             let c: f64 = trial.iter().map(|v| v * v).sum();
             if c.is_nan() || c >= cost {
                 break;
@@ -352,9 +355,6 @@ impl Evaluator {
             x = xn;
             cost = c;
             std::mem::swap(&mut e, &mut trial);
-            if it == 0 {
-                std::mem::swap(&mut phi, &mut phi_trial);
-            }
         }
         (e, x)
     }
@@ -474,7 +474,9 @@ mod tests {
 
     /// Where the residuals vanish (noise-free data, true parameters) the projected Jacobian is the
     /// derivative of the residual function itself: it must match central differences of
-    /// `residuals`, inner fits included, column by column (seen: 1e-6 of the column at most).
+    /// `residuals`, inner fits included, column by column. Seen: 2e-4 of the column at most, as
+    /// far as the inner fit's three finite-difference Gauss-Newton steps stop from its optimum (with
+    /// exact inner sensitivities it was 1e-6).
     #[test]
     fn jacobian_matches_central_differences_of_the_residuals() {
         let truth = Params::default();
@@ -509,7 +511,7 @@ mod tests {
                 continue;
             }
             assert!(scale > 0.0, "{q:?}");
-            assert!(err < 1e-5 * scale, "{q:?}: error {err:e} of {scale:e}");
+            assert!(err < 1e-3 * scale, "{q:?}: error {err:e} of {scale:e}");
         }
     }
 
