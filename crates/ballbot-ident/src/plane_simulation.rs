@@ -17,6 +17,22 @@ pub fn step(
     dt: f64,
     substeps: usize,
 ) {
+    step_with_shifted_position(plant, plane, x, None, u, dt, substeps);
+}
+
+/// [`step`], also advancing `shifted`, the position of a copy of the vertical plane's state that
+/// differs from `x` only in its position. The position enters no derivative, so that copy's tilt,
+/// rates and position increments are those of `x`: it takes the same increments, which gives bit
+/// for bit what a separate simulation of the copy would.
+fn step_with_shifted_position(
+    plant: &Plant,
+    plane: PlaneModel,
+    x: &mut [f64; 4],
+    mut shifted: Option<&mut f64>,
+    u: &[f64],
+    dt: f64,
+    substeps: usize,
+) {
     let p = &plant.p;
     let h_in = dt / u.len().max(1) as f64;
     match plane {
@@ -36,7 +52,13 @@ pub fn step(
                     [x[1], a[1], x[3], a[0]]
                 };
                 for _ in 0..n {
-                    *x = rk4(&f, x, h);
+                    let d = rk4_increment(&f, x, h);
+                    for i in 0..4 {
+                        x[i] += d[i];
+                    }
+                    if let Some(s) = shifted.as_deref_mut() {
+                        *s += d[2];
+                    }
                 }
             }
         }
@@ -110,8 +132,58 @@ pub fn simulate(
     true
 }
 
+/// [`simulate`] of a vertical plane from `x0`, and the wheel angle psi_v of the same simulation
+/// from `x0` with its position moved by `shift` (for a finite difference by the initial
+/// position at the cost of one simulation), into `psi_shifted`. The first result is
+/// [`simulate`]'s, the second whether the shifted simulation stayed finite; both outputs are those
+/// of separate simulations bit for bit.
+#[allow(clippy::too_many_arguments)]
+pub fn simulate_shifted_position(
+    plant: &Plant,
+    plane: PlaneModel,
+    x0: &[f64],
+    input: InputSteps,
+    substeps: usize,
+    shift: f64,
+    out: &mut [Vec<f64>; CHANNELS],
+    psi_shifted: &mut Vec<f64>,
+) -> (bool, bool) {
+    let InputSteps { u, steps, dt } = input;
+    let steps = steps.max(1);
+    for o in out.iter_mut().chain(std::iter::once(&mut *psi_shifted)) {
+        o.clear();
+        o.reserve(u.len() / steps);
+    }
+    let mut x = [0.0; 4];
+    for (xi, v) in x.iter_mut().zip(x0) {
+        *xi = *v;
+    }
+    let mut xs = x;
+    xs[2] += shift;
+    let mut pos = xs[2];
+    let mut shifted_ok = true;
+    for uk in u.chunks_exact(steps) {
+        let y = outputs(&plant.p, plane, &x);
+        for c in 0..CHANNELS {
+            out[c].push(y[c]);
+        }
+        xs[2] = pos;
+        if shifted_ok {
+            psi_shifted.push(outputs(&plant.p, plane, &xs)[2]);
+        }
+        step_with_shifted_position(plant, plane, &mut x, Some(&mut pos), uk, dt, substeps);
+        xs = x;
+        shifted_ok &= pos.is_finite();
+        if !x.iter().all(|v| v.is_finite()) {
+            return (false, false);
+        }
+    }
+    (true, shifted_ok)
+}
+
+/// The RK4 increment of `x` over one step `h`.
 #[inline]
-fn rk4<F: Fn(&[f64; 4]) -> [f64; 4]>(f: &F, x: &[f64; 4], h: f64) -> [f64; 4] {
+fn rk4_increment<F: Fn(&[f64; 4]) -> [f64; 4]>(f: &F, x: &[f64; 4], h: f64) -> [f64; 4] {
     let add = |a: &[f64; 4], k: &[f64; 4], s: f64| {
         [
             a[0] + s * k[0],
@@ -124,11 +196,11 @@ fn rk4<F: Fn(&[f64; 4]) -> [f64; 4]>(f: &F, x: &[f64; 4], h: f64) -> [f64; 4] {
     let k2 = f(&add(x, &k1, 0.5 * h));
     let k3 = f(&add(x, &k2, 0.5 * h));
     let k4 = f(&add(x, &k3, h));
-    let mut y = *x;
+    let mut d = [0.0; 4];
     for i in 0..4 {
-        y[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+        d[i] = h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
     }
-    y
+    d
 }
 
 #[cfg(test)]
@@ -158,6 +230,43 @@ mod tests {
         let x1 = x + dt * (a * x + b * u[0]);
         assert!((out[0][1] - x1[0]).abs() < 1e-9);
         assert!((out[1][1] - x1[1]).abs() < 1e-8, "{} {}", out[1][1], x1[1]);
+    }
+
+    #[test]
+    fn shifted_position_is_a_separate_simulation_bit_for_bit() {
+        let p = Params::default();
+        let plant = Plant::new(&p);
+        let u: Vec<f64> = (0..2000).map(|i| 40.0 * (0.013 * i as f64).sin()).collect();
+        for steps in [1, 8] {
+            let input = InputSteps {
+                u: &u,
+                steps,
+                dt: 0.008,
+            };
+            let x0 = [0.01, -0.02, 0.3, 0.05];
+            let shift = 1e-6;
+            let (mut out, mut psi) = (<[Vec<f64>; 3]>::default(), Vec::new());
+            let ok = simulate_shifted_position(
+                &plant,
+                PlaneModel::Yz,
+                &x0,
+                input,
+                2,
+                shift,
+                &mut out,
+                &mut psi,
+            );
+            assert_eq!(ok, (true, true));
+            let mut base: [Vec<f64>; 3] = Default::default();
+            assert!(simulate(&plant, PlaneModel::Yz, &x0, input, 2, &mut base));
+            assert_eq!(out, base);
+            let mut xs = x0;
+            xs[2] += shift;
+            let mut moved: [Vec<f64>; 3] = Default::default();
+            assert!(simulate(&plant, PlaneModel::Yz, &xs, input, 2, &mut moved));
+            assert_eq!(psi, moved[2]);
+            assert!(psi != base[2]);
+        }
     }
 
     #[test]

@@ -26,7 +26,7 @@ use crate::filter::zero_phase_moving_average;
 use crate::param::Param;
 use crate::plane::{PlaneData, PlaneModel, CHANNELS};
 use crate::plane_sensitivity::{simulate_with_sensitivities, Direction, OutputSensitivities};
-use crate::plane_simulation::simulate;
+use crate::plane_simulation::{simulate, simulate_shifted_position};
 use ballbot_model::model::dynamics::Plant;
 use ballbot_model::model::Params;
 use nalgebra::{DMatrix, DVector};
@@ -50,7 +50,17 @@ const BLOWN_UP: f64 = 1e4;
 struct SimulationBuffers {
     sim: Channels,
     sens: OutputSensitivities,
+    /// The wheel angle of the simulation with the initial position moved by the inner fit's
+    /// step, and the errors that gives.
+    psi_shifted: Vec<f64>,
+    e_shifted: Vec<f64>,
 }
+
+/// The inner fit's finite-difference step in every initial-state component.
+const STATE_STEP: f64 = 1e-6;
+
+/// Index of the position in a vertical plane's state.
+const POSITION: usize = 2;
 
 /// The fitted initial state of every segment, data set after data set: where the residuals were
 /// computed, so that their Jacobian there needs no new inner fit.
@@ -216,6 +226,49 @@ impl Evaluator {
         self.weigh(set, seg, ok, &work.sim, e);
     }
 
+    /// [`Self::segment_error`] from `x0`, and for a vertical plane the errors from `x0` with its
+    /// position moved by STATE_STEP into `work.e_shifted`, from the same simulation (the position
+    /// enters no derivative: `plane_simulation::simulate_shifted_position`). Returns whether
+    /// `work.e_shifted` holds them (not for the heading, or when a simulation failed: then the
+    /// caller simulates the moved state itself).
+    fn segment_error_and_shifted(
+        &self,
+        set: &SegmentedRecord,
+        seg: &Segment,
+        plant: &Plant,
+        x0: &[f64; 4],
+        work: &mut SimulationBuffers,
+        e: &mut Vec<f64>,
+    ) -> bool {
+        let d = &set.data;
+        if d.plane == PlaneModel::Heading {
+            self.segment_error(set, seg, plant, x0, work, e);
+            return false;
+        }
+        let u = d.inputs(seg.start, seg.len);
+        let (ok, shifted_ok) = simulate_shifted_position(
+            plant,
+            d.plane,
+            x0,
+            u,
+            self.substeps,
+            STATE_STEP,
+            &mut work.sim,
+            &mut work.psi_shifted,
+        );
+        self.weigh(set, seg, ok, &work.sim, e);
+        if !(ok && shifted_ok) {
+            return false;
+        }
+        // The moved simulation's tilt and rate are those of this one.
+        std::mem::swap(&mut work.sim[2], &mut work.psi_shifted);
+        let mut es = std::mem::take(&mut work.e_shifted);
+        self.weigh(set, seg, true, &work.sim, &mut es);
+        std::mem::swap(&mut work.sim[2], &mut work.psi_shifted);
+        work.e_shifted = es;
+        true
+    }
+
     /// `e` = the weighted filtered errors of the simulated outputs `sim` (BLOWN_UP where the
     /// simulation failed or the error is not finite, clamped to +-BLOWN_UP).
     fn weigh(
@@ -313,7 +366,8 @@ impl Evaluator {
         let nx = set.data.plane.n_states();
         let mut x = Self::x0_guess(set, seg, &plant.p);
         let mut e = Vec::new();
-        self.segment_error(set, seg, plant, &x, work, &mut e);
+        // Whether work.e_shifted holds the errors at x with the position moved by STATE_STEP.
+        let mut have_shifted = self.segment_error_and_shifted(set, seg, plant, &x, work, &mut e);
         let mut cost: f64 = e.iter().map(|v| v * v).sum();
         let m = e.len();
         let mut phi = DMatrix::zeros(m, nx);
@@ -322,12 +376,17 @@ impl Evaluator {
         for it in 0..3 {
             if it < 2 {
                 for i in 0..nx {
-                    let h = 1e-6;
-                    let mut xp = x;
-                    xp[i] += h;
-                    self.segment_error(set, seg, plant, &xp, work, &mut ei);
+                    let h = STATE_STEP;
+                    let pert = if i == POSITION && have_shifted {
+                        &work.e_shifted
+                    } else {
+                        let mut xp = x;
+                        xp[i] += h;
+                        self.segment_error(set, seg, plant, &xp, work, &mut ei);
+                        &ei
+                    };
                     for r in 0..m {
-                        phi[(r, i)] = (ei[r] - e[r]) / h;
+                        phi[(r, i)] = (pert[r] - e[r]) / h;
                     }
                 }
             }
@@ -347,11 +406,18 @@ impl Evaluator {
             for i in 0..nx {
                 xn[i] -= step[i];
             }
-            self.segment_error(set, seg, plant, &xn, work, &mut trial);
+            // The first trial, if accepted, is where the sensitivities are computed next.
+            let shifted = if it == 0 {
+                self.segment_error_and_shifted(set, seg, plant, &xn, work, &mut trial)
+            } else {
+                self.segment_error(set, seg, plant, &xn, work, &mut trial);
+                false
+            };
             let c: f64 = trial.iter().map(|v| v * v).sum();
             if c.is_nan() || c >= cost {
                 break;
             }
+            have_shifted = shifted;
             x = xn;
             cost = c;
             std::mem::swap(&mut e, &mut trial);
