@@ -34,15 +34,15 @@ fn causal_moving_average_in_place(x: &mut [f64], w: usize) {
     // The window's oldest input, which the output has overwritten: kept in a ring of w values.
     let mut ring = vec![0.0; w];
     let mut slot = 0;
-    for k in 0..x.len() {
-        let v = x[k];
+    for (k, xk) in x.iter_mut().enumerate() {
+        let v = *xk;
         sum += v;
         if k >= w {
             sum -= ring[slot];
         }
         ring[slot] = v;
         slot = if slot + 1 == w { 0 } else { slot + 1 };
-        x[k] = sum / (k + 1).min(w) as f64;
+        *xk = sum / (k + 1).min(w) as f64;
     }
 }
 

@@ -36,6 +36,9 @@ pub struct FitResult {
     pub converged: bool,
 }
 
+/// Residuals at the z they were computed for, with the segments' fitted initial states.
+type Evaluation = (DVector<f64>, DVector<f64>, SegmentStates);
+
 /// The fit as LM sees it: residuals as a function of z, the other parameters held at `base`.
 struct BoundedProblem<'a> {
     ev: &'a Evaluator,
@@ -45,7 +48,7 @@ struct BoundedProblem<'a> {
     z: DVector<f64>,
     /// Residuals at the z they were computed for, with the segments' fitted initial states (LM
     /// asks for the Jacobian where it has the residuals, so it needs no new inner fits).
-    cache: RefCell<Option<(DVector<f64>, DVector<f64>, SegmentStates)>>,
+    cache: RefCell<Option<Evaluation>>,
     jacobians: Cell<usize>,
     /// In a RefCell: LM calls the problem through `&self`.
     progress: RefCell<&'a mut dyn FnMut(FitProgress)>,

@@ -280,12 +280,12 @@ impl Evaluator {
         e: &mut Vec<f64>,
     ) {
         e.clear();
-        for c in 0..CHANNELS {
-            if !ok || sim[c].len() != seg.len {
+        for (c, sim_c) in sim.iter().enumerate() {
+            if !ok || sim_c.len() != seg.len {
                 e.extend(std::iter::repeat_n(BLOWN_UP, seg.len));
                 continue;
             }
-            let f = zero_phase_moving_average(&sim[c], self.filter_window);
+            let f = zero_phase_moving_average(sim_c, self.filter_window);
             e.extend(f.iter().zip(&seg.y[c]).map(|(s, m)| {
                 let r = (s - m) / set.scale[c];
                 if r.is_finite() {
