@@ -1,6 +1,6 @@
 //! Statistics at the estimate: the covariance sigma^2 (J^T J)^-1 with J the Jacobian in the
-//! physical parameters from the forward sensitivities (the initial states projected out), sigma^2 = SSR / (m - n) with the initial states
-//! counted in n, and the correlations.
+//! physical parameters from the forward sensitivities (the initial states projected out), sigma^2
+//! = SSR / (m - n) with the initial states counted in n, and the correlations.
 //!
 //! They are computed without the smoothing filter: the filter correlates neighbouring residuals,
 //! which sigma^2 (J^T J)^-1 assumes independent, and would make the errors about 2.7 times too
