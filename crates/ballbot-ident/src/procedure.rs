@@ -19,7 +19,7 @@
 //!    entry of eq. 2; with the encoder angle in the fit it is still determined to about 1.5 %.)
 //! 4. The SVD over all candidate parameters at the estimate is reported, with its null directions.
 
-use crate::fit::{fit, Bound, Evaluator, FitOptions, FitProgress, FitResult};
+use crate::fit::{estimate, fit, Bound, Evaluator, FitOptions, FitProgress, FitResult};
 use crate::identifiability::{
     analyze, heading_direction, vertical_scaling_direction, Identifiability,
 };
@@ -190,7 +190,8 @@ pub fn identify(
             ..cfg.fit.clone()
         };
         let ev_short = Evaluator::new(data, &opts)?;
-        start = fit(&ev_short, &start, &free, &bounds, &opts, progress)?.params;
+        // Only the estimate: the warm-up's standard errors are not reported.
+        start = estimate(&ev_short, &start, &free, &bounds, &opts, progress)?;
         // The bounds are reached only in the limit of the reparametrization: the fit ran away.
         for (q, b) in free.iter().zip(&bounds) {
             let v = q.get(&start);

@@ -167,16 +167,26 @@ fn check_arguments(
     start.validate().map_err(|e| e.to_string())
 }
 
-/// Fits the `free` parameters (others held at `start`) to the data of `ev`, within `bounds`,
-/// telling `progress` how it goes.
-pub fn fit(
+/// Where LM ended, before the statistics.
+struct Minimum {
+    params: Params,
+    cost_initial: f64,
+    cost_final: f64,
+    evaluations: usize,
+    jacobians: usize,
+    termination: String,
+    converged: bool,
+}
+
+/// Runs LM on the `free` parameters (others held at `start`) within `bounds`.
+fn minimize(
     ev: &Evaluator,
     start: &Params,
     free: &[Param],
     bounds: &[Bound],
     opts: &FitOptions,
     progress: &mut dyn FnMut(FitProgress),
-) -> Result<FitResult, String> {
+) -> Result<Minimum, String> {
     check_arguments(ev, start, free, bounds)?;
     progress(FitProgress::Started);
     let z0 = DVector::from_iterator(
@@ -202,11 +212,42 @@ pub fn fit(
     let (problem, report) = lm.minimize(problem);
     problem.report(FitProgress::Finished);
     let z = problem.z.clone();
-    let params = problem.params_at(&z);
-    let jacobians = problem.jacobians.get();
-    let cost_final = 0.5 * problem.residuals_at(&z).norm_squared();
-    let termination = format!("{:?}", report.termination);
-    let converged = report.termination.was_successful();
+    Ok(Minimum {
+        params: problem.params_at(&z),
+        cost_initial,
+        cost_final: 0.5 * problem.residuals_at(&z).norm_squared(),
+        evaluations: report.number_of_evaluations,
+        jacobians: problem.jacobians.get(),
+        termination: format!("{:?}", report.termination),
+        converged: report.termination.was_successful(),
+    })
+}
+
+/// The estimate of [`fit`] without its statistics (same arguments, same progress events): for
+/// the procedure's warm-up fits, whose standard errors nobody reads.
+pub(crate) fn estimate(
+    ev: &Evaluator,
+    start: &Params,
+    free: &[Param],
+    bounds: &[Bound],
+    opts: &FitOptions,
+    progress: &mut dyn FnMut(FitProgress),
+) -> Result<Params, String> {
+    Ok(minimize(ev, start, free, bounds, opts, progress)?.params)
+}
+
+/// Fits the `free` parameters (others held at `start`) to the data of `ev`, within `bounds`,
+/// telling `progress` how it goes.
+pub fn fit(
+    ev: &Evaluator,
+    start: &Params,
+    free: &[Param],
+    bounds: &[Bound],
+    opts: &FitOptions,
+    progress: &mut dyn FnMut(FitProgress),
+) -> Result<FitResult, String> {
+    let m = minimize(ev, start, free, bounds, opts, progress)?;
+    let params = m.params;
     let estimates: Vec<f64> = free.iter().map(|q| q.get(&params)).collect();
     let (covariance, sigma2) = covariance(ev, &params, free)?;
     let std_errors: Vec<f64> = (0..free.len())
@@ -221,11 +262,11 @@ pub fn fit(
         covariance,
         correlation,
         sigma2,
-        cost_initial,
-        cost_final,
-        evaluations: report.number_of_evaluations,
-        jacobians,
-        termination,
-        converged,
+        cost_initial: m.cost_initial,
+        cost_final: m.cost_final,
+        evaluations: m.evaluations,
+        jacobians: m.jacobians,
+        termination: m.termination,
+        converged: m.converged,
     })
 }

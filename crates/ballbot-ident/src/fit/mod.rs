@@ -30,6 +30,7 @@ pub mod variable_projection;
 
 pub use bounds::Bound;
 pub use covariance::{correlation, covariance};
+pub(crate) use least_squares::estimate;
 pub use least_squares::{fit, FitResult};
 pub use options::{FitOptions, Weighting};
 pub use progress::FitProgress;
