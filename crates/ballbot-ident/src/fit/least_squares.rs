@@ -6,9 +6,8 @@ use super::bounds::Bound;
 use super::covariance::{correlation, covariance};
 use super::options::FitOptions;
 use super::progress::FitProgress;
-use super::variable_projection::Evaluator;
+use super::variable_projection::{Evaluator, SegmentStates};
 use crate::param::Param;
-use ballbot_model::model::dynamics::Plant;
 use ballbot_model::model::Params;
 use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt};
 use nalgebra::{DMatrix, DVector, Dyn, Owned};
@@ -37,6 +36,9 @@ pub struct FitResult {
     pub converged: bool,
 }
 
+/// Residuals at the z they were computed for, with the segments' fitted initial states.
+type Evaluation = (DVector<f64>, DVector<f64>, SegmentStates);
+
 /// The fit as LM sees it: residuals as a function of z, the other parameters held at `base`.
 struct BoundedProblem<'a> {
     ev: &'a Evaluator,
@@ -44,8 +46,9 @@ struct BoundedProblem<'a> {
     free: &'a [Param],
     bounds: &'a [Bound],
     z: DVector<f64>,
-    /// Residuals at the z they were computed for (LM asks for the Jacobian where it has them).
-    cache: RefCell<Option<(DVector<f64>, DVector<f64>)>>,
+    /// Residuals at the z they were computed for, with the segments' fitted initial states (LM
+    /// asks for the Jacobian where it has the residuals, so it needs no new inner fits).
+    cache: RefCell<Option<Evaluation>>,
     jacobians: Cell<usize>,
     /// In a RefCell: LM calls the problem through `&self`.
     progress: RefCell<&'a mut dyn FnMut(FitProgress)>,
@@ -61,14 +64,20 @@ impl BoundedProblem<'_> {
     }
 
     fn residuals_at(&self, z: &DVector<f64>) -> DVector<f64> {
-        if let Some((zc, rc)) = &*self.cache.borrow() {
+        self.evaluate_at(z).0
+    }
+
+    /// Residuals and segment states at `z`, from the cache if they were computed there.
+    fn evaluate_at(&self, z: &DVector<f64>) -> (DVector<f64>, SegmentStates) {
+        if let Some((zc, rc, sc)) = &*self.cache.borrow() {
             if zc == z {
-                return rc.clone();
+                return (rc.clone(), sc.clone());
             }
         }
-        let r = DVector::from_vec(self.ev.residuals(&self.params_at(z)));
-        *self.cache.borrow_mut() = Some((z.clone(), r.clone()));
-        r
+        let (r, states) = self.ev.residuals_with_states(&self.params_at(z));
+        let r = DVector::from_vec(r);
+        *self.cache.borrow_mut() = Some((z.clone(), r.clone(), states.clone()));
+        (r, states)
     }
 
     fn report(&self, event: FitProgress) {
@@ -93,31 +102,14 @@ impl LeastSquaresProblem<f64, Dyn, Dyn> for BoundedProblem<'_> {
         Some(self.residuals_at(&self.z))
     }
 
-    /// Forward differences in the physical parameters (relative step 1e-6), chained with dp/dz;
-    /// only the data sets that depend on a parameter are re-simulated for its column.
+    /// From the forward sensitivities in the physical parameters (see
+    /// [`super::variable_projection`]), chained with dp/dz.
     fn jacobian(&self) -> Option<DMatrix<f64>> {
-        let r0 = self.residuals_at(&self.z);
+        let (r0, states) = self.evaluate_at(&self.z);
         let p0 = self.params_at(&self.z);
-        let m = r0.len();
-        let mut jac = DMatrix::zeros(m, self.free.len());
-        for (j, &q) in self.free.iter().enumerate() {
-            let v = q.get(&p0);
-            let h = 1e-6 * v.abs().max(1e-12);
-            let mut pp = p0;
-            q.set(&mut pp, v + h);
-            let plant = Plant::new(&pp);
-            let dpdz = self.bounds[j].slope(self.z[j]);
-            let mut row = 0;
-            for (i, (plane, len)) in self.ev.set_layout().enumerate() {
-                if plane.depends_on(q) {
-                    let mut a = Vec::with_capacity(len);
-                    self.ev.set_residuals(i, &plant, &mut a);
-                    for k in 0..len {
-                        jac[(row + k, j)] = (a[k] - r0[row + k]) / h * dpdz;
-                    }
-                }
-                row += len;
-            }
+        let mut jac = self.ev.jacobian_at_states(&p0, &states, self.free);
+        for j in 0..self.free.len() {
+            jac.column_mut(j).scale_mut(self.bounds[j].slope(self.z[j]));
         }
         let k = self.jacobians.get() + 1;
         self.jacobians.set(k);
@@ -175,16 +167,26 @@ fn check_arguments(
     start.validate().map_err(|e| e.to_string())
 }
 
-/// Fits the `free` parameters (others held at `start`) to the data of `ev`, within `bounds`,
-/// telling `progress` how it goes.
-pub fn fit(
+/// Where LM ended, before the statistics.
+struct Minimum {
+    params: Params,
+    cost_initial: f64,
+    cost_final: f64,
+    evaluations: usize,
+    jacobians: usize,
+    termination: String,
+    converged: bool,
+}
+
+/// Runs LM on the `free` parameters (others held at `start`) within `bounds`.
+fn minimize(
     ev: &Evaluator,
     start: &Params,
     free: &[Param],
     bounds: &[Bound],
     opts: &FitOptions,
     progress: &mut dyn FnMut(FitProgress),
-) -> Result<FitResult, String> {
+) -> Result<Minimum, String> {
     check_arguments(ev, start, free, bounds)?;
     progress(FitProgress::Started);
     let z0 = DVector::from_iterator(
@@ -210,11 +212,42 @@ pub fn fit(
     let (problem, report) = lm.minimize(problem);
     problem.report(FitProgress::Finished);
     let z = problem.z.clone();
-    let params = problem.params_at(&z);
-    let jacobians = problem.jacobians.get();
-    let cost_final = 0.5 * problem.residuals_at(&z).norm_squared();
-    let termination = format!("{:?}", report.termination);
-    let converged = report.termination.was_successful();
+    Ok(Minimum {
+        params: problem.params_at(&z),
+        cost_initial,
+        cost_final: 0.5 * problem.residuals_at(&z).norm_squared(),
+        evaluations: report.number_of_evaluations,
+        jacobians: problem.jacobians.get(),
+        termination: format!("{:?}", report.termination),
+        converged: report.termination.was_successful(),
+    })
+}
+
+/// The estimate of [`fit`] without its statistics (same arguments, same progress events): for
+/// the procedure's warm-up fits, whose standard errors nobody reads.
+pub(crate) fn estimate(
+    ev: &Evaluator,
+    start: &Params,
+    free: &[Param],
+    bounds: &[Bound],
+    opts: &FitOptions,
+    progress: &mut dyn FnMut(FitProgress),
+) -> Result<Params, String> {
+    Ok(minimize(ev, start, free, bounds, opts, progress)?.params)
+}
+
+/// Fits the `free` parameters (others held at `start`) to the data of `ev`, within `bounds`,
+/// telling `progress` how it goes.
+pub fn fit(
+    ev: &Evaluator,
+    start: &Params,
+    free: &[Param],
+    bounds: &[Bound],
+    opts: &FitOptions,
+    progress: &mut dyn FnMut(FitProgress),
+) -> Result<FitResult, String> {
+    let m = minimize(ev, start, free, bounds, opts, progress)?;
+    let params = m.params;
     let estimates: Vec<f64> = free.iter().map(|q| q.get(&params)).collect();
     let (covariance, sigma2) = covariance(ev, &params, free)?;
     let std_errors: Vec<f64> = (0..free.len())
@@ -229,11 +262,11 @@ pub fn fit(
         covariance,
         correlation,
         sigma2,
-        cost_initial,
-        cost_final,
-        evaluations: report.number_of_evaluations,
-        jacobians,
-        termination,
-        converged,
+        cost_initial: m.cost_initial,
+        cost_final: m.cost_final,
+        evaluations: m.evaluations,
+        jacobians: m.jacobians,
+        termination: m.termination,
+        converged: m.converged,
     })
 }
