@@ -32,7 +32,10 @@ fn balance(stop: f64) -> SystemSpec {
     s.stop_time = stop;
     let dir = fmu_build::fmu_dir();
     let spec = scenarios::system_spec(&s, &FmuSet::in_dir(&dir), &RunOptions::default());
-    assert!(spec.signals.is_empty(), "the bench's bare loop sets no signals");
+    assert!(
+        spec.signals.is_empty(),
+        "the bench's bare loop sets no signals"
+    );
     spec
 }
 
@@ -237,8 +240,14 @@ fn main() {
     let per_step = |s: f64| s / steps as f64 * 1e9;
     let (m, b) = (median(master.clone()), median(plain.clone()));
     println!("balance scenario, {stop} s ({steps} base steps), {rounds} rounds, medians:");
-    println!("  System::run_with                         {:8.1} ns per base step", per_step(m));
-    println!("  bare loop (the FMUs' own calls)          {:8.1} ns per base step", per_step(b));
+    println!(
+        "  System::run_with                         {:8.1} ns per base step",
+        per_step(m)
+    );
+    println!(
+        "  bare loop (the FMUs' own calls)          {:8.1} ns per base step",
+        per_step(b)
+    );
     println!(
         "  master overhead                          {:8.1} ns per base step ({:.0} % of the run)",
         per_step(m - b),

@@ -225,7 +225,10 @@ fn main() {
             }
             per_step[4].push(t0.elapsed().as_secs_f64() / STEPS as f64);
             let x_b = b.state();
-            assert!(max_diff(&x_b, &fmu.state()) <= 1e-12, "the earlier FMU computes otherwise");
+            assert!(
+                max_diff(&x_b, &fmu.state()) <= 1e-12,
+                "the earlier FMU computes otherwise"
+            );
         }
 
         let x_r: [f64; 10] = x_r.into();
@@ -274,6 +277,10 @@ fn before_ratio(per_step: &[Vec<f64>]) -> Option<f64> {
     if per_step[4].is_empty() {
         return None;
     }
-    let mut r: Vec<f64> = per_step[4].iter().zip(&per_step[2]).map(|(b, f)| b / f).collect();
+    let mut r: Vec<f64> = per_step[4]
+        .iter()
+        .zip(&per_step[2])
+        .map(|(b, f)| b / f)
+        .collect();
     Some(median(&mut r))
 }

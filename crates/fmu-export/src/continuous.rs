@@ -15,7 +15,12 @@ pub fn rk4_do_step<M: FmuModel>(m: &mut M, v: &mut Values, t: f64, h: f64) -> Mo
     let n = match M::CS_MAX_STEP {
         Some(p) => {
             let max_step = v[p];
-            let n = (h / max_step).ceil().max(1.0);
+            // One sub-step is the common case (h <= max_step); no rounding needed to see it.
+            let n = if h <= max_step {
+                1.0
+            } else {
+                (h / max_step).ceil().max(1.0)
+            };
             check_work(n, || {
                 let name = vars[p].name;
                 (
@@ -35,7 +40,8 @@ pub fn rk4_do_step<M: FmuModel>(m: &mut M, v: &mut Values, t: f64, h: f64) -> Mo
     if *count <= MAX_CACHED {
         // The common case: the stage vectors and the copy kept for a refusal live on the stack,
         // so a step allocates nothing.
-        let mut scratch = [0.0; 5 * MAX_CACHED];
+        let mut scratch = [0.0; 3 * MAX_CACHED];
+        let mut sums = [[0.0; 2]; MAX_CACHED];
         match StatePairs::<M>::CONTIGUOUS {
             Some((states, derivatives)) => {
                 let block = Block {
@@ -43,14 +49,15 @@ pub fn rk4_do_step<M: FmuModel>(m: &mut M, v: &mut Values, t: f64, h: f64) -> Mo
                     derivatives,
                     n: *count,
                 };
-                integrate(m, v, block, &mut scratch, t, dt, n)
+                integrate(m, v, block, &mut scratch, &mut sums, t, dt, n)
             }
-            None => integrate(m, v, &cached[..*count], &mut scratch, t, dt, n),
+            None => integrate(m, v, &cached[..*count], &mut scratch, &mut sums, t, dt, n),
         }
     } else {
         let pairs = continuous_states(&M::INFO);
-        let mut scratch = vec![0.0; 5 * pairs.len()];
-        integrate(m, v, &pairs[..], &mut scratch, t, dt, n)
+        let mut scratch = vec![0.0; 3 * pairs.len()];
+        let mut sums = vec![[0.0; 2]; pairs.len()];
+        integrate(m, v, &pairs[..], &mut scratch, &mut sums, t, dt, n)
     }
 }
 
@@ -59,6 +66,21 @@ trait Slots: Copy {
     fn len(self) -> usize;
     fn state(self, i: usize) -> usize;
     fn derivative(self, i: usize) -> usize;
+
+    /// One pass of an RK4 stage: for every state `i`, `state_i = f(x_i, sums_i, derivative_i)`.
+    #[inline(always)]
+    fn stage(
+        self,
+        v: &mut Values,
+        x: &[f64],
+        sums: &mut [[f64; 2]],
+        mut f: impl FnMut(f64, &mut [f64; 2], f64) -> f64,
+    ) {
+        for (i, (&xi, si)) in x.iter().zip(sums).enumerate() {
+            let d = v[self.derivative(i)];
+            v[self.state(i)] = f(xi, si, d);
+        }
+    }
 }
 
 /// States and derivatives declared as two blocks of consecutive value references (the usual
@@ -83,6 +105,28 @@ impl Slots for Block {
     fn derivative(self, i: usize) -> usize {
         self.derivatives + i
     }
+
+    /// The two blocks as slices (one bounds check each, not one per element).
+    #[inline(always)]
+    fn stage(
+        self,
+        v: &mut Values,
+        x: &[f64],
+        sums: &mut [[f64; 2]],
+        mut f: impl FnMut(f64, &mut [f64; 2], f64) -> f64,
+    ) {
+        let (n, s, d) = (self.n, self.states, self.derivatives);
+        let (states, derivatives): (&mut [f64], &[f64]) = if s + n <= d {
+            let (a, b) = v.split_at_mut(d);
+            (&mut a[s..s + n], &b[..n])
+        } else {
+            let (a, b) = v.split_at_mut(s);
+            (&mut b[..n], &a[d..d + n])
+        };
+        for (((st, &di), &xi), si) in states.iter_mut().zip(derivatives).zip(x).zip(sums) {
+            *st = f(xi, si, di);
+        }
+    }
 }
 
 /// (state, derivative) value references, in any order.
@@ -106,53 +150,50 @@ impl Slots for &[(usize, usize)] {
 /// integrator). Each stage is one pass over the states: read the stage's derivative, fold it into
 /// the sums, write the next stage's point. A refused step leaves the values as they were: RK4
 /// writes only the states and their derivatives, so those are what the scratch keeps.
+#[allow(clippy::too_many_arguments)]
 fn integrate<M: FmuModel, S: Slots>(
     m: &mut M,
     v: &mut Values,
     slots: S,
     scratch: &mut [f64],
+    sums: &mut [[f64; 2]],
     t: f64,
     dt: f64,
     n: usize,
 ) -> ModelResult {
     let nx = slots.len();
-    let (saved_x, rest) = scratch[..5 * nx].split_at_mut(nx);
-    let (saved_dx, rest) = rest.split_at_mut(nx);
-    let (x, rest) = rest.split_at_mut(nx);
-    let (k1_k23, k2_k3) = rest.split_at_mut(nx);
+    let (saved_x, rest) = scratch[..3 * nx].split_at_mut(nx);
+    let (saved_dx, x) = rest.split_at_mut(nx);
+    let sums = &mut sums[..nx];
     for i in 0..nx {
         saved_x[i] = v[slots.state(i)];
         saved_dx[i] = v[slots.derivative(i)];
     }
     let half = 0.5 * dt;
+    let sixth = dt / 6.0;
     for k in 0..n {
         let tk = t + k as f64 * dt;
         for (i, xi) in x.iter_mut().enumerate() {
             *xi = v[slots.state(i)];
         }
+        // sums[i] = [k1 + (k2 + k3) 2, k2] as the stages come in.
         m.derivatives(v, tk);
-        for i in 0..nx {
-            let k1 = v[slots.derivative(i)];
-            k1_k23[i] = k1;
-            v[slots.state(i)] = x[i] + k1 * half;
-        }
+        slots.stage(v, x, sums, |xi, s, k1| {
+            s[0] = k1;
+            xi + k1 * half
+        });
         m.derivatives(v, tk + half);
-        for i in 0..nx {
-            let k2 = v[slots.derivative(i)];
-            k2_k3[i] = k2;
-            v[slots.state(i)] = x[i] + k2 * half;
-        }
+        slots.stage(v, x, sums, |xi, s, k2| {
+            s[1] = k2;
+            xi + k2 * half
+        });
         m.derivatives(v, tk + half);
-        for i in 0..nx {
-            let k3 = v[slots.derivative(i)];
-            k1_k23[i] += (k2_k3[i] + k3) * 2.0;
-            v[slots.state(i)] = x[i] + k3 * dt;
-        }
+        slots.stage(v, x, sums, |xi, s, k3| {
+            s[0] += (s[1] + k3) * 2.0;
+            xi + k3 * dt
+        });
         m.derivatives(v, tk + dt);
-        for i in 0..nx {
-            let k4 = v[slots.derivative(i)];
-            v[slots.state(i)] = x[i] + (k1_k23[i] + k4) * (dt / 6.0);
-        }
+        slots.stage(v, x, sums, |xi, s, k4| xi + (s[0] + k4) * sixth);
     }
     if let Some(i) = (0..nx).find(|&i| !v[slots.state(i)].is_finite()) {
         let name = M::INFO.variables[slots.state(i)].name;

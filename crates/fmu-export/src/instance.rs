@@ -572,6 +572,13 @@ impl<M: FmuModel> Instance<M> {
 
 /// The first non-finite value among the value references `of`, if any, with its variable's name.
 pub fn non_finite_of<M: FmuModel>(values: &[f64], of: &[u32]) -> Option<(&'static str, f64)> {
+    // The common case (all finite) in one pass without early exit; see non_finite_value.
+    const EXPONENT: u64 = 0x7ff0_0000_0000_0000;
+    if !of.iter().fold(false, |bad, &i| {
+        bad | (values[i as usize].to_bits() & EXPONENT == EXPONENT)
+    }) {
+        return None;
+    }
     of.iter()
         .map(|&i| i as usize)
         .find(|&i| !values[i].is_finite())
