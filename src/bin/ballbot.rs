@@ -201,12 +201,16 @@ fn run_one(s: &Scenario, args: &LoopArgs) -> Result<Summary, String> {
     refuse_overwrite("scenario result", &csv, &inputs)?;
     refuse_overwrite("scenario plot", &svg, &inputs)?;
     let (rec, summary) = scenarios::run(&s, &fmu_set(args), &opts)?;
-    rec.write_csv(&csv)?;
-    plot_scenario(
-        &rec,
-        &format!("{}: {} ({})", s.name, s.description, s.source),
-        &svg,
-    )?;
+    // The CSV and the plot are independent: written on two cores at once.
+    let title = format!("{}: {} ({})", s.name, s.description, s.source);
+    std::thread::scope(|scope| {
+        let csv_written = scope.spawn(|| rec.write_csv(&csv));
+        let plotted = plot_scenario(&rec, &title, &svg);
+        csv_written
+            .join()
+            .unwrap_or_else(|_| Err(format!("writing {} failed", csv.display())))
+            .and(plotted)
+    })?;
     println!(
         "{:<20} peak tilt {:7.3} deg  settling {:>11}  final position error {:.4} m  heading error {:.3} deg   -> {}",
         s.name,
