@@ -1,8 +1,11 @@
-//! Runs a list of runs on worker threads. Each run loads its own FMU instances (the FMUs are
-//! per-instance thread-safe); the rows come back to the calling thread in the order they finish.
+//! Runs a list of runs on worker threads. Each run has its own FMU instances (the FMUs are
+//! per-instance thread-safe) of FMUs loaded once for the whole sweep; the rows come back to the
+//! calling thread in the order they finish.
 
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::mpsc;
+
+use ballbot_master::fmu_cache;
 
 use crate::plan::Plan;
 use crate::row::SweepRow;
@@ -16,6 +19,12 @@ pub fn run_parallel(
     jobs: usize,
     mut on_row: impl FnMut(SweepRow) -> Result<(), String>,
 ) -> Result<(), String> {
+    // Held for the whole sweep, so that the runs share one unpacked and loaded copy of each FMU
+    // (ballbot_master::fmu_cache) instead of loading it again whenever no run happens to hold it.
+    let _loaded = [&plan.fmus.plant, &plan.fmus.speed_loops, &plan.fmus.controller]
+        .into_iter()
+        .map(|path| fmu_cache::shared(path))
+        .collect::<Result<Vec<_>, String>>()?;
     let next = AtomicUsize::new(0);
     let stop = AtomicBool::new(false);
     let (tx, rx) = mpsc::channel::<SweepRow>();
