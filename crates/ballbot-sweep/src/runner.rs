@@ -21,10 +21,14 @@ pub fn run_parallel(
 ) -> Result<(), String> {
     // Held for the whole sweep, so that the runs share one unpacked and loaded copy of each FMU
     // (ballbot_master::fmu_cache) instead of loading it again whenever no run happens to hold it.
-    let _loaded = [&plan.fmus.plant, &plan.fmus.speed_loops, &plan.fmus.controller]
-        .into_iter()
-        .map(|path| fmu_cache::shared(path))
-        .collect::<Result<Vec<_>, String>>()?;
+    let _loaded = [
+        &plan.fmus.plant,
+        &plan.fmus.speed_loops,
+        &plan.fmus.controller,
+    ]
+    .into_iter()
+    .map(|path| fmu_cache::shared(path))
+    .collect::<Result<Vec<_>, String>>()?;
     let next = AtomicUsize::new(0);
     let stop = AtomicBool::new(false);
     let (tx, rx) = mpsc::channel::<SweepRow>();
