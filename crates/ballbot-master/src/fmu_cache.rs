@@ -16,6 +16,7 @@ use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex, OnceLock, Weak};
 use std::time::SystemTime;
 
+use fmi::schema::traits::FmiInterfaceType;
 use fmi::traits::FmiImport;
 
 use super::fmu::{FmuImport, LoadedFmu};
@@ -34,33 +35,23 @@ fn cache() -> &'static Mutex<HashMap<FileStamp, Weak<LoadedFmu>>> {
     CACHE.get_or_init(Default::default)
 }
 
-/// Whether the FMU lets two instances share one loaded library.
+/// Whether the FMU lets two instances share one loaded library: neither interface declares
+/// `canBeInstantiatedOnlyOncePerProcess`.
 fn shareable(fmu: &LoadedFmu) -> bool {
-    let once = match &fmu.import {
+    fn once(i: Option<&impl FmiInterfaceType>) -> bool {
+        i.and_then(|i| i.can_be_instantiated_only_once_per_process()) == Some(true)
+    }
+    let only_once = match &fmu.import {
         FmuImport::V2(i) => {
             let md = i.model_description();
-            md.co_simulation
-                .as_ref()
-                .and_then(|c| c.can_be_instantiated_only_once_per_process)
-                .or_else(|| {
-                    md.model_exchange
-                        .as_ref()
-                        .and_then(|m| m.can_be_instantiated_only_once_per_process)
-                })
+            once(md.co_simulation.as_ref()) || once(md.model_exchange.as_ref())
         }
         FmuImport::V3(i) => {
             let md = i.model_description();
-            md.co_simulation
-                .as_ref()
-                .and_then(|c| c.can_be_instantiated_only_once_per_process)
-                .or_else(|| {
-                    md.model_exchange
-                        .as_ref()
-                        .and_then(|m| m.can_be_instantiated_only_once_per_process)
-                })
+            once(md.co_simulation.as_ref()) || once(md.model_exchange.as_ref())
         }
     };
-    once != Some(true)
+    !only_once
 }
 
 /// The FMU at `path`, loaded ([`LoadedFmu::load`]) or, if a live system already loaded this

@@ -129,7 +129,7 @@ pub struct SystemSpec {
 
 struct Link {
     from: usize,
-    /// Index of the source in the source component's `outputs`.
+    /// Index of the source in the source component's `out_vrs`.
     from_idx: usize,
     to_vr: u32,
 }
@@ -141,8 +141,8 @@ struct Component {
     every: usize,
     links: Vec<Link>,
     externals: Vec<(u32, Signal)>,
-    outputs: Vec<(String, u32)>,
-    /// The value references of `outputs`, read after every step.
+    /// The Real outputs: names, and value references (read after every step).
+    out_names: Vec<String>,
     out_vrs: Vec<u32>,
     out_values: Vec<f64>,
     /// Inputs set at every step (links, then externals) and their values.
@@ -205,14 +205,13 @@ impl System {
                 _ => 1,
             };
             let inst = fmu.instantiate(&cs.name, cs.model_exchange)?;
-            let outputs: Vec<(String, u32)> = fmu
+            let (out_names, out_vrs): (Vec<String>, Vec<u32>) = fmu
                 .variables
                 .values()
                 .filter(|v| v.causality == Causality::Output && v.kind == Kind::Real)
                 .map(|v| (v.name.clone(), v.vr))
-                .collect();
-            let n_out = outputs.len();
-            let out_vrs = outputs.iter().map(|o| o.1).collect();
+                .unzip();
+            let n_out = out_vrs.len();
             let n_states = if cs.model_exchange { fmu.n_states() } else { 0 };
             comps.push(Component {
                 name: cs.name.clone(),
@@ -223,7 +222,7 @@ impl System {
                 externals: Vec::new(),
                 in_vrs: Vec::new(),
                 in_vals: Vec::new(),
-                outputs,
+                out_names,
                 out_vrs,
                 out_values: vec![0.0; n_out],
                 states: vec![0.0; n_states],
@@ -297,9 +296,7 @@ impl System {
                     },
                     None => {
                         let sources: Vec<usize> = (0..self.comps.len())
-                            .filter(|&o| {
-                                o != ci && self.comps[o].outputs.iter().any(|(n, _)| *n == input)
-                            })
+                            .filter(|&o| o != ci && self.comps[o].out_names.contains(&input))
                             .collect();
                         match sources.as_slice() {
                             [] => None,
@@ -319,7 +316,7 @@ impl System {
                 match source {
                     Some((from, from_vr)) => {
                         let src = &self.comps[from];
-                        let from_idx = src.outputs.iter().position(|o| o.1 == from_vr).ok_or_else(|| {
+                        let from_idx = src.out_vrs.iter().position(|&vr| vr == from_vr).ok_or_else(|| {
                             format!("{}.{input} is connected to a variable of {} that is not a Real output", c.name, src.name)
                         })?;
                         links.push((
@@ -423,7 +420,7 @@ impl System {
         if let Some(k) = c.out_values.iter().position(|v| !v.is_finite()) {
             return Err(format!(
                 "{}: output {} is not finite ({})",
-                c.name, c.outputs[k].0, c.out_values[k]
+                c.name, c.out_names[k], c.out_values[k]
             ));
         }
         Ok(())
@@ -524,13 +521,13 @@ impl System {
     pub fn columns(&self) -> Vec<String> {
         let mut count: BTreeMap<&str, usize> = BTreeMap::new();
         for c in &self.comps {
-            for (n, _) in &c.outputs {
+            for n in &c.out_names {
                 *count.entry(n).or_default() += 1;
             }
         }
         let mut cols = Vec::new();
         for c in &self.comps {
-            for (n, _) in &c.outputs {
+            for n in &c.out_names {
                 cols.push(if count[n.as_str()] > 1 {
                     format!("{}.{n}", c.name)
                 } else {

@@ -570,13 +570,18 @@ impl<M: FmuModel> Instance<M> {
     }
 }
 
+/// Whether any of `values` is NaN or infinite. A value is not finite when its exponent bits are
+/// all ones; or-ing that test over all values, without early exit, lets the compiler vectorize the
+/// common case, where the caller then looks up nothing.
+fn any_non_finite(values: impl Iterator<Item = f64>) -> bool {
+    const EXPONENT: u64 = 0x7ff0_0000_0000_0000;
+    values.fold(false, |bad, x| bad | (x.to_bits() & EXPONENT == EXPONENT))
+}
+
 /// The first non-finite value among the value references `of`, if any, with its variable's name.
 pub fn non_finite_of<M: FmuModel>(values: &[f64], of: &[u32]) -> Option<(&'static str, f64)> {
-    // The common case (all finite) in one pass without early exit; see non_finite_value.
-    const EXPONENT: u64 = 0x7ff0_0000_0000_0000;
-    if !of.iter().fold(false, |bad, &i| {
-        bad | (values[i as usize].to_bits() & EXPONENT == EXPONENT)
-    }) {
+    // The common case (all finite) in one pass without early exit.
+    if !any_non_finite(of.iter().map(|&i| values[i as usize])) {
         return None;
     }
     of.iter()
@@ -589,13 +594,7 @@ pub fn non_finite_of<M: FmuModel>(values: &[f64], of: &[u32]) -> Option<(&'stati
 pub fn non_finite_value<M: FmuModel>(values: &[f64]) -> Option<(&'static str, f64)> {
     // Integer and Boolean values are stored as small whole numbers, so the common case (all
     // finite) is one pass over the values; the name is looked up only when one is not.
-    // A value is not finite when its exponent bits are all ones; or-ing that test over all
-    // values, without early exit, lets the compiler vectorize the common case.
-    const EXPONENT: u64 = 0x7ff0_0000_0000_0000;
-    if !values
-        .iter()
-        .fold(false, |bad, x| bad | (x.to_bits() & EXPONENT == EXPONENT))
-    {
+    if !any_non_finite(values.iter().copied()) {
         return None;
     }
     values
