@@ -7,6 +7,7 @@ use clap::builder::TypedValueParser;
 use clap::{Parser, Subcommand};
 
 use ballbot_fmu::master::archive;
+use ballbot_fmu::master::csv_thread::CsvWriterThread;
 use ballbot_fmu::master::output_guard::refuse_overwrite;
 use ballbot_fmu::master::plot::plot_scenario;
 use ballbot_fmu::master::record::CsvStream;
@@ -14,7 +15,7 @@ use ballbot_fmu::master::run_size;
 use ballbot_fmu::master::scenarios::{self, FmuSet, RunOptions, Scenario};
 use ballbot_fmu::master::signal::Signal;
 use ballbot_fmu::master::ssp;
-use ballbot_fmu::master::summary::{markdown_table, Summary};
+use ballbot_fmu::master::summary::{markdown_table, summarize, Summary};
 use ballbot_fmu::master::system::{JacobiStart, Ordering, System};
 use ballbot_fmu::model::Params;
 
@@ -200,16 +201,21 @@ fn run_one(s: &Scenario, args: &LoopArgs) -> Result<Summary, String> {
     inputs.extend(args.controller.as_deref());
     refuse_overwrite("scenario result", &csv, &inputs)?;
     refuse_overwrite("scenario plot", &svg, &inputs)?;
-    let (rec, summary) = scenarios::run(&s, &fmu_set(args), &opts)?;
-    // The CSV and the plot are independent: written on two cores at once.
+    // The CSV is written on a second core while the run goes on; the plot needs the whole run.
+    let mut sys = scenarios::prepare(&s, &fmu_set(args), &opts)?;
+    let mut csv_out = CsvWriterThread::create(&csv, &sys.columns())?;
+    let rec = sys
+        .run_also(|r| csv_out.row(r))
+        .map_err(|e| format!("scenario {}: {e}", s.name))?;
+    let summary = summarize(s.name, &rec)?;
     let title = format!("{}: {} ({})", s.name, s.description, s.source);
     std::thread::scope(|scope| {
-        let csv_written = scope.spawn(|| rec.write_csv(&csv));
-        let plotted = plot_scenario(&rec, &title, &svg);
-        csv_written
+        let plotted = scope.spawn(|| plot_scenario(&rec, &title, &svg));
+        let written = csv_out.finish();
+        plotted
             .join()
-            .unwrap_or_else(|_| Err(format!("writing {} failed", csv.display())))
-            .and(plotted)
+            .unwrap_or_else(|_| Err(format!("plotting {} failed", svg.display())))
+            .and(written)
     })?;
     println!(
         "{:<20} peak tilt {:7.3} deg  settling {:>11}  final position error {:.4} m  heading error {:.3} deg   -> {}",

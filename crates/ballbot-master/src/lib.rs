@@ -2,6 +2,7 @@
 //! an SSP file, runs the papers' scenarios and writes CSV, plots and summaries.
 
 pub mod archive;
+pub mod csv_thread;
 pub mod fmu;
 pub mod fmu_cache;
 pub mod fmu_log;

@@ -287,7 +287,17 @@ pub fn system_spec(s: &Scenario, fmus: &FmuSet, opts: &RunOptions) -> SystemSpec
 
 /// Runs a scenario through the FMUs and summarizes it.
 pub fn run(s: &Scenario, fmus: &FmuSet, opts: &RunOptions) -> Result<(Recording, Summary), String> {
-    let mut sys =
+    let rec = prepare(s, fmus, opts)?
+        .run()
+        .map_err(|e| format!("scenario {}: {e}", s.name))?;
+    let summary = summarize(s.name, &rec)?;
+    Ok((rec, summary))
+}
+
+/// The loaded, wired and initialized system of a scenario, ready to run (what [`run`] runs; for
+/// a caller that wants the rows as they are made, [`System::run_also`]).
+pub fn prepare(s: &Scenario, fmus: &FmuSet, opts: &RunOptions) -> Result<System, String> {
+    let sys =
         System::new(system_spec(s, fmus, opts)).map_err(|e| format!("scenario {}: {e}", s.name))?;
     // The loop's command path must be wired: a controller FMU of the user's that does not output
     // psi_dot_ref_1..3 would otherwise leave the speed loops at 0 and the robot falling, silently.
@@ -300,7 +310,5 @@ pub fn run(s: &Scenario, fmus: &FmuSet, opts: &RunOptions) -> Result<(Recording,
             ));
         }
     }
-    let rec = sys.run().map_err(|e| format!("scenario {}: {e}", s.name))?;
-    let summary = summarize(s.name, &rec)?;
-    Ok((rec, summary))
+    Ok(sys)
 }

@@ -555,10 +555,19 @@ impl System {
 
     /// Runs to the stop time and returns the recording.
     pub fn run(&mut self) -> Result<Recording, String> {
+        self.run_also(|_| Ok(()))
+    }
+
+    /// Runs to the stop time and returns the recording, handing each row to `also` as well
+    /// (to write it while the run goes on).
+    pub fn run_also(
+        &mut self,
+        mut also: impl FnMut(&[f64]) -> Result<(), String>,
+    ) -> Result<Recording, String> {
         let mut rec = Recording::new(self.columns());
         self.run_with(|row| {
             rec.push(row.to_vec());
-            Ok(())
+            also(row)
         })?;
         Ok(rec)
     }

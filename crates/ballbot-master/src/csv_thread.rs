@@ -1,0 +1,151 @@
+//! A [`CsvStream`] on a thread of its own, so that formatting the numbers of a run overlaps the
+//! run instead of following it (on a 2-core machine formatting a 60 s run at 8 ms took about a
+//! tenth of the whole command, docs/BENCHMARKS.md).
+
+use crate::record::CsvStream;
+use std::path::Path;
+use std::sync::mpsc::{sync_channel, SyncSender};
+use std::thread::JoinHandle;
+
+/// Rows handed to the writer at once: few enough hand-overs to cost nothing per row.
+const ROWS_PER_CHUNK: usize = 256;
+/// Chunks that may wait for the writer before the run waits for it (bounds the memory held).
+const CHUNKS_IN_FLIGHT: usize = 64;
+
+/// Rows go in with [`CsvWriterThread::row`]; [`CsvWriterThread::finish`] waits for the file.
+pub struct CsvWriterThread {
+    cells: usize,
+    chunk: Vec<f64>,
+    to_writer: Option<SyncSender<Vec<f64>>>,
+    writer: Option<JoinHandle<Result<(), String>>>,
+}
+
+impl CsvWriterThread {
+    /// Creates the file and writes its header here (so a path that cannot be written is
+    /// reported before the run starts), then starts the writer.
+    pub fn create(path: &Path, columns: &[String]) -> Result<CsvWriterThread, String> {
+        let mut out = CsvStream::create(path, columns)?;
+        let cells = columns.len() + 1;
+        let (to_writer, chunks) = sync_channel::<Vec<f64>>(CHUNKS_IN_FLIGHT);
+        let writer = std::thread::Builder::new()
+            .name("csv writer".into())
+            .spawn(move || {
+                for chunk in chunks {
+                    for r in chunk.chunks_exact(cells) {
+                        out.row(r)?;
+                    }
+                }
+                out.finish()
+            })
+            .map_err(|e| format!("cannot start the CSV writer for {}: {e}", path.display()))?;
+        Ok(CsvWriterThread {
+            cells,
+            chunk: Vec::with_capacity(cells * ROWS_PER_CHUNK),
+            to_writer: Some(to_writer),
+            writer: Some(writer),
+        })
+    }
+
+    /// Queues one row `[time, columns...]`. A writer that has stopped (a write failed) keeps
+    /// its error for [`CsvWriterThread::finish`]; rows after that are dropped.
+    pub fn row(&mut self, r: &[f64]) -> Result<(), String> {
+        if r.len() != self.cells {
+            return Err(format!(
+                "a CSV row of {} values, expected {}",
+                r.len(),
+                self.cells
+            ));
+        }
+        self.chunk.extend_from_slice(r);
+        if self.chunk.len() >= self.cells * ROWS_PER_CHUNK {
+            self.hand_over();
+        }
+        Ok(())
+    }
+
+    fn hand_over(&mut self) {
+        if self.chunk.is_empty() {
+            return;
+        }
+        let full = std::mem::replace(
+            &mut self.chunk,
+            Vec::with_capacity(self.cells * ROWS_PER_CHUNK),
+        );
+        if let Some(tx) = &self.to_writer {
+            if tx.send(full).is_err() {
+                // The writer returned early with an error: finish() reports it.
+                self.to_writer = None;
+            }
+        }
+    }
+
+    /// Hands over the last rows, waits for the writer and returns its result.
+    pub fn finish(mut self) -> Result<(), String> {
+        self.hand_over();
+        self.close()
+    }
+
+    fn close(&mut self) -> Result<(), String> {
+        self.to_writer = None;
+        match self.writer.take() {
+            Some(w) => w
+                .join()
+                .unwrap_or_else(|_| Err("the CSV writer stopped unexpectedly".into())),
+            None => Ok(()),
+        }
+    }
+}
+
+impl Drop for CsvWriterThread {
+    /// A run that failed half-way still leaves the rows it made on disk (and no thread behind).
+    fn drop(&mut self) {
+        self.hand_over();
+        let _ = self.close();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::record::Recording;
+
+    #[test]
+    fn writes_what_write_csv_writes() {
+        let dir = tempfile::tempdir().unwrap();
+        let cols = vec!["a".to_string(), "b".to_string()];
+        let mut rec = Recording::new(cols.clone());
+        // More rows than one chunk, and a last chunk that is not full.
+        for k in 0..(ROWS_PER_CHUNK * 3 + 17) {
+            let t = k as f64 * 1e-3;
+            rec.push(vec![t, t.sin(), -0.5 * t]);
+        }
+        let (a, b) = (dir.path().join("a.csv"), dir.path().join("b.csv"));
+        rec.write_csv(&a).unwrap();
+        let mut w = CsvWriterThread::create(&b, &cols).unwrap();
+        for r in &rec.rows {
+            w.row(r).unwrap();
+        }
+        w.finish().unwrap();
+        assert_eq!(std::fs::read(&a).unwrap(), std::fs::read(&b).unwrap());
+    }
+
+    #[test]
+    fn a_row_of_the_wrong_length_is_refused() {
+        let dir = tempfile::tempdir().unwrap();
+        let mut w = CsvWriterThread::create(&dir.path().join("c.csv"), &["a".into()]).unwrap();
+        let e = w.row(&[0.0, 1.0, 2.0]).unwrap_err();
+        assert!(e.contains("3 values, expected 2"), "{e}");
+    }
+
+    #[test]
+    fn an_unwritable_path_is_reported_before_the_run() {
+        let dir = tempfile::tempdir().unwrap();
+        let file = dir.path().join("file");
+        std::fs::write(&file, "").unwrap();
+        // A directory below a file cannot be created.
+        let e = CsvWriterThread::create(&file.join("x.csv"), &["a".into()])
+            .err()
+            .unwrap();
+        assert!(e.contains("cannot write"), "{e}");
+    }
+}
