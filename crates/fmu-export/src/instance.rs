@@ -7,6 +7,7 @@ use super::fsm::{Func, State};
 use super::logging::{Category, Logger};
 use super::model::{Causality, FmuModel, VarType};
 use serde::{Deserialize, Serialize};
+use std::ops::Range;
 use std::path::PathBuf;
 
 /// A non-OK answer of an FMI function: its status and the message to log.
@@ -106,8 +107,9 @@ pub struct Instance<M: FmuModel> {
     /// Per value reference, what getting and setting it checks.
     rules: Vec<ValueRules>,
     /// The outputs and locals: the values a step, an event or an evaluation can change
-    /// (parameters and inputs change only through checked sets).
-    pub(super) computed: Vec<u32>,
+    /// (parameters and inputs change only through checked sets), as runs of consecutive value
+    /// references, so that the scan after a step goes over slices.
+    pub(super) computed: Vec<Range<usize>>,
     /// Start values from the FMU's resources (start_values.rs), applied at instantiation and reset.
     start_values: Vec<(usize, f64)>,
     pub(super) data: InstanceData<M>,
@@ -132,14 +134,12 @@ impl<M: FmuModel> Instance<M> {
             resource_dir,
             states: continuous_states(&M::INFO),
             rules: M::INFO.variables.iter().map(ValueRules::of).collect(),
-            computed: (0..M::INFO.variables.len() as u32)
-                .filter(|&i| {
-                    matches!(
-                        M::INFO.variables[i as usize].causality,
-                        Causality::Output | Causality::Local
-                    )
-                })
-                .collect(),
+            computed: runs(
+                M::INFO
+                    .variables
+                    .iter()
+                    .map(|v| matches!(v.causality, Causality::Output | Causality::Local)),
+            ),
             data: InstanceData::fresh(&start_values),
             start_values,
             preview: None,
@@ -578,16 +578,36 @@ fn any_non_finite(values: impl Iterator<Item = f64>) -> bool {
     values.fold(false, |bad, x| bad | (x.to_bits() & EXPONENT == EXPONENT))
 }
 
-/// The first non-finite value among the value references `of`, if any, with its variable's name.
-pub fn non_finite_of<M: FmuModel>(values: &[f64], of: &[u32]) -> Option<(&'static str, f64)> {
+/// The first non-finite value among the value references in the runs `of`, if any, with its
+/// variable's name.
+pub fn non_finite_of<M: FmuModel>(
+    values: &[f64],
+    of: &[Range<usize>],
+) -> Option<(&'static str, f64)> {
     // The common case (all finite) in one pass without early exit.
-    if !any_non_finite(of.iter().map(|&i| values[i as usize])) {
+    if !of
+        .iter()
+        .any(|r| any_non_finite(values[r.clone()].iter().copied()))
+    {
         return None;
     }
     of.iter()
-        .map(|&i| i as usize)
+        .flat_map(|r| r.clone())
         .find(|&i| !values[i].is_finite())
         .map(|i| (M::INFO.variables[i].name, values[i]))
+}
+
+/// The runs of consecutive indices at which `select` is true.
+fn runs(select: impl Iterator<Item = bool>) -> Vec<Range<usize>> {
+    let mut out: Vec<Range<usize>> = Vec::new();
+    for (i, yes) in select.enumerate() {
+        match out.last_mut() {
+            Some(r) if yes && r.end == i => r.end = i + 1,
+            _ if yes => out.push(i..i + 1),
+            _ => {}
+        }
+    }
+    out
 }
 
 /// The first Real value that is not finite, with its variable's name.
@@ -602,4 +622,18 @@ pub fn non_finite_value<M: FmuModel>(values: &[f64]) -> Option<(&'static str, f6
         .zip(M::INFO.variables)
         .find(|(x, v)| v.ty == VarType::Real && !x.is_finite())
         .map(|(x, v)| (v.name, *x))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::runs;
+
+    #[test]
+    fn runs_of_consecutive_indices() {
+        let pick = |s: &str| runs(s.chars().map(|c| c == 'x'));
+        assert_eq!(pick(""), vec![]);
+        assert_eq!(pick("..."), vec![]);
+        assert_eq!(pick("xxx"), vec![0..3]);
+        assert_eq!(pick(".xx.x..xxx"), vec![1..3, 4..5, 7..10]);
+    }
 }
