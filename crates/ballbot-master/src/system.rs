@@ -145,6 +145,11 @@ struct Component {
     out_names: Vec<String>,
     out_vrs: Vec<u32>,
     out_values: Vec<f64>,
+    /// The outputs that feed an input (positions in `out_vrs`, their value references and a
+    /// buffer): all a step between two recorded rows needs to read.
+    linked: Vec<usize>,
+    linked_vrs: Vec<u32>,
+    linked_values: Vec<f64>,
     /// Inputs set at every step (links, then externals) and their values.
     in_vrs: Vec<u32>,
     in_vals: Vec<f64>,
@@ -225,6 +230,9 @@ impl System {
                 out_names,
                 out_vrs,
                 out_values: vec![0.0; n_out],
+                linked: Vec::new(),
+                linked_vrs: Vec::new(),
+                linked_values: Vec::new(),
                 states: vec![0.0; n_states],
                 next_event: None,
             });
@@ -348,7 +356,16 @@ impl System {
             }
         }
         for (ci, l) in links {
+            let src = &mut self.comps[l.from];
+            if !src.linked.contains(&l.from_idx) {
+                src.linked.push(l.from_idx);
+            }
             self.comps[ci].links.push(l);
+        }
+        for c in &mut self.comps {
+            c.linked.sort_unstable();
+            c.linked_vrs = c.linked.iter().map(|&k| c.out_vrs[k]).collect();
+            c.linked_values = vec![0.0; c.linked.len()];
         }
         for (ci, vr, s) in externals {
             self.comps[ci].externals.push((vr, s));
@@ -394,7 +411,7 @@ impl System {
             c.inst
                 .exit_initialization()
                 .map_err(|e| format!("{}: {e}", c.name))?;
-            Self::read_outputs(c)?;
+            Self::read_outputs(c, true)?;
         }
         // ME components are now in Event Mode. Their event iteration at t = 0 (a sampled FMU's
         // first sample) runs once every component has its initial outputs, again in list order
@@ -408,20 +425,34 @@ impl System {
             let me = c.inst.me().expect("checked");
             c.next_event = fmu::me_settle_events(me).map_err(|e| format!("{}: {e}", c.name))?;
             fmu::me_get_states(me, &mut c.states).map_err(|e| format!("{}: {e}", c.name))?;
-            Self::read_outputs(c)?;
+            Self::read_outputs(c, true)?;
         }
         Ok(())
     }
 
-    fn read_outputs(c: &mut Component) -> Result<(), String> {
+    /// Reads the outputs after a step: all of them (`all`), or only those that feed an input
+    /// when no row is recorded before the component's next step.
+    fn read_outputs(c: &mut Component, all: bool) -> Result<(), String> {
+        let subset = !all && c.linked.len() < c.out_vrs.len();
+        let (vrs, values) = if subset {
+            (&c.linked_vrs, &mut c.linked_values)
+        } else {
+            (&c.out_vrs, &mut c.out_values)
+        };
         c.inst
-            .get_real(&c.out_vrs, &mut c.out_values)
+            .get_real(vrs, values)
             .map_err(|e| format!("{}: {e}", c.name))?;
-        if let Some(k) = c.out_values.iter().position(|v| !v.is_finite()) {
+        if let Some(k) = values.iter().position(|v| !v.is_finite()) {
+            let name = &c.out_names[if subset { c.linked[k] } else { k }];
             return Err(format!(
-                "{}: output {} is not finite ({})",
-                c.name, c.out_names[k], c.out_values[k]
+                "{}: output {name} is not finite ({})",
+                c.name, values[k]
             ));
+        }
+        if subset {
+            for (&k, &x) in c.linked.iter().zip(&c.linked_values) {
+                c.out_values[k] = x;
+            }
         }
         Ok(())
     }
@@ -584,6 +615,7 @@ impl System {
         let mut row = Vec::with_capacity(self.columns().len() + 1);
         self.row_into(0.0, &mut row);
         sink(&row)?;
+        let record_every = self.spec.record_every.max(1);
         let mut stepped = Vec::with_capacity(self.comps.len());
         if self.spec.ordering == Ordering::Jacobi(JacobiStart::Zero) {
             // As FMPy's simulate_ssp, whose connectors start at 0: the first step sees zeros on
@@ -615,19 +647,23 @@ impl System {
                         .do_step(t, hi)
                         .map_err(|e| format!("{} at t = {t}: {e}", c.name))?;
                 }
+                // Every output is read when a row is recorded before the component's next step
+                // (rows follow steps n with (n + 1) % record_every == 0); otherwise the linked
+                // ones suffice.
+                let all = (n + every) / record_every != n / record_every;
                 if jacobi {
-                    stepped.push(i);
+                    stepped.push((i, all));
                 } else {
                     // Gauss-Seidel: components later in the list see these outputs at once. A
                     // sampled controller's outputs after its step are its held output for
                     // [t, t + period).
-                    Self::read_outputs(c)?;
+                    Self::read_outputs(c, all)?;
                 }
             }
-            for &i in &stepped {
-                Self::read_outputs(&mut self.comps[i])?;
+            for &(i, all) in &stepped {
+                Self::read_outputs(&mut self.comps[i], all)?;
             }
-            if (n + 1) % self.spec.record_every.max(1) == 0 {
+            if (n + 1) % record_every == 0 {
                 self.row_into((n + 1) as f64 * h, &mut row);
                 sink(&row)?;
             }

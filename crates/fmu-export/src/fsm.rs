@@ -75,6 +75,7 @@ impl Mask {
         }
         Mask(bits)
     }
+    #[inline]
     pub const fn contains(self, s: State) -> bool {
         self.0 & s.bit() != 0
     }
@@ -164,11 +165,37 @@ crate::fmi2_function_table!(function_enum, {});
 
 impl Func {
     /// Whether the function belongs to the given interface.
-    pub fn applies_to(self, co_simulation: bool) -> bool {
+    pub const fn applies_to(self, co_simulation: bool) -> bool {
         match self.interface() {
             Interface::Both => true,
             Interface::ModelExchange => !co_simulation,
             Interface::CoSimulation => co_simulation,
+        }
+    }
+
+    /// The states an instance of that interface may call the function in: [`Func::allowed`]
+    /// if the function is of its interface, none otherwise. One table lookup, as every call
+    /// asks it.
+    #[inline]
+    pub fn allowed_for(self, co_simulation: bool) -> Mask {
+        const fn table(co_simulation: bool) -> [Mask; ALL_FUNCS.len()] {
+            let mut out = [Mask(0); ALL_FUNCS.len()];
+            let mut i = 0;
+            while i < ALL_FUNCS.len() {
+                let f = ALL_FUNCS[i];
+                if f.applies_to(co_simulation) {
+                    out[f as usize] = f.allowed();
+                }
+                i += 1;
+            }
+            out
+        }
+        const CS: [Mask; ALL_FUNCS.len()] = table(true);
+        const ME: [Mask; ALL_FUNCS.len()] = table(false);
+        if co_simulation {
+            CS[self as usize]
+        } else {
+            ME[self as usize]
         }
     }
 }
@@ -176,6 +203,23 @@ impl Func {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_call_table_is_interface_and_states() {
+        for f in ALL_FUNCS {
+            for cs in [false, true] {
+                for s in ALL_STATES {
+                    assert_eq!(
+                        f.allowed_for(cs).contains(s),
+                        f.applies_to(cs) && f.allowed().contains(s),
+                        "{} cs={cs} {}",
+                        f.name(),
+                        s.name()
+                    );
+                }
+            }
+        }
+    }
 
     #[test]
     fn names_are_unique_and_prefixed() {

@@ -190,7 +190,18 @@ impl<M: FmuModel> Instance<M> {
     }
 
     /// Refuse a call that the state machine does not allow here.
+    #[inline]
     pub fn check_call(&self, f: Func) -> FmiResult {
+        let s = self.data.state;
+        if f.allowed_for(self.co_simulation).contains(s) {
+            return Ok(());
+        }
+        self.refuse_call(f)
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn refuse_call(&self, f: Func) -> FmiResult {
         let s = self.data.state;
         if !f.applies_to(self.co_simulation) {
             let kind = if self.co_simulation {

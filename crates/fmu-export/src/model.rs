@@ -337,11 +337,17 @@ pub const MAX_WORK_PER_CALL: u64 = 1_000_000;
 /// `Ok` when `n` units of work fit into one call; otherwise the message `explain` gives: what the
 /// work is and the remedy. The message is only built when needed, so the check costs nothing
 /// on the step path.
+#[inline]
 pub fn check_work(n: f64, explain: impl FnOnce() -> (String, String)) -> ModelResult {
     if n.is_finite() && n <= MAX_WORK_PER_CALL as f64 {
         return Ok(());
     }
-    let (what, remedy) = explain();
+    too_much_work(n, explain())
+}
+
+#[cold]
+#[inline(never)]
+fn too_much_work(n: f64, (what, remedy): (String, String)) -> ModelResult {
     Err(format!(
         "this call would take {n:.3e} {what}, more than the limit of {MAX_WORK_PER_CALL} per call: {remedy}"
     ))

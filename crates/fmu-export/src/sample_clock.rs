@@ -58,8 +58,14 @@ impl SampleClock {
     }
 
     /// The samples due up to `t_end` must fit into one call ([`MAX_WORK_PER_CALL`]).
+    #[inline]
     fn check_work(&self, t_end: f64, remedy: &str) -> ModelResult {
-        let due = ((t_end - self.next_time()) / self.period).ceil().max(0.0);
+        let periods = (t_end - self.next_time()) / self.period;
+        // ceil(p) <= MAX exactly when p <= MAX (a whole number): the usual case needs no ceil.
+        if periods <= MAX_WORK_PER_CALL as f64 {
+            return Ok(());
+        }
+        let due = periods.ceil().max(0.0);
         check_work(due, || {
             (
                 format!("samples of period {} s", self.period),

@@ -42,6 +42,33 @@ pub struct SpeedLoop {
     /// Gain of the correction on the measured speed [1/s]; 0 (default) disables it.
     pub k_meas: f64,
     speed: f64,
+    #[serde(skip)]
+    gain: ProfileGain,
+}
+
+/// The profile's gain (1 - exp(-Ts/tau)) / Ts for the (Ts, tau) it was worked out for: it is
+/// the same at every sample, and the exponential cost as much as the rest of the loop. A cache,
+/// so not part of the loop's value (equality, FMU states).
+#[derive(Clone, Copy, Debug, Default)]
+struct ProfileGain(Option<(f64, f64, f64)>);
+
+impl PartialEq for ProfileGain {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
+}
+
+impl ProfileGain {
+    fn of(&mut self, ts: f64, tau: f64) -> f64 {
+        match self.0 {
+            Some((t, u, g)) if t.to_bits() == ts.to_bits() && u.to_bits() == tau.to_bits() => g,
+            _ => {
+                let g = -(-ts / tau).exp_m1() / ts;
+                self.0 = Some((ts, tau, g));
+                g
+            }
+        }
+    }
 }
 
 impl SpeedLoop {
@@ -78,6 +105,7 @@ impl SpeedLoop {
             speed_limit,
             k_meas,
             speed: 0.0,
+            gain: ProfileGain::default(),
         };
         c.validate()?;
         Ok(c)
@@ -96,7 +124,7 @@ impl SpeedLoop {
     /// acceleration command [rad/s2] out (to hold over the next `ts`).
     pub fn update(&mut self, psi_dot_ref: f64, psi_dot_meas: f64) -> f64 {
         let r = saturate(psi_dot_ref, self.speed_limit);
-        let gain = -(-self.ts / self.tau).exp_m1() / self.ts;
+        let gain = self.gain.of(self.ts, self.tau);
         let a_profile = saturate((r - self.speed) * gain, self.accel_limit);
         let out = saturate(
             a_profile + self.k_meas * (self.speed - psi_dot_meas),
