@@ -193,8 +193,8 @@ fn run_one(s: &Scenario, args: &LoopArgs) -> Result<Summary, String> {
         base_step: args.step,
         record_every: recording_steps(args, args.step)?,
     };
-    run_size::check(&scenarios::system_spec(&s, &fmu_set(args), &opts))
-        .map_err(|e| format!("scenario {}: {e}", s.name))?;
+    let spec = scenarios::system_spec(&s, &fmu_set(args), &opts);
+    run_size::base_steps(&spec).map_err(|e| format!("scenario {}: {e}", s.name))?;
     let csv = args.out.join(format!("{}.csv", s.name));
     let svg = args.out.join(format!("{}.svg", s.name));
     let mut inputs: Vec<&Path> = args.params.iter().map(PathBuf::as_path).collect();
@@ -203,6 +203,9 @@ fn run_one(s: &Scenario, args: &LoopArgs) -> Result<Summary, String> {
     refuse_overwrite("scenario plot", &svg, &inputs)?;
     // The CSV is written on a second core while the run goes on; the plot needs the whole run.
     let mut sys = scenarios::prepare(&s, &fmu_set(args), &opts)?;
+    // The recording's size from the loaded system, so the descriptions are not read again.
+    run_size::check_columns(&spec, sys.columns().len())
+        .map_err(|e| format!("scenario {}: {e}", s.name))?;
     let mut csv_out = CsvWriterThread::create(&csv, &sys.columns())?;
     let rec = sys
         .run_also(|r| csv_out.row(r))

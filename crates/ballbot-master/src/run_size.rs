@@ -65,6 +65,18 @@ pub struct RunSize {
 /// Estimates the run of `spec` (stop time, base step, recording interval, the components' Real
 /// outputs and the signals), or says what is wrong with the first three.
 pub fn estimate(spec: &SystemSpec) -> Result<RunSize, String> {
+    let base_steps = base_steps(spec)?;
+    let mut columns = spec.signals.len();
+    for c in &spec.components {
+        let (_, _, md) = read_description(&c.fmu)?;
+        columns += md.real_output_count();
+    }
+    Ok(sized(spec, base_steps, columns))
+}
+
+/// The base steps of `spec`, or what is wrong with its stop time, base step or recording
+/// interval.
+pub fn base_steps(spec: &SystemSpec) -> Result<u64, String> {
     let (h, stop) = (spec.base_step, spec.stop_time);
     if !(h.is_finite() && h > 0.0) {
         return Err(format!(
@@ -90,26 +102,33 @@ pub fn estimate(spec: &SystemSpec) -> Result<RunSize, String> {
             short_number(h)
         ));
     }
-    let base_steps = steps as u64;
-    let mut columns = spec.signals.len() as u64;
-    for c in &spec.components {
-        let (_, _, md) = read_description(&c.fmu)?;
-        columns += md.real_output_count() as u64;
-    }
-    let values_per_row = columns + 1;
+    Ok(steps as u64)
+}
+
+fn sized(spec: &SystemSpec, base_steps: u64, columns: usize) -> RunSize {
+    let values_per_row = columns as u64 + 1;
     let rows = base_steps / spec.record_every as u64 + 1;
     let bytes = rows.saturating_mul(8 * values_per_row + ROW_OVERHEAD_BYTES);
-    Ok(RunSize {
+    RunSize {
         base_steps,
         rows,
         values_per_row,
         bytes,
-    })
+    }
 }
 
 /// [`estimate`], refusing a run beyond the limits of this module.
 pub fn check(spec: &SystemSpec) -> Result<RunSize, String> {
-    let size = estimate(spec)?;
+    refuse_beyond_limits(spec, estimate(spec)?)
+}
+
+/// [`check`] for a system already loaded, whose recording has `columns` columns besides time
+/// (`System::columns`): no model description is read again.
+pub fn check_columns(spec: &SystemSpec, columns: usize) -> Result<RunSize, String> {
+    refuse_beyond_limits(spec, sized(spec, base_steps(spec)?, columns))
+}
+
+fn refuse_beyond_limits(spec: &SystemSpec, size: RunSize) -> Result<RunSize, String> {
     if size.bytes > MAX_RECORDING_BYTES {
         return Err(format!(
             "the recording would hold {} rows x {} values (about {} MiB), more than the limit of \
