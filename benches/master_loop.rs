@@ -88,6 +88,11 @@ struct BareFmu {
     in_vals: Vec<f64>,
     out_vrs: Vec<u32>,
     out: Vec<f64>,
+    /// The outputs that feed an input (positions in `out`), read alone between recorded rows,
+    /// as the master reads them.
+    linked: Vec<usize>,
+    linked_vrs: Vec<u32>,
+    linked_out: Vec<f64>,
 }
 
 /// The loop of `spec` (name-wired, Co-Simulation) as fixed arrays, initialized as the master
@@ -148,7 +153,23 @@ fn bare(spec: &SystemSpec, fmus: &[Arc<LoadedFmu>]) -> Vec<BareFmu> {
             in_from,
             out: vec![0.0; out_vrs.len()],
             out_vrs,
+            linked: Vec::new(),
+            linked_vrs: Vec::new(),
+            linked_out: Vec::new(),
         });
+    }
+    for i in 0..comps.len() {
+        for k in 0..comps[i].in_from.len() {
+            let (o, j) = comps[i].in_from[k];
+            if !comps[o].linked.contains(&j) {
+                comps[o].linked.push(j);
+            }
+        }
+    }
+    for c in &mut comps {
+        c.linked.sort_unstable();
+        c.linked_vrs = c.linked.iter().map(|&k| c.out_vrs[k]).collect();
+        c.linked_out = vec![0.0; c.linked.len()];
     }
     for i in 0..comps.len() {
         gather(&mut comps, i);
@@ -167,8 +188,9 @@ fn gather(comps: &mut [BareFmu], i: usize) {
     }
 }
 
-/// The bare loop over `steps` base steps; returns the outputs at the end.
-fn run_bare(comps: &mut [BareFmu], steps: usize, h: f64) -> Vec<f64> {
+/// The bare loop over `steps` base steps, all outputs read before each row the master records
+/// every `record_every` steps and the linked ones otherwise; returns the outputs at the end.
+fn run_bare(comps: &mut [BareFmu], steps: usize, h: f64, record_every: usize) -> Vec<f64> {
     for n in 0..steps {
         let t = n as f64 * h;
         for i in 0..comps.len() {
@@ -180,7 +202,14 @@ fn run_bare(comps: &mut [BareFmu], steps: usize, h: f64) -> Vec<f64> {
             let hi = (c.every as f64 * h).min((steps - n) as f64 * h);
             c.inst.set_real(&c.in_vrs, &c.in_vals).unwrap();
             c.inst.do_step(t, hi, true).unwrap();
-            c.inst.get_real(&c.out_vrs, &mut c.out).unwrap();
+            if (n + c.every) / record_every != n / record_every {
+                c.inst.get_real(&c.out_vrs, &mut c.out).unwrap();
+            } else {
+                c.inst.get_real(&c.linked_vrs, &mut c.linked_out).unwrap();
+                for (&k, &x) in c.linked.iter().zip(&c.linked_out) {
+                    c.out[k] = x;
+                }
+            }
         }
     }
     comps.iter().flat_map(|c| c.out.iter().copied()).collect()
@@ -229,7 +258,7 @@ fn main() {
         master.push(dt);
         let mut comps = bare(&spec, &fmus);
         let t0 = Instant::now();
-        let out = run_bare(&mut comps, steps, h);
+        let out = run_bare(&mut comps, steps, h, spec.record_every.max(1));
         plain.push(t0.elapsed().as_secs_f64());
         assert_eq!(
             &last[1..],
