@@ -55,7 +55,13 @@ fn decimate(t: &[f64], y: &[f64], columns: usize) -> Vec<(f64, f64)> {
     out
 }
 
+/// Size of the whole plot, and of the title strip above the 2 x 2 panels.
+const SIZE: (u32, u32) = (1000, 760);
+const TITLE_HEIGHT: u32 = 30;
+
 /// Writes `path` (SVG) with the standard panels; curves whose column is missing are skipped.
+/// The panels are drawn as separate SVG documents on two threads (drawing is most of a short
+/// run's plot) and nested into one document.
 pub fn plot_scenario(rec: &Recording, title: &str, path: &Path) -> Result<(), String> {
     let panels = [
         Panel {
@@ -95,16 +101,80 @@ pub fn plot_scenario(rec: &Recording, title: &str, path: &Path) -> Result<(), St
         std::fs::create_dir_all(dir)
             .map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
     }
-    let err = |e: &dyn std::fmt::Display| format!("plotting {}: {e}", path.display());
-    let root = SVGBackend::new(path, (1000, 760)).into_drawing_area();
-    root.fill(&WHITE).map_err(|e| err(&e))?;
-    let root = root
-        .titled(title, ("sans-serif", 20))
-        .map_err(|e| err(&e))?;
+    let err = |e: String| format!("plotting {}: {e}", path.display());
     let time = rec.time();
     let t_end = time.last().copied().unwrap_or(1.0).max(1e-9);
-    let colors = [BLUE, RED, GREEN, MAGENTA];
-    for (area, panel) in root.split_evenly((2, 2)).iter().zip(panels.iter()) {
+    let panel_size = (SIZE.0 / 2, (SIZE.1 - TITLE_HEIGHT) / 2);
+    let draw = |k: usize| panel_svg(rec, &panels[k], &time, t_end, panel_size);
+    let (first, second) = std::thread::scope(|scope| {
+        let other = scope.spawn(|| [draw(1), draw(3)]);
+        let here = [draw(0), draw(2)];
+        (here, other.join())
+    });
+    let [p0, p2] = first;
+    let [p1, p3] = second.map_err(|_| err("a panel's drawing failed".into()))?;
+    let mut doc = format!(
+        "<svg width=\"{w}\" height=\"{h}\" viewBox=\"0 0 {w} {h}\" xmlns=\"http://www.w3.org/2000/svg\">\n",
+        w = SIZE.0,
+        h = SIZE.1
+    );
+    doc.push_str(&nested(
+        &title_svg(title, (SIZE.0, TITLE_HEIGHT)).map_err(err)?,
+        0,
+        0,
+    ));
+    for (k, svg) in [p0, p1, p2, p3].into_iter().enumerate() {
+        let (col, row) = (k as u32 % 2, k as u32 / 2);
+        let svg = svg.map_err(err)?;
+        doc.push_str(&nested(
+            &svg,
+            col * panel_size.0,
+            TITLE_HEIGHT + row * panel_size.1,
+        ));
+    }
+    doc.push_str("</svg>\n");
+    std::fs::write(path, doc).map_err(|e| format!("cannot write {}: {e}", path.display()))
+}
+
+/// A whole SVG document placed at (x, y) inside another: the same element with a position.
+fn nested(svg: &str, x: u32, y: u32) -> String {
+    let body = svg.trim_start_matches(|c| c != '<');
+    let body = body.strip_prefix("<?xml").map_or(body, |rest| {
+        rest.split_once("?>").map_or(body, |(_, r)| r.trim_start())
+    });
+    match body.strip_prefix("<svg ") {
+        Some(rest) => format!("<svg x=\"{x}\" y=\"{y}\" {rest}"),
+        None => body.to_string(),
+    }
+}
+
+/// The title strip.
+fn title_svg(title: &str, size: (u32, u32)) -> Result<String, String> {
+    let mut out = String::new();
+    {
+        let root = SVGBackend::with_string(&mut out, size).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| e.to_string())?;
+        root.titled(title, ("sans-serif", 20))
+            .map_err(|e| e.to_string())?;
+        root.present().map_err(|e| e.to_string())?;
+    }
+    Ok(out)
+}
+
+/// One panel as an SVG document of `size`.
+fn panel_svg(
+    rec: &Recording,
+    panel: &Panel,
+    time: &[f64],
+    t_end: f64,
+    size: (u32, u32),
+) -> Result<String, String> {
+    let err = |e: &dyn std::fmt::Display| e.to_string();
+    let mut out = String::new();
+    {
+        let area = SVGBackend::with_string(&mut out, size).into_drawing_area();
+        area.fill(&WHITE).map_err(|e| err(&e))?;
+        let colors = [BLUE, RED, GREEN, MAGENTA];
         let curves: Vec<(Vec<f64>, &str)> = panel
             .curves
             .iter()
@@ -129,7 +199,7 @@ pub fn plot_scenario(rec: &Recording, title: &str, path: &Path) -> Result<(), St
         } else {
             (hi - lo) * 0.08
         };
-        let mut chart = ChartBuilder::on(area)
+        let mut chart = ChartBuilder::on(&area)
             .caption(panel.title, ("sans-serif", 16))
             .margin(8)
             .x_label_area_size(30)
@@ -146,7 +216,7 @@ pub fn plot_scenario(rec: &Recording, title: &str, path: &Path) -> Result<(), St
             let color = colors[k % colors.len()];
             chart
                 .draw_series(LineSeries::new(
-                    decimate(&time, v, PANEL_COLUMNS),
+                    decimate(time, v, PANEL_COLUMNS),
                     color.stroke_width(2),
                 ))
                 .map_err(|e| err(&e))?
@@ -161,9 +231,9 @@ pub fn plot_scenario(rec: &Recording, title: &str, path: &Path) -> Result<(), St
             .border_style(BLACK)
             .draw()
             .map_err(|e| err(&e))?;
+        area.present().map_err(|e| err(&e))?;
     }
-    root.present().map_err(|e| err(&e))?;
-    Ok(())
+    Ok(out)
 }
 
 #[cfg(test)]
