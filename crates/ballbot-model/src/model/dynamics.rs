@@ -133,21 +133,48 @@ impl Plant {
     /// Generalized forces r = Q tau + F-term - C qdot - D - G and the determinant of M.
     #[inline]
     fn plane_forces(&self, th: f64, om: f64, v: f64, tau: f64, force: f64) -> (Vector2<f64>, f64) {
+        let trig = th.sin_cos();
+        (self.forces_at(trig, self.friction(om, v), om, tau, force), trig.1)
+    }
+
+    /// The friction of one plane: (ball-ground, ball-body) for its ball velocity `v` and body
+    /// rate `om`.
+    #[inline(always)]
+    fn friction(&self, om: f64, v: f64) -> (f64, f64) {
         let p = &self.p;
-        let (s, c) = th.sin_cos();
-        let d_ball = p.b_vk * v + coulomb(p.d_k, v, p.coulomb_speed);
-        let d_body = p.b_r * om + coulomb(p.d_r, om, p.coulomb_speed);
-        let r = Vector2::new(
+        (
+            p.b_vk * v + coulomb(p.d_k, v, p.coulomb_speed),
+            p.b_r * om + coulomb(p.d_r, om, p.coulomb_speed),
+        )
+    }
+
+    /// [`Plant::plane_forces`] from the tilt's (sin, cos) and the plane's [`Plant::friction`].
+    #[inline(always)]
+    fn forces_at(
+        &self,
+        (s, c): (f64, f64),
+        (d_ball, d_body): (f64, f64),
+        om: f64,
+        tau: f64,
+        force: f64,
+    ) -> Vector2<f64> {
+        let p = &self.p;
+        Vector2::new(
             tau / p.r_w + self.mbl * s * om * om - d_ball + force,
             -p.r_k / p.r_w * tau + self.mbl * p.g * s - d_body + force * p.l * c,
-        );
-        (r, c)
+        )
     }
 
     /// [pos'', theta''] of one vertical plane.
     #[inline]
     pub fn plane_accel(&self, th: f64, om: f64, v: f64, tau: f64, force: f64) -> Vector2<f64> {
         let (r, c) = self.plane_forces(th, om, v, tau, force);
+        self.solve(r, c)
+    }
+
+    /// M(theta)^-1 r, with cos(theta) = `c`.
+    #[inline(always)]
+    fn solve(&self, r: Vector2<f64>, c: f64) -> Vector2<f64> {
         let m12 = self.mbl * c - self.m12_wheel;
         let det = self.m11 * self.m22 - m12 * m12;
         Vector2::new(
@@ -192,9 +219,22 @@ impl Plant {
     /// The right-hand side of the 10-state model.
     #[inline]
     pub fn derivatives(&self, x: &StateVector, u: &Inputs) -> StateVector {
+        // The calls into libm first (sin_cos, and tanh when a Coulomb term is on): a call
+        // clobbers every float register, so whatever is live across one is spilled to the stack.
+        // The same operations as `plane_accel` per plane, so the same bits.
+        let trig_yz = x[idx::THETA_X].sin_cos();
+        let trig_xz = x[idx::THETA_Y].sin_cos();
+        let friction_yz = self.friction(x[idx::OMEGA_X], x[idx::V_Y]);
+        let friction_xz = self.friction(x[idx::OMEGA_Y], x[idx::V_X]);
         let tau = self.virtual_torques(u);
-        let yz = self.plane_accel(x[idx::THETA_X], x[idx::OMEGA_X], x[idx::V_Y], tau[0], u.f_y);
-        let xz = self.plane_accel(x[idx::THETA_Y], x[idx::OMEGA_Y], x[idx::V_X], tau[1], u.f_x);
+        let yz = self.solve(
+            self.forces_at(trig_yz, friction_yz, x[idx::OMEGA_X], tau[0], u.f_y),
+            trig_yz.1,
+        );
+        let xz = self.solve(
+            self.forces_at(trig_xz, friction_xz, x[idx::OMEGA_Y], tau[1], u.f_x),
+            trig_xz.1,
+        );
         let mut d = StateVector::zeros();
         d[idx::THETA_X] = x[idx::OMEGA_X];
         d[idx::OMEGA_X] = yz[1];
