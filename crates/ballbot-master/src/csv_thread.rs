@@ -1,9 +1,14 @@
 //! A [`CsvStream`] on a thread of its own, so that formatting the numbers of a run overlaps the
 //! run instead of following it (on a 2-core machine formatting a 60 s run at 8 ms took about a
-//! tenth of the whole command, docs/BENCHMARKS.md).
+//! tenth of the whole command, BENCHMARKS.md).
+//!
+//! The rows go to a temporary file next to the target, renamed onto it when the run has
+//! succeeded: a failed run leaves the previous file as it was, a reader never sees half a
+//! file, and releasing a previous file's blocks (several milliseconds for a long run's CSV)
+//! happens on the writer thread, not before the run.
 
 use crate::record::CsvStream;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::sync::mpsc::{sync_channel, SyncSender};
 use std::thread::JoinHandle;
 
@@ -16,26 +21,63 @@ const CHUNKS_IN_FLIGHT: usize = 64;
 pub struct CsvWriterThread {
     cells: usize,
     chunk: Vec<f64>,
-    to_writer: Option<SyncSender<Vec<f64>>>,
+    to_writer: Option<SyncSender<Message>>,
     writer: Option<JoinHandle<Result<(), String>>>,
 }
 
+enum Message {
+    Rows(Vec<f64>),
+    /// The run succeeded: put the file in place.
+    Commit,
+}
+
+/// The temporary file for `path`: in the same directory (so the rename is atomic), hidden,
+/// named after the target and this process.
+fn partial_path(path: &Path) -> PathBuf {
+    let name = path
+        .file_name()
+        .map_or("out.csv".into(), |n| n.to_string_lossy());
+    path.with_file_name(format!(".{name}.{}.partial", std::process::id()))
+}
+
 impl CsvWriterThread {
-    /// Creates the file and writes its header here (so a path that cannot be written is
-    /// reported before the run starts), then starts the writer.
+    /// Creates the temporary file and writes its header here (so a path that cannot be written
+    /// is reported before the run starts), then starts the writer.
     pub fn create(path: &Path, columns: &[String]) -> Result<CsvWriterThread, String> {
-        let mut out = CsvStream::create(path, columns)?;
+        let partial = partial_path(path);
+        let mut out = CsvStream::create(&partial, columns).map_err(|e| {
+            // The message names the file the user asked for.
+            e.replace(&partial.display().to_string(), &path.display().to_string())
+        })?;
         let cells = columns.len() + 1;
-        let (to_writer, chunks) = sync_channel::<Vec<f64>>(CHUNKS_IN_FLIGHT);
+        let (to_writer, messages) = sync_channel::<Message>(CHUNKS_IN_FLIGHT);
+        let target = path.to_path_buf();
         let writer = std::thread::Builder::new()
             .name("csv writer".into())
             .spawn(move || {
-                for chunk in chunks {
-                    for r in chunk.chunks_exact(cells) {
-                        out.row(r)?;
+                let written = (|| {
+                    for m in messages {
+                        match m {
+                            Message::Rows(chunk) => {
+                                for r in chunk.chunks_exact(cells) {
+                                    out.row(r)?;
+                                }
+                            }
+                            Message::Commit => {
+                                out.finish()?;
+                                return std::fs::rename(&partial, &target).map_err(|e| {
+                                    format!("cannot write {}: {e}", target.display())
+                                });
+                            }
+                        }
                     }
+                    // No commit: the run failed, the previous file stays.
+                    Err(String::new())
+                })();
+                if written.is_err() {
+                    let _ = std::fs::remove_file(&partial);
                 }
-                out.finish()
+                written
             })
             .map_err(|e| format!("cannot start the CSV writer for {}: {e}", path.display()))?;
         Ok(CsvWriterThread {
@@ -71,17 +113,22 @@ impl CsvWriterThread {
             &mut self.chunk,
             Vec::with_capacity(self.cells * ROWS_PER_CHUNK),
         );
+        self.send(Message::Rows(full));
+    }
+
+    fn send(&mut self, m: Message) {
         if let Some(tx) = &self.to_writer {
-            if tx.send(full).is_err() {
+            if tx.send(m).is_err() {
                 // The writer returned early with an error: finish() reports it.
                 self.to_writer = None;
             }
         }
     }
 
-    /// Hands over the last rows, waits for the writer and returns its result.
+    /// Hands over the last rows, puts the file in place, and returns the writer's result.
     pub fn finish(mut self) -> Result<(), String> {
         self.hand_over();
+        self.send(Message::Commit);
         self.close()
     }
 
@@ -97,9 +144,9 @@ impl CsvWriterThread {
 }
 
 impl Drop for CsvWriterThread {
-    /// A run that failed half-way still leaves the rows it made on disk (and no thread behind).
+    /// A run that failed (dropped without [`CsvWriterThread::finish`]) leaves the previous file
+    /// as it was, removes the temporary one and leaves no thread behind.
     fn drop(&mut self) {
-        self.hand_over();
         let _ = self.close();
     }
 }
@@ -127,6 +174,30 @@ mod tests {
         }
         w.finish().unwrap();
         assert_eq!(std::fs::read(&a).unwrap(), std::fs::read(&b).unwrap());
+    }
+
+    #[test]
+    fn a_failed_run_keeps_the_previous_file_and_leaves_no_partial_one() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("run.csv");
+        std::fs::write(&path, "previous").unwrap();
+        let mut w = CsvWriterThread::create(&path, &["a".into()]).unwrap();
+        for k in 0..(ROWS_PER_CHUNK * 2) {
+            w.row(&[k as f64, 1.0]).unwrap();
+        }
+        drop(w);
+        assert_eq!(std::fs::read_to_string(&path).unwrap(), "previous");
+        let left: Vec<_> = std::fs::read_dir(dir.path()).unwrap().collect();
+        assert_eq!(left.len(), 1, "only the previous file: {left:?}");
+        // A run that succeeds replaces it.
+        let mut w = CsvWriterThread::create(&path, &["a".into()]).unwrap();
+        w.row(&[0.0, 1.0]).unwrap();
+        w.finish().unwrap();
+        assert_eq!(
+            std::fs::read_to_string(&path).unwrap(),
+            "\"time\",\"a\"\n0,1\n"
+        );
+        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
     }
 
     #[test]

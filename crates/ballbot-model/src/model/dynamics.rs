@@ -134,7 +134,10 @@ impl Plant {
     #[inline]
     fn plane_forces(&self, th: f64, om: f64, v: f64, tau: f64, force: f64) -> (Vector2<f64>, f64) {
         let trig = th.sin_cos();
-        (self.forces_at(trig, self.friction(om, v), om, tau, force), trig.1)
+        (
+            self.forces_at(trig, self.friction(om, v), om, tau, force),
+            trig.1,
+        )
     }
 
     /// The friction of one plane: (ball-ground, ball-body) for its ball velocity `v` and body
