@@ -132,12 +132,25 @@ impl Archive {
     /// Unpacks every entry into a new temporary directory (see [`temp_dir`]) whose name starts
     /// with `prefix`.
     pub fn extract(&mut self, prefix: &str) -> Result<tempfile::TempDir, String> {
-        let dir = temp_dir(prefix).map_err(|e| {
+        let ram = memory_dir();
+        if let Some(root) = ram {
+            // In memory if it fits; a full or refusing tmpfs falls back to the usual place.
+            if let Ok(dir) = temp_dir_in(prefix, Some(root)) {
+                if let Ok(dir) = self.extract_into(dir) {
+                    return Ok(dir);
+                }
+            }
+        }
+        let dir = temp_dir_in(prefix, None).map_err(|e| {
             format!(
                 "{}: cannot create a temporary directory: {e}",
                 self.path.display()
             )
         })?;
+        self.extract_into(dir)
+    }
+
+    fn extract_into(&mut self, dir: tempfile::TempDir) -> Result<tempfile::TempDir, String> {
         let mut total: u64 = 0;
         for i in 0..self.names.len() {
             let Some(rel) = self.names[i].clone() else {
@@ -208,13 +221,48 @@ fn live() -> MutexGuard<'static, Vec<PathBuf>> {
 /// A new temporary directory (in `$TMPDIR`, name starting with `prefix`), removed when the value
 /// is dropped, and by the handler of [`install_interrupt_cleanup`] if the program is stopped.
 pub fn temp_dir(prefix: &str) -> std::io::Result<tempfile::TempDir> {
+    temp_dir_in(prefix, None)
+}
+
+/// [`temp_dir`] in `root` (`None`: `$TMPDIR`).
+fn temp_dir_in(prefix: &str, root: Option<&Path>) -> std::io::Result<tempfile::TempDir> {
     // Created while the list is locked: the interrupt handler, which takes the same lock, sees
     // either no directory or a listed one.
     let mut live = live();
     live.retain(|p| p.exists());
-    let dir = tempfile::Builder::new().prefix(prefix).tempdir()?;
+    let mut builder = tempfile::Builder::new();
+    builder.prefix(prefix);
+    let dir = match root {
+        Some(root) => builder.tempdir_in(root)?,
+        None => builder.tempdir()?,
+    };
     live.push(dir.path().to_path_buf());
     Ok(dir)
+}
+
+/// Where FMUs are unpacked when the user has not chosen (`TMPDIR` unset): `/dev/shm` if it is a
+/// tmpfs that allows executables, so that unpacking, loading and removing an FMU's library
+/// never wait for a disk (docs/INTEROP.md, "Where our master unpacks FMUs and writes results").
+fn memory_dir() -> Option<&'static Path> {
+    static DIR: std::sync::OnceLock<Option<PathBuf>> = std::sync::OnceLock::new();
+    DIR.get_or_init(|| {
+        if std::env::var_os("TMPDIR").is_some_and(|v| !v.is_empty()) {
+            return None;
+        }
+        let mounts = std::fs::read_to_string("/proc/self/mounts").ok()?;
+        mounts
+            .lines()
+            .any(|l| executable_tmpfs(l, "/dev/shm"))
+            .then(|| PathBuf::from("/dev/shm"))
+    })
+    .as_deref()
+}
+
+/// Whether a line of /proc/self/mounts mounts a tmpfs at `at` without `noexec`.
+fn executable_tmpfs(line: &str, at: &str) -> bool {
+    let f: Vec<&str> = line.split_whitespace().collect();
+    matches!(f.as_slice(), [_, mount, "tmpfs", options, ..]
+        if *mount == at && !options.split(',').any(|o| o == "noexec"))
 }
 
 /// Removes the temporary directories still listed, and leaves the list locked so that no new one
@@ -274,6 +322,23 @@ pub fn install_interrupt_cleanup() -> Result<(), String> {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn only_an_executable_tmpfs_is_used_for_unpacking() {
+        use super::executable_tmpfs;
+        let at = "/dev/shm";
+        assert!(executable_tmpfs(
+            "tmpfs /dev/shm tmpfs rw,relatime,size=24683536k 0 0",
+            at
+        ));
+        assert!(!executable_tmpfs(
+            "shm /dev/shm tmpfs rw,nosuid,nodev,noexec,relatime,size=65536k 0 0",
+            at
+        ));
+        assert!(!executable_tmpfs("/dev/vda /dev/shm ext4 rw 0 0", at));
+        assert!(!executable_tmpfs("tmpfs /run tmpfs rw 0 0", at));
+        assert!(!executable_tmpfs("garbage", at));
+    }
+
     use super::*;
     use std::io::Write;
 
