@@ -581,12 +581,19 @@ impl<M: FmuModel> Instance<M> {
     }
 }
 
-/// Whether any of `values` is NaN or infinite. A value is not finite when its exponent bits are
-/// all ones; or-ing that test over all values, without early exit, lets the compiler vectorize the
-/// common case, where the caller then looks up nothing.
-fn any_non_finite(values: impl Iterator<Item = f64>) -> bool {
-    const EXPONENT: u64 = 0x7ff0_0000_0000_0000;
-    values.fold(false, |bad, x| bad | (x.to_bits() & EXPONENT == EXPONENT))
+/// Whether any of `values` is NaN or infinite: x - x is +0 for every finite x and NaN otherwise,
+/// and a sum of such terms is NaN exactly when one of them is. Four partial sums let the
+/// compiler use vector instructions without reordering a sum (there is nothing to round).
+fn any_non_finite(values: &[f64]) -> bool {
+    let mut acc = [0.0f64; 4];
+    let mut chunks = values.chunks_exact(4);
+    for c in &mut chunks {
+        for k in 0..4 {
+            acc[k] += c[k] - c[k];
+        }
+    }
+    let rest: f64 = chunks.remainder().iter().map(|x| x - x).sum();
+    (acc[0] + acc[1] + acc[2] + acc[3] + rest).is_nan()
 }
 
 /// The first non-finite value among the value references in the runs `of`, if any, with its
@@ -596,10 +603,7 @@ pub fn non_finite_of<M: FmuModel>(
     of: &[Range<usize>],
 ) -> Option<(&'static str, f64)> {
     // The common case (all finite) in one pass without early exit.
-    if !of
-        .iter()
-        .any(|r| any_non_finite(values[r.clone()].iter().copied()))
-    {
+    if !of.iter().any(|r| any_non_finite(&values[r.clone()])) {
         return None;
     }
     of.iter()
@@ -625,7 +629,7 @@ fn runs(select: impl Iterator<Item = bool>) -> Vec<Range<usize>> {
 pub fn non_finite_value<M: FmuModel>(values: &[f64]) -> Option<(&'static str, f64)> {
     // Integer and Boolean values are stored as small whole numbers, so the common case (all
     // finite) is one pass over the values; the name is looked up only when one is not.
-    if !any_non_finite(values.iter().copied()) {
+    if !any_non_finite(values) {
         return None;
     }
     values
@@ -637,7 +641,24 @@ pub fn non_finite_value<M: FmuModel>(values: &[f64]) -> Option<(&'static str, f6
 
 #[cfg(test)]
 mod tests {
-    use super::runs;
+    use super::{any_non_finite, runs};
+
+    #[test]
+    fn a_non_finite_value_is_found_at_any_position() {
+        for n in 0..10 {
+            let finite = vec![f64::MAX; n];
+            assert!(!any_non_finite(&finite));
+            let mixed: Vec<f64> = (0..n).map(|k| [1e308, -0.0, 5e-324, -3.0][k % 4]).collect();
+            assert!(!any_non_finite(&mixed), "{mixed:?}");
+            for k in 0..n {
+                for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+                    let mut v = mixed.clone();
+                    v[k] = bad;
+                    assert!(any_non_finite(&v), "{bad} at {k} of {n}");
+                }
+            }
+        }
+    }
 
     #[test]
     fn runs_of_consecutive_indices() {
