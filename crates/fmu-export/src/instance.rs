@@ -584,6 +584,7 @@ impl<M: FmuModel> Instance<M> {
 /// Whether any of `values` is NaN or infinite: x - x is +0 for every finite x and NaN otherwise,
 /// and a sum of such terms is NaN exactly when one of them is. Four partial sums let the
 /// compiler use vector instructions without reordering a sum (there is nothing to round).
+#[allow(clippy::eq_op)] // x - x is the point: +0 or NaN.
 fn any_non_finite(values: &[f64]) -> bool {
     let mut acc = [0.0f64; 4];
     let mut chunks = values.chunks_exact(4);
