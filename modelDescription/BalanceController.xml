@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="BalanceController" guid="{abe4432a-a226-58d6-8370-fcef49980a38}" description="High-level ballbot controller (Abdelrahim et al. 2025, Fig. 12): PD, LQR, two-loop and Pham et al.'s double-loop balance laws, heading LQR, wheel speed references via J^-1" version="0.1.0" generationTool="fmu-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="BalanceController" guid="{941b9085-66e1-8b4c-9b90-2607c01feba5}" description="High-level ballbot controller (Abdelrahim et al. 2025, Fig. 12): PD, LQR, two-loop and Pham et al.'s double-loop balance laws, heading LQR, wheel speed references via J^-1" version="0.1.0" generationTool="fmu-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <ModelExchange modelIdentifier="BalanceController" completedIntegratorStepNotNeeded="true" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <CoSimulation modelIdentifier="BalanceController" canHandleVariableCommunicationStepSize="true" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>

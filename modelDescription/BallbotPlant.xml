@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="BallbotPlant" guid="{91207034-a490-5284-b6c2-3ba2ed9d3216}" description="Planar ballbot on three omni-wheels (Abdelrahim et al., IEEE Access 2025, eq. 2-7) with Pham et al.'s Coulomb friction and torque input" version="0.1.0" generationTool="fmu-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="BallbotPlant" guid="{3f617af5-7fad-89c4-8b49-ca6956d685a1}" description="Planar ballbot on three omni-wheels (Abdelrahim et al., IEEE Access 2025, eq. 2-7) with Pham et al.'s Coulomb friction and torque input" version="0.1.0" generationTool="fmu-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <ModelExchange modelIdentifier="BallbotPlant" completedIntegratorStepNotNeeded="true" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <CoSimulation modelIdentifier="BallbotPlant" canHandleVariableCommunicationStepSize="true" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="Oscillator" guid="{0c612597-2d24-58e6-9e91-a7f81fabdc9c}" description="Damped mass-spring oscillator with a force input (test model of the FMI layer)" version="1.0" generationTool="fmu-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="1">
+<fmiModelDescription fmiVersion="2.0" modelName="Oscillator" guid="{c9bc9eb7-7f46-8b6d-a8d3-7480c31ed71a}" description="Damped mass-spring oscillator with a force input (test model of the FMI layer)" version="1.0" generationTool="fmu-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="1">
   <ModelExchange modelIdentifier="Oscillator" completedIntegratorStepNotNeeded="true" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <CoSimulation modelIdentifier="Oscillator" canHandleVariableCommunicationStepSize="true" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>

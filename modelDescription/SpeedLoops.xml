@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="SpeedLoops" guid="{94c261d2-ee4d-5c84-b49d-81eb77cd728d}" description="Three low-level omni-wheel speed loops (Abdelrahim et al. 2025, section II-B): speed-profile generators with acceleration and speed limits" version="0.1.0" generationTool="fmu-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="SpeedLoops" guid="{db0d9b4e-306a-8749-962a-35b6fb6fff44}" description="Three low-level omni-wheel speed loops (Abdelrahim et al. 2025, section II-B): speed-profile generators with acceleration and speed limits" version="0.1.0" generationTool="fmu-export 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <ModelExchange modelIdentifier="SpeedLoops" completedIntegratorStepNotNeeded="true" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <CoSimulation modelIdentifier="SpeedLoops" canHandleVariableCommunicationStepSize="true" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>

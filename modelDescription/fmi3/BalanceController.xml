@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="BalanceController" instantiationToken="{f5e66507-b930-5268-877e-db0925a466c3}" description="High-level ballbot controller (Abdelrahim et al. 2025, Fig. 12): PD, LQR, two-loop and Pham et al.'s double-loop balance laws, heading LQR, wheel speed references via J^-1" version="0.1.0" generationTool="fmu-export 0.1.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="BalanceController" instantiationToken="{4438a605-ce3d-8556-8240-6d5b9b5f1e08}" description="High-level ballbot controller (Abdelrahim et al. 2025, Fig. 12): PD, LQR, two-loop and Pham et al.'s double-loop balance laws, heading LQR, wheel speed references via J^-1" version="0.1.0" generationTool="fmu-export 0.1.0" variableNamingConvention="flat">
   <ModelExchange modelIdentifier="BalanceController" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" needsCompletedIntegratorStep="false"/>
   <CoSimulation modelIdentifier="BalanceController" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" canHandleVariableCommunicationStepSize="true" hasEventMode="false"/>
   <UnitDefinitions>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="SpeedLoops" instantiationToken="{52968a7c-b58d-5aab-9b1e-06f050b63fff}" description="Three low-level omni-wheel speed loops (Abdelrahim et al. 2025, section II-B): speed-profile generators with acceleration and speed limits" version="0.1.0" generationTool="fmu-export 0.1.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="SpeedLoops" instantiationToken="{daf589ff-9424-872c-8fdb-c05f1727f897}" description="Three low-level omni-wheel speed loops (Abdelrahim et al. 2025, section II-B): speed-profile generators with acceleration and speed limits" version="0.1.0" generationTool="fmu-export 0.1.0" variableNamingConvention="flat">
   <ModelExchange modelIdentifier="SpeedLoops" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" needsCompletedIntegratorStep="false"/>
   <CoSimulation modelIdentifier="SpeedLoops" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" canHandleVariableCommunicationStepSize="true" hasEventMode="false"/>
   <UnitDefinitions>

@@ -16,6 +16,7 @@ pub mod finite;
 pub mod fmi3;
 pub mod fsm;
 pub mod functions;
+pub mod guid;
 pub mod instance;
 pub mod logging;
 pub mod me;

@@ -1,11 +1,14 @@
-//! A model's metadata computed once per process: the GUID fmi2Instantiate compares is derived from
-//! the rendered modelDescription.xml, so it is rendered at the first instantiation and kept, not
-//! again at every one. `check_model` is what `export_fmu!`'s generated test runs, so a broken
-//! declaration fails `cargo test` instead of an importer's fmi2Instantiate.
+//! A model's metadata as an exported FMU needs it: the GUID and the instantiationToken, hashes of
+//! the declaration worked out when the FMU is compiled (guid.rs), handed out after the
+//! declaration's checks, which run once per process. `check_model` is what `export_fmu!`'s
+//! generated test runs, so a broken declaration fails `cargo test` instead of an importer's
+//! fmi2Instantiate.
 
 use crate::access::check_declaration;
+use crate::guid::{declaration_hash, uuid_text, Standard};
 use crate::model::FmuModel;
 use std::any::TypeId;
+use std::marker::PhantomData;
 use std::sync::Mutex;
 
 /// The declaration checks and the XML rendering of `M`, as fmi2Instantiate and fmu-build need them.
@@ -14,23 +17,43 @@ pub fn check_model<M: FmuModel>() -> Result<(), String> {
     crate::xml::model_description(&M::INFO).map(|_| ())
 }
 
-/// One entry per model type seen by this process (in an FMU binary: one).
-type GuidCache = Vec<(TypeId, Result<&'static str, String>)>;
-static GUIDS: Mutex<GuidCache> = Mutex::new(Vec::new());
+/// `M`'s declaration hashes, evaluated by the compiler.
+struct Hashes<M>(PhantomData<M>);
 
-/// `M`'s GUID (or why its declaration is broken), computed at the first call.
-pub fn guid<M: FmuModel>() -> Result<&'static str, String> {
+impl<M: FmuModel> Hashes<M> {
+    const FMI2: u128 = declaration_hash(&M::INFO, Standard::Fmi2);
+    const FMI3: u128 = declaration_hash(&M::INFO, Standard::Fmi3);
+}
+
+/// One entry per model type seen by this process (in an FMU binary: one): its GUID and
+/// instantiationToken, or why its declaration is broken.
+type TokenCache = Vec<(TypeId, Result<(&'static str, &'static str), String>)>;
+static TOKENS: Mutex<TokenCache> = Mutex::new(Vec::new());
+
+fn tokens<M: FmuModel>() -> Result<(&'static str, &'static str), String> {
     let key = TypeId::of::<M>();
     // A poisoned lock only means a panic elsewhere while holding it; the cache stays consistent
     // because entries are pushed whole.
-    let mut cache = GUIDS.lock().unwrap_or_else(|p| p.into_inner());
-    if let Some((_, g)) = cache.iter().find(|(k, _)| *k == key) {
-        return g.clone();
+    let mut cache = TOKENS.lock().unwrap_or_else(|p| p.into_inner());
+    if let Some((_, t)) = cache.iter().find(|(k, _)| *k == key) {
+        return t.clone();
     }
-    // Leaked once per model type: the GUID lives as long as the library.
-    let g = crate::xml::guid(&M::INFO).map(|s| &*Box::leak(s.into_boxed_str()));
-    cache.push((key, g.clone()));
-    g
+    // Leaked once per model type: the strings live as long as the library.
+    let leak = |h: u128| &*Box::leak(uuid_text(h).into_boxed_str());
+    let t =
+        check_declaration(&M::INFO).map(|()| (leak(Hashes::<M>::FMI2), leak(Hashes::<M>::FMI3)));
+    cache.push((key, t.clone()));
+    t
+}
+
+/// `M`'s GUID (or why its declaration is broken).
+pub fn guid<M: FmuModel>() -> Result<&'static str, String> {
+    tokens::<M>().map(|t| t.0)
+}
+
+/// `M`'s FMI 3.0 instantiationToken (or why its declaration is broken).
+pub fn instantiation_token<M: FmuModel>() -> Result<&'static str, String> {
+    tokens::<M>().map(|t| t.1)
 }
 
 #[cfg(test)]
@@ -39,7 +62,7 @@ mod tests {
     use crate::example::Oscillator;
 
     #[test]
-    fn guid_is_computed_once_and_equals_the_xml_guid() {
+    fn tokens_are_computed_once_and_equal_those_of_the_xml() {
         let a = guid::<Oscillator>().unwrap();
         let b = guid::<Oscillator>().unwrap();
         assert!(
@@ -47,6 +70,12 @@ mod tests {
             "the second call must return the cached string"
         );
         assert_eq!(a, crate::xml::guid(&Oscillator::INFO).unwrap());
+        assert_eq!(
+            instantiation_token::<Oscillator>().unwrap(),
+            crate::fmi3::xml::instantiation_token(&Oscillator::INFO).unwrap()
+        );
+        let xml = crate::xml::model_description(&Oscillator::INFO).unwrap();
+        assert!(xml.contains(&format!("guid=\"{a}\"")), "{xml}");
         check_model::<Oscillator>().unwrap();
     }
 }

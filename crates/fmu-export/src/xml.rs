@@ -12,8 +12,6 @@ use super::units;
 use serde::Serialize;
 
 /// The namespace of the name-based (v5) UUIDs of this layer's FMUs.
-const GUID_NAMESPACE: uuid::Uuid = uuid::Uuid::from_u128(0x6b1f_0c6e_3d52_4c1b_9a8e_57a1_b0b5_f2d1);
-
 pub const GENERATION_TOOL: &str = concat!("fmu-export ", env!("CARGO_PKG_VERSION"));
 
 #[derive(Serialize)]
@@ -502,18 +500,18 @@ pub(crate) fn render_document(md: &impl Serialize, what: &str) -> Result<String,
     ))
 }
 
-/// The GUID: a name-based UUID of the modelDescription with an empty guid, so it changes
-/// exactly when the generated interface does.
+/// The GUID: the hash of the declaration (guid.rs), after the checks the XML needs.
 pub fn guid(info: &ModelInfo) -> Result<String, String> {
-    // Without the guid itself and without generationTool: a new version of this layer that
-    // writes the same interface keeps the GUID.
+    check_declaration(info)?;
+    Ok(crate::guid::token(info, crate::guid::Standard::Fmi2))
+}
+
+/// The XML without its guid and generationTool: what the GUID has to change with (guid.rs).
+#[cfg(test)]
+pub(crate) fn canonical(info: &ModelInfo) -> Result<String, String> {
     let mut doc = document(info, String::new())?;
     doc.generation_tool = "";
-    let canonical = render(&doc)?;
-    Ok(format!(
-        "{{{}}}",
-        uuid::Uuid::new_v5(&GUID_NAMESPACE, canonical.as_bytes())
-    ))
+    render(&doc)
 }
 
 /// The complete modelDescription.xml.

@@ -24,7 +24,7 @@
 //!   providesDirectionalDerivatives; completedIntegratorStepNotNeeded="true" becomes
 //!   needsCompletedIntegratorStep="false"; canNotUseMemoryManagementFunctions is gone (FMI 3.0
 //!   has no memory callbacks); Co-Simulation says hasEventMode="false".
-//! - guid becomes instantiationToken: a v5 UUID of the FMI 3.0 text (its own namespace).
+//! - guid becomes instantiationToken: the hash of the declaration for FMI 3.0 (guid.rs).
 //!
 //! The C entry points ([`entry`], wrapped for one model type by `export_fmi3!` of [`export`])
 //! serve these value references: `time` and the event indicators are read-only Float64.

@@ -18,10 +18,6 @@ pub const TIME_VR: u32 = 1_000_000_000;
 /// The value reference of the first added event-indicator variable; the k-th is this + k - 1.
 pub const EVENT_INDICATOR_VR: u32 = TIME_VR + 1;
 
-/// The namespace of the name-based (v5) UUIDs of the FMI 3.0 instantiationToken.
-const TOKEN_NAMESPACE: uuid::Uuid =
-    uuid::Uuid::from_u128(0x3c0e_54d1_8a4f_4e2b_b6a1_f3c8_29d7_e015);
-
 #[derive(Serialize)]
 #[serde(rename = "fmiModelDescription")]
 struct Fmi3ModelDescription {
@@ -420,16 +416,19 @@ fn render(md: &Fmi3ModelDescription) -> Result<String, String> {
     crate::xml::render_document(md, "the FMI 3.0 modelDescription.xml")
 }
 
-/// The instantiationToken: a name-based UUID of the FMI 3.0 text without the token and without
-/// generationTool, so it changes exactly when the FMI 3.0 interface does.
+/// The instantiationToken: the hash of the declaration for FMI 3.0 (guid.rs), after the checks
+/// the XML needs.
 pub fn instantiation_token(info: &ModelInfo) -> Result<String, String> {
+    check_declaration(info)?;
+    Ok(crate::guid::token(info, crate::guid::Standard::Fmi3))
+}
+
+/// The FMI 3.0 XML without its token and generationTool (guid.rs).
+#[cfg(test)]
+pub(crate) fn canonical(info: &ModelInfo) -> Result<String, String> {
     let mut doc = document(info, String::new())?;
     doc.generation_tool = "";
-    let canonical = render(&doc)?;
-    Ok(format!(
-        "{{{}}}",
-        uuid::Uuid::new_v5(&TOKEN_NAMESPACE, canonical.as_bytes())
-    ))
+    render(&doc)
 }
 
 /// The complete FMI 3.0 modelDescription.xml.

@@ -141,7 +141,7 @@ unsafe fn build<M: FmuModel>(
             }
         )));
     }
-    let ours = crate::fmi3::xml::instantiation_token(info)
+    let ours = crate::metadata::instantiation_token::<M>()
         .map_err(|e| error(format!("the model declaration is broken: {e}")))?;
     // SAFETY: by this function's contract.
     let given = unsafe { c_str(token, "instantiationToken") }?;
