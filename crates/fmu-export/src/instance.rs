@@ -581,11 +581,17 @@ impl<M: FmuModel> Instance<M> {
     }
 }
 
-/// Whether any of `values` is NaN or infinite: x - x is +0 for every finite x and NaN otherwise,
-/// and a sum of such terms is NaN exactly when one of them is. Four partial sums let the
-/// compiler use vector instructions without reordering a sum (there is nothing to round).
-#[allow(clippy::eq_op)] // x - x is the point: +0 or NaN.
+/// Whether any of `values` is NaN or infinite.
 fn any_non_finite(values: &[f64]) -> bool {
+    differences(values).is_nan()
+}
+
+/// The sum of x - x over `values`: +0 when every x is finite, NaN otherwise (x - x is +0 for a
+/// finite x and NaN for an infinite or NaN one). Four partial sums let the compiler use vector
+/// instructions without reordering a sum (there is nothing to round).
+#[inline(always)]
+#[allow(clippy::eq_op)] // x - x is the point: +0 or NaN.
+fn differences(values: &[f64]) -> f64 {
     let mut acc = [0.0f64; 4];
     let mut chunks = values.chunks_exact(4);
     for c in &mut chunks {
@@ -594,7 +600,7 @@ fn any_non_finite(values: &[f64]) -> bool {
         }
     }
     let rest: f64 = chunks.remainder().iter().map(|x| x - x).sum();
-    (acc[0] + acc[1] + acc[2] + acc[3] + rest).is_nan()
+    acc[0] + acc[1] + acc[2] + acc[3] + rest
 }
 
 /// The first non-finite value among the value references in the runs `of`, if any, with its
@@ -603,8 +609,9 @@ pub fn non_finite_of<M: FmuModel>(
     values: &[f64],
     of: &[Range<usize>],
 ) -> Option<(&'static str, f64)> {
-    // The common case (all finite) in one pass without early exit.
-    if !of.iter().any(|r| any_non_finite(&values[r.clone()])) {
+    // The common case (all finite): one sum over every run, no early exit.
+    let all: f64 = of.iter().map(|r| differences(&values[r.clone()])).sum();
+    if !all.is_nan() {
         return None;
     }
     of.iter()
