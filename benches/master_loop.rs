@@ -15,9 +15,12 @@
 //! `cargo run --release -q -p fmu-build && cargo bench --bench master_loop` (`ROUNDS=n`, default
 //! 5). Results: BENCHMARKS.md.
 
+#[path = "support/rounds.rs"]
+mod support;
 use std::hint::black_box;
 use std::sync::Arc;
 use std::time::Instant;
+use support::{median, rounds};
 
 use ballbot_fmu::master::fmu::{FmuImport, Kind, LoadedFmu};
 use ballbot_fmu::master::fmu_cache;
@@ -229,19 +232,10 @@ fn run_system(spec: &SystemSpec) -> (f64, Vec<f64>) {
     (dt, black_box(rows).pop().unwrap())
 }
 
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(f64::total_cmp);
-    v[v.len() / 2]
-}
-
 fn main() {
-    if !std::env::args().any(|a| a == "--bench") {
+    let Some(rounds) = rounds(5) else {
         return;
-    }
-    let rounds: usize = std::env::var("ROUNDS")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(5);
+    };
     let stop = 60.0;
     let spec = balance(stop);
     let h = spec.base_step;
@@ -267,7 +261,7 @@ fn main() {
         );
     }
     let per_step = |s: f64| s / steps as f64 * 1e9;
-    let (m, b) = (median(master.clone()), median(plain.clone()));
+    let (m, b) = (median(&mut master.clone()), median(&mut plain.clone()));
     println!("balance scenario, {stop} s ({steps} base steps), {rounds} rounds, medians:");
     println!(
         "  System::run_with                         {:8.1} ns per base step",
@@ -287,7 +281,11 @@ fn main() {
     for stop in [10.0, 60.0, 600.0] {
         let spec = balance(stop);
         let n = (stop / h).round();
-        let t = median((0..rounds.min(3)).map(|_| run_system(&spec).0).collect());
+        let t = median(
+            &mut (0..rounds.min(3))
+                .map(|_| run_system(&spec).0)
+                .collect::<Vec<_>>(),
+        );
         println!(
             "  {stop:>5} s: {:8.1} ms  {:7.1} ns per base step",
             t * 1e3,
@@ -298,7 +296,11 @@ fn main() {
     let mut one = 0.0;
     for k in [1usize, 2, 8] {
         let spec = copies(&balance(stop), k);
-        let t = median((0..rounds.min(3)).map(|_| run_system(&spec).0).collect());
+        let t = median(
+            &mut (0..rounds.min(3))
+                .map(|_| run_system(&spec).0)
+                .collect::<Vec<_>>(),
+        );
         if k == 1 {
             one = t;
         }

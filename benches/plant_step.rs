@@ -14,8 +14,11 @@
 //! the BallbotPlant.fmu in `dir` (an earlier version, say) as one more contender in the same
 //! rounds. Results: BENCHMARKS.md.
 
+#[path = "support/rounds.rs"]
+mod support;
 use std::hint::black_box;
 use std::time::Instant;
+use support::{median, rounds};
 
 use ballbot_fmu::fmus::plant::start_values;
 use ballbot_fmu::model::{Inputs, Params, Plant, StateVector, N_INPUTS};
@@ -121,11 +124,6 @@ impl FmuPlant {
     }
 }
 
-fn median(v: &mut [f64]) -> f64 {
-    v.sort_by(f64::total_cmp);
-    v[v.len() / 2]
-}
-
 fn max_diff(a: &[f64; 10], b: &[f64; 10]) -> f64 {
     a.iter()
         .zip(b)
@@ -134,15 +132,9 @@ fn max_diff(a: &[f64; 10], b: &[f64; 10]) -> f64 {
 }
 
 fn main() {
-    // `cargo bench` passes `--bench`; a plain `cargo test --benches` run passes nothing and only
-    // checks that the bench starts.
-    if !std::env::args().any(|a| a == "--bench") {
+    let Some(rounds) = rounds(31) else {
         return;
-    }
-    let rounds: usize = std::env::var("ROUNDS")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(31);
+    };
     let path = fmu_build::fmu_dir().join("BallbotPlant.fmu");
     assert!(
         path.is_file(),

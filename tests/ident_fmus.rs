@@ -24,11 +24,7 @@ use common::ident::{assert_table4_recovered, rel};
 use common::packaged as fmu;
 
 fn fmus() -> FmuSet {
-    FmuSet {
-        plant: fmu("BallbotPlant"),
-        speed_loops: fmu("SpeedLoops"),
-        controller: fmu("BalanceController"),
-    }
+    common::packaged_set()
 }
 
 #[test]

@@ -22,11 +22,7 @@ use common::packaged as fmu;
 
 fn fmus() -> &'static FmuSet {
     static SET: OnceLock<FmuSet> = OnceLock::new();
-    SET.get_or_init(|| FmuSet {
-        plant: fmu("BallbotPlant"),
-        speed_loops: fmu("SpeedLoops"),
-        controller: fmu("BalanceController"),
-    })
+    SET.get_or_init(common::packaged_set)
 }
 
 fn run_with(name: &str, opts: &RunOptions) -> (Recording, Summary) {

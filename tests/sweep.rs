@@ -12,18 +12,11 @@ use ballbot_sweep::table::TABLE_FILE;
 use ballbot_sweep::{execute, merge, Chunk, Plan, SweepSpec};
 
 fn fmus() -> FmuSet {
-    FmuSet {
-        plant: common::packaged("BallbotPlant"),
-        speed_loops: common::packaged("SpeedLoops"),
-        controller: common::packaged("BalanceController"),
-    }
+    common::packaged_set()
 }
 
 fn temp_dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("ballbot-sweep-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+    common::scratch_dir(&format!("sweep-{name}"))
 }
 
 /// A Monte Carlo sweep of 12 short balancing runs over three parameters and a fixed one.

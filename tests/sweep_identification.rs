@@ -13,18 +13,11 @@ use ballbot_sweep::uncertainty::{beside, ParamUncertainty};
 use ballbot_sweep::{execute, Plan, SweepSpec};
 
 fn fmus() -> FmuSet {
-    FmuSet {
-        plant: common::packaged("BallbotPlant"),
-        speed_loops: common::packaged("SpeedLoops"),
-        controller: common::packaged("BalanceController"),
-    }
+    common::packaged_set()
 }
 
 fn temp_dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("ballbot-sweep-ident-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+    common::scratch_dir(&format!("sweep-ident-{name}"))
 }
 
 const SWEEP: &str = "scenario = \"balance\"\nmode = \"lqr\"\nstop_time = 2.0\nseed = 5\n\

@@ -26,13 +26,7 @@ values = [0.0, 0.5, 1.0, 1.5, 2.0]
 const RUNS: usize = 60;
 
 fn temp_dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!(
-        "ballbot-sweep-resume-{name}-{}",
-        std::process::id()
-    ));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+    common::scratch_dir(&format!("sweep-resume-{name}"))
 }
 
 fn sweep(file: &Path, out: &Path, extra: &[&str]) -> Command {

@@ -147,6 +147,23 @@ pub fn packaged(name: &str) -> PathBuf {
     fmu_path(named(name)).unwrap_or_else(|e| panic!("building {name}: {e}"))
 }
 
+/// The loop's three packaged FMUs (built on first use).
+pub fn packaged_set() -> ballbot_fmu::master::scenarios::FmuSet {
+    ballbot_fmu::master::scenarios::FmuSet {
+        plant: packaged("BallbotPlant"),
+        speed_loops: packaged("SpeedLoops"),
+        controller: packaged("BalanceController"),
+    }
+}
+
+/// An empty scratch directory `<temp>/ballbot-<what>-<pid>` for one test.
+pub fn scratch_dir(what: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("ballbot-{what}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
 pub fn oscillator() -> &'static Fmu {
     named("Oscillator")
 }
