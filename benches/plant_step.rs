@@ -115,6 +115,18 @@ impl FmuPlant {
         FmiInstance::exit_initialization_mode(&mut self.inst).expect("exit init");
     }
 
+    /// Seconds per fmi2DoStep over the round's steps from the start state.
+    fn time_steps(&mut self) -> f64 {
+        self.start();
+        let t0 = Instant::now();
+        for k in 0..STEPS {
+            self.inst
+                .do_step(black_box(k as f64 * H), H, true)
+                .expect("fmi2DoStep");
+        }
+        t0.elapsed().as_secs_f64() / STEPS as f64
+    }
+
     fn state(&mut self) -> [f64; 10] {
         let mut x = [0.0; 10];
         self.inst
@@ -186,14 +198,7 @@ fn main() {
         }
         let r = t0.elapsed().as_secs_f64() / STEPS as f64;
 
-        fmu.start();
-        let t0 = Instant::now();
-        for k in 0..STEPS {
-            fmu.inst
-                .do_step(black_box(k as f64 * H), H, true)
-                .expect("fmi2DoStep");
-        }
-        let f = t0.elapsed().as_secs_f64() / STEPS as f64;
+        let f = fmu.time_steps();
         let x_f = fmu.state();
 
         fmu.start();
@@ -208,14 +213,7 @@ fn main() {
         let x_s = fmu.state();
 
         if let Some(b) = &mut before {
-            b.start();
-            let t0 = Instant::now();
-            for k in 0..STEPS {
-                b.inst
-                    .do_step(black_box(k as f64 * H), H, true)
-                    .expect("fmi2DoStep");
-            }
-            per_step[4].push(t0.elapsed().as_secs_f64() / STEPS as f64);
+            per_step[4].push(b.time_steps());
             let x_b = b.state();
             assert!(
                 max_diff(&x_b, &fmu.state()) <= 1e-12,
