@@ -136,15 +136,12 @@ pub fn plot_scenario(rec: &Recording, title: &str, path: &Path) -> Result<(), St
     std::fs::write(path, doc).map_err(|e| format!("cannot write {}: {e}", path.display()))
 }
 
-/// A whole SVG document placed at (x, y) inside another: the same element with a position.
+/// A whole SVG document (as plotters writes it: no XML declaration) placed at (x, y) inside
+/// another: the same element with a position.
 fn nested(svg: &str, x: u32, y: u32) -> String {
-    let body = svg.trim_start_matches(|c| c != '<');
-    let body = body.strip_prefix("<?xml").map_or(body, |rest| {
-        rest.split_once("?>").map_or(body, |(_, r)| r.trim_start())
-    });
-    match body.strip_prefix("<svg ") {
+    match svg.strip_prefix("<svg ") {
         Some(rest) => format!("<svg x=\"{x}\" y=\"{y}\" {rest}"),
-        None => body.to_string(),
+        None => svg.to_string(),
     }
 }
 

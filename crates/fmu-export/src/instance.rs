@@ -199,30 +199,26 @@ impl<M: FmuModel> Instance<M> {
         self.refuse_call(f)
     }
 
+    /// Why `f` may not be called now (only called when [`Instance::check_call`] found so).
     #[cold]
     #[inline(never)]
     fn refuse_call(&self, f: Func) -> FmiResult {
         let s = self.data.state;
-        if !f.applies_to(self.co_simulation) {
+        let message = if f.applies_to(self.co_simulation) {
+            format!("{}: illegal call sequence in state {}", f.name(), s.name())
+        } else {
             let kind = if self.co_simulation {
                 "Co-Simulation"
             } else {
                 "Model Exchange"
             };
-            return Err(error(format!(
+            format!(
                 "{}: not a function of {kind} (illegal call sequence in state {})",
                 f.name(),
                 s.name()
-            )));
-        }
-        if !f.allowed().contains(s) {
-            return Err(error(format!(
-                "{}: illegal call sequence in state {}",
-                f.name(),
-                s.name()
-            )));
-        }
-        Ok(())
+            )
+        };
+        Err(error(message))
     }
 
     /// Log a non-OK answer and move the state machine as the standard says: fmi2Error puts the
