@@ -5,7 +5,7 @@ mod common;
 
 use std::sync::Arc;
 
-use ballbot_fmu::master::fmu_cache::shared;
+use ballbot_fmu::master::fmu_cache::{shared, shared_all};
 use common::packaged;
 
 #[test]
@@ -54,4 +54,39 @@ fn a_loaded_fmu_is_shared_while_in_use_and_reloaded_after() {
     assert!(!unpacked.exists(), "{} left behind", unpacked.display());
     let d = shared(&path).unwrap();
     assert!(Arc::ptr_eq(&c, &d));
+}
+
+#[test]
+fn several_fmus_load_at_once_in_order_and_the_same_file_once() {
+    let dir = tempfile::tempdir().unwrap();
+    let plant = dir.path().join("BallbotPlant.fmu");
+    let speed = dir.path().join("SpeedLoops.fmu");
+    std::fs::copy(packaged("BallbotPlant"), &plant).unwrap();
+    std::fs::copy(packaged("SpeedLoops"), &speed).unwrap();
+    let missing = dir.path().join("Missing.fmu");
+    let paths = [
+        plant.as_path(),
+        speed.as_path(),
+        missing.as_path(),
+        plant.as_path(),
+    ];
+    let got = shared_all(&paths);
+    assert_eq!(got.len(), 4);
+    let names: Vec<String> = got
+        .iter()
+        .take(2)
+        .map(|r| {
+            r.as_ref()
+                .map_or_else(|e| e.clone(), |f| f.model_name.clone())
+        })
+        .collect();
+    assert_eq!(names, ["BallbotPlant", "SpeedLoops"]);
+    match &got[2] {
+        Err(e) => assert!(e.contains("Missing.fmu"), "{e}"),
+        Ok(_) => panic!("a missing file loaded"),
+    }
+    let (Ok(a), Ok(b)) = (&got[0], &got[3]) else {
+        panic!("the plant did not load")
+    };
+    assert!(Arc::ptr_eq(a, b), "a file named twice is loaded once");
 }

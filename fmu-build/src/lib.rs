@@ -59,7 +59,7 @@ pub struct Options {
     /// Compile the cdylibs (off: package the libraries the last build of this target and
     /// profile recorded).
     pub compile: bool,
-    /// Cargo profile: "release" or "dev".
+    /// Optimized (Cargo profile `fmu-release`, see the workspace Cargo.toml) or `dev`.
     pub release: bool,
     /// `cargo build --target` triple; None: the host.
     pub target: Option<String>,
@@ -82,7 +82,7 @@ impl Options {
     /// Cargo's name of the profile.
     pub fn profile(&self) -> &'static str {
         if self.release {
-            "release"
+            "fmu-release"
         } else {
             "dev"
         }
@@ -106,9 +106,7 @@ pub fn compile(fmus: &[Fmu], opts: &Options) -> Result<Libraries, String> {
         // The messages come on stdout; the rendered diagnostics and progress stay on the terminal.
         .stdout(Stdio::piped())
         .stderr(Stdio::inherit());
-    if opts.release {
-        cmd.arg("--release");
-    }
+    cmd.args(["--profile", opts.profile()]);
     if let Some(t) = target.cargo_triple() {
         cmd.args(["--target", t]);
     }

@@ -24,7 +24,7 @@ struct BuildArgs {
     /// platform folder is linux64, linux32, win64, win32 or darwin64. Default: the host.
     #[arg(long, value_name = "TRIPLE")]
     target: Option<String>,
-    /// Build the libraries in the dev profile instead of release.
+    /// Build the libraries in the dev profile instead of fmu-release (the workspace Cargo.toml).
     #[arg(long)]
     debug: bool,
     /// Output directory (default: $FMU_DIR, else <target>/fmu).

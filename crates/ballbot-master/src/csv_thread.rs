@@ -2,13 +2,14 @@
 //! run instead of following it (on a 2-core machine formatting a 60 s run at 8 ms took about a
 //! tenth of the whole command, BENCHMARKS.md).
 //!
-//! The rows go to a temporary file next to the target, renamed onto it when the run has
-//! succeeded: a failed run leaves the previous file as it was, a reader never sees half a
-//! file, and releasing a previous file's blocks (several milliseconds for a long run's CSV)
-//! happens on the writer thread, not before the run.
+//! The rows go to a temporary file next to the target, put in its place when the run has
+//! succeeded (replace.rs): a failed run leaves the previous file as it was, a reader never sees
+//! half a file, and releasing a previous file's blocks (several milliseconds for a long run's
+//! CSV) happens on the writer thread, not before the run.
 
 use crate::record::CsvStream;
-use std::path::{Path, PathBuf};
+use crate::replace::{partial_path, put_in_place};
+use std::path::Path;
 use std::sync::mpsc::{sync_channel, SyncSender};
 use std::thread::JoinHandle;
 
@@ -29,15 +30,6 @@ enum Message {
     Rows(Vec<f64>),
     /// The run succeeded: put the file in place.
     Commit,
-}
-
-/// The temporary file for `path`: in the same directory (so the rename is atomic), hidden,
-/// named after the target and this process.
-fn partial_path(path: &Path) -> PathBuf {
-    let name = path
-        .file_name()
-        .map_or("out.csv".into(), |n| n.to_string_lossy());
-    path.with_file_name(format!(".{name}.{}.partial", std::process::id()))
 }
 
 impl CsvWriterThread {
@@ -65,9 +57,7 @@ impl CsvWriterThread {
                             }
                             Message::Commit => {
                                 out.finish()?;
-                                return std::fs::rename(&partial, &target).map_err(|e| {
-                                    format!("cannot write {}: {e}", target.display())
-                                });
+                                return put_in_place(&partial, &target);
                             }
                         }
                     }

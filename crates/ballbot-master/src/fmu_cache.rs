@@ -13,6 +13,7 @@
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex, OnceLock, Weak};
 use std::time::SystemTime;
 
@@ -30,8 +31,12 @@ fn stamp(path: &Path) -> Option<FileStamp> {
     Some((canonical, meta.len(), meta.modified().ok()))
 }
 
-fn cache() -> &'static Mutex<HashMap<FileStamp, Weak<LoadedFmu>>> {
-    static CACHE: OnceLock<Mutex<HashMap<FileStamp, Weak<LoadedFmu>>>> = OnceLock::new();
+/// One cache entry: locked while its FMU loads, so that two threads asking for the same file at
+/// once load it once, while other files load at the same time.
+type Slot = Arc<Mutex<Weak<LoadedFmu>>>;
+
+fn cache() -> &'static Mutex<HashMap<FileStamp, Slot>> {
+    static CACHE: OnceLock<Mutex<HashMap<FileStamp, Slot>>> = OnceLock::new();
     CACHE.get_or_init(Default::default)
 }
 
@@ -61,15 +66,62 @@ pub fn shared(path: &Path) -> Result<Arc<LoadedFmu>, String> {
         // Unreadable: let the loader say why.
         return LoadedFmu::load(path).map(Arc::new);
     };
-    let mut map = cache().lock().unwrap_or_else(|e| e.into_inner());
-    map.retain(|_, w| w.strong_count() > 0);
-    if let Some(fmu) = map.get(&key).and_then(Weak::upgrade) {
+    let slot = {
+        let mut map = cache().lock().unwrap_or_else(|e| e.into_inner());
+        // An entry nobody else holds is idle, so locking it here cannot wait.
+        map.retain(|_, s| {
+            Arc::strong_count(s) > 1 || s.lock().is_ok_and(|fmu| Weak::strong_count(&fmu) > 0)
+        });
+        map.entry(key).or_default().clone()
+    };
+    let mut held = slot.lock().unwrap_or_else(|e| e.into_inner());
+    if let Some(fmu) = held.upgrade() {
         return Ok(fmu);
     }
-    // Loading under the lock: two threads asking for the same FMU at once load it once.
     let fmu = Arc::new(LoadedFmu::load(path)?);
     if shareable(&fmu) {
-        map.insert(key, Arc::downgrade(&fmu));
+        *held = Arc::downgrade(&fmu);
     }
     Ok(fmu)
+}
+
+/// [`shared`] for each of `paths`, on as many threads as there are cores (at most one per path):
+/// unpacking an FMU and reading its description take a few milliseconds each, much of a short
+/// run. The answers are in the order of `paths`.
+pub fn shared_all(paths: &[&Path]) -> Vec<Result<Arc<LoadedFmu>, String>> {
+    let workers = std::thread::available_parallelism()
+        .map_or(1, |n| n.get())
+        .min(paths.len());
+    if workers <= 1 {
+        return paths.iter().map(|p| shared(p)).collect();
+    }
+    let next = AtomicUsize::new(0);
+    let work = || {
+        let mut done = Vec::new();
+        loop {
+            let k = next.fetch_add(1, Ordering::Relaxed);
+            let Some(p) = paths.get(k) else { break done };
+            done.push((k, shared(p)));
+        }
+    };
+    let mut answers: Vec<Option<Result<Arc<LoadedFmu>, String>>> =
+        std::iter::repeat_with(|| None).take(paths.len()).collect();
+    std::thread::scope(|scope| {
+        let others: Vec<_> = (1..workers).map(|_| scope.spawn(work)).collect();
+        let mine = work();
+        for (k, r) in others
+            .into_iter()
+            .flat_map(|h| h.join().unwrap_or_default())
+            .chain(mine)
+        {
+            answers[k] = Some(r);
+        }
+    });
+    answers
+        .into_iter()
+        .zip(paths)
+        .map(|(a, p)| {
+            a.unwrap_or_else(|| Err(format!("loading {} stopped unexpectedly", p.display())))
+        })
+        .collect()
 }

@@ -9,6 +9,7 @@ pub mod fmu_log;
 pub mod output_guard;
 pub mod plot;
 pub mod record;
+pub mod replace;
 pub mod run_size;
 pub mod scenarios;
 pub mod signal;

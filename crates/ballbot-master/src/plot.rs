@@ -5,6 +5,7 @@ use std::path::Path;
 use plotters::prelude::*;
 
 use super::record::Recording;
+use super::replace;
 
 /// One panel: a title, a y label and (column, scale, legend) curves.
 struct Panel<'a> {
@@ -133,7 +134,7 @@ pub fn plot_scenario(rec: &Recording, title: &str, path: &Path) -> Result<(), St
         ));
     }
     doc.push_str("</svg>\n");
-    std::fs::write(path, doc).map_err(|e| format!("cannot write {}: {e}", path.display()))
+    replace::write_in_place(path, doc.as_bytes())
 }
 
 /// A whole SVG document (as plotters writes it: no XML declaration) placed at (x, y) inside

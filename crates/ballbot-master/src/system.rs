@@ -11,7 +11,7 @@
 //! controllers' time events.
 
 use std::collections::BTreeMap;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use fmi::schema::fmi2::Causality;
@@ -182,8 +182,10 @@ impl System {
             return Err(format!("stop time {} must be positive", spec.stop_time));
         }
         let mut comps = Vec::new();
-        for cs in &spec.components {
-            let fmu = fmu_cache::shared(&cs.fmu)?;
+        let paths: Vec<&Path> = spec.components.iter().map(|c| c.fmu.as_path()).collect();
+        let loaded = fmu_cache::shared_all(&paths);
+        for (cs, fmu) in spec.components.iter().zip(loaded) {
+            let fmu = fmu?;
             if cs.model_exchange && !fmu.supports_me() {
                 return Err(format!(
                     "{} ({}) does not support Model Exchange",
