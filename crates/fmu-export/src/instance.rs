@@ -117,6 +117,75 @@ pub struct Instance<M: FmuModel> {
     /// what has been set so far, computed on the first read and dropped by every set. Getters read
     /// these, so a value read in Initialization Mode is the value read right after it.
     pub(super) preview: Option<(M, Vec<f64>)>,
+    /// The value references of the last two reads that passed their checks.
+    reads: ReadChecks,
+}
+
+/// Reads whose value references passed the checks of [`Instance::get`], most recent first: an
+/// importer reads the same one or two lists at every step, and comparing a list with one that
+/// passed is cheaper than checking each reference again. Only whether each reference exists and
+/// has the type asked for is kept; these do not change during an instance's life.
+#[derive(Default)]
+struct ReadChecks([Option<CheckedRead>; 2]);
+
+struct CheckedRead {
+    ty: VarType,
+    vrs: Vec<u32>,
+    /// No derivative among `vrs`.
+    outputs_only: bool,
+}
+
+impl ReadChecks {
+    /// Lists longer than this (a reference may be read more than once) are checked every time.
+    const MAX_LEN: usize = 4096;
+
+    /// Whether the `n` references `vr_at(0..n)` of type `ty` passed before, and if so whether
+    /// they hold no derivative.
+    #[inline]
+    fn outputs_only(
+        &mut self,
+        ty: VarType,
+        n: usize,
+        vr_at: &impl Fn(usize) -> u32,
+    ) -> Option<bool> {
+        let same = |r: &Option<CheckedRead>| {
+            r.as_ref().is_some_and(|r| {
+                r.ty == ty
+                    && r.vrs.len() == n
+                    && r.vrs.iter().enumerate().all(|(k, &v)| v == vr_at(k))
+            })
+        };
+        if same(&self.0[0]) {
+            return self.0[0].as_ref().map(|r| r.outputs_only);
+        }
+        if same(&self.0[1]) {
+            self.0.swap(0, 1);
+            return self.0[0].as_ref().map(|r| r.outputs_only);
+        }
+        None
+    }
+
+    /// Keeps a list that passed, in place of the least recent one.
+    fn remember(
+        &mut self,
+        ty: VarType,
+        n: usize,
+        vr_at: &impl Fn(usize) -> u32,
+        outputs_only: bool,
+    ) {
+        if n > Self::MAX_LEN {
+            return;
+        }
+        let mut vrs = self.0[1].take().map(|r| r.vrs).unwrap_or_default();
+        vrs.clear();
+        vrs.extend((0..n).map(vr_at));
+        self.0[1] = Some(CheckedRead {
+            ty,
+            vrs,
+            outputs_only,
+        });
+        self.0.swap(0, 1);
+    }
 }
 
 impl<M: FmuModel> Instance<M> {
@@ -143,6 +212,7 @@ impl<M: FmuModel> Instance<M> {
             data: InstanceData::fresh(&start_values),
             start_values,
             preview: None,
+            reads: ReadChecks::default(),
         }
     }
 
@@ -376,16 +446,23 @@ impl<M: FmuModel> Instance<M> {
         vr_at: impl Fn(usize) -> u32,
         mut out: impl FnMut(usize, f64),
     ) -> FmiResult {
-        let mut outputs_only = true;
-        for k in 0..n {
-            let vr = vr_at(k);
-            match self.rules.get(vr as usize) {
-                Some(r) if r.ty == ty => outputs_only &= !r.derivative,
-                _ => {
-                    self.var_of(vr, ty, f)?;
+        let outputs_only = match self.reads.outputs_only(ty, n, &vr_at) {
+            Some(o) => o,
+            None => {
+                let mut outputs_only = true;
+                for k in 0..n {
+                    let vr = vr_at(k);
+                    match self.rules.get(vr as usize) {
+                        Some(r) if r.ty == ty => outputs_only &= !r.derivative,
+                        _ => {
+                            self.var_of(vr, ty, f)?;
+                        }
+                    }
                 }
+                self.reads.remember(ty, n, &vr_at, outputs_only);
+                outputs_only
             }
-        }
+        };
         self.prepare_read_of(f, outputs_only)?;
         let values = self.readable();
         for k in 0..n {

@@ -637,3 +637,42 @@ fn string_and_derivative_functions_this_layer_lacks_are_refused_naming_why() {
     assert_eq!(s, ERROR);
     inst.assert_logged(ERROR, &["fmi2CancelStep", "state StepComplete"]);
 }
+
+/// The layer keeps the last two read lists that passed their checks; a list that differs from
+/// them in one reference or in its type, or a derivative added to an outputs-only list, is
+/// checked and answered as if nothing had been read before.
+#[test]
+fn a_read_list_that_passed_before_is_checked_again_when_anything_differs() {
+    let inst = initialized_cs();
+    for _ in 0..3 {
+        assert_eq!(inst.get_reals(&[osc::X, osc::A]).0, OK);
+        assert_eq!(inst.get_reals(&[osc::V]).0, OK);
+    }
+    assert_eq!(inst.get_reals(&[osc::X, 999]).0, ERROR);
+    inst.assert_logged(ERROR, &["fmi2GetReal", "unknown value reference 999"]);
+
+    let inst = initialized_cs();
+    assert_eq!(inst.get_reals(&[osc::X, osc::A]).0, OK);
+    assert_eq!(inst.get_integers(&[osc::X, osc::A]).0, ERROR);
+    inst.assert_logged(
+        ERROR,
+        &["fmi2GetInteger", "\"x\"", "is a Real variable, not Integer"],
+    );
+
+    let inst = initialized_cs();
+    assert_eq!(inst.get_reals(&[osc::X, osc::A]).0, OK);
+    assert_eq!(inst.get_reals(&[osc::X]).0, OK);
+    assert_eq!(inst.get_reals(&[osc::X, osc::A, osc::M]).0, OK);
+    // A read with a derivative after outputs-only reads of a stepped instance: the derivative is
+    // the one of the current states, as on a first read.
+    assert_eq!(inst.do_step(0.0, 0.01), OK);
+    let (_, out) = inst.get_reals(&[osc::X, osc::A]);
+    assert_eq!(inst.get_reals(&[osc::X, osc::A]).0, OK);
+    let (st, with_der) = inst.get_reals(&[osc::X, osc::DER_V]);
+    assert_eq!(st, OK);
+    let fresh = initialized_cs();
+    assert_eq!(fresh.do_step(0.0, 0.01), OK);
+    assert_eq!(fresh.get_reals(&[osc::X, osc::DER_V]).1, with_der);
+    assert_eq!(with_der[0], out[0]);
+    assert!(inst.messages(ERROR).is_empty());
+}
