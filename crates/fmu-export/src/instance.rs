@@ -471,16 +471,25 @@ impl<M: FmuModel> Instance<M> {
             // After a refused call (Error state) values may have become non-finite: they are
             // refused, never handed out with fmi2OK.
             if !x.is_finite() {
-                return Err(error(format!(
-                    "{}: \"{}\" is {x} (left so by an earlier refused call; state {})",
-                    f.name(),
-                    M::INFO.variables[i].name,
-                    self.data.state.name()
-                )));
+                return Err(self.non_finite_read(f, i));
             }
             out(k, x);
         }
         Ok(())
+    }
+
+    /// Why the value at `i` is not handed out. Out of line, so that the loop over the values
+    /// keeps its registers (the same for the set checks below).
+    #[cold]
+    #[inline(never)]
+    fn non_finite_read(&self, f: Func, i: usize) -> Refusal {
+        error(format!(
+            "{}: \"{}\" is {} (left so by an earlier refused call; state {})",
+            f.name(),
+            M::INFO.variables[i].name,
+            self.readable()[i],
+            self.data.state.name()
+        ))
     }
 
     /// fmi2SetReal / SetInteger / SetBoolean: all-or-nothing; each value reference and value is
@@ -493,28 +502,21 @@ impl<M: FmuModel> Instance<M> {
         vr_at: impl Fn(usize) -> u32,
         value_at: impl Fn(usize) -> f64,
     ) -> FmiResult {
-        let vars = M::INFO.variables;
         let state = self.data.state;
         let after_init = matches!(state, State::EventMode | State::StepComplete);
-        let mut retune = false;
-        for k in 0..n {
-            let (vr, x) = (vr_at(k), value_at(k));
-            match self.rules.get(vr as usize) {
-                Some(r) if r.ty == ty && r.accepts(state, x) => retune |= r.tunable && after_init,
-                _ => {
-                    // The full checks, for the message (or a value the quick test is unsure of).
-                    let i = self.var_of(vr, ty, f)?;
-                    let v = &vars[i];
-                    check_settable(v, state).map_err(|why| {
-                        error(format!("{}: cannot set \"{}\": {why}", f.name(), v.name))
-                    })?;
-                    check_value(v, x).map_err(|why| {
-                        error(format!("{}: value {x} for \"{}\" {why}", f.name(), v.name))
-                    })?;
-                    retune |= self.rules[i].tunable && after_init;
-                }
+        let mut tunable = false;
+        let mut k = 0;
+        while k < n {
+            match self.rules.get(vr_at(k) as usize) {
+                Some(r) if r.ty == ty && r.accepts(state, value_at(k)) => tunable |= r.tunable,
+                _ => break,
             }
+            k += 1;
         }
+        if k < n {
+            tunable |= self.check_sets(f, ty, k..n, &vr_at, &value_at)?;
+        }
+        let retune = tunable && after_init;
         let before = retune.then(|| self.data.values.clone());
         for k in 0..n {
             self.data.values[vr_at(k) as usize] = value_at(k);
@@ -532,6 +534,35 @@ impl<M: FmuModel> Instance<M> {
         self.data.freshness = Freshness::Stale;
         self.preview = None;
         Ok(())
+    }
+
+    /// The full checks of the sets `ks`, from the first one the quick test refused: the
+    /// message names the culprit (and a value the quick test is unsure of is settled here).
+    /// Whether a tunable parameter is among them.
+    #[cold]
+    #[inline(never)]
+    fn check_sets(
+        &self,
+        f: Func,
+        ty: VarType,
+        ks: Range<usize>,
+        vr_at: &impl Fn(usize) -> u32,
+        value_at: &impl Fn(usize) -> f64,
+    ) -> FmiResult<bool> {
+        let state = self.data.state;
+        let mut tunable = false;
+        for k in ks {
+            let (vr, x) = (vr_at(k), value_at(k));
+            let i = self.var_of(vr, ty, f)?;
+            let v = &M::INFO.variables[i];
+            check_settable(v, state)
+                .map_err(|why| error(format!("{}: cannot set \"{}\": {why}", f.name(), v.name)))?;
+            check_value(v, x).map_err(|why| {
+                error(format!("{}: value {x} for \"{}\" {why}", f.name(), v.name))
+            })?;
+            tunable |= self.rules[i].tunable;
+        }
+        Ok(tunable)
     }
 
     pub fn setup_experiment(
