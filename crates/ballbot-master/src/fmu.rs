@@ -762,17 +762,28 @@ impl ImportedInstance {
     }
 
     /// Runs `r`, the result of a call, through [`check`] with the call's name in this version.
+    #[inline]
     fn checked<T>(
         &self,
         fmi2: &'static str,
         fmi3: &'static str,
         r: Result<T, String>,
     ) -> Result<(), String> {
+        match r {
+            Ok(_) => Ok(()),
+            Err(e) => Err(self.failed(fmi2, fmi3, e)),
+        }
+    }
+
+    /// The message of a failed call: which call, and what the FMU logged about it.
+    #[cold]
+    #[inline(never)]
+    fn failed(&self, fmi2: &'static str, fmi3: &'static str, e: String) -> String {
         let what = call(self.is_v3(), fmi2, fmi3);
-        r.map(|_| ()).map_err(|e| match fmu_log::take(self.name()) {
+        match fmu_log::take(self.name()) {
             Some(said) => format!("{what} failed: {e}: {said}"),
             None => format!("{what} failed: {e}"),
-        })
+        }
     }
 
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), String> {
