@@ -24,6 +24,7 @@ use support::{median, rounds};
 
 use ballbot_fmu::master::fmu::{FmuImport, Kind, LoadedFmu};
 use ballbot_fmu::master::fmu_cache;
+use ballbot_fmu::master::read_plan::{self, Feed};
 use ballbot_fmu::master::scenarios::{self, FmuSet, RunOptions};
 use ballbot_fmu::master::system::{Connection, System, SystemSpec};
 use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
@@ -91,11 +92,9 @@ struct BareFmu {
     in_vals: Vec<f64>,
     out_vrs: Vec<u32>,
     out: Vec<f64>,
-    /// The outputs that feed an input (positions in `out`), read alone between recorded rows,
-    /// as the master reads them.
-    linked: Vec<usize>,
-    linked_vrs: Vec<u32>,
-    linked_out: Vec<f64>,
+    /// Per phase of the read plan (read_plan.rs), the outputs read after a step no recorded row
+    /// follows (positions in `out`, their value references, a buffer), as the master reads them.
+    reads: Vec<(Vec<usize>, Vec<u32>, Vec<f64>)>,
 }
 
 /// The loop of `spec` (name-wired, Co-Simulation) as fixed arrays, initialized as the master
@@ -156,23 +155,29 @@ fn bare(spec: &SystemSpec, fmus: &[Arc<LoadedFmu>]) -> Vec<BareFmu> {
             in_from,
             out: vec![0.0; out_vrs.len()],
             out_vrs,
-            linked: Vec::new(),
-            linked_vrs: Vec::new(),
-            linked_out: Vec::new(),
+            reads: Vec::new(),
         });
     }
-    for i in 0..comps.len() {
-        for k in 0..comps[i].in_from.len() {
-            let (o, j) = comps[i].in_from[k];
-            if !comps[o].linked.contains(&j) {
-                comps[o].linked.push(j);
-            }
-        }
-    }
-    for c in &mut comps {
-        c.linked.sort_unstable();
-        c.linked_vrs = c.linked.iter().map(|&k| c.out_vrs[k]).collect();
-        c.linked_out = vec![0.0; c.linked.len()];
+    let feeds: Vec<Feed> = comps
+        .iter()
+        .enumerate()
+        .flat_map(|(to, c)| {
+            c.in_from
+                .iter()
+                .map(move |&(from, output)| Feed { from, output, to })
+        })
+        .collect();
+    let every: Vec<usize> = comps.iter().map(|c| c.every).collect();
+    let plan = read_plan::plan(&every, &feeds, true);
+    for (c, by_phase) in comps.iter_mut().zip(plan.reads) {
+        c.reads = by_phase
+            .into_iter()
+            .map(|at| {
+                let vrs = at.iter().map(|&k| c.out_vrs[k]).collect();
+                let n = at.len();
+                (at, vrs, vec![0.0; n])
+            })
+            .collect();
     }
     for i in 0..comps.len() {
         gather(&mut comps, i);
@@ -192,8 +197,9 @@ fn gather(comps: &mut [BareFmu], i: usize) {
 }
 
 /// The bare loop over `steps` base steps, all outputs read before each row the master records
-/// every `record_every` steps and the linked ones otherwise; returns the outputs at the end.
+/// every `record_every` steps and the planned ones otherwise; returns the outputs at the end.
 fn run_bare(comps: &mut [BareFmu], steps: usize, h: f64, record_every: usize) -> Vec<f64> {
+    let phases = comps.first().map_or(1, |c| c.reads.len());
     for n in 0..steps {
         let t = n as f64 * h;
         for i in 0..comps.len() {
@@ -208,9 +214,12 @@ fn run_bare(comps: &mut [BareFmu], steps: usize, h: f64, record_every: usize) ->
             if (n + c.every) / record_every != n / record_every {
                 c.inst.get_real(&c.out_vrs, &mut c.out).unwrap();
             } else {
-                c.inst.get_real(&c.linked_vrs, &mut c.linked_out).unwrap();
-                for (&k, &x) in c.linked.iter().zip(&c.linked_out) {
-                    c.out[k] = x;
+                let (at, vrs, values) = &mut c.reads[n % phases];
+                if !at.is_empty() {
+                    c.inst.get_real(vrs, values).unwrap();
+                    for (&k, &x) in at.iter().zip(values.iter()) {
+                        c.out[k] = x;
+                    }
                 }
             }
         }

@@ -18,6 +18,7 @@ use fmi::schema::fmi2::Causality;
 
 use super::fmu::{self, ImportedInstance, Kind, LoadedFmu};
 use super::fmu_cache;
+use super::read_plan::{self, Feed};
 use super::record::Recording;
 use super::signal::Signal;
 
@@ -134,6 +135,15 @@ struct Link {
     to_vr: u32,
 }
 
+/// Outputs read together: positions in the component's `out_vrs`, their value references and a
+/// buffer for their values.
+#[derive(Default)]
+struct Reads {
+    at: Vec<usize>,
+    vrs: Vec<u32>,
+    values: Vec<f64>,
+}
+
 struct Component {
     name: String,
     fmu: Arc<LoadedFmu>,
@@ -145,11 +155,10 @@ struct Component {
     out_names: Vec<String>,
     out_vrs: Vec<u32>,
     out_values: Vec<f64>,
-    /// The outputs that feed an input (positions in `out_vrs`, their value references and a
-    /// buffer): all a step between two recorded rows needs to read.
-    linked: Vec<usize>,
-    linked_vrs: Vec<u32>,
-    linked_values: Vec<f64>,
+    /// What a step no recorded row follows reads, by the phase `n % phases` of its base step
+    /// (read_plan.rs): `reads[read_at[phase]]`.
+    read_at: Vec<usize>,
+    reads: Vec<Reads>,
     /// Inputs set at every step (links, then externals) and their values.
     in_vrs: Vec<u32>,
     in_vals: Vec<f64>,
@@ -162,6 +171,8 @@ struct Component {
 pub struct System {
     comps: Vec<Component>,
     spec: SystemSpec,
+    /// The period of the read plan, in base steps (read_plan.rs).
+    phases: usize,
 }
 
 fn sample_period(fmu: &LoadedFmu, spec: &ComponentSpec) -> Option<f64> {
@@ -232,14 +243,17 @@ impl System {
                 out_names,
                 out_vrs,
                 out_values: vec![0.0; n_out],
-                linked: Vec::new(),
-                linked_vrs: Vec::new(),
-                linked_values: Vec::new(),
+                read_at: vec![0],
+                reads: vec![Reads::default()],
                 states: vec![0.0; n_states],
                 next_event: None,
             });
         }
-        let mut sys = System { comps, spec };
+        let mut sys = System {
+            comps,
+            spec,
+            phases: 1,
+        };
         sys.wire()?;
         sys.initialize()?;
         Ok(sys)
@@ -357,17 +371,37 @@ impl System {
                 return Err(format!("signal {k:?} names no input of any component"));
             }
         }
+        let feeds: Vec<Feed> = links
+            .iter()
+            .map(|(ci, l)| Feed {
+                from: l.from,
+                output: l.from_idx,
+                to: *ci,
+            })
+            .collect();
         for (ci, l) in links {
-            let src = &mut self.comps[l.from];
-            if !src.linked.contains(&l.from_idx) {
-                src.linked.push(l.from_idx);
-            }
             self.comps[ci].links.push(l);
         }
-        for c in &mut self.comps {
-            c.linked.sort_unstable();
-            c.linked_vrs = c.linked.iter().map(|&k| c.out_vrs[k]).collect();
-            c.linked_values = vec![0.0; c.linked.len()];
+        let every: Vec<usize> = self.comps.iter().map(|c| c.every).collect();
+        let plan = read_plan::plan(&every, &feeds, !self.spec.ordering.is_jacobi());
+        self.phases = plan.phases;
+        for (c, by_phase) in self.comps.iter_mut().zip(plan.reads) {
+            c.reads.clear();
+            c.read_at.clear();
+            for at in by_phase {
+                let k = match c.reads.iter().position(|r| r.at == at) {
+                    Some(k) => k,
+                    None => {
+                        c.reads.push(Reads {
+                            vrs: at.iter().map(|&k| c.out_vrs[k]).collect(),
+                            values: vec![0.0; at.len()],
+                            at,
+                        });
+                        c.reads.len() - 1
+                    }
+                };
+                c.read_at.push(k);
+            }
         }
         for (ci, vr, s) in externals {
             self.comps[ci].externals.push((vr, s));
@@ -413,7 +447,7 @@ impl System {
             c.inst
                 .exit_initialization()
                 .map_err(|e| format!("{}: {e}", c.name))?;
-            Self::read_outputs(c, true)?;
+            Self::read_outputs(c, true, 0)?;
         }
         // ME components are now in Event Mode. Their event iteration at t = 0 (a sampled FMU's
         // first sample) runs once every component has its initial outputs, again in list order
@@ -427,17 +461,22 @@ impl System {
             let me = c.inst.me().expect("checked");
             c.next_event = fmu::me_settle_events(me).map_err(|e| format!("{}: {e}", c.name))?;
             fmu::me_get_states(me, &mut c.states).map_err(|e| format!("{}: {e}", c.name))?;
-            Self::read_outputs(c, true)?;
+            Self::read_outputs(c, true, 0)?;
         }
         Ok(())
     }
 
-    /// Reads the outputs after a step: all of them (`all`), or only those that feed an input
-    /// when no row is recorded before the component's next step.
-    fn read_outputs(c: &mut Component, all: bool) -> Result<(), String> {
-        let subset = !all && c.linked.len() < c.out_vrs.len();
+    /// Reads the outputs after a step: all of them (`all`), or, when no row is recorded before
+    /// the component's next step, those that an input takes before then (`phase` of the base
+    /// step, read_plan.rs).
+    fn read_outputs(c: &mut Component, all: bool, phase: usize) -> Result<(), String> {
+        let r = &mut c.reads[c.read_at[phase]];
+        let subset = !all && r.at.len() < c.out_vrs.len();
+        if subset && r.at.is_empty() {
+            return Ok(());
+        }
         let (vrs, values) = if subset {
-            (&c.linked_vrs, &mut c.linked_values)
+            (&r.vrs, &mut r.values)
         } else {
             (&c.out_vrs, &mut c.out_values)
         };
@@ -445,14 +484,14 @@ impl System {
             .get_real(vrs, values)
             .map_err(|e| format!("{}: {e}", c.name))?;
         if let Some(k) = values.iter().position(|v| !v.is_finite()) {
-            let name = &c.out_names[if subset { c.linked[k] } else { k }];
+            let name = &c.out_names[if subset { r.at[k] } else { k }];
             return Err(format!(
                 "{}: output {name} is not finite ({})",
                 c.name, values[k]
             ));
         }
         if subset {
-            for (&k, &x) in c.linked.iter().zip(&c.linked_values) {
+            for (&k, &x) in r.at.iter().zip(&r.values) {
                 c.out_values[k] = x;
             }
         }
@@ -619,6 +658,7 @@ impl System {
         sink(&row)?;
         let record_every = self.spec.record_every.max(1);
         let mut stepped = Vec::with_capacity(self.comps.len());
+        let phases = self.phases;
         if self.spec.ordering == Ordering::Jacobi(JacobiStart::Zero) {
             // As FMPy's simulate_ssp, whose connectors start at 0: the first step sees zeros on
             // every connection, not the outputs after initialization.
@@ -650,8 +690,8 @@ impl System {
                         .map_err(|e| format!("{} at t = {t}: {e}", c.name))?;
                 }
                 // Every output is read when a row is recorded before the component's next step
-                // (rows follow steps n with (n + 1) % record_every == 0); otherwise the linked
-                // ones suffice.
+                // (rows follow steps n with (n + 1) % record_every == 0); otherwise those an
+                // input takes before the next step suffice.
                 let all = (n + every) / record_every != n / record_every;
                 if jacobi {
                     stepped.push((i, all));
@@ -659,11 +699,11 @@ impl System {
                     // Gauss-Seidel: components later in the list see these outputs at once. A
                     // sampled controller's outputs after its step are its held output for
                     // [t, t + period).
-                    Self::read_outputs(c, all)?;
+                    Self::read_outputs(c, all, n % phases)?;
                 }
             }
             for &(i, all) in &stepped {
-                Self::read_outputs(&mut self.comps[i], all)?;
+                Self::read_outputs(&mut self.comps[i], all, n % phases)?;
             }
             if (n + 1) % record_every == 0 {
                 self.row_into((n + 1) as f64 * h, &mut row);
