@@ -5,9 +5,8 @@
 //! rounds:
 //! - `System`: our master (`System::run_with`, recording every 8 ms into memory), timed from the
 //!   first step to the end of the run (loading and initialization excluded);
-//! - bare: the same fmi2SetReal / fmi2DoStep / fmi2GetReal calls on the same FMUs (the same
-//!   changed inputs set, the same outputs read), made by a loop of fixed arrays with no wiring
-//!   logic, no checks and no recording: the FMUs' own time.
+//! - bare: the same fmi2SetReal / fmi2DoStep / fmi2GetReal calls on the same FMUs, made by a
+//!   loop of fixed arrays with no wiring logic, no checks and no recording: the FMUs' own time.
 //!
 //! The master's overhead per base step is the difference. Both end in bit-identical outputs,
 //! which each round checks. The scaling rows run the master alone: stop times 10, 60 and 600 s,
@@ -91,11 +90,6 @@ struct BareFmu {
     /// Per input: (component, index in its outputs).
     in_from: Vec<(usize, usize)>,
     in_vals: Vec<f64>,
-    /// The values last set (the first set sends all), and the changed ones to set: the master
-    /// sets only inputs whose value changed.
-    sent: Option<Vec<f64>>,
-    set_vrs: Vec<u32>,
-    set_vals: Vec<f64>,
     out_vrs: Vec<u32>,
     out: Vec<f64>,
     /// Per phase of the read plan (read_plan.rs), the outputs read after a step no recorded row
@@ -157,9 +151,6 @@ fn bare(spec: &SystemSpec, fmus: &[Arc<LoadedFmu>]) -> Vec<BareFmu> {
             inst,
             every,
             in_vals: vec![0.0; in_vrs.len()],
-            sent: None,
-            set_vrs: Vec::with_capacity(in_vrs.len()),
-            set_vals: Vec::with_capacity(in_vrs.len()),
             in_vrs,
             in_from,
             out: vec![0.0; out_vrs.len()],
@@ -190,34 +181,12 @@ fn bare(spec: &SystemSpec, fmus: &[Arc<LoadedFmu>]) -> Vec<BareFmu> {
     }
     for i in 0..comps.len() {
         gather(&mut comps, i);
-        set_changed(&mut comps[i]);
         let c = &mut comps[i];
+        c.inst.set_real(&c.in_vrs, &c.in_vals).unwrap();
         FmiInstance::exit_initialization_mode(&mut c.inst).expect("exit init");
         c.inst.get_real(&c.out_vrs, &mut c.out).unwrap();
     }
     comps
-}
-
-/// fmi2SetReal of the inputs whose value changed since they were last set (all the first time).
-fn set_changed(c: &mut BareFmu) {
-    c.set_vrs.clear();
-    c.set_vals.clear();
-    for (k, (&vr, &x)) in c.in_vrs.iter().zip(&c.in_vals).enumerate() {
-        if c.sent
-            .as_ref()
-            .is_none_or(|s| s[k].to_bits() != x.to_bits())
-        {
-            c.set_vrs.push(vr);
-            c.set_vals.push(x);
-        }
-    }
-    if !c.set_vrs.is_empty() {
-        c.inst.set_real(&c.set_vrs, &c.set_vals).unwrap();
-    }
-    match &mut c.sent {
-        Some(s) => s.copy_from_slice(&c.in_vals),
-        None => c.sent = Some(c.in_vals.clone()),
-    }
 }
 
 fn gather(comps: &mut [BareFmu], i: usize) {
@@ -238,9 +207,9 @@ fn run_bare(comps: &mut [BareFmu], steps: usize, h: f64, record_every: usize) ->
                 continue;
             }
             gather(comps, i);
-            set_changed(&mut comps[i]);
             let c = &mut comps[i];
             let hi = (c.every as f64 * h).min((steps - n) as f64 * h);
+            c.inst.set_real(&c.in_vrs, &c.in_vals).unwrap();
             c.inst.do_step(t, hi, true).unwrap();
             if (n + c.every) / record_every != n / record_every {
                 c.inst.get_real(&c.out_vrs, &mut c.out).unwrap();

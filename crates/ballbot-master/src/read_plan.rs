@@ -2,7 +2,7 @@
 //! takes before the component steps again. A sampled controller stepping every 8 base steps
 //! needs the plant's tilt and encoders only before its own steps, so between them the master
 //! reads just the wheel speeds the speed loops take at every step (docs/INTEROP.md, "What our
-//! master reads and sets, and when").
+//! master reads, and when").
 //!
 //! Exact, not approximate: an input takes the output read after its source's latest step
 //! before the input is set, and that read is the one planned here; so the values every

@@ -159,16 +159,9 @@ struct Component {
     /// (read_plan.rs): `reads[read_at[phase]]`.
     read_at: Vec<usize>,
     reads: Vec<Reads>,
-    /// The inputs (links, then externals), their values as last set, and whether they have
-    /// been set yet: a step sets only those whose value changed (docs/INTEROP.md, "What our
-    /// master reads and sets, and when").
+    /// Inputs set at every step (links, then externals) and their values.
     in_vrs: Vec<u32>,
     in_vals: Vec<f64>,
-    inputs_sent: bool,
-    /// This step's input values, and the changed ones to set (scratch, kept to not allocate).
-    next_vals: Vec<f64>,
-    set_vrs: Vec<u32>,
-    set_vals: Vec<f64>,
     states: Vec<f64>,
     /// Model Exchange: the FMU's next time event.
     next_event: Option<f64>,
@@ -247,10 +240,6 @@ impl System {
                 externals: Vec::new(),
                 in_vrs: Vec::new(),
                 in_vals: Vec::new(),
-                inputs_sent: false,
-                next_vals: Vec::new(),
-                set_vrs: Vec::new(),
-                set_vals: Vec::new(),
                 out_names,
                 out_vrs,
                 out_values: vec![0.0; n_out],
@@ -425,11 +414,7 @@ impl System {
                 .map(|l| l.to_vr)
                 .chain(c.externals.iter().map(|e| e.0))
                 .collect();
-            let n = c.in_vrs.len();
-            c.in_vals = vec![0.0; n];
-            c.next_vals = vec![0.0; n];
-            c.set_vrs = Vec::with_capacity(n);
-            c.set_vals = Vec::with_capacity(n);
+            c.in_vals = vec![0.0; c.in_vrs.len()];
         }
         Ok(())
     }
@@ -514,7 +499,7 @@ impl System {
     }
 
     fn apply_inputs(&mut self, i: usize, t: f64) -> Result<(), String> {
-        let mut vals = std::mem::take(&mut self.comps[i].next_vals);
+        let mut vals = std::mem::take(&mut self.comps[i].in_vals);
         let c = &self.comps[i];
         for (v, l) in vals.iter_mut().zip(&c.links) {
             *v = self.comps[l.from].out_values[l.from_idx];
@@ -529,15 +514,12 @@ impl System {
             };
         }
         let c = &mut self.comps[i];
-        let before = c.inputs_sent.then_some(&c.in_vals[..]);
-        changed(&c.in_vrs, &vals, before, &mut c.set_vrs, &mut c.set_vals);
-        let r = if c.set_vrs.is_empty() {
+        let r = if c.in_vrs.is_empty() {
             Ok(())
         } else {
-            c.inst.set_real(&c.set_vrs, &c.set_vals)
+            c.inst.set_real(&c.in_vrs, &vals)
         };
-        c.next_vals = std::mem::replace(&mut c.in_vals, vals);
-        c.inputs_sent = r.is_ok();
+        c.in_vals = vals;
         r.map_err(|e| format!("{} at t = {t}: {e}", c.name))
     }
 
@@ -732,52 +714,5 @@ impl System {
             c.inst.terminate().map_err(|e| format!("{}: {e}", c.name))?;
         }
         Ok(())
-    }
-}
-
-/// The inputs to set: those of `vrs` whose value in `now` differs bit for bit from `before` (the
-/// values last set), or all when nothing was set yet. An FMU keeps what was set until it is set
-/// again, so setting an unchanged value again would change nothing.
-fn changed(
-    vrs: &[u32],
-    now: &[f64],
-    before: Option<&[f64]>,
-    set_vrs: &mut Vec<u32>,
-    set_vals: &mut Vec<f64>,
-) {
-    set_vrs.clear();
-    set_vals.clear();
-    for (k, (&vr, &x)) in vrs.iter().zip(now).enumerate() {
-        if before.is_none_or(|b| b[k].to_bits() != x.to_bits()) {
-            set_vrs.push(vr);
-            set_vals.push(x);
-        }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::changed;
-
-    #[test]
-    fn only_inputs_whose_value_changed_are_set_and_all_the_first_time() {
-        let vrs = [4, 7, 9, 11];
-        let (mut v, mut x) = (Vec::new(), Vec::new());
-        changed(&vrs, &[1.0, 2.0, 3.0, 4.0], None, &mut v, &mut x);
-        assert_eq!(
-            (v.as_slice(), x.as_slice()),
-            (&vrs[..], &[1.0, 2.0, 3.0, 4.0][..])
-        );
-        let before = [1.0, 2.0, 3.0, 4.0];
-        changed(&vrs, &[1.0, 2.5, 3.0, 5.0], Some(&before), &mut v, &mut x);
-        assert_eq!(
-            (v.as_slice(), x.as_slice()),
-            (&[7, 11][..], &[2.5, 5.0][..])
-        );
-        changed(&vrs, &before, Some(&before), &mut v, &mut x);
-        assert!(v.is_empty() && x.is_empty());
-        // Bit for bit: -0.0 == 0.0 as numbers, but it is a different value to set.
-        changed(&[1], &[-0.0], Some(&[0.0]), &mut v, &mut x);
-        assert_eq!(v, [1]);
     }
 }
