@@ -200,10 +200,14 @@ fn gather(comps: &mut [BareFmu], i: usize) {
 /// every `record_every` steps and the planned ones otherwise; returns the outputs at the end.
 fn run_bare(comps: &mut [BareFmu], steps: usize, h: f64, record_every: usize) -> Vec<f64> {
     let phases = comps.first().map_or(1, |c| c.reads.len());
+    // Counters, as the master keeps them: n % every per FMU, n % phases, and the base steps to
+    // the next recorded row.
+    let mut since = vec![0usize; comps.len()];
+    let (mut phase, mut to_row) = (0, record_every);
     for n in 0..steps {
         let t = n as f64 * h;
         for i in 0..comps.len() {
-            if n % comps[i].every != 0 {
+            if since[i] != 0 {
                 continue;
             }
             gather(comps, i);
@@ -211,10 +215,10 @@ fn run_bare(comps: &mut [BareFmu], steps: usize, h: f64, record_every: usize) ->
             let hi = (c.every as f64 * h).min((steps - n) as f64 * h);
             c.inst.set_real(&c.in_vrs, &c.in_vals).unwrap();
             c.inst.do_step(t, hi, true).unwrap();
-            if (n + c.every) / record_every != n / record_every {
+            if to_row <= c.every {
                 c.inst.get_real(&c.out_vrs, &mut c.out).unwrap();
             } else {
-                let (at, vrs, values) = &mut c.reads[n % phases];
+                let (at, vrs, values) = &mut c.reads[phase];
                 if !at.is_empty() {
                     c.inst.get_real(vrs, values).unwrap();
                     for (&k, &x) in at.iter().zip(values.iter()) {
@@ -223,6 +227,15 @@ fn run_bare(comps: &mut [BareFmu], steps: usize, h: f64, record_every: usize) ->
                 }
             }
         }
+        to_row = if to_row == 1 {
+            record_every
+        } else {
+            to_row - 1
+        };
+        for (s, c) in since.iter_mut().zip(comps.iter()) {
+            *s = if *s + 1 == c.every { 0 } else { *s + 1 };
+        }
+        phase = if phase + 1 == phases { 0 } else { phase + 1 };
     }
     comps.iter().flat_map(|c| c.out.iter().copied()).collect()
 }

@@ -666,16 +666,23 @@ impl System {
                 c.out_values.fill(0.0);
             }
         }
+        // Counters instead of remainders (an integer division costs tens of cycles, a few per
+        // component and base step): `since[i]` = n % every_i, `phase` = n % phases, and
+        // `to_row` = the base steps from n to the next recorded row, record_every - n %
+        // record_every.
+        let mut since = vec![0usize; self.comps.len()];
+        let mut phase = 0;
+        let mut to_row = record_every;
         for n in 0..steps {
             // Integer step counting: t = n*h, never accumulated.
             let t = n as f64 * h;
             let jacobi = self.spec.ordering.is_jacobi();
             stepped.clear();
-            for i in 0..self.comps.len() {
-                let every = self.comps[i].every;
-                if n % every != 0 {
+            for (i, &waited) in since.iter().enumerate() {
+                if waited != 0 {
                     continue;
                 }
+                let every = self.comps[i].every;
                 self.apply_inputs(i, t)?;
                 let substeps = self.spec.me_substeps.max(1);
                 let c = &mut self.comps[i];
@@ -690,24 +697,37 @@ impl System {
                         .map_err(|e| format!("{} at t = {t}: {e}", c.name))?;
                 }
                 // Every output is read when a row is recorded before the component's next step
-                // (rows follow steps n with (n + 1) % record_every == 0); otherwise those an
-                // input takes before the next step suffice.
-                let all = (n + every) / record_every != n / record_every;
+                // (the next row follows base step n + to_row - 1); otherwise those an input
+                // takes before the next step suffice.
+                let all = to_row <= every;
                 if jacobi {
                     stepped.push((i, all));
                 } else {
                     // Gauss-Seidel: components later in the list see these outputs at once. A
                     // sampled controller's outputs after its step are its held output for
                     // [t, t + period).
-                    Self::read_outputs(c, all, n % phases)?;
+                    Self::read_outputs(c, all, phase)?;
                 }
             }
             for &(i, all) in &stepped {
-                Self::read_outputs(&mut self.comps[i], all, n % phases)?;
+                Self::read_outputs(&mut self.comps[i], all, phase)?;
             }
-            if (n + 1) % record_every == 0 {
+            if to_row == 1 {
                 self.row_into((n + 1) as f64 * h, &mut row);
                 sink(&row)?;
+                to_row = record_every;
+            } else {
+                to_row -= 1;
+            }
+            for (s, c) in since.iter_mut().zip(&self.comps) {
+                *s += 1;
+                if *s == c.every {
+                    *s = 0;
+                }
+            }
+            phase += 1;
+            if phase == phases {
+                phase = 0;
             }
         }
         for c in &mut self.comps {
