@@ -6,7 +6,9 @@ Runs, alternately and `--reps` times each, in this one process's session:
 each as a fresh process (wall clock with time.perf_counter, so process start, unpacking the FMUs
 and writing the CSV are included in both; ours also writes the SVG plot), and prints the medians
 and their ratio. Also times FMPy's loop inside this process (interpreter start and imports
-excluded) to show what the process start costs.
+excluded) to show what the process start costs. On a machine with slow phases, the ratio per
+repetition (FMPy over the mean of our runs just before and just after it) and the ratio of the
+fastest runs are steadier than the ratio of the medians; all three are printed.
 
 Usage (after `cargo run --release -p fmu-build` and `cargo build --release --bin ballbot`):
     .venv/bin/python benches/loop_ratio.py [--stop 60] [--reps 5] [--before BIN --before-fmu-dir DIR]
@@ -77,7 +79,8 @@ def main():
     if not pathlib.Path(a.ballbot).is_file():
         sys.exit(f"no ballbot binary at {a.ballbot}: run `cargo build --release --bin ballbot` first")
 
-    ours, fmpy, fmpy_in, before = [], [], [], []
+    ours, ours_after, fmpy, fmpy_in, before = [], [], [], [], []
+    ratios, ratios_in = [], []
     with tempfile.TemporaryDirectory(prefix="loop_ratio") as d:
         for r in range(a.reps):
             ours.append(timed([a.ballbot, "scenario", "balance", "--stop", str(a.stop), "--fmu-dir", a.fmu_dir, "--out", d]))
@@ -94,6 +97,15 @@ def main():
             t0 = time.perf_counter()
             fmpy_loop.run_loop(a.fmu_dir, stop=a.stop)
             fmpy_in.append(time.perf_counter() - t0)
+            # Ours once more right after FMPy: each repetition's ratio is FMPy's time over the
+            # mean of the two runs of ours around it, so a slow phase of the machine that hits
+            # one repetition moves both sides of its ratio.
+            ours_after.append(timed([a.ballbot, "scenario", "balance", "--stop", str(a.stop), "--fmu-dir", a.fmu_dir, "--out", d]))
+            os.remove(f"{d}/balance.csv")
+            os.remove(f"{d}/balance.svg")
+            around = (ours[-1] + ours_after[-1]) / 2
+            ratios.append(fmpy[-1] / around)
+            ratios_in.append(fmpy_in[-1] / around)
             print(f"rep {r + 1}: ballbot {ours[-1]:.3f} s, fmpy_loop.py {fmpy[-1]:.3f} s, fmpy in-process {fmpy_in[-1]:.3f} s", flush=True)
     mo, mf, mi = statistics.median(ours), statistics.median(fmpy), statistics.median(fmpy_in)
     steps = round(a.stop / 1e-3)
@@ -103,6 +115,9 @@ def main():
     print(f"  examples/fmpy_loop.py    : {mf:.3f} s  ({mf / steps * 1e6:.2f} us per base step)")
     print(f"  FMPy loop in-process     : {mi:.3f} s")
     print(f"  ratio FMPy / ballbot     : {mf / mo:.1f} (process to process), {mi / mo:.1f} (in-process FMPy)")
+    print(f"  per repetition           : {statistics.median(ratios):.1f} (median of FMPy / our runs around it; "
+          f"{min(ratios):.1f}-{max(ratios):.1f}), {statistics.median(ratios_in):.1f} in-process")
+    print(f"  best runs                : {min(fmpy) / min(ours + ours_after):.1f} (fastest FMPy / fastest ours)")
     if before:
         mb = statistics.median(before)
         print(f"  --before ({a.before})   : {mb:.3f} s  ({mb / steps * 1e6:.2f} us per base step), {mb / mo:.1f} x ours")
