@@ -215,6 +215,9 @@ fn run_one(s: &Scenario, args: &LoopArgs) -> Result<Summary, String> {
     std::thread::scope(|scope| {
         let plotted = scope.spawn(|| plot_scenario(&rec, &title, &svg));
         let written = csv_out.finish();
+        // The FMUs are done: free their instances and libraries and remove the unpacked files
+        // while the plot is drawn.
+        drop(sys);
         plotted
             .join()
             .unwrap_or_else(|_| Err(format!("plotting {} failed", svg.display())))
