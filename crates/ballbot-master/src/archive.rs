@@ -14,7 +14,7 @@
 
 use std::collections::HashSet;
 use std::fs::File;
-use std::io::Read;
+use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
 use std::sync::{Mutex, MutexGuard};
 
@@ -152,6 +152,7 @@ impl Archive {
 
     fn extract_into(&mut self, dir: tempfile::TempDir) -> Result<tempfile::TempDir, String> {
         let mut total: u64 = 0;
+        let mut buf = vec![0u8; COPY_BUFFER];
         for i in 0..self.names.len() {
             let Some(rel) = self.names[i].clone() else {
                 continue;
@@ -167,7 +168,7 @@ impl Archive {
                 .map_err(|e| format!("{}: {e}", what()))?;
             let mut out = File::create(&target).map_err(|e| format!("{}: {e}", what()))?;
             let budget = MAX_ENTRY_BYTES.min(MAX_TOTAL_BYTES - total);
-            let n = std::io::copy(&mut entry.take(budget + 1), &mut out)
+            let n = copy_with(&mut buf, &mut entry.take(budget + 1), &mut out)
                 .map_err(|e| format!("{}: {e}", what()))?;
             if n > budget {
                 return Err(format!(
@@ -181,6 +182,25 @@ impl Archive {
             total += n;
         }
         Ok(dir)
+    }
+}
+
+/// Bytes moved per read and write when unpacking: a library of a megabyte in a few system calls
+/// instead of over a hundred (std::io::copy's buffer is 8 KiB).
+const COPY_BUFFER: usize = 256 << 10;
+
+/// Copies all of `from` into `to` through `buf`; the number of bytes.
+fn copy_with(buf: &mut [u8], from: &mut impl Read, to: &mut impl Write) -> std::io::Result<u64> {
+    let mut n = 0;
+    loop {
+        let k = match from.read(buf) {
+            Ok(0) => return Ok(n),
+            Ok(k) => k,
+            Err(e) if e.kind() == std::io::ErrorKind::Interrupted => continue,
+            Err(e) => return Err(e),
+        };
+        to.write_all(&buf[..k])?;
+        n += k as u64;
     }
 }
 
