@@ -447,7 +447,7 @@ impl System {
             c.inst
                 .exit_initialization()
                 .map_err(|e| format!("{}: {e}", c.name))?;
-            Self::read_outputs(c, true, 0)?;
+            Self::read_outputs(c, None)?;
         }
         // ME components are now in Event Mode. Their event iteration at t = 0 (a sampled FMU's
         // first sample) runs once every component has its initial outputs, again in list order
@@ -461,17 +461,17 @@ impl System {
             let me = c.inst.me().expect("checked");
             c.next_event = fmu::me_settle_events(me).map_err(|e| format!("{}: {e}", c.name))?;
             fmu::me_get_states(me, &mut c.states).map_err(|e| format!("{}: {e}", c.name))?;
-            Self::read_outputs(c, true, 0)?;
+            Self::read_outputs(c, None)?;
         }
         Ok(())
     }
 
-    /// Reads the outputs after a step: all of them (`all`), or, when no row is recorded before
-    /// the component's next step, those that an input takes before then (`phase` of the base
-    /// step, read_plan.rs).
-    fn read_outputs(c: &mut Component, all: bool, phase: usize) -> Result<(), String> {
-        let r = &mut c.reads[c.read_at[phase]];
-        let subset = !all && r.at.len() < c.out_vrs.len();
+    /// Reads the outputs after a step: all of them (`planned` None), or, when no row is
+    /// recorded before the component's next step, those that an input takes before then
+    /// (`planned`: the phase of the base step, read_plan.rs).
+    fn read_outputs(c: &mut Component, planned: Option<usize>) -> Result<(), String> {
+        let r = &mut c.reads[c.read_at[planned.unwrap_or(0)]];
+        let subset = planned.is_some() && r.at.len() < c.out_vrs.len();
         if subset && r.at.is_empty() {
             return Ok(());
         }
@@ -673,10 +673,11 @@ impl System {
         let mut since = vec![0usize; self.comps.len()];
         let mut phase = 0;
         let mut to_row = record_every;
+        let jacobi = self.spec.ordering.is_jacobi();
+        let substeps = self.spec.me_substeps.max(1);
         for n in 0..steps {
             // Integer step counting: t = n*h, never accumulated.
             let t = n as f64 * h;
-            let jacobi = self.spec.ordering.is_jacobi();
             stepped.clear();
             for (i, &waited) in since.iter().enumerate() {
                 if waited != 0 {
@@ -684,7 +685,6 @@ impl System {
                 }
                 let every = self.comps[i].every;
                 self.apply_inputs(i, t)?;
-                let substeps = self.spec.me_substeps.max(1);
                 let c = &mut self.comps[i];
                 // A sampled component's last step ends at the stop time, not past it.
                 let hi = (every as f64 * h).min((steps - n) as f64 * h);
@@ -699,18 +699,18 @@ impl System {
                 // Every output is read when a row is recorded before the component's next step
                 // (the next row follows base step n + to_row - 1); otherwise those an input
                 // takes before the next step suffice.
-                let all = to_row <= every;
+                let planned = (to_row > every).then_some(phase);
                 if jacobi {
-                    stepped.push((i, all));
+                    stepped.push((i, planned));
                 } else {
                     // Gauss-Seidel: components later in the list see these outputs at once. A
                     // sampled controller's outputs after its step are its held output for
                     // [t, t + period).
-                    Self::read_outputs(c, all, phase)?;
+                    Self::read_outputs(c, planned)?;
                 }
             }
-            for &(i, all) in &stepped {
-                Self::read_outputs(&mut self.comps[i], all, phase)?;
+            for &(i, planned) in &stepped {
+                Self::read_outputs(&mut self.comps[i], planned)?;
             }
             if to_row == 1 {
                 self.row_into((n + 1) as f64 * h, &mut row);
