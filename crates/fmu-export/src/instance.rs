@@ -341,6 +341,10 @@ impl<M: FmuModel> Instance<M> {
         if !live || c.freshness == Freshness::All || c.freshness == wanted {
             return Ok(());
         }
+        if !M::EVALUATES {
+            c.freshness = wanted;
+            return Ok(());
+        }
         let model = Self::model_of(&mut c.model, f)?;
         if outputs_only {
             model.outputs(&mut c.values, c.time);

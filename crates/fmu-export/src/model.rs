@@ -368,6 +368,12 @@ pub trait FmuModel: Clone + Send + Serialize + DeserializeOwned + 'static {
     /// `None` takes one sub-step per communication step.
     const CS_MAX_STEP: Option<usize> = None;
 
+    /// Whether [`evaluate`](FmuModel::evaluate) and [`outputs`](FmuModel::outputs) compute
+    /// anything. `false` for a model whose values change only in steps, events and sets (a
+    /// sampled controller): the layer then skips the refresh before a read and its NaN scan, as
+    /// every value was checked where it was written.
+    const EVALUATES: bool = true;
+
     /// Leave initialization mode at time `t`: check the parameter and input values in `v` (the
     /// message names the culprit), build the model from them and compute every calculated
     /// variable.

@@ -42,6 +42,7 @@ impl<S> Sampled<S> {
 
 impl<S: SampledModel> FmuModel for Sampled<S> {
     const INFO: ModelInfo = S::INFO;
+    const EVALUATES: bool = false;
 
     fn initialize(v: &mut Values, t: f64) -> ModelResult<Self> {
         let model = S::initialize(v)?;

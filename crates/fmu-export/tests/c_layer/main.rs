@@ -8,4 +8,5 @@ mod harness;
 mod lifecycle;
 mod panics;
 mod refusals;
+mod sampled;
 mod xml;
