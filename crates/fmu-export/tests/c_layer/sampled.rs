@@ -3,10 +3,11 @@
 //! sample that writes a non-finite value is refused by the call that ran it, naming the variable,
 //! and a read hands out exactly what the last sample and the last set wrote.
 
+use crate::boom::Boom;
 use crate::harness::CInstance;
 use fmu_export::ffi::*;
 use fmu_export::sampled::{Sampled, SampledModel};
-use fmu_export::{declare_variables, DefaultExperiment, ModelInfo, ModelResult, Values, Var};
+use fmu_export::{declare_variables, FmuModel, ModelInfo, ModelResult, Values, Var};
 use serde::{Deserialize, Serialize};
 
 declare_variables! {
@@ -23,22 +24,12 @@ struct Multiplier {
 }
 
 impl SampledModel for Multiplier {
+    // The other fields as the layer's other test model has them.
     const INFO: ModelInfo = ModelInfo {
         name: "Multiplier",
         description: "A sampled product of its input",
-        version: "1.0",
-        model_exchange: true,
-        co_simulation: true,
-        event_indicators: 0,
-        directional_derivatives: false,
-        variable_step: true,
-        default_experiment: DefaultExperiment {
-            start: 0.0,
-            stop: 1.0,
-            tolerance: 1e-6,
-            step: 0.01,
-        },
         variables: VARS,
+        ..<Boom as FmuModel>::INFO
     };
     fn initialize(v: &mut Values) -> ModelResult<Self> {
         v[ACC] = 1.0;
