@@ -31,6 +31,8 @@ macro_rules! parameter_set {
         }
     };
 }
+// The 3-D model's parameter set is declared the same way (model3d/params.rs).
+pub(crate) use parameter_set;
 
 parameter_set! {
     /// Physical parameters, all SI (angles in rad).
