@@ -18,8 +18,9 @@ use nalgebra::{Matrix3, Vector3};
 
 /// Rate [1/s] at which q' pulls |q| back to 1: q' gets the radial term -k_q (|q|^2 - 1) q
 /// ("Normalization" in docs/MODEL3D.md). The physics uses q / |q|, so the term changes no
-/// motion; it only keeps rounding and integration error in |q| from accumulating, under any
-/// integrator (the FMU's importers cannot project the state after a step).
+/// motion; it only keeps integration error in |q| from accumulating under any integrator,
+/// including a Model Exchange importer's, which cannot project the state after a step (fixed-step
+/// loops do: [`Plant3d::step`]). 10/s leaves explicit integrators stable up to steps of 0.1 s.
 pub const QUAT_NORM_GAIN: f64 = 10.0;
 
 type V3<T> = [T; 3];
@@ -453,6 +454,26 @@ impl Plant3d {
     /// |q|, which the model keeps at 1 (see [`QUAT_NORM_GAIN`]).
     pub fn quaternion_norm(x: &State3d) -> f64 {
         x.fixed_rows::<4>(idx::Q_W).norm()
+    }
+
+    /// Projects the state's quaternion onto |q| = 1 (a zero quaternion is left alone). Nothing
+    /// physical changes (the equations see q / |q|); a fixed-step integrator that can touch the
+    /// state between steps calls this after each step, so the stored q stays unit to rounding.
+    pub fn normalize(x: &mut State3d) {
+        let n = Self::quaternion_norm(x);
+        if n > 0.0 && n.is_finite() {
+            for i in idx::Q_W..=idx::Q_Z {
+                x[i] /= n;
+            }
+        }
+    }
+
+    /// One classic RK4 step of `h` with the input held, then [`Plant3d::normalize`]: the step a
+    /// Co-Simulation or a sampled loop takes.
+    pub fn step(&self, x: &State3d, u: &Inputs, h: f64) -> State3d {
+        let mut y = crate::sim::rk4_step(|_, x| self.derivatives(x, u), 0.0, x, h);
+        Self::normalize(&mut y);
+        y
     }
 }
 
