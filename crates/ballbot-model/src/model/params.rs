@@ -46,7 +46,8 @@ parameter_set! {
     pub struct Params {
         /// Omni-wheel zenith angle [rad], in (0, pi/2).
         alpha: "alpha",
-        /// Azimuth spacing of the motors [rad], wheel 1 on the x axis, in (0, pi).
+        /// Azimuth spacing of the motors [rad], wheel 1 on the x axis, wheel i at azimuth
+        /// -(i-1) beta (clockwise seen from above, docs/MODEL3D.md), in (0, pi).
         beta: "beta",
         /// Gravity [m/s2].
         g: "g",

@@ -224,7 +224,8 @@ mod tests {
     /// Every elementary rule against a central difference.
     #[test]
     fn dual_rules_match_central_differences() {
-        let fns: [(&str, fn(Dual) -> Dual, fn(f64) -> f64); 7] = [
+        type Case = (&'static str, fn(Dual) -> Dual, fn(f64) -> f64);
+        let fns: [Case; 7] = [
             ("mul/div", |x| x * x / (x + 2.0), |x| x * x / (x + 2.0)),
             (
                 "sqrt",

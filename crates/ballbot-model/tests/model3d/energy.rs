@@ -58,19 +58,19 @@ fn power_balance_holds_with_inputs_and_friction() {
     let mut worst = 0.0f64;
     for _ in 0..500 {
         let mut x = state_from_angles(
-            [1.2 * pts.next(), 1.2 * pts.next(), 3.0 * pts.next()],
-            [3.0 * pts.next(), 3.0 * pts.next(), 6.0 * pts.next()],
-            [pts.next(), pts.next()],
+            [1.2 * pts.draw(), 1.2 * pts.draw(), 3.0 * pts.draw()],
+            [3.0 * pts.draw(), 3.0 * pts.draw(), 6.0 * pts.draw()],
+            [pts.draw(), pts.draw()],
             // speeds down to the Coulomb terms' scale
-            [2.0 * pts.next().powi(3), 2.0 * pts.next().powi(3)],
+            [2.0 * pts.draw().powi(3), 2.0 * pts.draw().powi(3)],
         );
-        x[idx::PSI_1] = pts.next();
+        x[idx::PSI_1] = pts.draw();
         let u = Inputs {
-            psi_ddot: Vector3::new(20.0 * pts.next(), 20.0 * pts.next(), 20.0 * pts.next()),
-            tau: Vector3::new(pts.next(), pts.next(), pts.next()),
-            f_x: 5.0 * pts.next(),
-            f_y: 5.0 * pts.next(),
-            t_z: pts.next(),
+            psi_ddot: Vector3::new(20.0 * pts.draw(), 20.0 * pts.draw(), 20.0 * pts.draw()),
+            tau: Vector3::new(pts.draw(), pts.draw(), pts.draw()),
+            f_x: 5.0 * pts.draw(),
+            f_y: 5.0 * pts.draw(),
+            t_z: pts.draw(),
         };
         let rate = plant.energy_rate(&x, &u);
         let pw = plant.power(&x, &u);

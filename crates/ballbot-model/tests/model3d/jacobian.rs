@@ -19,21 +19,21 @@ fn plant() -> Plant3d {
 
 fn point(pts: &mut Points) -> (State3d, Inputs) {
     let mut x = state_from_angles(
-        [pts.next(), pts.next(), 3.0 * pts.next()],
-        [2.0 * pts.next(), 2.0 * pts.next(), 4.0 * pts.next()],
-        [pts.next(), pts.next()],
-        [pts.next(), pts.next()],
+        [pts.draw(), pts.draw(), 3.0 * pts.draw()],
+        [2.0 * pts.draw(), 2.0 * pts.draw(), 4.0 * pts.draw()],
+        [pts.draw(), pts.draw()],
+        [pts.draw(), pts.draw()],
     );
     // off the unit sphere, so the normalization's derivatives count too
     for i in idx::Q_W..=idx::Q_Z {
-        x[i] *= 1.0 + 0.01 * pts.next();
+        x[i] *= 1.0 + 0.01 * pts.draw();
     }
     let u = Inputs {
-        psi_ddot: Vector3::new(10.0 * pts.next(), 10.0 * pts.next(), 10.0 * pts.next()),
-        tau: Vector3::new(pts.next(), pts.next(), pts.next()),
-        f_x: 3.0 * pts.next(),
-        f_y: 3.0 * pts.next(),
-        t_z: pts.next(),
+        psi_ddot: Vector3::new(10.0 * pts.draw(), 10.0 * pts.draw(), 10.0 * pts.draw()),
+        tau: Vector3::new(pts.draw(), pts.draw(), pts.draw()),
+        f_x: 3.0 * pts.draw(),
+        f_y: 3.0 * pts.draw(),
+        t_z: pts.draw(),
     };
     (x, u)
 }
@@ -84,7 +84,7 @@ fn output_and_energy_derivatives_match_central_differences() {
     for _ in 0..20 {
         let (x, _) = point(&mut pts);
         let grad = plant.energy_gradient(&x);
-        let dx = State3d::from_fn(|_, _| pts.next());
+        let dx = State3d::from_fn(|_, _| pts.draw());
         let (o, d_o) = plant.output_directional_derivative(&x, &dx);
         assert_eq!(o, plant.output_vector(&x));
         let h = 1e-6;

@@ -160,7 +160,7 @@ fn wheel_kinematics_at_the_upright_are_the_contracts() {
             p_idx::V_X,
             p_idx::OMEGA_Z,
         ] {
-            x[i] = 3.0 * pts.next();
+            x[i] = 3.0 * pts.draw();
         }
         let want = planar.wheel_speeds(&x);
         let x3 = state_from_planar(&x);
