@@ -318,7 +318,8 @@ impl Plant3d {
         d
     }
 
-    /// dx/dt = f(x, u).
+    /// dx/dt = f(x, u). The quaternion must not be zero (every state `state_from_angles` builds,
+    /// and every state the model's own motion reaches from one, has |q| near 1).
     #[inline]
     pub fn derivatives(&self, x: &State3d, u: &Inputs) -> State3d {
         State3d::from(self.rhs(&x.data.0[0], &u.to_vector().data.0[0]))
