@@ -484,6 +484,31 @@ mod tests {
     use crate::model3d::state::state_from_angles;
 
     #[test]
+    fn coulomb_series_and_tanh_branches_meet() {
+        use crate::model3d::real::Dual;
+        let (d, c) = (0.3, 0.01);
+        // |v| / c = 1e-3 is the switch; the two branches on either side, value and slope
+        let at = |s: f64| {
+            coulomb(
+                d,
+                Dual::new(0.6 * s * c, 0.6),
+                Dual::new(0.8 * s * c, 0.8),
+                c,
+            )
+        };
+        let (below, above) = (at(1e-3 * (1.0 - 1e-9)), at(1e-3 * (1.0 + 1e-9)));
+        assert!((below.0.re - above.0.re).abs() < 1e-8 * above.0.re.abs());
+        assert!((below.0.eps - above.0.eps).abs() < 1e-9 * above.0.eps.abs());
+        // slope d / c at rest, as the planar model's d tanh(v / c)
+        let rest = coulomb(d, Dual::new(0.0, 1.0), Dual::new(0.0, 0.0), c);
+        assert_eq!(rest.0.re, 0.0);
+        assert!((rest.0.eps - d / c).abs() < 1e-12);
+        // and far out the force is d along the velocity
+        let (fx, fy) = coulomb(d, 3.0, 4.0, c);
+        assert!((fx - 0.6 * d).abs() < 1e-12 && (fy - 0.8 * d).abs() < 1e-12);
+    }
+
+    #[test]
     fn upright_rest_is_an_equilibrium() {
         let plant = Plant3d::new(&Params3d::default());
         let x = state_from_angles([0.0; 3], [0.0; 3], [0.3, -0.2], [0.0; 2]);
