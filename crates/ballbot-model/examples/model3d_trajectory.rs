@@ -114,7 +114,9 @@ fn run(args: Vec<String>) -> Result<(), String> {
     println!("time,{},{}", STATES.join(","), OUTPUTS.join(","));
     let row = |k: usize, x: &ballbot_model::model3d::State3d| {
         let o = plant.output_vector(x);
-        let cells: Vec<String> = x.iter().chain(o.iter()).map(|v| format!("{v:e}")).collect();
+        // the outputs that are not states (the normalized quaternion is left out: q is a state)
+        let outputs = o.iter().take(OUTPUTS.len());
+        let cells: Vec<String> = x.iter().chain(outputs).map(|v| format!("{v:e}")).collect();
         println!("{:e},{}", k as f64 * h, cells.join(","));
     };
     row(0, &x);

@@ -108,10 +108,12 @@ pub struct Outputs3d {
     pub psi_dot: Vector3<f64>,
     /// Kinetic plus potential energy [J].
     pub energy: f64,
+    /// The unit quaternion q / |q| (q_w, q_x, q_y, q_z).
+    pub quaternion: [f64; 4],
 }
 
 /// Number of entries of [`Plant3d::output_vector`].
-pub const N_OUTPUTS: usize = 10;
+pub const N_OUTPUTS: usize = 14;
 
 /// The 3-D model for one parameter set, with the constant geometry and mass-matrix block done once.
 /// Cheap to copy; build it once, not per right-hand side.
@@ -404,6 +406,8 @@ impl Plant3d {
         let rates = tait_bryan_rates(&t.r, &t.w);
         let heading = unwrap_near(theta[2].re(), x[idx::HEADING].re());
         let shift = heading - theta[2].re();
+        let q = [x[idx::Q_W], x[idx::Q_X], x[idx::Q_Y], x[idx::Q_Z]];
+        let inv_norm = T::cst(1.0) / (q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]).sqrt();
         [
             theta[0],
             theta[1],
@@ -415,10 +419,15 @@ impl Plant3d {
             t.psi_dot[1],
             t.psi_dot[2],
             self.energy_of(x),
+            q[0] * inv_norm,
+            q[1] * inv_norm,
+            q[2] * inv_norm,
+            q[3] * inv_norm,
         ]
     }
 
-    /// `[theta_x, theta_y, theta_z, omega_x, omega_y, omega_z, psi_dot_1..3, energy]`.
+    /// `[theta_x, theta_y, theta_z, omega_x, omega_y, omega_z, psi_dot_1..3, energy, q_w, q_x,
+    /// q_y, q_z]` (the quaternion normalized).
     pub fn output_vector(&self, x: &State3d) -> nalgebra::SVector<f64, N_OUTPUTS> {
         nalgebra::SVector::from(self.outputs_of(&x.data.0[0]))
     }
@@ -431,6 +440,7 @@ impl Plant3d {
             omega: Vector3::new(o[3], o[4], o[5]),
             psi_dot: Vector3::new(o[6], o[7], o[8]),
             energy: o[9],
+            quaternion: [o[10], o[11], o[12], o[13]],
         }
     }
 
