@@ -8,9 +8,10 @@ use clap::{Parser, Subcommand};
 
 use ballbot_fmu::master::archive;
 use ballbot_fmu::master::csv_thread::CsvWriterThread;
-use ballbot_fmu::master::output_guard::refuse_overwrite;
+use ballbot_fmu::master::output_guard::{parent_exists, refuse_overwrite};
 use ballbot_fmu::master::plot::plot_scenario;
 use ballbot_fmu::master::record::CsvStream;
+use ballbot_fmu::master::replace::write_in_place;
 use ballbot_fmu::master::run_size;
 use ballbot_fmu::master::scenarios::{self, FmuSet, RunOptions, Scenario};
 use ballbot_fmu::master::signal::Signal;
@@ -18,6 +19,7 @@ use ballbot_fmu::master::ssp;
 use ballbot_fmu::master::summary::{markdown_table, summarize, Summary};
 use ballbot_fmu::master::system::{JacobiStart, Ordering, System};
 use ballbot_fmu::model::Params;
+use ballbot_fmu::view::{self, Geometry, PageInfo, ViewError};
 
 #[derive(Parser)]
 #[command(
@@ -65,7 +67,7 @@ struct LoopArgs {
     /// settings apply on top; the controller keeps its gains.
     #[arg(long, value_name = "FILE")]
     params: Option<PathBuf>,
-    /// Output directory for CSV and SVG files.
+    /// Output directory for CSV, SVG and HTML files.
     #[arg(long, default_value = "out")]
     out: PathBuf,
 }
@@ -107,6 +109,19 @@ enum Command {
     Identify(Box<ballbot_fmu::identify::IdentifyArgs>),
     /// Run a robustness sweep (grid or Monte Carlo) of a scenario through the FMUs (docs/SWEEPS.md).
     Sweep(Box<ballbot_fmu::sweep::SweepArgs>),
+    /// Write the 3-D replay page of a recording (docs/VIEWER.md): one HTML file that opens
+    /// offline in a browser. Any CSV with our column names (ours, FMPy's write_csv, your own).
+    View {
+        /// The recording (CSV; required columns time, theta_x, theta_y, theta_z, x_k, y_k).
+        file: PathBuf,
+        /// The page to write (default: FILE with the extension .html).
+        #[arg(short, long, value_name = "FILE.html")]
+        output: Option<PathBuf>,
+        /// Plant parameters (as for `ballbot scenario --params`) for the drawn dimensions r_k,
+        /// l, r_w, alpha, beta (default: docs/INTERFACE.md's).
+        #[arg(long, value_name = "FILE")]
+        params: Option<PathBuf>,
+    },
     /// Simulate an SSP file in our master (components in file order, Gauss-Seidel or Jacobi).
     Ssp {
         /// The .ssp file.
@@ -197,10 +212,12 @@ fn run_one(s: &Scenario, args: &LoopArgs) -> Result<Summary, String> {
     run_size::base_steps(&spec).map_err(|e| format!("scenario {}: {e}", s.name))?;
     let csv = args.out.join(format!("{}.csv", s.name));
     let svg = args.out.join(format!("{}.svg", s.name));
+    let html = args.out.join(format!("{}.html", s.name));
     let mut inputs: Vec<&Path> = args.params.iter().map(PathBuf::as_path).collect();
     inputs.extend(args.controller.as_deref());
     refuse_overwrite("scenario result", &csv, &inputs)?;
     refuse_overwrite("scenario plot", &svg, &inputs)?;
+    refuse_overwrite("scenario replay page", &html, &inputs)?;
     // The CSV is written on a second core while the run goes on; the plot needs the whole run.
     let mut sys = scenarios::prepare(&s, &fmu_set(args), &opts)?;
     // The recording's size from the loaded system, so the descriptions are not read again.
@@ -223,6 +240,15 @@ fn run_one(s: &Scenario, args: &LoopArgs) -> Result<Summary, String> {
             .unwrap_or_else(|_| Err(format!("plotting {} failed", svg.display())))
             .and(written)
     })?;
+    let header: Vec<&str> = std::iter::once("time")
+        .chain(rec.columns.iter().map(String::as_str))
+        .collect();
+    let mut info = PageInfo::titled(s.name, &format!("{} ({})", s.description, s.source));
+    info.geometry = Geometry::from_named(s.plant.iter().copied());
+    write_page(
+        &html,
+        view::page(&header, rec.rows.iter().map(Vec::as_slice), &info),
+    )?;
     println!(
         "{:<20} peak tilt {:7.3} deg  settling {:>11}  final position error {:.4} m  heading error {:.3} deg   -> {}",
         s.name,
@@ -304,13 +330,50 @@ fn run_ssp(
         .file_stem()
         .map_or("ssp".into(), |s| s.to_string_lossy().into_owned());
     let csv = args.out.join(format!("{stem}.csv"));
+    let html = args.out.join(format!("{stem}.html"));
     refuse_overwrite("ssp result", &csv, &[file])?;
+    refuse_overwrite("ssp replay page", &html, &[file])?;
     let mut system =
         System::new(sys.spec.clone()).map_err(|e| format!("{}: {e}", file.display()))?;
     let mut out = CsvStream::create(&csv, &system.columns())?;
     system.run_with(|row| out.row(row))?;
     out.finish()?;
     println!("written: {}", csv.display());
+    let mut info = PageInfo::titled(&stem, &format!("{} in our master", file.display()));
+    let plant = sys.spec.components.iter().find(|c| c.name == "plant");
+    info.geometry = Geometry::from_named(
+        plant
+            .iter()
+            .flat_map(|c| c.start.iter().map(|(k, v)| (k.as_str(), *v))),
+    );
+    write_page(&html, view::page_from_csv(&csv, &info))?;
+    println!("written: {}", html.display());
+    Ok(())
+}
+
+/// Puts the replay page at `path` (through a temporary file, as the CSV and SVG files).
+fn write_page(path: &Path, page: Result<String, ViewError>) -> Result<(), String> {
+    let html = page.map_err(|e| format!("replay page {}: {e}", path.display()))?;
+    write_in_place(path, html.as_bytes())
+}
+
+/// `ballbot view`: the replay page of a CSV recording.
+fn run_view(file: &Path, output: Option<&Path>, params: Option<&Path>) -> Result<(), String> {
+    let out = output.map_or_else(|| file.with_extension("html"), Path::to_path_buf);
+    let mut inputs = vec![file];
+    inputs.extend(params);
+    refuse_overwrite("view output", &out, &inputs)?;
+    parent_exists("view output", &out)?;
+    let name = file
+        .file_stem()
+        .map_or("recording".into(), |s| s.to_string_lossy().into_owned());
+    let mut info = PageInfo::titled(&name, &file.display().to_string());
+    if let Some(p) = params {
+        let p = Params::load(p).map_err(|e| e.to_string())?;
+        info.geometry = Geometry::from_named(p.fields());
+    }
+    write_page(&out, view::page_from_csv(file, &info))?;
+    println!("written: {}", out.display());
     Ok(())
 }
 
@@ -372,6 +435,11 @@ fn main() -> ExitCode {
             inputs,
             args,
         } => run_ssp(&file, jacobi, &inputs, &args),
+        Command::View {
+            file,
+            output,
+            params,
+        } => run_view(&file, output.as_deref(), params.as_deref()),
         Command::Identify(args) => {
             ballbot_fmu::identify::run(&args).map(|report| println!("{report}"))
         }

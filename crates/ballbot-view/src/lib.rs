@@ -57,6 +57,24 @@ impl Default for Geometry {
 }
 
 impl Geometry {
+    /// The defaults with every `(name, value)` of the plant's parameters (docs/INTERFACE.md's
+    /// names; others are ignored) applied in order: a scenario's plant settings, a parameter
+    /// file's fields.
+    pub fn from_named<'a>(values: impl IntoIterator<Item = (&'a str, f64)>) -> Geometry {
+        let mut g = Geometry::default();
+        for (name, v) in values {
+            match name {
+                "r_k" => g.r_k = v,
+                "l" => g.l = v,
+                "r_w" => g.r_w = v,
+                "alpha" => g.alpha = v,
+                "beta" => g.beta = v,
+                _ => {}
+            }
+        }
+        g
+    }
+
     fn check(&self) -> Result<(), ViewError> {
         let fields = [
             ("r_k", self.r_k, 1e-3, 10.0),

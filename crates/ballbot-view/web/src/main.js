@@ -63,9 +63,12 @@ function text(id, s) {
 }
 
 function start() {
-  const hook = { ready: false, frames: 0, firstFrameMs: null, webgl: false };
+  // Milliseconds since the navigation started at each stage of the load (docs/VIEWER.md).
+  const timing = { script: performance.now() };
+  const hook = { ready: false, frames: 0, firstFrameMs: null, webgl: false, timing };
   window.ballbotView = hook;
   const data = readData(JSON.parse(document.getElementById("ballbot-data").textContent));
+  timing.data = performance.now();
   const pose = poser(data);
   const player = new Player(data.t0, data.t1);
 
@@ -88,6 +91,7 @@ function start() {
   try {
     scene = new BallbotScene(sceneBox, data);
     hook.webgl = true;
+    timing.scene = performance.now();
   } catch (e) {
     const m = document.getElementById("scene-message");
     m.hidden = false;
@@ -130,6 +134,7 @@ function start() {
     hook.frames += 1;
     if (hook.firstFrameMs === null) {
       hook.firstFrameMs = performance.now();
+      timing.firstFrame = hook.firstFrameMs;
       hook.ready = true;
     }
   }
@@ -161,7 +166,7 @@ function start() {
     if (!scene) return;
     const p = pose(player.time());
     scene.controls.target.set(p.x, p.y, data.geometry.r_k + 0.1);
-    scene.camera.position.set(p.x + 1.3, p.y - 1.7, 1.0);
+    scene.camera.position.set(p.x + 0.75, p.y - 1.0, 0.62);
     scene.controls.update();
     dirty = true;
   });

@@ -42,10 +42,15 @@ class Panel {
       lo = Math.min(lo, v);
       hi = Math.max(hi, v);
     }
-    if (!(hi > lo)) {
-      const c = Number.isFinite(lo) ? lo : 0;
-      lo = c - 1;
-      hi = c + 1;
+    if (!(hi >= lo)) {
+      lo = 0;
+      hi = 0;
+    }
+    // A curve that hardly moves (a heading of 1e-16 rad) is drawn flat, not magnified.
+    if (hi - lo < spec.minSpan) {
+      const c = (hi + lo) / 2;
+      lo = c - spec.minSpan / 2;
+      hi = c + spec.minSpan / 2;
     }
     const margin = 0.06 * (hi - lo);
     this.lo = lo - margin;
@@ -174,6 +179,7 @@ export function panels(data) {
       id: "tilt",
       title: "tilt",
       unit: "deg",
+      minSpan: 1,
       series: [
         { column: "theta_x", label: "theta_x", color: "#d62728", scale: DEG },
         { column: "theta_y", label: "theta_y", color: "#1f77b4", scale: DEG },
@@ -184,6 +190,7 @@ export function panels(data) {
       id: "position",
       title: "ball position",
       unit: "m",
+      minSpan: 0.05,
       series: [
         { column: "x_k", label: "x_k", color: "#1f77b4", scale: 1 },
         { column: "y_k", label: "y_k", color: "#d62728", scale: 1 },
@@ -195,6 +202,7 @@ export function panels(data) {
       id: "heading",
       title: "heading",
       unit: "deg",
+      minSpan: 2,
       series: [
         { column: "theta_z", label: "theta_z", color: "#2ca02c", scale: DEG },
         { column: "theta_z_ref", label: "theta_z_ref", color: "#2ca02c", scale: DEG, dash: [5, 3] },
@@ -204,6 +212,7 @@ export function panels(data) {
       id: "wheels",
       title: "wheel speeds",
       unit: "rad/s",
+      minSpan: 1,
       series: [
         { column: "psi_dot_1", label: "psi_dot_1", color: "#d62728", scale: 1 },
         { column: "psi_dot_2", label: "psi_dot_2", color: "#2ca02c", scale: 1 },

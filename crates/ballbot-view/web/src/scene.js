@@ -19,7 +19,7 @@ import {
   Line,
   LineBasicMaterial,
   Mesh,
-  MeshStandardMaterial,
+  MeshLambertMaterial,
   PerspectiveCamera,
   Quaternion,
   RingGeometry,
@@ -41,7 +41,7 @@ function zCylinder(rTop, rBottom, height, segments = 24) {
 }
 
 function material(color, extra = {}) {
-  return new MeshStandardMaterial({ color, roughness: 0.6, metalness: 0.1, ...extra });
+  return new MeshLambertMaterial({ color, ...extra });
 }
 
 // The ball's markings: eight coloured gores and a white band, so that a turn about any
@@ -168,7 +168,7 @@ export class BallbotScene {
     this.scene.background = new Color(0xf4f6f8);
     this.camera = new PerspectiveCamera(45, 1, 0.01, 200);
     this.camera.up.set(0, 0, 1);
-    this.camera.position.set(1.3, -1.7, 1.0);
+    this.camera.position.set(0.75, -1.0, 0.62);
     this.controls = new OrbitControls(this.camera, this.renderer.domElement);
     this.controls.target.set(0, 0, g.r_k + 0.1);
     this.controls.update();
@@ -191,7 +191,7 @@ export class BallbotScene {
     this.trail = line(path, 0x3366cc, 1);
     this.scene.add(this.trail);
 
-    this.ball = new Mesh(new SphereGeometry(g.r_k, 48, 32), new MeshStandardMaterial({ map: ballTexture(), roughness: 0.5 }));
+    this.ball = new Mesh(new SphereGeometry(g.r_k, 48, 32), new MeshLambertMaterial({ map: ballTexture() }));
     // The texture's poles on the ball's x axis, so its gores show the usual roll about y.
     this.ball.geometry.rotateZ(Math.PI / 2);
     this.scene.add(this.ball);
