@@ -58,6 +58,12 @@ function poser(data) {
   };
 }
 
+// Fixed decimals without "-0.000".
+function fixed(v, digits) {
+  const s = v.toFixed(digits);
+  return Number(s) === 0 ? (0).toFixed(digits) : s;
+}
+
 function text(id, s) {
   document.getElementById(id).textContent = s;
 }
@@ -125,7 +131,7 @@ function start() {
     const push = Math.hypot(p.fx, p.fy);
     text(
       "hud",
-      `tilt ${tilt.toFixed(2)} deg   heading ${(p.heading * DEG).toFixed(1)} deg   ball ${p.x.toFixed(3)}, ${p.y.toFixed(3)} m` +
+      `tilt ${fixed(tilt, 2)} deg   heading ${fixed(p.heading * DEG, 1)} deg   ball ${fixed(p.x, 3)}, ${fixed(p.y, 3)} m` +
         (push > 1e-6 ? `   push ${push.toFixed(1)} N` : ""),
     );
     playButton.textContent = player.playing ? "pause" : "play";
@@ -220,6 +226,15 @@ function start() {
       speed.value = String(s);
     },
     speed: () => player.rate,
+    // Puts the camera at `position` looking at `target` (world frame) and stops following.
+    setCamera(position, target) {
+      if (!scene) return;
+      follow.checked = false;
+      scene.camera.position.fromArray(position);
+      scene.controls.target.fromArray(target);
+      scene.controls.update();
+      show(player.time());
+    },
     playing: () => player.playing,
     // The poses as the scene's objects hold them (world frame, z up), read back from three.js.
     pose: () => (scene ? { time: shown, ...scene.drawn() } : null),

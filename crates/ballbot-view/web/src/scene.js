@@ -4,7 +4,6 @@
 
 import {
   AmbientLight,
-  ArrowHelper,
   BoxGeometry,
   BufferGeometry,
   CanvasTexture,
@@ -34,6 +33,29 @@ import { OrbitControls } from "three/addons/controls/OrbitControls.js";
 import { wheelFrame } from "./kinematics.js";
 
 const Z = new Vector3(0, 0, 1);
+const Y = new Vector3(0, 1, 0);
+
+// An arrow of solid parts (a shaft and a head) along its local +y, as three's ArrowHelper
+// but thick enough to see; set() places its tail, direction and length.
+class Arrow extends Group {
+  constructor(color, radius) {
+    super();
+    const m = new MeshLambertMaterial({ color });
+    this.radius = radius;
+    this.shaft = new Mesh(new CylinderGeometry(radius, radius, 1, 12).translate(0, 0.5, 0), m);
+    this.head = new Mesh(new ConeGeometry(2.5 * radius, 1, 16).translate(0, 0.5, 0), m);
+    this.add(this.shaft, this.head);
+  }
+
+  set(tail, direction, length) {
+    const head = Math.min(8 * this.radius, 0.4 * length);
+    this.position.copy(tail);
+    this.quaternion.setFromUnitVectors(Y, direction);
+    this.shaft.scale.y = length - head;
+    this.head.scale.y = head;
+    this.head.position.y = length - head;
+  }
+}
 
 // A cylinder along z (three's cylinders are along y).
 function zCylinder(rTop, rBottom, height, segments = 24) {
@@ -75,7 +97,7 @@ function omniWheel(rW, color) {
   const spin = new Group();
   mount.add(spin);
   const width = 0.3 * rW;
-  spin.add(new Mesh(zCylinder(0.75 * rW, 0.75 * rW, width), material(0x555555)));
+  spin.add(new Mesh(zCylinder(0.75 * rW, 0.75 * rW, width), material(color)));
   const rollers = 10;
   for (let k = 0; k < rollers; k++) {
     const a = (2 * Math.PI * k) / rollers;
@@ -85,7 +107,7 @@ function omniWheel(rW, color) {
     roller.rotation.z = a;
     spin.add(roller);
   }
-  const spoke = new Mesh(new BoxGeometry(0.8 * rW, 0.18 * rW, 1.05 * width), material(color));
+  const spoke = new Mesh(new BoxGeometry(0.8 * rW, 0.18 * rW, 1.05 * width), material(0xffffff));
   spoke.position.x = 0.4 * rW;
   spin.add(spoke);
   const motor = new Mesh(zCylinder(0.45 * rW, 0.45 * rW, 1.4 * rW), material(0x888888));
@@ -121,7 +143,7 @@ function body(g) {
   const com = new Mesh(new SphereGeometry(0.022, 20, 12), material(0xff8800, { emissive: 0x442200 }));
   com.position.z = g.l;
   group.add(com);
-  const nose = new Mesh(new ConeGeometry(0.025, 0.07, 16), material(0x2a2));
+  const nose = new Mesh(new ConeGeometry(0.025, 0.07, 16), material(0xe0a000));
   nose.rotation.z = -Math.PI / 2;
   nose.position.set(0.11, 0, topZ);
   group.add(nose);
@@ -145,7 +167,9 @@ function floor(data) {
     [new Vector3(0, 1, 0), 0x22aa22],
   ];
   for (const [dir, color] of axes) {
-    group.add(new ArrowHelper(dir, new Vector3(0, 0, 0.001), 0.5, color, 0.06, 0.03));
+    const arrow = new Arrow(color, 0.004);
+    arrow.set(new Vector3(0, 0, 0.004), dir, 0.5);
+    group.add(arrow);
   }
   return group;
 }
@@ -210,9 +234,9 @@ export class BallbotScene {
       return { ...w, frame: f };
     });
 
-    this.heading = new ArrowHelper(new Vector3(1, 0, 0), new Vector3(), 0.35, 0x22aa22, 0.07, 0.04);
+    this.heading = new Arrow(0xe0a000, 0.006);
     this.scene.add(this.heading);
-    this.headingRef = new ArrowHelper(new Vector3(1, 0, 0), new Vector3(), 0.3, 0x999999, 0.05, 0.03);
+    this.headingRef = new Arrow(0x999999, 0.004);
     this.headingRef.visible = false;
     this.scene.add(this.headingRef);
 
@@ -227,7 +251,7 @@ export class BallbotScene {
     this.reference.visible = data.has("x_ref") || data.has("y_ref");
     this.scene.add(this.reference);
 
-    this.push = new ArrowHelper(new Vector3(1, 0, 0), new Vector3(), 0.2, 0xcc00cc, 0.06, 0.04);
+    this.push = new Arrow(0xcc00cc, 0.008);
     this.push.visible = false;
     this.scene.add(this.push);
 
@@ -238,9 +262,7 @@ export class BallbotScene {
         bar.rotation.z = a;
         mark.add(bar);
       }
-      const pole = new Mesh(zCylinder(0.006, 0.006, 0.6, 8), material(0xdd0000));
-      pole.position.z = 0.3;
-      mark.add(pole);
+      mark.add(new Mesh(new RingGeometry(0.13, 0.15, 40), material(0xdd0000, { side: 2 })));
       mark.position.set(data.fall.x, data.fall.y, 0.003);
       this.fallMark = mark;
       this.scene.add(mark);
@@ -275,13 +297,13 @@ export class BallbotScene {
       w.spin.rotation.z = p.wheels[i];
     });
     this.trail.geometry.setDrawRange(0, p.row + 1);
+    // From the ball's edge, so the ball does not hide it.
     const dir = new Vector3(Math.cos(p.heading), Math.sin(p.heading), 0);
-    this.heading.position.set(p.x, p.y, 0.004);
-    this.heading.setDirection(dir);
+    this.heading.set(new Vector3(p.x, p.y, 0.008).addScaledVector(dir, g.r_k), dir, 0.25);
     if (p.headingRef !== null) {
       this.headingRef.visible = true;
-      this.headingRef.position.set(p.x, p.y, 0.003);
-      this.headingRef.setDirection(new Vector3(Math.cos(p.headingRef), Math.sin(p.headingRef), 0));
+      const ref = new Vector3(Math.cos(p.headingRef), Math.sin(p.headingRef), 0);
+      this.headingRef.set(new Vector3(p.x, p.y, 0.005).addScaledVector(ref, g.r_k), ref, 0.3);
     }
     if (this.reference.visible) this.reference.position.set(p.xRef, p.yRef, 0.003);
     this.scene.updateMatrixWorld(true);
@@ -292,9 +314,7 @@ export class BallbotScene {
       const len = Math.min(Math.max(0.03 * f, 0.08), 0.6);
       const d = new Vector3(p.fx / f, p.fy / f, 0);
       const com = this.com.getWorldPosition(new Vector3());
-      this.push.position.copy(com).addScaledVector(d, -len);
-      this.push.setDirection(d);
-      this.push.setLength(len, Math.min(0.06, 0.4 * len), 0.04);
+      this.push.set(com.addScaledVector(d, -len), d, len);
       this.push.updateMatrixWorld(true);
     }
   }
