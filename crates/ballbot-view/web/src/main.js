@@ -117,6 +117,7 @@ function start() {
     player.seek(t);
     dirty = true;
   });
+  timing.plots = performance.now();
 
   function show(t) {
     const p = pose(t);

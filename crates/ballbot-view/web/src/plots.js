@@ -144,12 +144,33 @@ class Panel {
       g.lineWidth = 1.5;
       g.setLineDash(s.dash || []);
       g.beginPath();
+      // Rows that fall on one pixel column are drawn as their lowest and highest value (the
+      // envelope of the full curve, every peak kept) at a cost that does not grow with the run.
+      let column = null;
+      let lo = 0;
+      let hi = 0;
+      let first = true;
+      const flush = () => {
+        if (column === null) return;
+        if (first) g.moveTo(column, lo);
+        else g.lineTo(column, lo);
+        if (hi !== lo) g.lineTo(column, hi);
+        first = false;
+      };
       for (let k = 0; k < d.n; k++) {
-        const x = this.x(d.time[k]);
+        const x = Math.round(this.x(d.time[k]) * 2) / 2;
         const y = this.y(s.values[k] * s.scale);
-        if (k === 0) g.moveTo(x, y);
-        else g.lineTo(x, y);
+        if (x !== column) {
+          flush();
+          column = x;
+          lo = y;
+          hi = y;
+        } else {
+          lo = Math.min(lo, y);
+          hi = Math.max(hi, y);
+        }
       }
+      flush();
       g.stroke();
       g.setLineDash([]);
       g.fillStyle = s.color;
