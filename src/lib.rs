@@ -6,8 +6,8 @@
 pub use ballbot_fmus as fmus;
 pub use ballbot_ident as ident;
 pub use ballbot_master as master;
-pub use ballbot_view as view;
 pub use ballbot_model::{control, model, sim};
+pub use ballbot_view as view;
 pub use fmu_export;
 
 pub mod identify;

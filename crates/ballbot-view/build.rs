@@ -6,7 +6,8 @@
 use std::path::{Path, PathBuf};
 use std::process::{exit, Command};
 
-const INSTALL: &str = "run `npm ci --ignore-scripts --prefix crates/ballbot-view/web` (or `bash .ci/setup`)";
+const INSTALL: &str =
+    "run `npm ci --ignore-scripts --prefix crates/ballbot-view/web` (or `bash .ci/setup`)";
 
 fn fail(msg: &str) -> ! {
     eprintln!("ballbot-view: {msg}");
@@ -31,17 +32,27 @@ fn main() {
     let dir = PathBuf::from(std::env::var_os("CARGO_MANIFEST_DIR").expect("set by cargo"));
     let out = PathBuf::from(std::env::var_os("OUT_DIR").expect("set by cargo"));
     let web = dir.join("web");
-    for p in ["web/src", "web/package-lock.json", "web/node_modules/three/package.json"] {
+    for p in [
+        "web/src",
+        "web/package-lock.json",
+        "web/node_modules/three/package.json",
+    ] {
         println!("cargo:rerun-if-changed={p}");
     }
     let modules = web.join("node_modules");
     let three = modules.join("three");
     let esbuild = modules.join(".bin").join("esbuild");
     if !three.join("package.json").is_file() || !esbuild.is_file() {
-        fail(&format!("{} has no three.js or esbuild: {INSTALL}", modules.display()));
+        fail(&format!(
+            "{} has no three.js or esbuild: {INSTALL}",
+            modules.display()
+        ));
     }
     // An install left from an earlier lock file would put another three.js into the page.
-    let pinned = version_after(&read(&web.join("package-lock.json")), "\"node_modules/three\"");
+    let pinned = version_after(
+        &read(&web.join("package-lock.json")),
+        "\"node_modules/three\"",
+    );
     let installed = version_after(&read(&three.join("package.json")), "{");
     if pinned.is_none() || pinned != installed {
         fail(&format!(

@@ -323,8 +323,9 @@ def test_update_the_readme_screenshot(browser, work):
     out = work / "figure"
     run_ballbot("scenario", "push", "--stop", 6, "--out", out)
     page = browser.open(out / "push.html")
-    page.evaluate("ballbotView.seek(2.08)")
+    # 0.08 s into the 10 N push along +y, seen from the +x side so the push points right.
+    page.evaluate("ballbotView.setCamera([0.95, -0.45, 0.5], [0, 0.03, 0.2]); ballbotView.seek(2.08)")
     page.wait_for_timeout(200)
-    page.screenshot(path=str(ROOT / "docs" / "figures" / "viewer.png"))
+    page.screenshot(path=str(ROOT / "docs" / "figures" / "viewer.png"), full_page=True)
     assert page.errors == []
     page.close()

@@ -16,7 +16,11 @@ fn names(header: &csv::StringRecord) -> Vec<String> {
         .enumerate()
         .map(|(k, h)| {
             let h = h.trim();
-            let h = if k == 0 { h.trim_start_matches('#').trim() } else { h };
+            let h = if k == 0 {
+                h.trim_start_matches('#').trim()
+            } else {
+                h
+            };
             h.trim_matches('"').to_string()
         })
         .collect()
@@ -91,7 +95,10 @@ mod tests {
             "numpy.csv",
             "# time,theta_x,theta_y,theta_z,x_k,y_k\n0.0,1e-2,0,0,0,0\n",
         );
-        assert_eq!(read(&numpy, 100, 1.0).unwrap().column("theta_x").unwrap(), [0.01]);
+        assert_eq!(
+            read(&numpy, 100, 1.0).unwrap().column("theta_x").unwrap(),
+            [0.01]
+        );
     }
 
     #[test]
@@ -99,27 +106,43 @@ mod tests {
         let e = read(&file("short.csv", "time,theta_x\n0,0\n"), 10, 1.0)
             .unwrap_err()
             .to_string();
-        assert!(e.contains("short.csv") && e.contains("missing columns theta_y"), "{e}");
+        assert!(
+            e.contains("short.csv") && e.contains("missing columns theta_y"),
+            "{e}"
+        );
         let e = read(
-            &file("text.csv", "time,theta_x,theta_y,theta_z,x_k,y_k\n0,0,0,0,0,0\n0.1,0,0,0,abc,0\n"),
+            &file(
+                "text.csv",
+                "time,theta_x,theta_y,theta_z,x_k,y_k\n0,0,0,0,0,0\n0.1,0,0,0,abc,0\n",
+            ),
             10,
             1.0,
         )
         .unwrap_err()
         .to_string();
-        assert!(e.contains("text.csv") && e.contains("row 3, column x_k: \"abc\""), "{e}");
-        let e = read(&file("ragged.csv", "time,theta_x,theta_y,theta_z,x_k,y_k\n0,0,0\n"), 10, 1.0)
+        assert!(
+            e.contains("text.csv") && e.contains("row 3, column x_k: \"abc\""),
+            "{e}"
+        );
+        let e = read(
+            &file(
+                "ragged.csv",
+                "time,theta_x,theta_y,theta_z,x_k,y_k\n0,0,0\n",
+            ),
+            10,
+            1.0,
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("ragged.csv"), "{e}");
+        let e = read(&file("empty.csv", ""), 10, 1.0)
             .unwrap_err()
             .to_string();
-        assert!(e.contains("ragged.csv"), "{e}");
-        let e = read(&file("empty.csv", ""), 10, 1.0).unwrap_err().to_string();
         assert!(e.contains("empty.csv") && e.contains("empty"), "{e}");
         let e = read(Path::new("/nonexistent/run.csv"), 10, 1.0)
             .unwrap_err()
             .to_string();
         assert!(e.contains("cannot read /nonexistent/run.csv"), "{e}");
-        for e in [e] {
-            assert!(!e.contains('\n'));
-        }
+        assert!(!e.contains('\n'), "{e}");
     }
 }

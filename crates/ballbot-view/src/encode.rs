@@ -8,7 +8,11 @@ const ALPHABET: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwx
 pub fn base64(bytes: &[u8]) -> String {
     let mut s = String::with_capacity(bytes.len().div_ceil(3) * 4);
     for chunk in bytes.chunks(3) {
-        let b = [chunk[0], *chunk.get(1).unwrap_or(&0), *chunk.get(2).unwrap_or(&0)];
+        let b = [
+            chunk[0],
+            *chunk.get(1).unwrap_or(&0),
+            *chunk.get(2).unwrap_or(&0),
+        ];
         let n = (u32::from(b[0]) << 16) | (u32::from(b[1]) << 8) | u32::from(b[2]);
         for k in 0..4 {
             if k <= chunk.len() {
@@ -90,7 +94,10 @@ mod tests {
     #[test]
     fn json_strings_cannot_end_a_script_element() {
         let s = json_string("a \"b\"\\ </script><!-- \n\u{1}");
-        assert_eq!(s, r#""a \"b\"\\ \u003c/script\u003e\u003c!-- \u000a\u0001""#);
+        assert_eq!(
+            s,
+            r#""a \"b\"\\ \u003c/script\u003e\u003c!-- \u000a\u0001""#
+        );
         assert_eq!(html_text("<b>&\"</b>"), "&lt;b&gt;&amp;&quot;&lt;/b&gt;");
     }
 }

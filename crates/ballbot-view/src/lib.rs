@@ -198,3 +198,73 @@ pub fn page_from_csv(path: &Path, info: &PageInfo) -> Result<String, ViewError> 
     let trace = csv_input::read(path, info.max_rows, info.fall_tilt_deg.to_radians())?;
     Ok(page::html(&trace, info))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A recording of `n` rows at 8 ms with every column the page uses, moving in all of them.
+    fn recording(n: usize) -> (Vec<&'static str>, Vec<Vec<f64>>) {
+        let header: Vec<&str> = REQUIRED.iter().chain(&OPTIONAL).copied().collect();
+        let rows = (0..n)
+            .map(|k| {
+                let t = k as f64 * 0.008;
+                (0..header.len())
+                    .map(|c| {
+                        if c == 0 {
+                            t
+                        } else {
+                            (t * (1.0 + c as f64)).sin() * 0.1
+                        }
+                    })
+                    .collect()
+            })
+            .collect();
+        (header, rows)
+    }
+
+    #[test]
+    fn a_60_s_run_at_125_hz_is_shown_whole_in_at_most_2_mb() {
+        let (header, rows) = recording(7501);
+        let html = page(
+            &header,
+            rows.iter().map(Vec::as_slice),
+            &PageInfo::titled("t", ""),
+        )
+        .unwrap();
+        assert!(html.len() <= 2 * 1024 * 1024, "{} bytes", html.len());
+        assert!(html.contains("\"rows\":7501,\"sourceRows\":7501,\"stride\":1"));
+        // One file: nothing in it names another (three.js names the XHTML namespace, an
+        // identifier that is never fetched).
+        for word in ["src=", "href=", "@import", "url("] {
+            assert!(!html.contains(word), "{word}");
+        }
+        for (k, _) in html.match_indices("://") {
+            assert!(
+                html[k..].starts_with("://www.w3.org/"),
+                "{}",
+                &html[k.saturating_sub(20)..k + 40]
+            );
+        }
+    }
+
+    #[test]
+    fn bad_rows_and_settings_are_refused_with_one_line() {
+        let (header, rows) = recording(3);
+        let short = [rows[0].as_slice(), &rows[1][..4]];
+        let e = page(&header, short, &PageInfo::titled("t", "")).unwrap_err();
+        assert_eq!(e.to_string(), "row 1: 4 values for 17 columns");
+        let mut info = PageInfo::titled("t", "");
+        info.geometry.r_k = -1.0;
+        let e = page(&header, rows.iter().map(Vec::as_slice), &info).unwrap_err();
+        assert!(e.to_string().starts_with("geometry r_k = -1"), "{e}");
+        let e = page(&header, std::iter::empty(), &PageInfo::titled("t", "")).unwrap_err();
+        assert!(e.to_string().contains("no rows"), "{e}");
+    }
+
+    #[test]
+    fn geometry_comes_from_named_plant_values() {
+        let g = Geometry::from_named([("r_k", 0.12), ("M_k", 0.62), ("l", 0.3), ("r_k", 0.125)]);
+        assert_eq!((g.r_k, g.l, g.r_w), (0.125, 0.3, 0.050));
+    }
+}

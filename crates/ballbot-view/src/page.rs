@@ -29,7 +29,10 @@ fn data_json(trace: &Trace, info: &PageInfo) -> String {
     let mut s = String::new();
     s.push_str(&format!("{{\"format\":{FORMAT}"));
     s.push_str(&format!(",\"title\":{}", json_string(&info.title)));
-    s.push_str(&format!(",\"description\":{}", json_string(&info.description)));
+    s.push_str(&format!(
+        ",\"description\":{}",
+        json_string(&info.description)
+    ));
     s.push_str(&format!(
         ",\"geometry\":{{\"r_k\":{},\"l\":{},\"r_w\":{},\"alpha\":{},\"beta\":{}}}",
         number(g.r_k),
@@ -77,7 +80,8 @@ fn data_json(trace: &Trace, info: &PageInfo) -> String {
 
 /// Fills each `{{KEY}}` of the template once, in one pass (a value is never searched for keys).
 fn fill(template: &str, values: &[(&str, &str)]) -> String {
-    let mut out = String::with_capacity(template.len() + values.iter().map(|v| v.1.len()).sum::<usize>());
+    let mut out =
+        String::with_capacity(template.len() + values.iter().map(|v| v.1.len()).sum::<usize>());
     let mut rest = template;
     while let Some(start) = rest.find("{{") {
         let end = rest[start..].find("}}").map(|e| start + e);
@@ -131,8 +135,19 @@ mod tests {
 
     #[test]
     fn the_template_has_every_key_and_the_script_no_address() {
-        for key in ["TITLE", "STYLE", "DATA", "SCRIPT", "THREE_VERSION", "THREE_LICENSE"] {
-            assert_eq!(TEMPLATE.matches(&format!("{{{{{key}}}}}")).count(), 1, "{key}");
+        for key in [
+            "TITLE",
+            "STYLE",
+            "DATA",
+            "SCRIPT",
+            "THREE_VERSION",
+            "THREE_LICENSE",
+        ] {
+            assert_eq!(
+                TEMPLATE.matches(&format!("{{{{{key}}}}}")).count(),
+                1,
+                "{key}"
+            );
         }
         assert!(THREE_LICENSE.contains("Permission is hereby granted"));
         assert!(!THREE_VERSION.is_empty());

@@ -277,7 +277,10 @@ mod tests {
         assert_eq!(tr.stride, 16);
         let t = tr.column("time").unwrap();
         assert_eq!(t.len(), 626);
-        assert!(t.windows(2).take(624).all(|w| (w[1] - w[0] - 0.16).abs() < 1e-9));
+        assert!(t
+            .windows(2)
+            .take(624)
+            .all(|w| (w[1] - w[0] - 0.16).abs() < 1e-9));
         assert_eq!(*t.last().unwrap(), 100.0);
         // The push of one row (4321 = 16 * 270 + 1) is in the kept row 270.
         let f = tr.column("F_x").unwrap();
@@ -285,7 +288,10 @@ mod tests {
         assert_eq!(f.iter().filter(|&&v| v != 0.0).count(), 1);
         // The fall is found in the full-rate rows: the first tilt above 0.5 rad is row 501.
         let fall = tr.fall.unwrap();
-        assert!((fall.time - 5.01).abs() < 1e-9 && fall.x == 1002.0, "{fall:?}");
+        assert!(
+            (fall.time - 5.01).abs() < 1e-9 && fall.x == 1002.0,
+            "{fall:?}"
+        );
     }
 
     #[test]
@@ -294,7 +300,15 @@ mod tests {
         let h = &h;
         let mut tr = Trace::new(s.clone(), 10, 1.0);
         let cells = |t: f64, x: f64| {
-            move |k: usize| Ok(if h[k] == "time" { t } else if h[k] == "x_k" { x } else { 0.0 })
+            move |k: usize| {
+                Ok(if h[k] == "time" {
+                    t
+                } else if h[k] == "x_k" {
+                    x
+                } else {
+                    0.0
+                })
+            }
         };
         tr.push(2, cells(1.0, 0.0)).unwrap();
         let e = tr.push(3, cells(0.5, 0.0)).unwrap_err().to_string();
