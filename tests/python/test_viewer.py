@@ -160,6 +160,8 @@ def test_drawn_pose_follows_the_recorded_angles(browser, tilted):
     csv, html = tilted
     page = browser.open(html)
     rec = read_csv(csv)
+    # Both tilts move (equally here: the scenario is symmetric; the FMPy recording below, tilted
+    # 3 and -2 deg and turning, is the one that tells swapped axes and the heading's sign).
     assert np.abs(rec["theta_x"]).max() > DEG and np.abs(rec["theta_y"]).max() > DEG
     assert_pose_matches(pose_errors(page, rec, times_of(rec)))
     # The sign in words: at t = 0 both tilts are +2 deg, so the centre of mass is drawn at +x and +y
@@ -249,9 +251,10 @@ def test_playing_at_2x_advances_recorded_time_twice_as_fast(browser, tilted):
     page.evaluate("ballbotView.pause()")
     rate = (b[1] - a[1]) / ((b[0] - a[0]) / 1000)
     assert rate == pytest.approx(2.0, rel=0.10)
-    # Frames were drawn along the way, and the last one is at most 0.25 s of recording behind.
+    # Frames were drawn along the way, and the last one shows a time at most 0.25 s of wall
+    # clock (0.5 s of recording) old: a frame of software WebGL on a loaded machine is 0.1 s.
     assert b[2] > a[2] + 3
-    assert b[1] - 0.25 <= b[3] <= b[1]
+    assert b[1] - 0.5 <= b[3] <= b[1]
     for bad in (0.05, 20, float("nan")):
         msg = page.evaluate("s => { try { ballbotView.setSpeed(s); return null } catch (e) { return e.message } }", bad)
         assert msg and "0.1 to 10" in msg, (bad, msg)
