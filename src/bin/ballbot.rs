@@ -229,26 +229,28 @@ fn run_one(s: &Scenario, args: &LoopArgs) -> Result<Summary, String> {
         .map_err(|e| format!("scenario {}: {e}", s.name))?;
     let summary = summarize(s.name, &rec)?;
     let title = format!("{}: {} ({})", s.name, s.description, s.source);
+    let header: Vec<&str> = std::iter::once("time")
+        .chain(rec.columns.iter().map(String::as_str))
+        .collect();
+    let mut info = PageInfo::titled(s.name, &format!("{} ({})", s.description, s.source));
+    info.geometry = Geometry::from_named(s.plant.iter().copied());
     std::thread::scope(|scope| {
         let plotted = scope.spawn(|| plot_scenario(&rec, &title, &svg));
         let written = csv_out.finish();
         // The FMUs are done: free their instances and libraries and remove the unpacked files
         // while the plot is drawn.
         drop(sys);
+        // The replay page is made while the plot is drawn, too.
+        let paged = write_page(
+            &html,
+            view::page(&header, rec.rows.iter().map(Vec::as_slice), &info),
+        );
         plotted
             .join()
             .unwrap_or_else(|_| Err(format!("plotting {} failed", svg.display())))
             .and(written)
+            .and(paged)
     })?;
-    let header: Vec<&str> = std::iter::once("time")
-        .chain(rec.columns.iter().map(String::as_str))
-        .collect();
-    let mut info = PageInfo::titled(s.name, &format!("{} ({})", s.description, s.source));
-    info.geometry = Geometry::from_named(s.plant.iter().copied());
-    write_page(
-        &html,
-        view::page(&header, rec.rows.iter().map(Vec::as_slice), &info),
-    )?;
     println!(
         "{:<20} peak tilt {:7.3} deg  settling {:>11}  final position error {:.4} m  heading error {:.3} deg   -> {}",
         s.name,
