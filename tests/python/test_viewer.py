@@ -277,6 +277,26 @@ def test_the_scene_at_2_s_differs_from_the_scene_at_0(browser, tilted):
     page.close()
 
 
+def test_without_webgl_the_plots_still_work_and_the_page_says_why(tilted):
+    _, html = tilted
+    b = Browser(["--disable-webgl"])
+    try:
+        page = b.open(html)
+        assert page.evaluate("ballbotView.webgl") is False
+        assert page.evaluate("ballbotView.pose()") is None
+        message = page.locator("#scene-message")
+        assert message.is_visible() and "WebGL" in message.inner_text()
+        # Seeking still moves the plots' cursor and the clock.
+        page.evaluate("ballbotView.seek(1.5)")
+        assert page.locator("#clock").inner_text() == "t = 1.500 s"
+        assert page.locator(".plot").count() == 4
+        # three.js reports the missing context on the console; nothing is thrown.
+        assert all("WebGL" in e for e in page.errors), page.errors
+        assert page.requests == []
+    finally:
+        b.close()
+
+
 def test_a_60_s_run_makes_a_page_under_2_mb_with_every_row(browser, work):
     out = work / "long"
     run_ballbot("scenario", "push", "--stop", 60, "--out", out, timeout=300)

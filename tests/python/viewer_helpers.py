@@ -44,7 +44,7 @@ def chromium_path() -> str:
 class Browser:
     """One headless Chromium with an empty profile; pages opened from files."""
 
-    def __init__(self):
+    def __init__(self, extra_args=()):
         from playwright.sync_api import sync_playwright
 
         self._pw = sync_playwright().start()
@@ -53,7 +53,7 @@ class Browser:
             self._profile.name,
             executable_path=chromium_path(),
             headless=True,
-            args=CHROMIUM_ARGS,
+            args=CHROMIUM_ARGS + list(extra_args),
             viewport=VIEWPORT,
         )
 
