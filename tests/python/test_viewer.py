@@ -225,6 +225,52 @@ def test_an_fmpy_recording_makes_a_page_that_shows_the_fall(browser, fmpy_fall):
     page.close()
 
 
+def quaternion_rotation(qw, qx, qy, qz):
+    """Body-to-world rotation of a scalar-first quaternion (docs/VIEWER.md, "Columns")."""
+    return quaternion_matrix(np.array([qx, qy, qz, qw]) / np.linalg.norm([qw, qx, qy, qz]))
+
+
+def test_a_recorded_quaternion_sets_the_body_orientation(browser, work):
+    """A coupled 3-D plant's recording: the body is drawn by q_w..q_z, not by the angles (left at
+    0 here), and its tilt beyond 20 deg is the fall."""
+    t = np.arange(0, 2.0001, 0.01)
+    tilt = np.radians(30) * t / 2  # 0 to 30 deg about a horizontal axis turning with time
+    axis_angle = 0.7 + 0.5 * t
+    heading = 0.4 * t
+    q = []
+    for a, th, h in zip(axis_angle, tilt, heading):
+        # Tilt about (cos a, sin a, 0) after the heading h about z (Hamilton product).
+        tq = np.array([np.cos(th / 2), np.cos(a) * np.sin(th / 2), np.sin(a) * np.sin(th / 2), 0.0])
+        hq = np.array([np.cos(h / 2), 0.0, 0.0, np.sin(h / 2)])
+        w1, x1, y1, z1 = tq
+        w2, x2, y2, z2 = hq
+        q.append([w1 * w2 - z1 * z2, x1 * w2 + y1 * z2, y1 * w2 - x1 * z2, w1 * z2 + z1 * w2])
+    q = np.array(q)
+    x, y = 0.1 * t, -0.05 * t
+    csv = work / "quaternion.csv"
+    cols = {"time": t, "theta_x": 0 * t, "theta_y": 0 * t, "theta_z": heading, "x_k": x, "y_k": y,
+            "q_w": q[:, 0], "q_x": q[:, 1], "q_y": q[:, 2], "q_z": q[:, 3]}
+    csv.write_text(",".join(f'"{k}"' for k in cols) + "\n" + "\n".join(",".join(repr(float(v[k])) for v in cols.values()) for k in range(len(t))) + "\n")
+    html = work / "quaternion.html"
+    subprocess.run([str(ballbot_bin()), "view", str(csv), "-o", str(html)], check=True, capture_output=True)
+    page = browser.open(html)
+    assert page.errors == [] and page.requests == []
+    l = geometry(page)["l"]
+    worst_body = worst_com = 0.0
+    for k in (0, 37, 100, 150, 200):
+        p = page.evaluate("t => ballbotView.seek(t)", float(t[k]))
+        R = quaternion_rotation(*q[k])
+        drawn = np.array(p["body"]["matrix"]).reshape(4, 4).T[:3, :3]
+        worst_body = max(worst_body, rotation_angle(drawn, R))
+        centre = np.array([x[k], y[k], geometry(page)["r_k"]])
+        worst_com = max(worst_com, np.abs(np.array(p["com"]) - (centre + R @ [0, 0, l])).max())
+    assert worst_body < ANGLE_TOL and worst_com < POSITION_TOL, (worst_body, worst_com)
+    # The tilt passes 20 deg at t = 4/3 s: the first row beyond is t = 1.34 s.
+    fall = page.evaluate("ballbotView.fall")
+    assert fall["time"] == pytest.approx(1.34, abs=1e-9)
+    page.close()
+
+
 def test_the_ball_rolls_without_slip(browser, tilted):
     csv, html = tilted
     rec = read_csv(csv)
