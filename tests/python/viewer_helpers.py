@@ -41,13 +41,31 @@ def chromium_path() -> str:
     return path
 
 
+# Playwright's sync API runs one driver per thread: the browsers open at the same time share it.
+_driver = {"playwright": None, "users": 0}
+
+
+def _playwright():
+    if _driver["playwright"] is None:
+        from playwright.sync_api import sync_playwright
+
+        _driver["playwright"] = sync_playwright().start()
+    _driver["users"] += 1
+    return _driver["playwright"]
+
+
+def _release():
+    _driver["users"] -= 1
+    if _driver["users"] == 0:
+        _driver["playwright"].stop()
+        _driver["playwright"] = None
+
+
 class Browser:
     """One headless Chromium with an empty profile; pages opened from files."""
 
     def __init__(self, extra_args=()):
-        from playwright.sync_api import sync_playwright
-
-        self._pw = sync_playwright().start()
+        self._pw = _playwright()
         self._profile = tempfile.TemporaryDirectory(prefix="ballbot-view-chromium-")
         self.context = self._pw.chromium.launch_persistent_context(
             self._profile.name,
@@ -89,7 +107,7 @@ class Browser:
 
     def close(self):
         self.context.close()
-        self._pw.stop()
+        _release()
         self._profile.cleanup()
 
 
