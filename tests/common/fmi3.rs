@@ -274,10 +274,25 @@ pub struct Raw3<'a> {
 impl<'a> Raw3<'a> {
     /// fmi3InstantiateCoSimulation (`cs`) or fmi3InstantiateModelExchange with `token`.
     pub fn with_token(api: &'a Api3, fmu: &'a Fmu, cs: bool, token: &str) -> Raw3<'a> {
+        Raw3::instantiate(api, fmu, cs, token, None, false)
+    }
+
+    /// Instantiate with every argument chosen: the resource folder (NULL for `None`) and
+    /// loggingOn (every log category on).
+    pub fn instantiate(
+        api: &'a Api3,
+        fmu: &'a Fmu,
+        cs: bool,
+        token: &str,
+        resources: Option<&std::path::Path>,
+        logging_on: bool,
+    ) -> Raw3<'a> {
         let sink = Box::<Sink3>::default();
         let env = &*sink as *const Sink3 as *mut c_void;
         let name = c"test";
         let token = CString::new(token).unwrap();
+        let resources = resources.map(|p| CString::new(p.to_string_lossy().into_owned()).unwrap());
+        let res = resources.as_ref().map_or(std::ptr::null(), |r| r.as_ptr());
         // SAFETY: NUL-terminated strings that outlive the call, a logger that lives as long as
         // the sink (the instance is freed before it, in drop).
         let inst = unsafe {
@@ -285,9 +300,9 @@ impl<'a> Raw3<'a> {
                 (api.fmi3InstantiateCoSimulation)(
                     name.as_ptr(),
                     token.as_ptr(),
-                    std::ptr::null(),
+                    res,
                     false,
-                    false,
+                    logging_on,
                     false,
                     false,
                     std::ptr::null(),
@@ -300,9 +315,9 @@ impl<'a> Raw3<'a> {
                 (api.fmi3InstantiateModelExchange)(
                     name.as_ptr(),
                     token.as_ptr(),
-                    std::ptr::null(),
+                    res,
                     false,
-                    false,
+                    logging_on,
                     env,
                     Some(record),
                 )
@@ -364,6 +379,46 @@ impl<'a> Raw3<'a> {
         // SAFETY: a live instance and arrays of the lengths passed.
         unsafe {
             (self.api.fmi3SetFloat64)(self.inst, vrs.as_ptr(), vrs.len(), x.as_ptr(), x.len())
+        }
+    }
+
+    /// The instance's current FMU state, serialized (fmi3GetFMUState, fmi3SerializeFMUState).
+    pub fn serialized(&self) -> Result<Vec<u8>, String> {
+        let mut st: fmi3FMUState = std::ptr::null_mut();
+        let mut size = 0usize;
+        // SAFETY: a live instance and valid out-pointers; the state is freed below, once.
+        unsafe {
+            if (self.api.fmi3GetFMUState)(self.inst, &mut st) != fmi3Status::fmi3OK
+                || (self.api.fmi3SerializedFMUStateSize)(self.inst, st, &mut size)
+                    != fmi3Status::fmi3OK
+            {
+                return Err(format!("{:?}", self.log()));
+            }
+            let mut bytes = vec![0u8; size];
+            let s = (self.api.fmi3SerializeFMUState)(self.inst, st, bytes.as_mut_ptr(), size);
+            (self.api.fmi3FreeFMUState)(self.inst, &mut st);
+            if s != fmi3Status::fmi3OK {
+                return Err(format!("{:?}", self.log()));
+            }
+            Ok(bytes)
+        }
+    }
+
+    /// fmi3DeserializeFMUState of `bytes`, then fmi3SetFMUState: the first status other than
+    /// fmi3OK, or fmi3OK.
+    pub fn restore(&self, bytes: &[u8]) -> fmi3Status {
+        let mut st: fmi3FMUState = std::ptr::null_mut();
+        // SAFETY: a live instance, a buffer of the given size, a valid out-pointer; the state is
+        // freed once.
+        unsafe {
+            let s =
+                (self.api.fmi3DeserializeFMUState)(self.inst, bytes.as_ptr(), bytes.len(), &mut st);
+            if s != fmi3Status::fmi3OK {
+                return s;
+            }
+            let s = (self.api.fmi3SetFMUState)(self.inst, st);
+            (self.api.fmi3FreeFMUState)(self.inst, &mut st);
+            s
         }
     }
 

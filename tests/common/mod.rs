@@ -5,6 +5,7 @@
 pub mod ident;
 pub mod md;
 pub mod raw;
+pub mod state_bytes;
 
 use fmu_build::registry::Fmu;
 use std::collections::HashMap;

@@ -222,6 +222,50 @@ impl<'a> Raw<'a> {
         unsafe { (self.api.fmi2DoStep)(self.c, t, h, fmi2True) }
     }
 
+    /// The instance's current FMU state, serialized (fmi2GetFMUstate, fmi2SerializeFMUstate).
+    pub fn serialized(&self) -> Result<Vec<u8>, String> {
+        let mut st: fmi2FMUstate = std::ptr::null_mut();
+        let mut size = 0usize;
+        // SAFETY: a live instance and valid out-pointers; the state is freed below, once.
+        unsafe {
+            if (self.api.fmi2GetFMUstate)(self.c, &mut st) != fmi2Status::fmi2OK
+                || (self.api.fmi2SerializedFMUstateSize)(self.c, st, &mut size)
+                    != fmi2Status::fmi2OK
+            {
+                return Err(self.last_message());
+            }
+            let mut bytes = vec![0 as fmi2Byte; size];
+            let s = (self.api.fmi2SerializeFMUstate)(self.c, st, bytes.as_mut_ptr(), size);
+            (self.api.fmi2FreeFMUstate)(self.c, &mut st);
+            if s != fmi2Status::fmi2OK {
+                return Err(self.last_message());
+            }
+            Ok(bytes.into_iter().map(|b| b as u8).collect())
+        }
+    }
+
+    /// fmi2DeSerializeFMUstate of `bytes`, then fmi2SetFMUstate: the first status other than
+    /// fmi2OK, or fmi2OK.
+    pub fn restore(&self, bytes: &[u8]) -> fmi2Status {
+        let mut st: fmi2FMUstate = std::ptr::null_mut();
+        // SAFETY: a live instance, a buffer of the given size, a valid out-pointer; the state is
+        // freed once.
+        unsafe {
+            let s = (self.api.fmi2DeSerializeFMUstate)(
+                self.c,
+                bytes.as_ptr() as *const fmi2Byte,
+                bytes.len(),
+                &mut st,
+            );
+            if s != fmi2Status::fmi2OK {
+                return s;
+            }
+            let s = (self.api.fmi2SetFMUstate)(self.c, st);
+            (self.api.fmi2FreeFMUstate)(self.c, &mut st);
+            s
+        }
+    }
+
     /// The messages logged so far (and forget them).
     pub fn log(&self) -> Vec<Logged> {
         self.sink.take()
