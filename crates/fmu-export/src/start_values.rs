@@ -8,6 +8,7 @@ use super::access::{check_settable, check_value};
 use super::fsm::State;
 use super::model::{ModelInfo, VarType};
 use quick_xml::events::Event;
+use std::io::Read;
 use std::path::Path;
 
 /// The file name inside the resources folder.
@@ -19,17 +20,81 @@ const MAX_BYTES: u64 = 1 << 20;
 /// The (value reference, value) pairs of `<resources>/start_values.ssv`, checked against the
 /// declaration: every name known, settable before initialization, of the right type, finite and
 /// within min/max. No file: no pairs. Any problem: a message naming the file and the parameter.
+/// Only a regular file (or a link to one) is read, and at most 1 MiB of it: a FIFO would
+/// block instantiation and a device such as /dev/zero never ends.
 pub fn load(info: &ModelInfo, resources: &Path) -> Result<Vec<(usize, f64)>, String> {
     let path = resources.join(FILE);
-    let Ok(meta) = std::fs::metadata(&path) else {
-        return Ok(Vec::new());
-    };
     let who = path.display();
-    if meta.len() > MAX_BYTES {
+    let file = match open(&path) {
+        Ok(f) => f,
+        // No file, or the resources "folder" is none: nothing to apply.
+        Err(e)
+            if matches!(
+                e.kind(),
+                std::io::ErrorKind::NotFound | std::io::ErrorKind::NotADirectory
+            ) =>
+        {
+            return Ok(Vec::new())
+        }
+        Err(e) => return Err(format!("{who}: {e}")),
+    };
+    // The opened file is judged, not the path: it cannot change in between.
+    let kind = file
+        .metadata()
+        .map_err(|e| format!("{who}: {e}"))?
+        .file_type();
+    if !kind.is_file() {
+        return Err(format!(
+            "{who}: not a regular file (a {}); start values must be in a regular file",
+            kind_name(&kind)
+        ));
+    }
+    let mut bytes = Vec::new();
+    file.take(MAX_BYTES + 1)
+        .read_to_end(&mut bytes)
+        .map_err(|e| format!("{who}: {e}"))?;
+    if bytes.len() as u64 > MAX_BYTES {
         return Err(format!("{who}: larger than {MAX_BYTES} bytes"));
     }
-    let text = std::fs::read_to_string(&path).map_err(|e| format!("{who}: {e}"))?;
+    let text = String::from_utf8(bytes).map_err(|_| format!("{who}: not UTF-8 text"))?;
     parse(info, &text).map_err(|e| format!("{who}: {e}"))
+}
+
+/// Open for reading without blocking: opening a FIFO nobody writes to would wait for a writer.
+#[cfg(unix)]
+fn open(path: &Path) -> std::io::Result<std::fs::File> {
+    use std::os::unix::fs::OpenOptionsExt;
+    std::fs::OpenOptions::new()
+        .read(true)
+        .custom_flags(libc::O_NONBLOCK)
+        .open(path)
+}
+
+#[cfg(not(unix))]
+fn open(path: &Path) -> std::io::Result<std::fs::File> {
+    std::fs::File::open(path)
+}
+
+/// What a file that is not a regular one is, for the message.
+fn kind_name(kind: &std::fs::FileType) -> &'static str {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::FileTypeExt;
+        if kind.is_fifo() {
+            return "FIFO";
+        }
+        if kind.is_char_device() || kind.is_block_device() {
+            return "device";
+        }
+        if kind.is_socket() {
+            return "socket";
+        }
+    }
+    if kind.is_dir() {
+        "directory"
+    } else {
+        "special file"
+    }
 }
 
 /// Parse and check the text of a start-value file (see [`load`]).
