@@ -29,19 +29,24 @@ fn a_wrong_token_gives_null_and_says_why() {
 }
 
 #[test]
-fn co_simulation_event_mode_and_early_return_are_refused() {
-    for (ev, early, word) in [
-        (true, false, "eventModeUsed"),
-        (false, true, "earlyReturnAllowed"),
-    ] {
-        let f = Fmi3::cs_with(ev, early);
-        assert!(f.inst.is_null(), "{word}");
+fn co_simulation_event_mode_is_refused_early_return_allowed() {
+    for early in [false, true] {
+        let f = Fmi3::cs_with(true, early);
+        assert!(f.inst.is_null(), "eventModeUsed with earlyReturnAllowed = {early}");
         let log = f.log();
         assert!(
-            any_contains(&log, &["fmi3InstantiateCoSimulation", word]),
+            any_contains(&log, &["fmi3InstantiateCoSimulation", "eventModeUsed"]),
             "{log:?}"
         );
     }
+    // earlyReturnAllowed is a permission: accepted, and no step returns early.
+    let f = Fmi3::cs_with(false, true);
+    assert!(!f.inst.is_null(), "{:?}", f.log());
+    assert_eq!(f.init(0.0, None), fmi3OK);
+    let (s, (event, stop, early, last)) = f.do_step(0.0, 0.25);
+    assert_eq!(s, fmi3OK);
+    assert!(!event && !stop && !early);
+    assert_eq!(last, 0.25);
 }
 
 #[test]

@@ -1,4 +1,5 @@
-//! The Co-Simulation functions: fmi3DoStep (synchronous, never early, no events inside a step)
+//! The Co-Simulation functions: fmi3DoStep (synchronous, never early even where
+//! earlyReturnAllowed permits it, no events inside a step)
 //! and fmi3EnterStepMode (unreachable without Event Mode, refused by the state machine).
 
 use super::args::*;

@@ -193,8 +193,9 @@ pub unsafe fn instantiate_model_exchange<M: FmuModel>(
     }
 }
 
-/// Co-Simulation without Event Mode and without early return: this layer's Co-Simulation has
-/// no events inside a step (hasEventMode="false" in the XML), so asking for either is refused.
+/// Co-Simulation without Event Mode: this layer's Co-Simulation has no events inside a step
+/// (hasEventMode="false" in the XML), so eventModeUsed is refused. earlyReturnAllowed is only a
+/// permission to return early from fmi3DoStep; the steps here never do (earlyReturn = false).
 pub unsafe fn instantiate_co_simulation<M: FmuModel>(
     name: fmi3String,
     token: fmi3String,
@@ -202,26 +203,19 @@ pub unsafe fn instantiate_co_simulation<M: FmuModel>(
     _visible: fmi3Boolean,
     logging_on: fmi3Boolean,
     event_mode_used: fmi3Boolean,
-    early_return_allowed: fmi3Boolean,
+    _early_return_allowed: fmi3Boolean,
     _required: *const fmi3ValueReference,
     _n_required: usize,
     env: fmi3InstanceEnvironment,
     log: Option<fmi3LogMessageCallback>,
     _intermediate: Option<fmi3IntermediateUpdateCallback>,
 ) -> fmi3Instance {
-    let refusal = if event_mode_used {
-        Some(format!(
+    let refusal = event_mode_used.then(|| {
+        format!(
             "eventModeUsed = true, but {} has no Co-Simulation Event Mode (hasEventMode=\"false\")",
             M::INFO.name
-        ))
-    } else if early_return_allowed {
-        Some(format!(
-            "earlyReturnAllowed = true, but {} does not return early from fmi3DoStep",
-            M::INFO.name
-        ))
-    } else {
-        None
-    };
+        )
+    });
     // SAFETY: the importer's strings and callback, by the standard's contract.
     unsafe {
         instantiate::<M>(
