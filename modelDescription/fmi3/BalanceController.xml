@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="BalanceController" instantiationToken="{4438a605-ce3d-8556-8240-6d5b9b5f1e08}" description="High-level ballbot controller (Abdelrahim et al. 2025, Fig. 12): PD, LQR, two-loop and Pham et al.'s double-loop balance laws, heading LQR, wheel speed references via J^-1" version="0.1.0" generationTool="fmu-export 0.1.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="BalanceController" instantiationToken="{97b00052-8621-8a7c-9717-38f6a5518572}" description="High-level ballbot controller (Abdelrahim et al. 2025, Fig. 12): PD, LQR, two-loop and Pham et al.'s double-loop balance laws, heading LQR, wheel speed references via J^-1" version="0.1.0" generationTool="fmu-export 0.1.0" variableNamingConvention="flat">
   <ModelExchange modelIdentifier="BalanceController" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" needsCompletedIntegratorStep="false"/>
   <CoSimulation modelIdentifier="BalanceController" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" canHandleVariableCommunicationStepSize="true" hasEventMode="false"/>
   <UnitDefinitions>
@@ -40,10 +40,10 @@
   </UnitDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Mode changes, time events and discrete-state updates"/>
-    <Category name="logStatusWarning" description="Messages of calls that return fmi2Warning"/>
-    <Category name="logStatusDiscard" description="Messages of calls that return fmi2Discard"/>
-    <Category name="logStatusError" description="Messages of calls that return fmi2Error"/>
-    <Category name="logStatusFatal" description="Messages of calls that return fmi2Fatal"/>
+    <Category name="logStatusWarning" description="Messages of calls that return fmi3Warning"/>
+    <Category name="logStatusDiscard" description="Messages of calls that return fmi3Discard"/>
+    <Category name="logStatusError" description="Messages of calls that return fmi3Error"/>
+    <Category name="logStatusFatal" description="Messages of calls that return fmi3Fatal"/>
     <Category name="logCalls" description="Every call of an FMI function with its arguments"/>
     <Category name="logAll" description="All of the categories above"/>
   </LogCategories>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="BallbotPlant" instantiationToken="{d03307cf-da1f-8529-ac96-3e2554b78746}" description="Planar ballbot on three omni-wheels (Abdelrahim et al., IEEE Access 2025, eq. 2-7) with Pham et al.'s Coulomb friction and torque input" version="0.1.0" generationTool="fmu-export 0.1.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="BallbotPlant" instantiationToken="{bdf22af8-61c3-8b2d-aba1-8daea32b391c}" description="Planar ballbot on three omni-wheels (Abdelrahim et al., IEEE Access 2025, eq. 2-7) with Pham et al.'s Coulomb friction and torque input" version="0.1.0" generationTool="fmu-export 0.1.0" variableNamingConvention="flat">
   <ModelExchange modelIdentifier="BallbotPlant" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" providesAdjointDerivatives="true" needsCompletedIntegratorStep="false"/>
   <CoSimulation modelIdentifier="BallbotPlant" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" providesAdjointDerivatives="true" canHandleVariableCommunicationStepSize="true" hasEventMode="false"/>
   <UnitDefinitions>
@@ -52,10 +52,10 @@
   </UnitDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Mode changes, time events and discrete-state updates"/>
-    <Category name="logStatusWarning" description="Messages of calls that return fmi2Warning"/>
-    <Category name="logStatusDiscard" description="Messages of calls that return fmi2Discard"/>
-    <Category name="logStatusError" description="Messages of calls that return fmi2Error"/>
-    <Category name="logStatusFatal" description="Messages of calls that return fmi2Fatal"/>
+    <Category name="logStatusWarning" description="Messages of calls that return fmi3Warning"/>
+    <Category name="logStatusDiscard" description="Messages of calls that return fmi3Discard"/>
+    <Category name="logStatusError" description="Messages of calls that return fmi3Error"/>
+    <Category name="logStatusFatal" description="Messages of calls that return fmi3Fatal"/>
     <Category name="logCalls" description="Every call of an FMI function with its arguments"/>
     <Category name="logAll" description="All of the categories above"/>
   </LogCategories>

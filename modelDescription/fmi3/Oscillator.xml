@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="Oscillator" instantiationToken="{adeda1fb-3d1d-867a-8903-c006a769e27d}" description="Damped mass-spring oscillator with a force input (test model of the FMI layer)" version="1.0" generationTool="fmu-export 0.1.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="Oscillator" instantiationToken="{6ff3c6db-2c8c-88f5-acba-d7d57e5f1a57}" description="Damped mass-spring oscillator with a force input (test model of the FMI layer)" version="1.0" generationTool="fmu-export 0.1.0" variableNamingConvention="flat">
   <ModelExchange modelIdentifier="Oscillator" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" providesAdjointDerivatives="true" needsCompletedIntegratorStep="false"/>
   <CoSimulation modelIdentifier="Oscillator" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" providesAdjointDerivatives="true" canHandleVariableCommunicationStepSize="true" hasEventMode="false"/>
   <UnitDefinitions>
@@ -34,10 +34,10 @@
   </UnitDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Mode changes, time events and discrete-state updates"/>
-    <Category name="logStatusWarning" description="Messages of calls that return fmi2Warning"/>
-    <Category name="logStatusDiscard" description="Messages of calls that return fmi2Discard"/>
-    <Category name="logStatusError" description="Messages of calls that return fmi2Error"/>
-    <Category name="logStatusFatal" description="Messages of calls that return fmi2Fatal"/>
+    <Category name="logStatusWarning" description="Messages of calls that return fmi3Warning"/>
+    <Category name="logStatusDiscard" description="Messages of calls that return fmi3Discard"/>
+    <Category name="logStatusError" description="Messages of calls that return fmi3Error"/>
+    <Category name="logStatusFatal" description="Messages of calls that return fmi3Fatal"/>
     <Category name="logCalls" description="Every call of an FMI function with its arguments"/>
     <Category name="logAll" description="All of the categories above"/>
   </LogCategories>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="SpeedLoops" instantiationToken="{daf589ff-9424-872c-8fdb-c05f1727f897}" description="Three low-level omni-wheel speed loops (Abdelrahim et al. 2025, section II-B): speed-profile generators with acceleration and speed limits" version="0.1.0" generationTool="fmu-export 0.1.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="SpeedLoops" instantiationToken="{de4496e1-f6ae-8f1b-8593-062f4cc31aed}" description="Three low-level omni-wheel speed loops (Abdelrahim et al. 2025, section II-B): speed-profile generators with acceleration and speed limits" version="0.1.0" generationTool="fmu-export 0.1.0" variableNamingConvention="flat">
   <ModelExchange modelIdentifier="SpeedLoops" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" needsCompletedIntegratorStep="false"/>
   <CoSimulation modelIdentifier="SpeedLoops" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" canHandleVariableCommunicationStepSize="true" hasEventMode="false"/>
   <UnitDefinitions>
@@ -18,10 +18,10 @@
   </UnitDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Mode changes, time events and discrete-state updates"/>
-    <Category name="logStatusWarning" description="Messages of calls that return fmi2Warning"/>
-    <Category name="logStatusDiscard" description="Messages of calls that return fmi2Discard"/>
-    <Category name="logStatusError" description="Messages of calls that return fmi2Error"/>
-    <Category name="logStatusFatal" description="Messages of calls that return fmi2Fatal"/>
+    <Category name="logStatusWarning" description="Messages of calls that return fmi3Warning"/>
+    <Category name="logStatusDiscard" description="Messages of calls that return fmi3Discard"/>
+    <Category name="logStatusError" description="Messages of calls that return fmi3Error"/>
+    <Category name="logStatusFatal" description="Messages of calls that return fmi3Fatal"/>
     <Category name="logCalls" description="Every call of an FMI function with its arguments"/>
     <Category name="logAll" description="All of the categories above"/>
   </LogCategories>

@@ -1,8 +1,10 @@
-//! Which variable may be set in which state (the footnotes of the FMI 2.0.4 state tables), the
-//! standard's default `initial`, and the checks on the declaration itself.
+//! Which variable may be set in which state (the footnotes of the FMI 2.0.4 state tables, and
+//! FMI 3.0.2's "Allowed Function Calls" for continuous states), the standard's default `initial`,
+//! and the checks on the declaration itself.
 
 use super::fsm::{State, ALL_STATES};
 use super::model::{Causality, Initial, ModelInfo, Var, VarType, Variability};
+use super::version::Version;
 
 /// The `initial` a variable effectively has: the declared one, or the standard's default for
 /// its causality and variability (FMI 2.0.4 section 2.2.7). `None` for inputs and independent.
@@ -56,23 +58,35 @@ pub fn type_name(t: VarType) -> &'static str {
     }
 }
 
-/// `Err(reason)` if the standard forbids setting `v` in state `s`.
-pub fn check_settable(v: &Var, s: State) -> Result<(), String> {
+/// `Err(reason)` if the standard of `version` forbids setting `v` in state `s`; `is_state`: `v`
+/// is a continuous state (a derivative names it).
+///
+/// FMI 2.0.4 lets a Model Exchange instance set continuous states after initialization only
+/// through fmi2SetContinuousStates. FMI 3.0.2 also lets fmi3SetFloat64 set them in Event Mode
+/// ("State: Event Mode", Allowed Function Calls: continuous-time states with `reinit = false`,
+/// the default, which these declarations never change) and in Continuous-Time Mode ("State:
+/// Continuous-Time Mode": continuous inputs and continuous-time states).
+pub fn check_settable(v: &Var, is_state: bool, s: State, version: &Version) -> Result<(), String> {
     if v.variability == Variability::Constant {
         return Err("it is a constant".into());
     }
     if v.causality == Causality::Independent {
-        return Err("it is the independent variable (use fmi2SetTime)".into());
+        return Err(format!(
+            "it is the independent variable (use {})",
+            version.set_time_call
+        ));
     }
     let input = v.causality == Causality::Input;
     let tunable_parameter =
         v.causality == Causality::Parameter && v.variability == Variability::Tunable;
+    let state = is_state && version.states_settable_after_initialization;
     let init = effective_initial(v);
     let ok = match s {
         State::Instantiated => input || matches!(init, Some(Initial::Exact | Initial::Approx)),
         State::InitializationMode => input || init == Some(Initial::Exact),
-        State::EventMode | State::StepComplete => input || tunable_parameter,
-        State::ContinuousTimeMode => input && v.variability == Variability::Continuous,
+        State::EventMode => input || tunable_parameter || state,
+        State::StepComplete => input || tunable_parameter,
+        State::ContinuousTimeMode => (input && v.variability == Variability::Continuous) || state,
         _ => false,
     };
     if ok {
@@ -81,7 +95,13 @@ pub fn check_settable(v: &Var, s: State) -> Result<(), String> {
     let allowed = match s {
         State::Instantiated => "only inputs and variables with initial=\"exact\" or \"approx\"",
         State::InitializationMode => "only inputs and variables with initial=\"exact\"",
+        State::EventMode if version.states_settable_after_initialization => {
+            "only inputs, tunable parameters and continuous states"
+        }
         State::EventMode | State::StepComplete => "only inputs and tunable parameters",
+        State::ContinuousTimeMode if version.states_settable_after_initialization => {
+            "only continuous inputs and continuous states"
+        }
         State::ContinuousTimeMode => "only continuous inputs",
         _ => "nothing",
     };
@@ -89,20 +109,20 @@ pub fn check_settable(v: &Var, s: State) -> Result<(), String> {
         "it is a {} {} variable and in state {} {allowed} may be set",
         variability_name(v.variability),
         causality_name(v.causality),
-        s.name()
+        (version.state_name)(s)
     ))
 }
 
 /// `Err(reason)` if `x` cannot be a value of `v` at all: not finite, a fraction for an Integer,
 /// other than 0 or 1 for a Boolean.
-pub fn check_kind(v: &Var, x: f64) -> Result<(), String> {
+pub fn check_kind(v: &Var, x: f64, version: &Version) -> Result<(), String> {
     if !x.is_finite() {
         return Err("is not finite".into());
     }
     match v.ty {
         VarType::Integer if x.fract() != 0.0 => Err("is not an integer".into()),
         VarType::Integer if !(i32::MIN as f64..=i32::MAX as f64).contains(&x) => {
-            Err("is outside the range of fmi2Integer".into())
+            Err(format!("is outside the range of {}", version.integer_type))
         }
         VarType::Boolean if x != 0.0 && x != 1.0 => Err("is not 0 or 1".into()),
         _ => Ok(()),
@@ -123,8 +143,8 @@ pub fn check_range(v: &Var, x: f64) -> Result<(), String> {
 
 /// What a value set from outside (fmi2Set*, a restored state, a start-value file) must pass:
 /// [`check_kind`] and [`check_range`].
-pub fn check_value(v: &Var, x: f64) -> Result<(), String> {
-    check_kind(v, x).and_then(|()| check_range(v, x))
+pub fn check_value(v: &Var, x: f64, version: &Version) -> Result<(), String> {
+    check_kind(v, x, version).and_then(|()| check_range(v, x))
 }
 
 /// What fmi2Get* and fmi2Set* check of one variable, worked out once per instance from its
@@ -144,10 +164,11 @@ pub struct ValueRules {
 }
 
 impl ValueRules {
-    pub fn of(v: &Var) -> ValueRules {
+    /// The rules of `v` (a continuous state if `is_state`) in `version`.
+    pub fn of(v: &Var, is_state: bool, version: &Version) -> ValueRules {
         let settable_in = ALL_STATES
             .iter()
-            .filter(|&&s| check_settable(v, s).is_ok())
+            .filter(|&&s| check_settable(v, is_state, s, version).is_ok())
             .fold(0, |bits, &s| bits | 1 << s as u32);
         ValueRules {
             ty: v.ty,
@@ -367,6 +388,13 @@ fn check_combination(v: &Var) -> Result<(), String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::entry::FMI2;
+    use crate::fmi3::entry::FMI3;
+
+    /// `check_settable` in FMI 2.0 for a variable that is no continuous state.
+    fn settable(v: &Var, s: State) -> Result<(), String> {
+        check_settable(v, false, s, &FMI2)
+    }
 
     /// The quick test of fmi2Set* accepts exactly what the full checks accept, in every state,
     /// at the edges of ranges and kinds.
@@ -396,12 +424,17 @@ mod tests {
             i32::MAX as f64,
             2.5e9,
         ];
-        for v in &vars {
-            let rules = ValueRules::of(v);
-            for s in ALL_STATES {
-                for x in values {
-                    let full = check_settable(v, s).is_ok() && check_value(v, x).is_ok();
-                    assert_eq!(rules.accepts(s, x), full, "{} = {x} in {s:?}", v.name);
+        for version in [&FMI2, &FMI3] {
+            for v in &vars {
+                for is_state in [false, true] {
+                    let rules = ValueRules::of(v, is_state, version);
+                    for s in ALL_STATES {
+                        for x in values {
+                            let full = check_settable(v, is_state, s, version).is_ok()
+                                && check_value(v, x, version).is_ok();
+                            assert_eq!(rules.accepts(s, x), full, "{} = {x} in {s:?}", v.name);
+                        }
+                    }
                 }
             }
         }
@@ -410,12 +443,12 @@ mod tests {
     #[test]
     fn parameter_set_only_before_init_unless_tunable() {
         let p = Var::parameter("k", 1.0, "N/m", "stiffness");
-        assert!(check_settable(&p, State::Instantiated).is_ok());
-        assert!(check_settable(&p, State::InitializationMode).is_ok());
-        let e = check_settable(&p, State::StepComplete).unwrap_err();
+        assert!(settable(&p, State::Instantiated).is_ok());
+        assert!(settable(&p, State::InitializationMode).is_ok());
+        let e = settable(&p, State::StepComplete).unwrap_err();
         assert!(e.contains("fixed parameter"), "{e}");
-        assert!(check_settable(&p.tunable(), State::EventMode).is_ok());
-        assert!(check_settable(&p.tunable(), State::ContinuousTimeMode).is_err());
+        assert!(settable(&p.tunable(), State::EventMode).is_ok());
+        assert!(settable(&p.tunable(), State::ContinuousTimeMode).is_err());
     }
 
     #[test]
@@ -427,7 +460,7 @@ mod tests {
             State::EventMode,
             State::StepComplete,
         ] {
-            assert!(check_settable(&y, s).is_err(), "{s:?}");
+            assert!(settable(&y, s).is_err(), "{s:?}");
         }
     }
 
@@ -441,9 +474,26 @@ mod tests {
             State::ContinuousTimeMode,
             State::StepComplete,
         ] {
-            assert!(check_settable(&u, s).is_ok(), "{s:?}");
+            assert!(settable(&u, s).is_ok(), "{s:?}");
         }
-        assert!(check_settable(&u, State::Terminated).is_err());
+        assert!(settable(&u, State::Terminated).is_err());
+    }
+
+    #[test]
+    fn fmi3_sets_continuous_states_in_event_and_continuous_time_mode() {
+        let x = Var::state_output("x", "m", "position");
+        for s in [State::EventMode, State::ContinuousTimeMode] {
+            assert!(check_settable(&x, true, s, &FMI3).is_ok(), "{s:?}");
+            let e = check_settable(&x, true, s, &FMI2).unwrap_err();
+            assert!(e.contains(s.name()), "{e}");
+        }
+        // Not in Step Mode, and not an output that is no state.
+        let e = check_settable(&x, true, State::StepComplete, &FMI3).unwrap_err();
+        assert!(
+            e.contains("in state StepMode only inputs and tunable parameters"),
+            "{e}"
+        );
+        assert!(check_settable(&x, false, State::EventMode, &FMI3).is_err());
     }
 
     #[test]

@@ -5,7 +5,6 @@ use super::ffi::{
     fmi2DoStepStatus, fmi2LastSuccessfulTime, fmi2PendingStatus, fmi2Status, fmi2StatusKind,
     fmi2Terminated,
 };
-use super::fsm::Func;
 use super::instance::{discard, error, non_finite_of, FmiResult, Freshness, Instance};
 use super::model::FmuModel;
 
@@ -30,33 +29,28 @@ fn kind_name(kind: fmi2StatusKind) -> String {
 
 impl<M: FmuModel> Instance<M> {
     pub fn do_step(&mut self, t: f64, h: f64) -> FmiResult {
-        let f = Func::DoStep;
         if !(h > 0.0 && h.is_finite()) {
             return Err(error(format!(
-                "{}: communicationStepSize = {h} must be > 0 and finite",
-                f.name()
+                "communicationStepSize = {h} must be > 0 and finite"
             )));
         }
         if !t.is_finite() {
             return Err(error(format!(
-                "{}: currentCommunicationPoint = {t} is not finite",
-                f.name()
+                "currentCommunicationPoint = {t} is not finite"
             )));
         }
         if let Some(t1) = self.data.stop_time {
             if t + h > t1 && !same_time(t + h, t1) {
                 return Err(error(format!(
-                    "{}: the step from t = {t} to {} passes the stopTime {t1} given in \
-                     fmi2SetupExperiment",
-                    f.name(),
-                    t + h
+                    "the step from t = {t} to {} passes the stopTime {t1} given in {}",
+                    t + h,
+                    self.version.setup_call
                 )));
             }
         }
         if !same_time(t, self.data.time) {
             return Err(error(format!(
-                "{}: currentCommunicationPoint = {t} differs from the instance's time {}",
-                f.name(),
+                "currentCommunicationPoint = {t} differs from the instance's time {}",
                 self.data.time
             )));
         }
@@ -64,22 +58,20 @@ impl<M: FmuModel> Instance<M> {
             if let Some(h0) = self.data.last_step {
                 if !same_time(h, h0) {
                     return Err(error(format!(
-                        "{}: communicationStepSize = {h} differs from the previous {h0}, and {} cannot \
+                        "communicationStepSize = {h} differs from the previous {h0}, and {} cannot \
                          handle a variable communication step size",
-                        f.name(),
                         M::INFO.name
                     )));
                 }
             }
         }
         let c = &mut self.data;
-        Self::model_of(&mut c.model, f)?
+        Self::model_of(&mut c.model, self.version)?
             .do_step(&mut c.values, t, h)
-            .map_err(|e| error(format!("{}: {e}", f.name())))?;
+            .map_err(error)?;
         if let Some((name, x)) = non_finite_of::<M>(&c.values, &self.computed) {
             return Err(error(format!(
-                "{}: \"{name}\" became {x} in the step from t = {t} to {}",
-                f.name(),
+                "\"{name}\" became {x} in the step from t = {t} to {}",
                 t + h
             )));
         }

@@ -8,9 +8,13 @@
 
 use crate::model::{ModelInfo, Var};
 
-/// The layout of the XML the layer writes for a declaration. Bump it whenever the layer starts
-/// to write a different XML for the same declaration, so that the GUID changes with the XML.
+/// The layout of the FMI 2.0 XML the layer writes for a declaration. Bump it whenever the layer
+/// starts to write a different XML for the same declaration, so that the GUID changes with the
+/// XML.
 pub const FORMAT: &str = "fmu-export model description 1";
+
+/// The same for the FMI 3.0 XML and its instantiationToken.
+pub const FORMAT_FMI3: &str = "fmu-export FMI 3.0 model description 2";
 
 /// The interface a token is for: FMI 2.0 and FMI 3.0 descriptions of one model differ.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -105,8 +109,12 @@ impl Fnv {
 /// The hash of everything in `info` that the XML for `standard` is written from.
 pub const fn declaration_hash(info: &ModelInfo, standard: Standard) -> u128 {
     let e = &info.default_experiment;
+    let format = match standard {
+        Standard::Fmi2 => FORMAT,
+        Standard::Fmi3 => FORMAT_FMI3,
+    };
     let mut h = Fnv(FNV_OFFSET)
-        .str(FORMAT)
+        .str(format)
         .u64(standard as u64)
         .str(info.name)
         .str(info.description)
@@ -164,8 +172,9 @@ mod tests {
     }
 
     /// If this fails because the example's declaration changed, update all four values. If only
-    /// the XML fingerprints changed (the layer now writes a different XML for the same
-    /// declaration), bump [`FORMAT`] first, so that every model's GUID changes with its XML.
+    /// an XML fingerprint changed (the layer now writes a different XML for the same
+    /// declaration), bump [`FORMAT`] (FMI 2.0) or [`FORMAT_FMI3`] first, so that every model's
+    /// GUID or instantiationToken changes with its XML.
     #[test]
     fn the_guid_changes_when_the_xml_does() {
         let info = &Oscillator::INFO;
@@ -178,8 +187,8 @@ mod tests {
         let expected = (
             10371680742269942811,
             String::from("{c9bc9eb7-7f46-8b6d-a8d3-7480c31ed71a}"),
-            5017324203204342685,
-            String::from("{adeda1fb-3d1d-867a-8903-c006a769e27d}"),
+            6883652243156193465,
+            String::from("{6ff3c6db-2c8c-88f5-acba-d7d57e5f1a57}"),
         );
         assert_eq!(got, expected);
     }

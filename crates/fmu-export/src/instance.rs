@@ -1,11 +1,12 @@
 //! One FMU instance and the safe, generic implementation of the common FMI 2.0 functions.
 //! The C entry points (entry.rs) only turn pointers into slices and call these.
 
-use super::access::{check_settable, check_value, continuous_states, type_name, ValueRules};
+use super::access::{check_settable, check_value, continuous_states, ValueRules};
 use super::ffi::fmi2Status;
 use super::fsm::{Func, State};
 use super::logging::{Category, Logger};
 use super::model::{Causality, FmuModel, VarType};
+use super::version::Version;
 use serde::{Deserialize, Serialize};
 use std::ops::Range;
 use std::path::PathBuf;
@@ -98,6 +99,8 @@ impl<M: FmuModel> InstanceData<M> {
 /// One instance. Owned by the importer through the `fmi2Component` pointer.
 pub struct Instance<M: FmuModel> {
     pub(super) logger: Logger,
+    /// The FMI version the instance is called through: its words and rules (version.rs).
+    pub(super) version: &'static Version,
     pub(super) guid: String,
     pub(super) co_simulation: bool,
     /// The decoded fmuResourceLocation, if one was given.
@@ -190,19 +193,26 @@ impl ReadChecks {
 
 impl<M: FmuModel> Instance<M> {
     pub fn new(
+        version: &'static Version,
         logger: Logger,
         guid: String,
         co_simulation: bool,
         resource_dir: Option<PathBuf>,
         start_values: Vec<(usize, f64)>,
     ) -> Instance<M> {
+        let states = continuous_states(&M::INFO);
+        let is_state = |vr: usize| states.iter().any(|&(s, _)| s == vr);
+        let rules = (0..M::INFO.variables.len())
+            .map(|vr| ValueRules::of(&M::INFO.variables[vr], is_state(vr), version))
+            .collect();
         Instance {
             logger,
+            version,
             guid,
             co_simulation,
             resource_dir,
-            states: continuous_states(&M::INFO),
-            rules: M::INFO.variables.iter().map(ValueRules::of).collect(),
+            states,
+            rules,
             computed: runs(
                 M::INFO
                     .variables
@@ -247,14 +257,17 @@ impl<M: FmuModel> Instance<M> {
         self.data.time
     }
 
-    /// The model, or a refusal naming `f` before initialization (the state machine lets no call
-    /// that needs it through then).
-    pub(super) fn model_of(model: &mut Option<M>, f: Func) -> FmiResult<&mut M> {
+    /// The model, or a refusal before initialization (the state machine lets no call that needs
+    /// it through then).
+    pub(super) fn model_of<'m>(
+        model: &'m mut Option<M>,
+        version: &Version,
+    ) -> FmiResult<&'m mut M> {
         model.as_mut().ok_or_else(|| {
             error(format!(
-                "{}: {} has no model before fmi2ExitInitializationMode",
-                f.name(),
-                M::INFO.name
+                "{} has no model before {}",
+                M::INFO.name,
+                version.exit_initialization_call
             ))
         })
     }
@@ -325,7 +338,7 @@ impl<M: FmuModel> Instance<M> {
     /// inputs set after the step). `outputs_only`: the caller reads no derivative, so a
     /// Co-Simulation instance computes only [`FmuModel::outputs`]. A non-finite result is
     /// refused, naming the variable.
-    pub fn refresh(&mut self, f: Func, outputs_only: bool) -> FmiResult {
+    pub fn refresh(&mut self, outputs_only: bool) -> FmiResult {
         let live = match self.data.state {
             State::EventMode | State::ContinuousTimeMode => self.is_me(),
             State::StepComplete => self.co_simulation,
@@ -345,7 +358,7 @@ impl<M: FmuModel> Instance<M> {
             c.freshness = wanted;
             return Ok(());
         }
-        let model = Self::model_of(&mut c.model, f)?;
+        let model = Self::model_of(&mut c.model, self.version)?;
         if outputs_only {
             model.outputs(&mut c.values, c.time);
         } else {
@@ -354,9 +367,8 @@ impl<M: FmuModel> Instance<M> {
         c.freshness = wanted;
         non_finite_of::<M>(&c.values, &self.computed).map_or(Ok(()), |(name, x)| {
             Err(error(format!(
-                "{}: \"{name}\" evaluated to {x} at t = {}; the parameters, states or inputs are \
+                "\"{name}\" evaluated to {x} at t = {}; the parameters, states or inputs are \
                  outside the range the model can compute",
-                f.name(),
                 c.time
             )))
         })
@@ -378,23 +390,20 @@ impl<M: FmuModel> Instance<M> {
 
     /// Bring the values getters read up to date (see `preview`; refreshed where the mode calls
     /// for it). Read them with [`Instance::readable`] afterwards.
-    pub fn prepare_read(&mut self, f: Func) -> FmiResult {
-        self.prepare_read_of(f, false)
+    pub fn prepare_read(&mut self) -> FmiResult {
+        self.prepare_read_of(false)
     }
 
     /// [`Instance::prepare_read`] for a read of values that holds no derivative when
     /// `outputs_only`.
-    fn prepare_read_of(&mut self, f: Func, outputs_only: bool) -> FmiResult {
+    fn prepare_read_of(&mut self, outputs_only: bool) -> FmiResult {
         if self.data.state == State::InitializationMode {
             if self.preview.is_none() {
-                let p = self
-                    .initialized()
-                    .map_err(|r| error(format!("{}: {}", f.name(), r.message)))?;
-                self.preview = Some(p);
+                self.preview = Some(self.initialized()?);
             }
             return Ok(());
         }
-        self.refresh(f, outputs_only)
+        self.refresh(outputs_only)
     }
 
     /// The values getters read: in Initialization Mode the preview of initialization.
@@ -406,34 +415,33 @@ impl<M: FmuModel> Instance<M> {
     }
 
     /// The model that goes with [`Instance::readable`].
-    pub fn readable_model(&mut self, f: Func) -> FmiResult<(&mut M, &[f64])> {
+    pub fn readable_model(&mut self) -> FmiResult<(&mut M, &[f64])> {
         match &mut self.preview {
             Some((m, v)) if self.data.state == State::InitializationMode => Ok((m, &v[..])),
             _ => Ok((
-                Self::model_of(&mut self.data.model, f)?,
+                Self::model_of(&mut self.data.model, self.version)?,
                 &self.data.values[..],
             )),
         }
     }
 
-    fn var_of(&self, vr: u32, ty: VarType, f: Func) -> FmiResult<usize> {
+    fn var_of(&self, vr: u32, ty: VarType) -> FmiResult<usize> {
         let vars = M::INFO.variables;
         let i = vr as usize;
         let Some(v) = vars.get(i) else {
             return Err(error(format!(
-                "{}: unknown value reference {vr} ({} has value references 0..{})",
-                f.name(),
+                "unknown value reference {vr} ({} has value references 0..{})",
                 M::INFO.name,
                 vars.len().saturating_sub(1)
             )));
         };
         if v.ty != ty {
+            let name = self.version.type_name;
             return Err(error(format!(
-                "{}: \"{}\" (value reference {vr}) is a {} variable, not {}",
-                f.name(),
+                "\"{}\" (value reference {vr}) is a {} variable, not {}",
                 v.name,
-                type_name(v.ty),
-                type_name(ty)
+                name(v.ty),
+                name(ty)
             )));
         }
         Ok(i)
@@ -444,7 +452,6 @@ impl<M: FmuModel> Instance<M> {
     /// written, one at a time, so a wrong `n` meets a bad reference before it costs memory.
     pub fn get(
         &mut self,
-        f: Func,
         ty: VarType,
         n: usize,
         vr_at: impl Fn(usize) -> u32,
@@ -459,7 +466,7 @@ impl<M: FmuModel> Instance<M> {
                     match self.rules.get(vr as usize) {
                         Some(r) if r.ty == ty => outputs_only &= !r.derivative,
                         _ => {
-                            self.var_of(vr, ty, f)?;
+                            self.var_of(vr, ty)?;
                         }
                     }
                 }
@@ -467,7 +474,7 @@ impl<M: FmuModel> Instance<M> {
                 outputs_only
             }
         };
-        self.prepare_read_of(f, outputs_only)?;
+        self.prepare_read_of(outputs_only)?;
         let values = self.readable();
         for k in 0..n {
             let i = vr_at(k) as usize;
@@ -475,7 +482,7 @@ impl<M: FmuModel> Instance<M> {
             // After a refused call (Error state) values may have become non-finite: they are
             // refused, never handed out with fmi2OK.
             if !x.is_finite() {
-                return Err(self.non_finite_read(f, i));
+                return Err(self.non_finite_read(i));
             }
             out(k, x);
         }
@@ -486,13 +493,12 @@ impl<M: FmuModel> Instance<M> {
     /// keeps its registers (the same for the set checks below).
     #[cold]
     #[inline(never)]
-    fn non_finite_read(&self, f: Func, i: usize) -> Refusal {
+    fn non_finite_read(&self, i: usize) -> Refusal {
         error(format!(
-            "{}: \"{}\" is {} (left so by an earlier refused call; state {})",
-            f.name(),
+            "\"{}\" is {} (left so by an earlier refused call; state {})",
             M::INFO.variables[i].name,
             self.readable()[i],
-            self.data.state.name()
+            (self.version.state_name)(self.data.state)
         ))
     }
 
@@ -500,7 +506,6 @@ impl<M: FmuModel> Instance<M> {
     /// checked (one at a time, before anything is stored) and then all are stored.
     pub fn set(
         &mut self,
-        f: Func,
         ty: VarType,
         n: usize,
         vr_at: impl Fn(usize) -> u32,
@@ -518,7 +523,7 @@ impl<M: FmuModel> Instance<M> {
             k += 1;
         }
         if k < n {
-            tunable |= self.check_sets(f, ty, k..n, &vr_at, &value_at)?;
+            tunable |= self.check_sets(ty, k..n, &vr_at, &value_at)?;
         }
         let retune = tunable && after_init;
         let before = retune.then(|| self.data.values.clone());
@@ -528,10 +533,10 @@ impl<M: FmuModel> Instance<M> {
         if let Some(before) = before {
             // A tunable parameter changed after initialization: the model must accept it now.
             let c = &mut self.data;
-            let mut model = Self::model_of(&mut c.model, f)?.clone();
+            let mut model = Self::model_of(&mut c.model, self.version)?.clone();
             if let Err(e) = model.retune(&c.values) {
                 c.values = before;
-                return Err(error(format!("{}: {e}", f.name())));
+                return Err(error(e));
             }
             c.model = Some(model);
         }
@@ -547,7 +552,6 @@ impl<M: FmuModel> Instance<M> {
     #[inline(never)]
     fn check_sets(
         &self,
-        f: Func,
         ty: VarType,
         ks: Range<usize>,
         vr_at: &impl Fn(usize) -> u32,
@@ -557,13 +561,13 @@ impl<M: FmuModel> Instance<M> {
         let mut tunable = false;
         for k in ks {
             let (vr, x) = (vr_at(k), value_at(k));
-            let i = self.var_of(vr, ty, f)?;
+            let i = self.var_of(vr, ty)?;
             let v = &M::INFO.variables[i];
-            check_settable(v, state)
-                .map_err(|why| error(format!("{}: cannot set \"{}\": {why}", f.name(), v.name)))?;
-            check_value(v, x).map_err(|why| {
-                error(format!("{}: value {x} for \"{}\" {why}", f.name(), v.name))
-            })?;
+            let is_state = self.states.iter().any(|&(s, _)| s == i);
+            check_settable(v, is_state, state, self.version)
+                .map_err(|why| error(format!("cannot set \"{}\": {why}", v.name)))?;
+            check_value(v, x, self.version)
+                .map_err(|why| error(format!("value {x} for \"{}\" {why}", v.name)))?;
             tunable |= self.rules[i].tunable;
         }
         Ok(tunable)
@@ -581,7 +585,8 @@ impl<M: FmuModel> Instance<M> {
         if let Some(t1) = stop {
             if !t1.is_finite() {
                 return Err(error(format!(
-                    "stopTime {t1} is not finite (pass stopTimeDefined = fmi2False for no stop time)"
+                    "stopTime {t1} is not finite (pass stopTimeDefined = {} for no stop time)",
+                    self.version.false_literal
                 )));
             }
             if t1 < start {
@@ -641,7 +646,62 @@ impl<M: FmuModel> Instance<M> {
         Ok(())
     }
 
-    /// fmi2GetDirectionalDerivative.
+    /// The variables of a derivative request, checked before anything is computed: the model
+    /// provides derivatives (else the refusal cites `attribute`, the declaration that says it
+    /// does not) and every value reference of both lists is a Real variable, also when the
+    /// other list is empty.
+    pub fn derivative_variables(
+        &self,
+        unknowns: &[u32],
+        knowns: &[u32],
+        attribute: &str,
+    ) -> FmiResult<(Vec<usize>, Vec<usize>)> {
+        if !M::INFO.directional_derivatives {
+            return Err(error(format!(
+                "not supported by {} ({attribute}=\"false\")",
+                M::INFO.name
+            )));
+        }
+        let checked = |vrs: &[u32]| -> FmiResult<Vec<usize>> {
+            vrs.iter()
+                .map(|&vr| self.var_of(vr, VarType::Real))
+                .collect()
+        };
+        Ok((checked(unknowns)?, checked(knowns)?))
+    }
+
+    /// `dv_unknown = d unknowns / d knowns * dv_known` at the current point for the variables
+    /// [`Instance::derivative_variables`] checked; a non-finite seed or result is refused,
+    /// naming its variable.
+    pub fn derivatives_of(
+        &mut self,
+        u: &[usize],
+        k: &[usize],
+        dv_known: &[f64],
+        dv_unknown: &mut [f64],
+    ) -> FmiResult {
+        if let Some((j, x)) = dv_known.iter().enumerate().find(|(_, x)| !x.is_finite()) {
+            return Err(error(format!(
+                "seed {x} for \"{}\" is not finite",
+                M::INFO.variables[k[j]].name
+            )));
+        }
+        self.prepare_read()?;
+        // In Initialization Mode the derivative is taken at the point initialization would give.
+        let (model, values) = self.readable_model()?;
+        model
+            .directional_derivative(values, u, k, dv_known, dv_unknown)
+            .map_err(error)?;
+        if let Some((j, x)) = dv_unknown.iter().enumerate().find(|(_, x)| !x.is_finite()) {
+            return Err(error(format!(
+                "the derivative of \"{}\" is {x}",
+                M::INFO.variables[u[j]].name
+            )));
+        }
+        Ok(())
+    }
+
+    /// fmi2GetDirectionalDerivative (and fmi3GetDirectionalDerivative).
     pub fn directional_derivative(
         &mut self,
         unknowns: &[u32],
@@ -649,43 +709,9 @@ impl<M: FmuModel> Instance<M> {
         dv_known: &[f64],
         dv_unknown: &mut [f64],
     ) -> FmiResult {
-        let f = Func::GetDirectionalDerivative;
-        if !M::INFO.directional_derivatives {
-            return Err(error(format!(
-                "{}: not supported by {} (providesDirectionalDerivative=\"false\")",
-                f.name(),
-                M::INFO.name
-            )));
-        }
-        let u: Vec<usize> = unknowns
-            .iter()
-            .map(|&vr| self.var_of(vr, VarType::Real, f))
-            .collect::<FmiResult<_>>()?;
-        let k: Vec<usize> = knowns
-            .iter()
-            .map(|&vr| self.var_of(vr, VarType::Real, f))
-            .collect::<FmiResult<_>>()?;
-        if let Some((j, x)) = dv_known.iter().enumerate().find(|(_, x)| !x.is_finite()) {
-            return Err(error(format!(
-                "{}: seed {x} for \"{}\" is not finite",
-                f.name(),
-                M::INFO.variables[k[j]].name
-            )));
-        }
-        self.prepare_read(f)?;
-        // In Initialization Mode the derivative is taken at the point initialization would give.
-        let (model, values) = self.readable_model(f)?;
-        model
-            .directional_derivative(values, &u, &k, dv_known, dv_unknown)
-            .map_err(|e| error(format!("{}: {e}", f.name())))?;
-        if let Some((j, x)) = dv_unknown.iter().enumerate().find(|(_, x)| !x.is_finite()) {
-            return Err(error(format!(
-                "{}: the derivative of \"{}\" is {x}",
-                f.name(),
-                M::INFO.variables[u[j]].name
-            )));
-        }
-        Ok(())
+        let (u, k) =
+            self.derivative_variables(unknowns, knowns, self.version.directional_attribute)?;
+        self.derivatives_of(&u, &k, dv_known, dv_unknown)
     }
 }
 

@@ -29,6 +29,7 @@ pub mod start_values;
 pub mod typed;
 pub mod units;
 pub mod uri;
+pub mod version;
 pub mod xml;
 
 pub use model::*;

@@ -1,6 +1,7 @@
 //! Log categories and the calls through the importer's (printf-like) logger callback.
 
 use super::ffi::{fmi2CallbackFunctions, fmi2Status};
+use super::version::Version;
 use std::ffi::{CStr, CString};
 
 /// A log category: its name in the XML and in fmi2SetDebugLogging, and its description.
@@ -35,14 +36,17 @@ impl Category {
         }
     }
 
-    pub fn description(self) -> &'static str {
+    /// The description in the modelDescription.xml of `version` (status names are its own).
+    pub fn description(self, version: &Version) -> String {
+        let returning =
+            |s: fmi2Status| format!("Messages of calls that return {}", (version.status_name)(s));
         match self {
-            Category::Events => "Mode changes, time events and discrete-state updates",
-            Category::StatusWarning => "Messages of calls that return fmi2Warning",
-            Category::StatusDiscard => "Messages of calls that return fmi2Discard",
-            Category::StatusError => "Messages of calls that return fmi2Error",
-            Category::StatusFatal => "Messages of calls that return fmi2Fatal",
-            Category::Calls => "Every call of an FMI function with its arguments",
+            Category::Events => "Mode changes, time events and discrete-state updates".into(),
+            Category::StatusWarning => returning(fmi2Status::fmi2Warning),
+            Category::StatusDiscard => returning(fmi2Status::fmi2Discard),
+            Category::StatusError => returning(fmi2Status::fmi2Error),
+            Category::StatusFatal => returning(fmi2Status::fmi2Fatal),
+            Category::Calls => "Every call of an FMI function with its arguments".into(),
         }
     }
 

@@ -2,16 +2,15 @@
 //! indicators, time events.
 
 use super::ffi::{fmi2EventInfo, fmi2False, fmi2True};
-use super::fsm::{Func, State};
+use super::fsm::State;
 use super::instance::{error, non_finite_of, FmiResult, Freshness, Instance};
 use super::model::FmuModel;
 
 impl<M: FmuModel> Instance<M> {
-    fn check_nx(&self, f: Func, n: usize) -> FmiResult {
+    fn check_nx(&self, n: usize) -> FmiResult {
         if n != self.states.len() {
             return Err(error(format!(
-                "{}: nx = {n}, but {} has {} continuous states",
-                f.name(),
+                "nx = {n}, but {} has {} continuous states",
                 M::INFO.name,
                 self.states.len()
             )));
@@ -50,7 +49,7 @@ impl<M: FmuModel> Instance<M> {
             .collect();
         let c = &mut self.data;
         let t = c.time;
-        let next = Self::model_of(&mut c.model, Func::NewDiscreteStates)?
+        let next = Self::model_of(&mut c.model, self.version)?
             .event_update(&mut c.values, t)
             .map_err(error)?;
         if let Some(te) = next {
@@ -95,13 +94,11 @@ impl<M: FmuModel> Instance<M> {
     }
 
     pub fn set_continuous_states(&mut self, x: &[f64]) -> FmiResult {
-        let f = Func::SetContinuousStates;
-        self.check_nx(f, x.len())?;
+        self.check_nx(x.len())?;
         for (&(s, _), &xi) in self.states.iter().zip(x) {
             if !xi.is_finite() {
                 return Err(error(format!(
-                    "{}: value {xi} for state \"{}\" is not finite",
-                    f.name(),
+                    "value {xi} for state \"{}\" is not finite",
                     M::INFO.variables[s].name
                 )));
             }
@@ -114,14 +111,12 @@ impl<M: FmuModel> Instance<M> {
     }
 
     pub fn get_continuous_states(&mut self, x: &mut [f64]) -> FmiResult {
-        let f = Func::GetContinuousStates;
-        self.check_nx(f, x.len())?;
-        self.prepare_read(f)?;
+        self.check_nx(x.len())?;
+        self.prepare_read()?;
         let values = self.readable();
         if let Some(&(s, _)) = self.states.iter().find(|&&(s, _)| !values[s].is_finite()) {
             return Err(error(format!(
-                "{}: state \"{}\" is {}",
-                f.name(),
+                "state \"{}\" is {}",
                 M::INFO.variables[s].name,
                 values[s]
             )));
@@ -133,7 +128,7 @@ impl<M: FmuModel> Instance<M> {
     }
 
     pub fn get_nominals(&mut self, x: &mut [f64]) -> FmiResult {
-        self.check_nx(Func::GetNominalsOfContinuousStates, x.len())?;
+        self.check_nx(x.len())?;
         for (&(s, _), xi) in self.states.iter().zip(x) {
             *xi = M::INFO.variables[s].nominal.unwrap_or(1.0);
         }
@@ -141,16 +136,14 @@ impl<M: FmuModel> Instance<M> {
     }
 
     pub fn get_derivatives(&mut self, dx: &mut [f64]) -> FmiResult {
-        let f = Func::GetDerivatives;
-        self.check_nx(f, dx.len())?;
-        self.prepare_read(f)?;
+        self.check_nx(dx.len())?;
+        self.prepare_read()?;
         let values = self.readable();
         for (&(_, d), dxi) in self.states.iter().zip(dx) {
             let x = values[d];
             if !x.is_finite() {
                 return Err(error(format!(
-                    "{}: derivative \"{}\" is {x} at t = {}",
-                    f.name(),
+                    "derivative \"{}\" is {x} at t = {}",
                     M::INFO.variables[d].name,
                     self.data.time
                 )));
@@ -161,23 +154,20 @@ impl<M: FmuModel> Instance<M> {
     }
 
     pub fn get_event_indicators(&mut self, z: &mut [f64]) -> FmiResult {
-        let f = Func::GetEventIndicators;
         let n = M::INFO.event_indicators;
         if z.len() != n {
             return Err(error(format!(
-                "{}: ni = {}, but {} has {n} event indicators",
-                f.name(),
+                "ni = {}, but {} has {n} event indicators",
                 z.len(),
                 M::INFO.name
             )));
         }
-        self.prepare_read(f)?;
-        let (model, values) = self.readable_model(f)?;
+        self.prepare_read()?;
+        let (model, values) = self.readable_model()?;
         model.event_indicators(values, z);
         if z.iter().any(|x| !x.is_finite()) {
             return Err(error(format!(
-                "{}: an event indicator is not finite at t = {}",
-                f.name(),
+                "an event indicator is not finite at t = {}",
                 self.data.time
             )));
         }

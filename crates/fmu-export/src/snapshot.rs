@@ -78,7 +78,7 @@ impl<M: FmuModel> Instance<M> {
             };
             return Err(error(format!(
                 "the FMU state is in state {}, which a {kind} instance cannot take",
-                data.state.name()
+                (self.version.state_name)(data.state)
             )));
         }
         if data.values.len() != M::INFO.variables.len() {
@@ -129,9 +129,9 @@ impl<M: FmuModel> Instance<M> {
         for (v, &x) in M::INFO.variables.iter().zip(&data.values) {
             // Parameters and inputs as fmi2Set* checks them; everything else by kind only.
             let checked = if matches!(v.causality, Causality::Parameter | Causality::Input) {
-                check_value(v, x)
+                check_value(v, x, self.version)
             } else {
-                check_kind(v, x)
+                check_kind(v, x, self.version)
             };
             if let Err(why) = checked {
                 return bad(format!("\"{}\" = {x} {why}", v.name));
@@ -143,13 +143,13 @@ impl<M: FmuModel> Instance<M> {
         // The model exists exactly from fmi2ExitInitializationMode on; a state in Error may come
         // from either side (a refused initialization leaves no model).
         let before_init = matches!(data.state, State::Instantiated | State::InitializationMode);
+        let state = (self.version.state_name)(data.state);
         match (&data.model, before_init, data.state) {
             (Some(_), true, _) => bad(format!(
-                "in state {} it holds a model, which exists only after initialization",
-                data.state.name()
+                "in state {state} it holds a model, which exists only after initialization"
             )),
             (None, false, s) if s != State::Error => {
-                bad(format!("in state {} it holds no model", data.state.name()))
+                bad(format!("in state {state} it holds no model"))
             }
             (Some(model), false, _) => model
                 .check_restored(&data.values, data.time)

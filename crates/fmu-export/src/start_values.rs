@@ -7,6 +7,7 @@
 use super::access::{check_settable, check_value};
 use super::fsm::State;
 use super::model::{ModelInfo, VarType};
+use super::version::Version;
 use quick_xml::events::Event;
 use std::io::Read;
 use std::path::Path;
@@ -22,7 +23,11 @@ const MAX_BYTES: u64 = 1 << 20;
 /// within min/max. No file: no pairs. Any problem: a message naming the file and the parameter.
 /// Only a regular file (or a link to one) is read, and at most 1 MiB of it: a FIFO would
 /// block instantiation and a device such as /dev/zero never ends.
-pub fn load(info: &ModelInfo, resources: &Path) -> Result<Vec<(usize, f64)>, String> {
+pub fn load(
+    info: &ModelInfo,
+    resources: &Path,
+    version: &Version,
+) -> Result<Vec<(usize, f64)>, String> {
     let path = resources.join(FILE);
     let who = path.display();
     let file = match open(&path) {
@@ -57,7 +62,7 @@ pub fn load(info: &ModelInfo, resources: &Path) -> Result<Vec<(usize, f64)>, Str
         return Err(format!("{who}: larger than {MAX_BYTES} bytes"));
     }
     let text = String::from_utf8(bytes).map_err(|_| format!("{who}: not UTF-8 text"))?;
-    parse(info, &text).map_err(|e| format!("{who}: {e}"))
+    parse(info, &text, version).map_err(|e| format!("{who}: {e}"))
 }
 
 /// Open for reading without blocking: opening a FIFO nobody writes to would wait for a writer.
@@ -98,7 +103,7 @@ fn kind_name(kind: &std::fs::FileType) -> &'static str {
 }
 
 /// Parse and check the text of a start-value file (see [`load`]).
-pub fn parse(info: &ModelInfo, text: &str) -> Result<Vec<(usize, f64)>, String> {
+pub fn parse(info: &ModelInfo, text: &str, version: &Version) -> Result<Vec<(usize, f64)>, String> {
     let mut reader = quick_xml::Reader::from_str(text);
     let mut out = Vec::new();
     let mut name: Option<String> = None;
@@ -125,7 +130,7 @@ pub fn parse(info: &ModelInfo, text: &str) -> Result<Vec<(usize, f64)>, String> 
                     return Err(format!("<{local}> outside an <ssv:Parameter name=\"...\">"));
                 };
                 let raw = attr("value").ok_or_else(|| format!("parameter {n}: no value"))?;
-                out.push(checked(info, &n, &local, &raw)?);
+                out.push(checked(info, &n, &local, &raw, version)?);
             }
             _ => {}
         }
@@ -133,7 +138,13 @@ pub fn parse(info: &ModelInfo, text: &str) -> Result<Vec<(usize, f64)>, String> 
     Ok(out)
 }
 
-fn checked(info: &ModelInfo, name: &str, ty: &str, raw: &str) -> Result<(usize, f64), String> {
+fn checked(
+    info: &ModelInfo,
+    name: &str,
+    ty: &str,
+    raw: &str,
+    version: &Version,
+) -> Result<(usize, f64), String> {
     let Some(vr) = info.variables.iter().position(|v| v.name == name) else {
         return Err(format!(
             "parameter {name}: {} has no such variable",
@@ -169,16 +180,21 @@ fn checked(info: &ModelInfo, name: &str, ty: &str, raw: &str) -> Result<(usize, 
             "parameter {name}: given as {ty}, declared otherwise"
         ));
     }
-    check_settable(v, State::Instantiated)
+    // Before initialization being a continuous state changes nothing.
+    check_settable(v, false, State::Instantiated, version)
         .map_err(|why| format!("parameter {name}: cannot be given a start value: {why}"))?;
-    check_value(v, x).map_err(|why| format!("parameter {name}: {x} {why}"))?;
+    check_value(v, x, version).map_err(|why| format!("parameter {name}: {x} {why}"))?;
     Ok((vr, x))
 }
 
 #[cfg(test)]
 mod tests {
-    use super::parse;
+    use crate::entry::FMI2;
     use crate::example::INFO;
+
+    fn parse(info: &crate::ModelInfo, text: &str) -> Result<Vec<(usize, f64)>, String> {
+        super::parse(info, text, &FMI2)
+    }
 
     const HEAD: &str = r#"<?xml version="1.0" encoding="UTF-8"?>
 <ssv:ParameterSet xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues" version="1.0" name="start">

@@ -135,7 +135,7 @@ struct LogCategory {
     #[serde(rename = "@name")]
     name: &'static str,
     #[serde(rename = "@description")]
-    description: &'static str,
+    description: String,
 }
 
 #[derive(Serialize)]
@@ -446,12 +446,12 @@ fn document(info: &ModelInfo, guid: String) -> Result<Md, String> {
         .iter()
         .map(|c| LogCategory {
             name: c.name().to_str().unwrap_or("?"),
-            description: c.description(),
+            description: c.description(&crate::entry::FMI2),
         })
         .collect();
     categories.push(LogCategory {
         name: LOG_ALL,
-        description: "All of the categories above",
+        description: "All of the categories above".into(),
     });
     Ok(Md {
         fmi_version: "2.0",

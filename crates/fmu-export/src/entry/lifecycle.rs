@@ -74,7 +74,14 @@ pub unsafe fn instantiate<M: FmuModel>(
         match result {
             Ok((guid, cs, dir, start_values)) => {
                 let n = start_values.len();
-                let inst = Box::new(Instance::<M>::new(logger, guid, cs, dir, start_values));
+                let inst = Box::new(Instance::<M>::new(
+                    &super::FMI2,
+                    logger,
+                    guid,
+                    cs,
+                    dir,
+                    start_values,
+                ));
                 if n > 0 {
                     inst.log_event(&format!(
                         "{n} start values from resources/{}",
@@ -163,7 +170,7 @@ unsafe fn build<M: FmuModel>(
         )
     };
     let start_values = match &dir {
-        Some(d) => crate::start_values::load(info, d).map_err(error)?,
+        Some(d) => crate::start_values::load(info, d, &super::FMI2).map_err(error)?,
         None => Vec::new(),
     };
     Ok((ours.to_string(), cs, dir, start_values))

@@ -24,11 +24,28 @@ pub use values::*;
 
 use crate::ffi::*;
 use crate::fsm::Func;
+use crate::fsm::State;
 use crate::instance::{FmiResult, Instance, Refusal};
 use crate::logging::Category;
 use crate::model::FmuModel;
+use crate::version::Version;
 use std::any::Any;
 use std::panic::{catch_unwind, AssertUnwindSafe};
+
+/// The words and rules of FMI 2.0 for the shared implementation (version.rs).
+pub static FMI2: Version = Version {
+    name: "FMI 2.0",
+    setup_call: "fmi2SetupExperiment",
+    exit_initialization_call: "fmi2ExitInitializationMode",
+    set_time_call: "fmi2SetTime",
+    false_literal: "fmi2False",
+    integer_type: "fmi2Integer",
+    directional_attribute: "providesDirectionalDerivative",
+    type_name: crate::access::type_name,
+    state_name: State::name,
+    status_name: fmi2Status::name,
+    states_settable_after_initialization: false,
+};
 
 fn panic_text(p: &(dyn Any + Send)) -> String {
     if let Some(s) = p.downcast_ref::<&str>() {

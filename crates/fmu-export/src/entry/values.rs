@@ -27,7 +27,7 @@ unsafe fn get_typed<M: FmuModel, T: Copy>(
                 CArray::new(value, nvr, "value")?,
             )
         };
-        inst.get(f, ty, nvr, |k| vrs.at(k), |k, x| out.put(k, conv(x)))
+        inst.get(ty, nvr, |k| vrs.at(k), |k, x| out.put(k, conv(x)))
     })
 }
 
@@ -49,7 +49,7 @@ unsafe fn set_typed<M: FmuModel, T: Copy>(
                 CArray::new(value, nvr, "value")?,
             )
         };
-        inst.set(f, ty, nvr, |k| vrs.at(k), |k| conv(vals.at(k)))
+        inst.set(ty, nvr, |k| vrs.at(k), |k| conv(vals.at(k)))
     })
 }
 

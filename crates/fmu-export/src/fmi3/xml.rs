@@ -92,7 +92,7 @@ struct Fmi3LogCategory {
     #[serde(rename = "@name")]
     name: &'static str,
     #[serde(rename = "@description")]
-    description: &'static str,
+    description: String,
 }
 
 #[derive(Serialize)]
@@ -359,12 +359,12 @@ fn document(info: &ModelInfo, token: String) -> Result<Fmi3ModelDescription, Str
         .iter()
         .map(|c| Fmi3LogCategory {
             name: c.name().to_str().unwrap_or("?"),
-            description: c.description(),
+            description: c.description(&crate::fmi3::entry::FMI3),
         })
         .collect();
     categories.push(Fmi3LogCategory {
         name: LOG_ALL,
-        description: "All of the categories above",
+        description: "All of the categories above".into(),
     });
     let (added, indicators) = added_variables(info)?;
     let mut variables = Vec::with_capacity(info.variables.len() + added.len());

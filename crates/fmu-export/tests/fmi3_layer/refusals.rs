@@ -32,7 +32,10 @@ fn a_wrong_token_gives_null_and_says_why() {
 fn co_simulation_event_mode_is_refused_early_return_allowed() {
     for early in [false, true] {
         let f = Fmi3::cs_with(true, early);
-        assert!(f.inst.is_null(), "eventModeUsed with earlyReturnAllowed = {early}");
+        assert!(
+            f.inst.is_null(),
+            "eventModeUsed with earlyReturnAllowed = {early}"
+        );
         let log = f.log();
         assert!(
             any_contains(&log, &["fmi3InstantiateCoSimulation", "eventModeUsed"]),

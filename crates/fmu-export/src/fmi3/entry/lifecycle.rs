@@ -74,7 +74,7 @@ unsafe fn instantiate<M: FmuModel>(
                 let logger = Logger::new(silent, cname, logging_on);
                 let cs = interface == Fmi3Interface::CoSimulation;
                 let n = start_values.len();
-                let inner = Instance::<M>::new(logger, guid, cs, dir, start_values);
+                let inner = Instance::<M>::new(&super::FMI3, logger, guid, cs, dir, start_values);
                 let inst = Box::new(Fmi3Instance::new(inner, interface, log, env));
                 if n > 0 {
                     inst.log_event(&format!(
@@ -162,7 +162,7 @@ unsafe fn build<M: FmuModel>(
         (!loc.is_empty()).then(|| std::path::PathBuf::from(loc))
     };
     let start_values = match &dir {
-        Some(d) if d.is_dir() => crate::start_values::load(info, d).map_err(error)?,
+        Some(d) if d.is_dir() => crate::start_values::load(info, d, &super::FMI3).map_err(error)?,
         _ => Vec::new(),
     };
     Ok((guid.to_string(), dir, start_values))

@@ -36,7 +36,8 @@ use crate::ffi::fmi2Status;
 use crate::fsm::State;
 use crate::instance::{FmiResult, Instance, Refusal};
 use crate::logging::Category;
-use crate::model::FmuModel;
+use crate::model::{FmuModel, VarType};
+use crate::version::Version;
 use std::any::Any;
 use std::ffi::CString;
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -78,18 +79,38 @@ fn status3(s: fmi2Status) -> fmi3Status {
     }
 }
 
-/// The shared bodies start their messages with the FMI 2.0 function's name ("fmi2GetReal: ");
-/// an FMI 3.0 message names the FMI 3.0 function instead, so that prefix is dropped.
-fn without_fmi2_prefix(message: &str) -> &str {
-    if let Some(rest) = message.strip_prefix("fmi2") {
-        if let Some((name, tail)) = rest.split_once(": ") {
-            if !name.is_empty() && name.chars().all(|c| c.is_ascii_alphanumeric()) {
-                return tail;
-            }
-        }
-    }
-    message
+fn status_name3(s: fmi2Status) -> &'static str {
+    status3(s).name()
 }
+
+fn state_name3(s: State) -> &'static str {
+    fmi3_state(s).name()
+}
+
+fn type_name3(t: VarType) -> &'static str {
+    match t {
+        VarType::Real => "Float64",
+        VarType::Integer => "Int32",
+        VarType::Boolean => "Boolean",
+    }
+}
+
+/// The words and rules of FMI 3.0 for the shared implementation (version.rs): its function,
+/// type, status and state names, and fmi3SetFloat64 of continuous states in Event Mode and
+/// Continuous-Time Mode.
+pub static FMI3: Version = Version {
+    name: "FMI 3.0",
+    setup_call: "fmi3EnterInitializationMode",
+    exit_initialization_call: "fmi3ExitInitializationMode",
+    set_time_call: "fmi3SetTime",
+    false_literal: "fmi3False",
+    integer_type: "fmi3Int32",
+    directional_attribute: "providesDirectionalDerivatives",
+    type_name: type_name3,
+    state_name: state_name3,
+    status_name: status_name3,
+    states_settable_after_initialization: true,
+};
 
 impl<M: FmuModel> Fmi3Instance<M> {
     pub(crate) fn new(
@@ -156,12 +177,13 @@ impl<M: FmuModel> Fmi3Instance<M> {
     /// Terminated after an error), fmi3Fatal to Fatal.
     fn finish(&mut self, f: Fmi3Func, reply: Refusal) -> fmi3Status {
         let status = status3(reply.status);
-        let text = without_fmi2_prefix(&reply.message);
+        // The shared bodies name no function (version.rs): the message gets the name of the
+        // function that was called, unless it starts with it already.
         let prefix = format!("{}:", f.name());
-        let msg = if text.starts_with(&prefix) {
-            text.to_string()
+        let msg = if reply.message.starts_with(&prefix) {
+            reply.message
         } else {
-            format!("{} {text}", prefix)
+            format!("{prefix} {}", reply.message)
         };
         self.log(status, Category::for_status(reply.status), &msg);
         match status {
@@ -255,16 +277,4 @@ fn refuse<M: FmuModel>(c: fmi3Instance, f: Fmi3Func, why: &str) -> fmi3Status {
         M::INFO.name
     ));
     catch_unwind(AssertUnwindSafe(|| inst.finish(f, reply))).unwrap_or(fmi3Status::fmi3Fatal)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::without_fmi2_prefix;
-
-    #[test]
-    fn only_a_leading_fmi2_function_name_is_dropped() {
-        assert_eq!(without_fmi2_prefix("fmi2GetReal: unknown vr"), "unknown vr");
-        assert_eq!(without_fmi2_prefix("time 1 is bad: x"), "time 1 is bad: x");
-        assert_eq!(without_fmi2_prefix("fmi2 x y: z"), "fmi2 x y: z");
-    }
 }

@@ -7,7 +7,6 @@ use super::{call, Fmi3Instance};
 use crate::fmi3::ffi::*;
 use crate::fmi3::fsm::Fmi3Func;
 use crate::fmi3::xml::{EVENT_INDICATOR_VR, TIME_VR};
-use crate::fsm::Func;
 use crate::instance::{error, FmiResult};
 use crate::model::{FmuModel, VarType};
 
@@ -47,7 +46,6 @@ fn check_scalars(f: Fmi3Func, n_vr: usize, n_values: usize) -> FmiResult {
 unsafe fn get_typed<M: FmuModel, T: Copy>(
     c: fmi3Instance,
     f: Fmi3Func,
-    f2: Func,
     ty: VarType,
     vr: *const fmi3ValueReference,
     n_vr: usize,
@@ -79,7 +77,6 @@ unsafe fn get_typed<M: FmuModel, T: Copy>(
             .filter(|&k| kinds[k] == Target::Declared)
             .collect();
         inst.inner.get(
-            f2,
             ty,
             declared.len(),
             |j| vrs[declared[j]],
@@ -107,7 +104,6 @@ unsafe fn get_typed<M: FmuModel, T: Copy>(
 unsafe fn set_typed<M: FmuModel, T: Copy>(
     c: fmi3Instance,
     f: Fmi3Func,
-    f2: Func,
     ty: VarType,
     vr: *const fmi3ValueReference,
     n_vr: usize,
@@ -144,7 +140,7 @@ unsafe fn set_typed<M: FmuModel, T: Copy>(
                 }
             }
         }
-        inst.inner.set(f2, ty, n_vr, |k| vrs[k], |k| conv(vals[k]))
+        inst.inner.set(ty, n_vr, |k| vrs[k], |k| conv(vals[k]))
     })
 }
 
@@ -160,7 +156,6 @@ pub unsafe fn get_float64<M: FmuModel>(
         get_typed::<M, f64>(
             c,
             Fmi3Func::GetFloat64,
-            Func::GetReal,
             VarType::Real,
             vr,
             n_vr,
@@ -183,7 +178,6 @@ pub unsafe fn get_int32<M: FmuModel>(
         get_typed::<M, i32>(
             c,
             Fmi3Func::GetInt32,
-            Func::GetInteger,
             VarType::Integer,
             vr,
             n_vr,
@@ -207,7 +201,6 @@ pub unsafe fn get_boolean<M: FmuModel>(
         get_typed::<M, bool>(
             c,
             Fmi3Func::GetBoolean,
-            Func::GetBoolean,
             VarType::Boolean,
             vr,
             n_vr,
@@ -230,7 +223,6 @@ pub unsafe fn set_float64<M: FmuModel>(
         set_typed::<M, f64>(
             c,
             Fmi3Func::SetFloat64,
-            Func::SetReal,
             VarType::Real,
             vr,
             n_vr,
@@ -253,7 +245,6 @@ pub unsafe fn set_int32<M: FmuModel>(
         set_typed::<M, i32>(
             c,
             Fmi3Func::SetInt32,
-            Func::SetInteger,
             VarType::Integer,
             vr,
             n_vr,
@@ -276,7 +267,6 @@ pub unsafe fn set_boolean<M: FmuModel>(
         set_typed::<M, bool>(
             c,
             Fmi3Func::SetBoolean,
-            Func::SetBoolean,
             VarType::Boolean,
             vr,
             n_vr,
@@ -352,7 +342,10 @@ pub unsafe fn get_directional_derivative<M: FmuModel>(
 
 /// The adjoint derivative `sensitivity[j] = sum_i seed[i] * d unknown_i / d known_j`, one
 /// directional derivative per known (its column of the Jacobian): exact, and bounded by
-/// nKnowns x nUnknowns evaluations of the model's Jacobian rows.
+/// nKnowns x nUnknowns evaluations of the model's Jacobian rows. Every value reference of both
+/// lists is checked before anything is computed, also when the other list is empty, and an FMU
+/// without derivatives refuses the call. fmi3OK never comes with a non-finite sensitivity: a
+/// weighted sum that overflows is refused, naming the known and the unknown at which it did.
 pub unsafe fn get_adjoint_derivative<M: FmuModel>(
     c: fmi3Instance,
     unknowns: *const fmi3ValueReference,
@@ -375,6 +368,9 @@ pub unsafe fn get_adjoint_derivative<M: FmuModel>(
                 (sensitivity, n_sensitivity),
             )
         }?;
+        let (u, k) = inst
+            .inner
+            .derivative_variables(u, k, "providesAdjointDerivatives")?;
         crate::check_work(n_knowns as f64 * n_unknowns as f64, || {
             (
                 "Jacobian entries".into(),
@@ -382,15 +378,33 @@ pub unsafe fn get_adjoint_derivative<M: FmuModel>(
             )
         })
         .map_err(error)?;
+        let name = |i: usize| M::INFO.variables[i].name;
         if let Some((i, x)) = s.iter().enumerate().find(|(_, x)| !x.is_finite()) {
-            return Err(error(format!("seed[{i}] = {x} is not finite")));
+            return Err(error(format!(
+                "seed[{i}] = {x} for \"{}\" is not finite",
+                name(u[i])
+            )));
         }
         let mut column = vec![0.0; u.len()];
+        let mut sums = vec![0.0; k.len()];
         for (j, &known) in k.iter().enumerate() {
             inst.inner
-                .directional_derivative(u, &[known], &[1.0], &mut column)?;
-            out[j] = column.iter().zip(s).map(|(d, w)| d * w).sum();
+                .derivatives_of(&u, &[known], &[1.0], &mut column)?;
+            for (i, (&d, &w)) in column.iter().zip(s).enumerate() {
+                sums[j] += d * w;
+                if !sums[j].is_finite() {
+                    return Err(error(format!(
+                        "the sensitivity for \"{}\" is {}: adding seed[{i}] = {w} times \
+                         d \"{}\" / d \"{}\" = {d} leaves the range of a Float64 (use smaller seeds)",
+                        name(known),
+                        sums[j],
+                        name(u[i]),
+                        name(known)
+                    )));
+                }
+            }
         }
+        out.copy_from_slice(&sums);
         Ok(())
     })
 }
