@@ -9,13 +9,13 @@
 use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 
-use ballbot_model::control::double_loop::{design, DoubleLoop, DoubleLoopParams};
-use ballbot_model::control::estimator::{plane_state, Estimator, Measurements};
+use ballbot_model::control::double_loop::{design, DoubleLoop, DoubleLoopMemory, DoubleLoopParams};
+use ballbot_model::control::estimator::{plane_state, Estimator, EstimatorMemory, Measurements};
 use ballbot_model::control::heading::HeadingController;
-use ballbot_model::control::pd::PdController;
-use ballbot_model::control::sensors::{SensorConfig, SensorModel};
+use ballbot_model::control::pd::{PdController, PdMemory};
+use ballbot_model::control::sensors::{SensorConfig, SensorMemory, SensorModel};
 use ballbot_model::control::state_feedback::StateFeedback;
-use ballbot_model::control::two_loop::TwoLoop;
+use ballbot_model::control::two_loop::{TwoLoop, TwoLoopMemory};
 use ballbot_model::control::Plane;
 use ballbot_model::model::kinematics::{wheel_jacobian, wheel_jacobian_inv};
 use ballbot_model::model::params::{Params, ALPHA_MAX, ALPHA_MIN, BETA_MAX, BETA_MIN};
@@ -148,7 +148,7 @@ declare_variables! {
 }
 
 /// The control law for the vertical planes.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum Mode {
     Pd,
     Lqr,
@@ -161,7 +161,7 @@ pub type BalanceController = Sampled<BalanceLaw>;
 
 /// Estimator, the controllers of both planes and the integrated virtual wheel speed commands
 /// (the layer's `Sampled` adds the sample clock).
-#[derive(Clone, Debug, Serialize, Deserialize)]
+#[derive(Clone, Debug)]
 pub struct BalanceLaw {
     ts: f64,
     mode: Mode,
@@ -177,6 +177,22 @@ pub struct BalanceLaw {
     j_inv: Matrix3<f64>,
     u_max: f64,
     /// Virtual wheel speed commands [psi_dot_x, psi_dot_y, psi_dot_z] (integrated accelerations).
+    v_cmd: Vector3<f64>,
+    primed: bool,
+}
+
+/// What of the controller an FMU state carries: the memories of the estimator, the controllers
+/// and the sensor chain, and the integrated commands. The settings (gains, geometry, J, J^-1,
+/// the double loop's design, limits) come from the parameter values again when a state is
+/// restored, so a state cannot carry gains other than its parameters.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct BalanceMemory {
+    estimator: EstimatorMemory,
+    pd: [PdMemory; 2],
+    two_loop: [TwoLoopMemory; 2],
+    /// Only in mode 4.
+    double_loop: Option<[DoubleLoopMemory; 2]>,
+    sensors: SensorMemory,
     v_cmd: Vector3<f64>,
     primed: bool,
 }
@@ -348,6 +364,8 @@ impl SampledModel for BalanceLaw {
         variables: VARIABLES,
     };
 
+    type Evolving = BalanceMemory;
+
     fn initialize(v: &mut Values) -> ModelResult<Self> {
         let law = BalanceLaw::from_values(v)?;
         OUTPUTS.set(v, [0.0; 12]);
@@ -362,17 +380,52 @@ impl SampledModel for BalanceLaw {
         self.take_sample(v);
     }
 
-    fn check_restored(&self, v: &Values) -> ModelResult {
-        let fresh = BalanceLaw::from_values(v)?;
-        let same = self.ts.to_bits() == fresh.ts.to_bits()
-            && self.mode == fresh.mode
-            && self.u_max.to_bits() == fresh.u_max.to_bits()
-            && self.j == fresh.j
-            && self.j_inv == fresh.j_inv
-            && self.double_loop.is_some() == fresh.double_loop.is_some();
-        if !same {
-            return Err("the control law's settings differ from the parameters".into());
+    fn evolving(&self) -> BalanceMemory {
+        BalanceMemory {
+            estimator: self.estimator.memory(),
+            pd: [0, 1].map(|k| self.pd[k].memory()),
+            two_loop: [0, 1].map(|k| self.two_loop[k].memory()),
+            double_loop: self
+                .double_loop
+                .as_ref()
+                .map(|dl| [0, 1].map(|k| dl[k].memory())),
+            sensors: self.sensors.memory(),
+            v_cmd: self.v_cmd,
+            primed: self.primed,
         }
-        Ok(())
+    }
+
+    fn restore(v: &Values, memory: BalanceMemory) -> ModelResult<Self> {
+        let mut law = BalanceLaw::from_values(v)?;
+        match (&mut law.double_loop, memory.double_loop) {
+            (Some(dl), Some(m)) => {
+                for (c, m) in dl.iter_mut().zip(m) {
+                    c.set_memory(m);
+                }
+            }
+            (None, None) => {}
+            (designed, _) => {
+                return Err(format!(
+                    "the double loop's memory {} mode = {}",
+                    if designed.is_some() {
+                        "is missing for"
+                    } else {
+                        "does not fit"
+                    },
+                    MODE.get(v)
+                ))
+            }
+        }
+        law.estimator.set_memory(memory.estimator);
+        for (c, m) in law.pd.iter_mut().zip(memory.pd) {
+            c.set_memory(m);
+        }
+        for (c, m) in law.two_loop.iter_mut().zip(memory.two_loop) {
+            c.set_memory(m);
+        }
+        law.sensors.set_memory(memory.sensors).map_err(err)?;
+        law.v_cmd = memory.v_cmd;
+        law.primed = memory.primed;
+        Ok(law)
     }
 }

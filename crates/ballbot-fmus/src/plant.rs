@@ -181,14 +181,21 @@ fn inputs_from_values(v: &Values) -> Inputs {
 
 /// Internal state of the plant instance: the parameters fixed at initialization and the initial
 /// state from which the encoder angles count.
-#[derive(Clone, Debug, Serialize, Deserialize)]
+#[derive(Clone, Debug)]
 pub struct BallbotPlant {
     params: Params,
     x0: StateVector,
     /// The equations for `params` (J, J^-T and the mass-matrix terms), built once rather than per
-    /// right-hand side; not part of an FMU state (rebuilt from `params` after a restore).
-    #[serde(skip)]
+    /// right-hand side.
     equations: Option<Plant>,
+}
+
+/// What of the plant an FMU state carries: the initial state the encoder angles count from,
+/// fixed at initialization. The parameters and the equations come from the parameter values
+/// again when a state is restored.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct PlantMemory {
+    x0: StateVector,
 }
 
 impl BallbotPlant {
@@ -304,6 +311,8 @@ impl FmuModel for BallbotPlant {
     /// Co-Simulation is the layer's RK4 on the equations below at sub-steps of at most cs_max_step.
     const CS_MAX_STEP: Option<usize> = Some(CS_MAX_STEP);
 
+    type Evolving = PlantMemory;
+
     fn initialize(v: &mut Values, t: f64) -> ModelResult<Self> {
         let params = Self::checked_params(v)?;
         let x0 = initial_state(v)?;
@@ -317,11 +326,16 @@ impl FmuModel for BallbotPlant {
         Ok(model)
     }
 
-    fn check_restored(&self, v: &Values, _time: f64) -> ModelResult {
-        if self.params != Self::checked_params(v)? {
-            return Err("its parameters differ from the parameter values".into());
-        }
-        Ok(())
+    fn evolving(&self) -> PlantMemory {
+        PlantMemory { x0: self.x0 }
+    }
+
+    fn restore(v: &Values, _time: f64, memory: PlantMemory) -> ModelResult<Self> {
+        Ok(BallbotPlant {
+            params: Self::checked_params(v)?,
+            x0: memory.x0,
+            equations: None,
+        })
     }
 
     fn evaluate(&mut self, v: &mut Values, t: f64) {

@@ -4,7 +4,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use ballbot_model::control::speed_loop::SpeedLoop;
+use ballbot_model::control::speed_loop::{SpeedLoop, SpeedLoopMemory};
 use fmu_export::declare_variables;
 use fmu_export::sampled::{Sampled, SampledModel};
 use fmu_export::{DefaultExperiment, ModelInfo, ModelResult, Values, Var};
@@ -35,9 +35,16 @@ declare_variables! {
 }
 
 /// The three loops (the layer's `Sampled` adds the sample clock).
-#[derive(Clone, Debug, Serialize, Deserialize)]
+#[derive(Clone, Debug)]
 pub struct SpeedLoopBank {
     loops: [SpeedLoop; 3],
+}
+
+/// What of the loops an FMU state carries: each loop's memory (the profile's speed). Their
+/// settings come from the parameter values again when a state is restored.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct SpeedLoopsMemory {
+    loops: [SpeedLoopMemory; 3],
 }
 
 /// The SpeedLoops FMU.
@@ -74,6 +81,8 @@ impl SampledModel for SpeedLoopBank {
         variables: VARIABLES,
     };
 
+    type Evolving = SpeedLoopsMemory;
+
     fn initialize(v: &mut Values) -> ModelResult<Self> {
         let l = build(v)?;
         PSI_DDOT.set(v, [0.0; 3]);
@@ -99,11 +108,18 @@ impl SampledModel for SpeedLoopBank {
         PSI_DOT_CMD.set(v, cmd);
     }
 
-    fn check_restored(&self, v: &Values) -> ModelResult {
-        let fresh = build(v)?;
-        if self.loops.iter().any(|l| !l.same_settings(&fresh)) {
-            return Err("the speed loops' settings differ from the parameters".into());
+    fn evolving(&self) -> SpeedLoopsMemory {
+        SpeedLoopsMemory {
+            loops: [0, 1, 2].map(|i| self.loops[i].memory()),
         }
-        Ok(())
+    }
+
+    fn restore(v: &Values, memory: SpeedLoopsMemory) -> ModelResult<Self> {
+        let l = build(v)?;
+        let mut loops = [l.clone(), l.clone(), l];
+        for (l, m) in loops.iter_mut().zip(memory.loops) {
+            l.set_memory(m);
+        }
+        Ok(SpeedLoopBank { loops })
     }
 }

@@ -257,7 +257,6 @@ mod tests {
     use crate::{
         declare_variables, DefaultExperiment, FmuModel, ModelInfo, ModelResult, Values, Var,
     };
-    use serde::{Deserialize, Serialize};
 
     declare_variables! {
         static VARS;
@@ -267,7 +266,7 @@ mod tests {
     }
 
     /// x' = -x.
-    #[derive(Clone, Serialize, Deserialize)]
+    #[derive(Clone)]
     struct Decay;
 
     impl FmuModel for Decay {
@@ -293,8 +292,10 @@ mod tests {
             Decay.evaluate(v, t);
             Ok(Decay)
         }
-        fn check_restored(&self, _: &Values, _: f64) -> ModelResult {
-            Ok(())
+        type Evolving = ();
+        fn evolving(&self) {}
+        fn restore(_: &Values, _: f64, (): ()) -> ModelResult<Self> {
+            Ok(Decay)
         }
         fn evaluate(&mut self, v: &mut Values, _t: f64) {
             v[DER_X] = -v[X];

@@ -49,7 +49,8 @@ pub const INFO: ModelInfo = ModelInfo {
     variables: VARS,
 };
 
-/// Internal discrete state: when sampling started, samples taken, the sign of x last seen.
+/// Internal discrete state: when sampling started, samples taken, the sign of x last seen. All
+/// of it evolves (the model derives nothing from its parameters), so it is its own FMU state.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 pub struct Oscillator {
     t0: f64,
@@ -128,6 +129,7 @@ impl Oscillator {
 
 impl FmuModel for Oscillator {
     const INFO: ModelInfo = INFO;
+    type Evolving = Oscillator;
 
     fn initialize(v: &mut Values, t: f64) -> ModelResult<Self> {
         check_parameters(v)?;
@@ -142,16 +144,20 @@ impl FmuModel for Oscillator {
         Ok(model)
     }
 
-    fn check_restored(&self, v: &Values, t: f64) -> ModelResult {
+    fn evolving(&self) -> Oscillator {
+        self.clone()
+    }
+
+    fn restore(v: &Values, t: f64, e: Oscillator) -> ModelResult<Self> {
         check_parameters(v)?;
-        let (period, lag) = (v[SAMPLE_PERIOD], self.next_sample(v) - t);
+        let (period, lag) = (v[SAMPLE_PERIOD], e.next_sample(v) - t);
         if !(-1e-6 * period..=period * (1.0 + 1e-6)).contains(&lag) {
             return Err(format!(
                 "next sample at {} s is not within one sample_period of t = {t}",
-                self.next_sample(v)
+                e.next_sample(v)
             ));
         }
-        Ok(())
+        Ok(e)
     }
 
     fn retune(&mut self, v: &Values) -> ModelResult {

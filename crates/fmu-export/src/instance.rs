@@ -52,8 +52,9 @@ pub enum Freshness {
     Outputs,
 }
 
-/// The data of an instance that an FMU state (fmi2GetFMUstate) captures: the state machine, time,
-/// all values and the model, which exists from initialization on.
+/// The data of an instance: the state machine, time, all values and the model `M`, which exists
+/// from initialization on. An FMU state (fmi2GetFMUstate) holds the same with the model's
+/// evolving part in place of the model (`InstanceData<M::Evolving>`, snapshot.rs).
 #[derive(Clone, Serialize, Deserialize)]
 pub struct InstanceData<M> {
     pub state: State,
@@ -71,6 +72,25 @@ pub struct InstanceData<M> {
     pub next_event: Option<f64>,
     /// Co-Simulation: fmi2LastSuccessfulTime.
     pub last_successful_time: f64,
+}
+
+impl<X> InstanceData<X> {
+    /// The same data with `model` in place of the model.
+    pub fn with_model<Y>(&self, model: Option<Y>) -> InstanceData<Y> {
+        InstanceData {
+            state: self.state,
+            time: self.time,
+            values: self.values.clone(),
+            model,
+            freshness: self.freshness,
+            start_time: self.start_time,
+            stop_time: self.stop_time,
+            tolerance: self.tolerance,
+            last_step: self.last_step,
+            next_event: self.next_event,
+            last_successful_time: self.last_successful_time,
+        }
+    }
 }
 
 impl<M: FmuModel> InstanceData<M> {

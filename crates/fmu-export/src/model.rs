@@ -353,16 +353,24 @@ fn too_much_work(n: f64, (what, remedy): (String, String)) -> ModelResult {
     ))
 }
 
-/// A model the layer can export. The struct holds only the model's internal (discrete) state and
-/// exists only from initialization on (an instance holds none before); it is cloned for
-/// fmi2GetFMUstate and serialized with serde for fmi2SerializeFMUstate.
+/// A model the layer can export. The struct holds what the model derives from its parameters
+/// and its internal (discrete) state, and exists only from initialization on (an instance holds
+/// none before). An FMU state (fmi2GetFMUstate, serialized with serde for fmi2SerializeFMUstate)
+/// carries only [`FmuModel::Evolving`], the part that evolves in time; everything derived from
+/// parameters is rebuilt from the values the state carries when it is restored
+/// ([`FmuModel::restore`]), so no state can hold a copy of a parameter that disagrees with it.
 ///
 /// Two execution patterns need less than this trait: a sampled controller implements
 /// [`SampledModel`](crate::sampled::SampledModel) and exports [`Sampled<S>`](crate::sampled::Sampled);
 /// a continuous model leaves out [`do_step`](FmuModel::do_step) and gets Co-Simulation from its
 /// Model Exchange equations (continuous.rs).
-pub trait FmuModel: Clone + Send + Serialize + DeserializeOwned + 'static {
+pub trait FmuModel: Clone + Send + 'static {
     const INFO: ModelInfo;
+
+    /// What of the model evolves in time (counters, integrator, filter and estimator states,
+    /// the state a quantity counts from): all an FMU state carries of it, and nothing that
+    /// follows from parameters.
+    type Evolving: Clone + Send + Serialize + DeserializeOwned + 'static;
 
     /// The parameter of the default Co-Simulation integrator's longest sub-step (continuous.rs):
     /// `None` takes one sub-step per communication step.
@@ -379,14 +387,19 @@ pub trait FmuModel: Clone + Send + Serialize + DeserializeOwned + 'static {
     /// variable.
     fn initialize(v: &mut Values, t: f64) -> ModelResult<Self>;
 
-    /// Check an internal state that came from outside (fmi2SetFMUstate, fmi2DeSerializeFMUstate)
-    /// against the values it was restored with: what [`initialize`] would refuse must be refused,
-    /// and everything it derives from parameters must match them. `time` is the instance time.
-    /// The layer has already checked that every number in `self` and `v` is finite and that every
-    /// parameter and input passes its declaration.
+    /// The part of the model an FMU state carries.
+    fn evolving(&self) -> Self::Evolving;
+
+    /// The model of an FMU state that came from outside (fmi2SetFMUstate,
+    /// fmi2DeSerializeFMUstate): built from the parameters in `v` as [`initialize`] builds it
+    /// (refusing what it would refuse), continuing from `evolving`, which must be refused if no
+    /// run with these parameters could reach it (a sample clock whose next sample is not within
+    /// one period of `time`, an index out of its range). `v` is not to be changed: it holds the
+    /// state's values. The layer has already checked that every number in `v` and `evolving` is
+    /// finite and that every parameter and input passes its declaration.
     ///
     /// [`initialize`]: FmuModel::initialize
-    fn check_restored(&self, v: &Values, time: f64) -> ModelResult;
+    fn restore(v: &Values, time: f64, evolving: Self::Evolving) -> ModelResult<Self>;
 
     /// A tunable parameter in `v` changed after initialization: accept it (updating what the
     /// model derived from it) or refuse it, naming the culprit; the layer then keeps the old

@@ -7,10 +7,18 @@ use crate::{check_work, ModelResult, MAX_WORK_PER_CALL};
 use serde::{Deserialize, Serialize};
 
 /// Integer sample counter of a periodic controller.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct SampleClock {
     t0: f64,
     period: f64,
+    next: u64,
+}
+
+/// Where a clock stands: its first sample and the number of the next one. What an FMU state
+/// carries of a clock; the period comes from the model's parameters.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ClockPosition {
+    t0: f64,
     next: u64,
 }
 
@@ -74,20 +82,32 @@ impl SampleClock {
         })
     }
 
-    /// A clock restored from an FMU state must run at `period` and have its next sample within
-    /// one period of the instance's `time` (as every step and event leaves it).
-    pub fn check_restored(&self, period: f64, time: f64) -> ModelResult {
-        let lag = self.next_time() - time;
+    /// Where the clock stands.
+    pub fn position(&self) -> ClockPosition {
+        ClockPosition {
+            t0: self.t0,
+            next: self.next,
+        }
+    }
+
+    /// The clock at `position` with `period`, restored from an FMU state at the instance's
+    /// `time`: its next sample must lie within one period of `time`, as every step and event
+    /// leaves it.
+    pub fn restored(position: ClockPosition, period: f64, time: f64) -> ModelResult<SampleClock> {
+        let clock = SampleClock {
+            t0: position.t0,
+            period,
+            next: position.next,
+        };
+        let lag = clock.next_time() - time;
         let tol = 1e-6 * period;
-        if self.period.to_bits() != period.to_bits() || !(-tol..=period + tol).contains(&lag) {
+        if !(-tol..=period + tol).contains(&lag) {
             return Err(format!(
-                "sample clock (period {} s, next sample at {} s) does not fit sample_period = {period} s \
-                 at t = {time}",
-                self.period,
-                self.next_time()
+                "sample clock (next sample at {} s) does not fit sample_period = {period} s at t = {time}",
+                clock.next_time()
             ));
         }
-        Ok(())
+        Ok(clock)
     }
 }
 

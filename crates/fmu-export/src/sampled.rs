@@ -3,14 +3,17 @@
 //! communication step, inputs held) and Model Exchange (each sample a time event), on the drift-free
 //! [`SampleClock`] (sample_clock.rs).
 
-use crate::sample_clock::SampleClock;
+use crate::sample_clock::{ClockPosition, SampleClock};
 use crate::{FmuModel, ModelInfo, ModelResult, Values};
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 
 /// A model whose outputs change only at its samples, `t0 + k * period()`.
-pub trait SampledModel: Clone + Send + Serialize + DeserializeOwned + 'static {
+pub trait SampledModel: Clone + Send + 'static {
     const INFO: ModelInfo;
+
+    /// What of the model evolves from sample to sample ([`FmuModel::Evolving`]).
+    type Evolving: Clone + Send + Serialize + DeserializeOwned + 'static;
 
     /// Build the model from the parameters in `v` (refusing bad ones, naming them) and set the
     /// outputs' values before the first sample.
@@ -22,15 +25,27 @@ pub trait SampledModel: Clone + Send + Serialize + DeserializeOwned + 'static {
     /// One sample at time `t` with the inputs in `v`: update the internal state and the outputs.
     fn sample(&mut self, v: &mut Values, t: f64);
 
-    /// As [`FmuModel::check_restored`]: the restored model must be what `v`'s parameters give.
-    fn check_restored(&self, v: &Values) -> ModelResult;
+    /// The part of the model an FMU state carries.
+    fn evolving(&self) -> Self::Evolving;
+
+    /// As [`FmuModel::restore`]: the model for the parameters in `v`, continuing from
+    /// `evolving`.
+    fn restore(v: &Values, evolving: Self::Evolving) -> ModelResult<Self>;
 }
 
 /// The FMU of a [`SampledModel`]: the model and its sample clock.
-#[derive(Clone, Debug, Serialize, Deserialize)]
+#[derive(Clone, Debug)]
 pub struct Sampled<S> {
     clock: SampleClock,
     model: S,
+}
+
+/// What of a [`Sampled`] model evolves: where its clock stands and the model's own part (the
+/// period comes from the model, which gets it from the parameters).
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct SampledEvolving<E> {
+    clock: ClockPosition,
+    model: E,
 }
 
 impl<S> Sampled<S> {
@@ -43,6 +58,7 @@ impl<S> Sampled<S> {
 impl<S: SampledModel> FmuModel for Sampled<S> {
     const INFO: ModelInfo = S::INFO;
     const EVALUATES: bool = false;
+    type Evolving = SampledEvolving<S::Evolving>;
 
     fn initialize(v: &mut Values, t: f64) -> ModelResult<Self> {
         let model = S::initialize(v)?;
@@ -52,9 +68,17 @@ impl<S: SampledModel> FmuModel for Sampled<S> {
         })
     }
 
-    fn check_restored(&self, v: &Values, time: f64) -> ModelResult {
-        self.model.check_restored(v)?;
-        self.clock.check_restored(self.model.period(), time)
+    fn evolving(&self) -> Self::Evolving {
+        SampledEvolving {
+            clock: self.clock.position(),
+            model: self.model.evolving(),
+        }
+    }
+
+    fn restore(v: &Values, time: f64, e: Self::Evolving) -> ModelResult<Self> {
+        let model = S::restore(v, e.model)?;
+        let clock = SampleClock::restored(e.clock, model.period(), time)?;
+        Ok(Sampled { clock, model })
     }
 
     /// The outputs are discrete: nothing changes between samples.
@@ -84,7 +108,7 @@ mod tests {
     }
 
     /// Adds its input to `total` at every sample.
-    #[derive(Clone, Serialize, Deserialize)]
+    #[derive(Clone)]
     struct Summer {
         period: f64,
     }
@@ -117,11 +141,10 @@ mod tests {
         fn sample(&mut self, v: &mut Values, _t: f64) {
             v[TOTAL] += v[IN];
         }
-        fn check_restored(&self, v: &Values) -> ModelResult {
-            if self.period != v[PERIOD] {
-                return Err("period differs".into());
-            }
-            Ok(())
+        type Evolving = ();
+        fn evolving(&self) {}
+        fn restore(v: &Values, (): ()) -> ModelResult<Self> {
+            Ok(Summer { period: v[PERIOD] })
         }
     }
 
@@ -138,8 +161,13 @@ mod tests {
         assert_eq!((w[TOTAL], next), (2.0, 1.01));
         assert_eq!(me.event_update(&mut w, 1.005).unwrap(), Some(1.01));
         assert_eq!(w[TOTAL], 2.0);
-        assert!(me.check_restored(&w, 1.005).is_ok());
-        w[PERIOD] = 0.02;
-        assert!(me.check_restored(&w, 1.005).is_err());
+        // A restored model takes its period from the parameter, and the clock must fit it.
+        let e = me.evolving();
+        let back = Sampled::<Summer>::restore(&w, 1.005, e.clone()).unwrap();
+        assert_eq!(back.model.period, 0.01);
+        assert!(Sampled::<Summer>::restore(&w, 1.5, e.clone()).is_err());
+        w[PERIOD] = 0.2;
+        let slow = Sampled::<Summer>::restore(&w, 1.005, e).unwrap();
+        assert_eq!(slow.model.period, 0.2);
     }
 }

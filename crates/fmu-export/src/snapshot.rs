@@ -1,7 +1,7 @@
 //! FMU states: fmi2GetFMUstate/SetFMUstate/FreeFMUstate and their byte format.
 //!
-//! Byte format, version 2 (all integers little-endian; version 2 holds the model as an `Option`, none
-//! before initialization):
+//! Byte format, version 3 (all integers little-endian; the model's evolving part is an `Option`,
+//! none before initialization):
 //!
 //! | bytes | content |
 //! |---|---|
@@ -10,7 +10,7 @@
 //! | 2 | GUID length g |
 //! | g | GUID of the FMU (UTF-8) |
 //! | 8 | payload length p |
-//! | p | payload: postcard encoding of the instance's [`InstanceData`] (state machine, time, values, model) |
+//! | p | payload: postcard encoding of the instance's [`InstanceData`] (state machine, time, values, the model's [`FmuModel::Evolving`]) |
 //! | 4 | CRC-32 (IEEE) of all bytes before it |
 
 use super::access::{check_kind, check_value};
@@ -19,14 +19,15 @@ use super::instance::{error, FmiResult, Instance, InstanceData};
 use super::model::{Causality, FmuModel};
 
 pub const MAGIC: &[u8; 8] = b"RSFMI2ST";
-pub const FORMAT_VERSION: u16 = 2;
+/// 3: the model's evolving part only (2 held the whole model).
+pub const FORMAT_VERSION: u16 = 3;
 
-/// What an `fmi2FMUstate` points to. The tag (from the GUID) lets fmi2SetFMUstate reject a
-/// pointer that another FMU handed out.
+/// What an `fmi2FMUstate` points to: the instance's data with the model's evolving part only.
+/// The tag (from the GUID) lets fmi2SetFMUstate reject a pointer that another FMU handed out.
 #[repr(C)]
-pub struct StateBox<M> {
+pub struct StateBox<M: FmuModel> {
     pub tag: u64,
-    pub data: InstanceData<M>,
+    pub data: InstanceData<M::Evolving>,
 }
 
 /// The tag of an FMU's states: the first 8 bytes of a CRC-based digest of the GUID.
@@ -41,24 +42,27 @@ impl<M: FmuModel> Instance<M> {
         tag_of(&self.guid)
     }
 
-    /// A copy of the current state.
+    /// A copy of the current state: what evolves, not what the parameters give.
     pub fn snapshot(&self) -> StateBox<M> {
+        let model = self.data.model.as_ref().map(M::evolving);
         StateBox {
             tag: self.state_tag(),
-            data: self.data.clone(),
+            data: self.data.with_model(model),
         }
     }
 
-    /// Restore a state taken from an instance of this FMU.
+    /// Restore a state taken from an instance of this FMU: the model is rebuilt from the
+    /// state's parameter values and continues from its evolving part.
     pub fn restore(&mut self, s: &StateBox<M>) -> FmiResult {
-        self.check_restorable(&s.data)?;
-        self.data = s.data.clone();
+        self.data = self.restored(&s.data)?;
         self.preview = None;
         self.log_event(&format!("FMU state restored at t = {}", self.data.time));
         Ok(())
     }
 
-    fn check_restorable(&self, data: &InstanceData<M>) -> FmiResult {
+    /// The instance data `data` stands for, after every check a value set through the API
+    /// passes, with the model rebuilt ([`FmuModel::restore`]).
+    fn restored(&self, data: &InstanceData<M::Evolving>) -> FmiResult<InstanceData<M>> {
         if !data.state.belongs_to(self.co_simulation)
             // StartAndEnd and Fatal are no states to continue from; this layer never enters the
             // three step states (steps are synchronous and a failed step is an error).
@@ -151,10 +155,12 @@ impl<M: FmuModel> Instance<M> {
             (None, false, s) if s != State::Error => {
                 bad(format!("in state {state} it holds no model"))
             }
-            (Some(model), false, _) => model
-                .check_restored(&data.values, data.time)
-                .map_err(|e| error(format!("the FMU state is invalid: {e}"))),
-            _ => Ok(()),
+            (Some(evolving), false, _) => {
+                let model = M::restore(&data.values, data.time, evolving.clone())
+                    .map_err(|e| error(format!("the FMU state is invalid: {e}")))?;
+                Ok(data.with_model(Some(model)))
+            }
+            _ => Ok(data.with_model(None)),
         }
     }
 
@@ -221,9 +227,10 @@ impl<M: FmuModel> Instance<M> {
                 self.guid
             )));
         }
-        let data: InstanceData<M> = postcard::from_bytes(&bytes[head..body])
+        let data: InstanceData<M::Evolving> = postcard::from_bytes(&bytes[head..body])
             .map_err(|e| error(format!("serialized FMU state cannot be decoded: {e}")))?;
-        self.check_restorable(&data)?;
+        // Refused here already, not only when it is set.
+        self.restored(&data)?;
         Ok(StateBox {
             tag: self.state_tag(),
             data,

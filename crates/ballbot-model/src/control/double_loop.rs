@@ -215,6 +215,13 @@ pub struct DoubleLoop {
     pub ts: f64,
     /// Speed at which the position reference ramps toward the target [m/s]; 0 = step.
     pub ramp_speed: f64,
+    memory: DoubleLoopMemory,
+}
+
+/// What the controller remembers between samples: all an FMU state carries of it (the settings
+/// come from the FMU's parameters again when a state is restored).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct DoubleLoopMemory {
     x5: f64,
     pos_d: f64,
     nu: f64,
@@ -228,10 +235,7 @@ impl DoubleLoop {
             gains,
             ts,
             ramp_speed,
-            x5: 0.0,
-            pos_d: 0.0,
-            nu: 0.0,
-            primed: false,
+            memory: DoubleLoopMemory::default(),
         };
         c.validate()?;
         Ok(c)
@@ -255,46 +259,59 @@ impl DoubleLoop {
     /// The first sample after `reset` starts the ramped reference and the inner integrator x5 at
     /// the measured position, so switching on away from the target does not jump.
     pub fn update(&mut self, target: f64, x: &[f64; 4]) -> f64 {
-        if !self.primed {
-            self.pos_d = x[2];
-            self.x5 = x[2];
-            self.primed = true;
+        if !self.memory.primed {
+            self.memory.pos_d = x[2];
+            self.memory.x5 = x[2];
+            self.memory.primed = true;
         }
         let (pos_d, vel_d) = if self.ramp_speed > 0.0 {
-            let step = (target - self.pos_d)
+            let step = (target - self.memory.pos_d)
                 .max(-self.ramp_speed * self.ts)
                 .min(self.ramp_speed * self.ts);
-            (self.pos_d, step / self.ts)
+            (self.memory.pos_d, step / self.ts)
         } else {
             (target, 0.0)
         };
         let z = to_pham(x);
         let k = &self.gains.k_outer;
-        let e = [z[0] - pos_d, z[1], z[2] - vel_d, z[3], self.x5 - pos_d];
-        self.nu = -(0..5).map(|i| k[i] * e[i]).sum::<f64>();
+        let e = [
+            z[0] - pos_d,
+            z[1],
+            z[2] - vel_d,
+            z[3],
+            self.memory.x5 - pos_d,
+        ];
+        self.memory.nu = -(0..5).map(|i| k[i] * e[i]).sum::<f64>();
         let g = &self.gains;
-        let u = g.u_ff + g.kp * (self.nu - z[2]) + g.ki * (self.x5 - z[0]);
-        self.x5 += self.ts * self.nu;
-        self.pos_d = pos_d + vel_d * self.ts;
+        let u = g.u_ff + g.kp * (self.memory.nu - z[2]) + g.ki * (self.memory.x5 - z[0]);
+        self.memory.x5 += self.ts * self.memory.nu;
+        self.memory.pos_d = pos_d + vel_d * self.ts;
         u / g.g
     }
 
     /// The speed reference the outer loop gave at the last sample [m/s].
     pub fn speed_ref(&self) -> f64 {
-        self.nu
+        self.memory.nu
     }
 
     /// The (ramped) position reference the next sample will use [m].
     pub fn position_ref(&self) -> f64 {
-        self.pos_d
+        self.memory.pos_d
     }
 
     /// Forgets the integrator and the ramp.
     pub fn reset(&mut self) {
-        self.x5 = 0.0;
-        self.pos_d = 0.0;
-        self.nu = 0.0;
-        self.primed = false;
+        self.memory = DoubleLoopMemory::default();
+    }
+
+    /// What the controller remembers of the past samples.
+    pub fn memory(&self) -> DoubleLoopMemory {
+        self.memory
+    }
+
+    /// Continue from `memory` (of a controller with these settings).
+    pub fn set_memory(&mut self, memory: DoubleLoopMemory) {
+        self.memory = memory;
     }
 }
 

@@ -35,6 +35,14 @@ pub struct Estimator {
     pub params: Params,
     /// true: exact inverse kinematics; false: eq. 10-11 as printed (tilt ignored).
     pub exact: bool,
+    memory: EstimatorMemory,
+}
+
+/// What the estimator remembers between samples (the reading positions count from): all an FMU
+/// state carries of it (the geometry comes from the FMU's parameters again when a state is
+/// restored).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct EstimatorMemory {
     psi0: [f64; 3],
     theta0: [f64; 2],
     primed: bool,
@@ -46,25 +54,23 @@ impl Estimator {
         Estimator {
             params,
             exact,
-            psi0: [0.0; 3],
-            theta0: [0.0; 2],
-            primed: false,
+            memory: EstimatorMemory::default(),
         }
     }
 
     /// One sample: the state estimate `[theta_x, omega_x, y_k, v_y | theta_y, omega_y, x_k, v_x |
     /// theta_z, omega_z]`.
     pub fn update(&mut self, m: &Measurements) -> StateVector {
-        if !self.primed {
-            self.psi0 = m.psi;
-            self.theta0 = [m.theta[0], m.theta[1]];
-            self.primed = true;
+        if !self.memory.primed {
+            self.memory.psi0 = m.psi;
+            self.memory.theta0 = [m.theta[0], m.theta[1]];
+            self.memory.primed = true;
         }
         let p = &self.params;
         let dpsi = Vector3::new(
-            m.psi[0] - self.psi0[0],
-            m.psi[1] - self.psi0[1],
-            m.psi[2] - self.psi0[2],
+            m.psi[0] - self.memory.psi0[0],
+            m.psi[1] - self.memory.psi0[1],
+            m.psi[2] - self.memory.psi0[2],
         );
         let psi_dot = Vector3::from(m.psi_dot);
         let ((x_k, y_k), (v_x, v_y)) = if self.exact {
@@ -72,8 +78,8 @@ impl Estimator {
                 ball_position_exact(
                     p,
                     &dpsi,
-                    m.theta[0] - self.theta0[0],
-                    m.theta[1] - self.theta0[1],
+                    m.theta[0] - self.memory.theta0[0],
+                    m.theta[1] - self.memory.theta0[1],
                 ),
                 ball_velocity_exact(p, &psi_dot, m.omega[0], m.omega[1]),
             )
@@ -99,9 +105,17 @@ impl Estimator {
 
     /// Forgets the initial encoder reading (the next sample becomes position 0).
     pub fn reset(&mut self) {
-        self.psi0 = [0.0; 3];
-        self.theta0 = [0.0; 2];
-        self.primed = false;
+        self.memory = EstimatorMemory::default();
+    }
+
+    /// What the estimator remembers of the past samples.
+    pub fn memory(&self) -> EstimatorMemory {
+        self.memory
+    }
+
+    /// Continue from `memory` (of an estimator with this geometry).
+    pub fn set_memory(&mut self, memory: EstimatorMemory) {
+        self.memory = memory;
     }
 }
 

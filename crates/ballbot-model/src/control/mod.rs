@@ -32,6 +32,8 @@ pub enum ControlError {
     },
     /// A design step (Riccati solution, linearization) failed.
     Design(String),
+    /// A controller's memory (restored from an FMU state) is one no sample can leave.
+    Memory(String),
 }
 
 impl fmt::Display for ControlError {
@@ -43,6 +45,7 @@ impl fmt::Display for ControlError {
                 reason,
             } => write!(f, "controller setting {name} = {value}: {reason}"),
             ControlError::Design(msg) => write!(f, "controller design failed: {msg}"),
+            ControlError::Memory(msg) => write!(f, "controller memory: {msg}"),
         }
     }
 }

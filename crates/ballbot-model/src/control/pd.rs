@@ -26,6 +26,13 @@ pub struct PdController {
     pub n: f64,
     /// Sample period Ts [s].
     pub ts: f64,
+    memory: PdMemory,
+}
+
+/// What the controller remembers between samples: all an FMU state carries of it (the settings
+/// come from the FMU's parameters again when a state is restored).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct PdMemory {
     u_prev: f64,
     e_prev: f64,
     primed: bool,
@@ -46,9 +53,7 @@ impl PdController {
             kd,
             n,
             ts,
-            u_prev: 0.0,
-            e_prev: 0.0,
-            primed: false,
+            memory: PdMemory::default(),
         };
         c.validate()?;
         Ok(c)
@@ -80,23 +85,31 @@ impl PdController {
     /// as if `e` had been constant before (u[-1] = Kp e, e[-1] = e), so switching the controller on
     /// gives u = Kp e instead of a derivative kick of (b0/a0) e.
     pub fn update_error(&mut self, e: f64) -> f64 {
-        if !self.primed {
-            self.u_prev = self.kp * e;
-            self.e_prev = e;
-            self.primed = true;
+        if !self.memory.primed {
+            self.memory.u_prev = self.kp * e;
+            self.memory.e_prev = e;
+            self.memory.primed = true;
         }
         let (b0, b1, a0) = self.coefficients();
-        let u = (self.u_prev + b0 * e + b1 * self.e_prev) / a0;
-        self.u_prev = u;
-        self.e_prev = e;
+        let u = (self.memory.u_prev + b0 * e + b1 * self.memory.e_prev) / a0;
+        self.memory.u_prev = u;
+        self.memory.e_prev = e;
         u
     }
 
     /// Forgets the past samples.
     pub fn reset(&mut self) {
-        self.u_prev = 0.0;
-        self.e_prev = 0.0;
-        self.primed = false;
+        self.memory = PdMemory::default();
+    }
+
+    /// What the controller remembers of the past samples.
+    pub fn memory(&self) -> PdMemory {
+        self.memory
+    }
+
+    /// Continue from `memory` (of a controller with these settings).
+    pub fn set_memory(&mut self, memory: PdMemory) {
+        self.memory = memory;
     }
 }
 

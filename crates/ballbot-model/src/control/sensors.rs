@@ -24,6 +24,12 @@ pub struct ComplementaryFilter {
     pub n: f64,
     /// Sample period Ts [s].
     pub ts: f64,
+    memory: FilterMemory,
+}
+
+/// What a complementary filter remembers between samples.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct FilterMemory {
     theta_f: f64,
     primed: bool,
 }
@@ -36,8 +42,7 @@ impl ComplementaryFilter {
         Ok(ComplementaryFilter {
             n,
             ts,
-            theta_f: 0.0,
-            primed: false,
+            memory: FilterMemory::default(),
         })
     }
 
@@ -49,20 +54,20 @@ impl ComplementaryFilter {
     /// One sample: gyro rate [rad/s] and accelerometer tilt [rad] in, filtered tilt out. The
     /// first sample after `reset` starts at the accelerometer tilt.
     pub fn update(&mut self, gyro_rate: f64, accel_angle: f64) -> f64 {
-        if !self.primed {
-            self.theta_f = accel_angle;
-            self.primed = true;
-            return self.theta_f;
+        if !self.memory.primed {
+            self.memory.theta_f = accel_angle;
+            self.memory.primed = true;
+            return self.memory.theta_f;
         }
         let g = self.gamma();
-        self.theta_f = g * (self.theta_f + self.ts * gyro_rate) + (1.0 - g) * accel_angle;
-        self.theta_f
+        self.memory.theta_f =
+            g * (self.memory.theta_f + self.ts * gyro_rate) + (1.0 - g) * accel_angle;
+        self.memory.theta_f
     }
 
     /// Forgets the filtered angle.
     pub fn reset(&mut self) {
-        self.theta_f = 0.0;
-        self.primed = false;
+        self.memory = FilterMemory::default();
     }
 }
 
@@ -86,6 +91,12 @@ impl MovingAverage3 {
     /// Empties the window.
     pub fn reset(&mut self) {
         *self = MovingAverage3::default();
+    }
+
+    /// Whether the window's bookkeeping is one `update` can leave (a window restored from an FMU
+    /// state must be).
+    pub fn is_valid(&self) -> bool {
+        self.len <= 3 && self.next < 3
     }
 }
 
@@ -147,6 +158,16 @@ pub struct SensorModel {
     pub ts: f64,
     rng: GaussianNoise,
     filters: [ComplementaryFilter; 3],
+    averages: [MovingAverage3; 3],
+}
+
+/// What the sensor chain remembers between samples: the noise stream, the filters' and the
+/// averages' memories. All an FMU state carries of it (the settings come from the FMU's
+/// parameters again when a state is restored).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SensorMemory {
+    rng: GaussianNoise,
+    filters: [FilterMemory; 3],
     averages: [MovingAverage3; 3],
 }
 
@@ -221,6 +242,32 @@ impl SensorModel {
         for a in &mut self.averages {
             a.reset();
         }
+    }
+
+    /// What the chain remembers of the past samples.
+    pub fn memory(&self) -> SensorMemory {
+        SensorMemory {
+            rng: self.rng.clone(),
+            filters: [0, 1, 2].map(|i| self.filters[i].memory),
+            averages: self.averages.clone(),
+        }
+    }
+
+    /// Continue from `memory` (of a chain with these settings); a moving-average window whose
+    /// bookkeeping no sample can leave is refused.
+    pub fn set_memory(&mut self, memory: SensorMemory) -> Result<(), ControlError> {
+        if let Some(i) = memory.averages.iter().position(|a| !a.is_valid()) {
+            return Err(ControlError::Memory(format!(
+                "the speed average of wheel {} has an impossible window position",
+                i + 1
+            )));
+        }
+        self.rng = memory.rng;
+        for (f, m) in self.filters.iter_mut().zip(memory.filters) {
+            f.memory = m;
+        }
+        self.averages = memory.averages;
+        Ok(())
     }
 }
 

@@ -41,9 +41,16 @@ pub struct SpeedLoop {
     pub speed_limit: f64,
     /// Gain of the correction on the measured speed [1/s]; 0 (default) disables it.
     pub k_meas: f64,
-    speed: f64,
+    memory: SpeedLoopMemory,
     #[serde(skip)]
     gain: ProfileGain,
+}
+
+/// What the loop remembers between samples (the profile's speed): all an FMU state carries of
+/// it (the settings come from the FMU's parameters again when a state is restored).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct SpeedLoopMemory {
+    speed: f64,
 }
 
 /// The profile's gain (1 - exp(-Ts/tau)) / Ts for the (Ts, tau) it was worked out for: it is
@@ -71,17 +78,6 @@ impl ProfileGain {
     }
 }
 
-impl SpeedLoop {
-    /// Whether `other` has the same settings (everything but the loop's memory).
-    pub fn same_settings(&self, other: &SpeedLoop) -> bool {
-        let settings = |l: &SpeedLoop| [l.ts, l.tau, l.accel_limit, l.speed_limit, l.k_meas];
-        settings(self)
-            .iter()
-            .zip(settings(other))
-            .all(|(a, b)| a.to_bits() == b.to_bits())
-    }
-}
-
 impl Default for SpeedLoop {
     /// Ts = 1 ms, tau = 5 ms, 2000 rad/s2, 100 rad/s, no measured-speed correction.
     fn default() -> Self {
@@ -104,7 +100,7 @@ impl SpeedLoop {
             accel_limit,
             speed_limit,
             k_meas,
-            speed: 0.0,
+            memory: SpeedLoopMemory::default(),
             gain: ProfileGain::default(),
         };
         c.validate()?;
@@ -125,28 +121,38 @@ impl SpeedLoop {
     pub fn update(&mut self, psi_dot_ref: f64, psi_dot_meas: f64) -> f64 {
         let r = saturate(psi_dot_ref, self.speed_limit);
         let gain = self.gain.of(self.ts, self.tau);
-        let a_profile = saturate((r - self.speed) * gain, self.accel_limit);
+        let a_profile = saturate((r - self.memory.speed) * gain, self.accel_limit);
         let out = saturate(
-            a_profile + self.k_meas * (self.speed - psi_dot_meas),
+            a_profile + self.k_meas * (self.memory.speed - psi_dot_meas),
             self.accel_limit,
         );
-        self.speed += self.ts * a_profile;
+        self.memory.speed += self.ts * a_profile;
         out
     }
 
     /// The profile's commanded speed after the last sample [rad/s].
     pub fn profile_speed(&self) -> f64 {
-        self.speed
+        self.memory.speed
     }
 
     /// Back to standstill (the drive's profile starts at zero speed).
     pub fn reset(&mut self) {
-        self.speed = 0.0;
+        self.memory.speed = 0.0;
     }
 
     /// Restarts the profile at `speed` [rad/s], for a drive already turning.
     pub fn reset_to(&mut self, speed: f64) {
-        self.speed = speed;
+        self.memory.speed = speed;
+    }
+
+    /// What the loop remembers of the past samples.
+    pub fn memory(&self) -> SpeedLoopMemory {
+        self.memory
+    }
+
+    /// Continue from `memory` (of a loop with these settings).
+    pub fn set_memory(&mut self, memory: SpeedLoopMemory) {
+        self.memory = memory;
     }
 }
 

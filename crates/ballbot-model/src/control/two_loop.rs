@@ -59,6 +59,13 @@ pub struct TwoLoop {
     pub ref_tau: f64,
     /// Sample period [s].
     pub ts: f64,
+    memory: TwoLoopMemory,
+}
+
+/// What the controller remembers between samples: all an FMU state carries of it (the settings
+/// come from the FMU's parameters again when a state is restored).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct TwoLoopMemory {
     y_f: f64,
     /// First stage of the reference filter.
     y_1: f64,
@@ -99,11 +106,7 @@ impl TwoLoop {
             tilt_limit,
             ref_tau,
             ts,
-            y_f: 0.0,
-            y_1: 0.0,
-            r_prev: 0.0,
-            tilt_ref: 0.0,
-            primed: false,
+            memory: TwoLoopMemory::default(),
         };
         c.validate()?;
         Ok(c)
@@ -127,21 +130,24 @@ impl TwoLoop {
     /// The first sample after `reset` starts the filter at the current position (a robot switched
     /// on away from the origin does not jump) and with no reference rate.
     pub fn update(&mut self, pos_ref: f64, x: &[f64; 4]) -> f64 {
-        if !self.primed {
-            self.y_f = x[2];
-            self.y_1 = x[2];
-            self.r_prev = pos_ref;
-            self.primed = true;
+        if !self.memory.primed {
+            self.memory.y_f = x[2];
+            self.memory.y_1 = x[2];
+            self.memory.r_prev = pos_ref;
+            self.memory.primed = true;
         }
         let (y_f, y_f_dot) = if self.ref_tau > 0.0 {
-            (self.y_f, (self.y_1 - self.y_f) / self.ref_tau)
+            (
+                self.memory.y_f,
+                (self.memory.y_1 - self.memory.y_f) / self.ref_tau,
+            )
         } else {
-            (pos_ref, (pos_ref - self.r_prev) / self.ts)
+            (pos_ref, (pos_ref - self.memory.r_prev) / self.ts)
         };
         let e = y_f - x[2];
         let e_dot = y_f_dot - x[3];
-        self.tilt_ref = saturate(self.kp * e + self.kd * e_dot, self.tilt_limit);
-        let dx = [x[0] - self.tilt_ref, x[1], x[2], x[3]];
+        self.memory.tilt_ref = saturate(self.kp * e + self.kd * e_dot, self.tilt_limit);
+        let dx = [x[0] - self.memory.tilt_ref, x[1], x[2], x[3]];
         let u = -(0..4).map(|i| self.k_inner[i] * dx[i]).sum::<f64>();
 
         // Two first-order stages tau y_1' = r - y_1, tau y_f' = y_1 - y_f, discretized exactly for
@@ -149,31 +155,37 @@ impl TwoLoop {
         if self.ref_tau > 0.0 {
             let a = (-self.ts / self.ref_tau).exp();
             let h = self.ts / self.ref_tau;
-            let (d1, df) = (self.y_1 - pos_ref, self.y_f - pos_ref);
-            self.y_1 = pos_ref + d1 * a;
-            self.y_f = pos_ref + (df + h * d1) * a;
+            let (d1, df) = (self.memory.y_1 - pos_ref, self.memory.y_f - pos_ref);
+            self.memory.y_1 = pos_ref + d1 * a;
+            self.memory.y_f = pos_ref + (df + h * d1) * a;
         }
-        self.r_prev = pos_ref;
+        self.memory.r_prev = pos_ref;
         u
     }
 
     /// The tilt reference of the last sample [rad] (for logging).
     pub fn tilt_ref(&self) -> f64 {
-        self.tilt_ref
+        self.memory.tilt_ref
     }
 
     /// The filtered position reference that the next sample will use [m].
     pub fn filtered_ref(&self) -> f64 {
-        self.y_f
+        self.memory.y_f
     }
 
     /// Forgets the filter state and the previous reference.
     pub fn reset(&mut self) {
-        self.y_f = 0.0;
-        self.y_1 = 0.0;
-        self.r_prev = 0.0;
-        self.tilt_ref = 0.0;
-        self.primed = false;
+        self.memory = TwoLoopMemory::default();
+    }
+
+    /// What the controller remembers of the past samples.
+    pub fn memory(&self) -> TwoLoopMemory {
+        self.memory
+    }
+
+    /// Continue from `memory` (of a controller with these settings).
+    pub fn set_memory(&mut self, memory: TwoLoopMemory) {
+        self.memory = memory;
     }
 }
 

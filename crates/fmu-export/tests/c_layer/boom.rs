@@ -3,7 +3,6 @@
 
 use fmu_export::{declare_variables, DefaultExperiment, FmuModel, ModelInfo, ModelResult};
 use fmu_export::{Values, Var};
-use serde::{Deserialize, Serialize};
 
 /// Above this input the equations panic.
 const LIMIT: f64 = 100.0;
@@ -16,7 +15,7 @@ declare_variables! {
 }
 
 /// x' = u - x, with equations that panic for u > LIMIT.
-#[derive(Clone, Serialize, Deserialize)]
+#[derive(Clone)]
 pub struct Boom;
 
 fn equations(v: &mut Values) {
@@ -50,8 +49,12 @@ impl FmuModel for Boom {
         Ok(Boom)
     }
 
-    fn check_restored(&self, _: &Values, _: f64) -> ModelResult {
-        Ok(())
+    type Evolving = ();
+
+    fn evolving(&self) {}
+
+    fn restore(_: &Values, _: f64, (): ()) -> ModelResult<Self> {
+        Ok(Boom)
     }
 
     fn evaluate(&mut self, v: &mut Values, _t: f64) {

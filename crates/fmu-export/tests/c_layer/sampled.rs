@@ -8,7 +8,6 @@ use crate::harness::CInstance;
 use fmu_export::ffi::*;
 use fmu_export::sampled::{Sampled, SampledModel};
 use fmu_export::{declare_variables, FmuModel, ModelInfo, ModelResult, Values, Var};
-use serde::{Deserialize, Serialize};
 
 declare_variables! {
     static VARS;
@@ -18,7 +17,7 @@ declare_variables! {
 }
 
 /// `acc` is multiplied by `gain` at every sample: a large gain overflows it to infinity.
-#[derive(Clone, Serialize, Deserialize)]
+#[derive(Clone)]
 struct Multiplier {
     period: f64,
 }
@@ -41,11 +40,10 @@ impl SampledModel for Multiplier {
     fn sample(&mut self, v: &mut Values, _t: f64) {
         v[ACC] *= v[GAIN];
     }
-    fn check_restored(&self, v: &Values) -> ModelResult {
-        if self.period != v[PERIOD] {
-            return Err("period differs".into());
-        }
-        Ok(())
+    type Evolving = ();
+    fn evolving(&self) {}
+    fn restore(v: &Values, (): ()) -> ModelResult<Self> {
+        Ok(Multiplier { period: v[PERIOD] })
     }
 }
 

@@ -10,7 +10,6 @@ use fmu_export::ffi::*;
 use fmu_export::metadata::{check_model, guid};
 use fmu_export::{Causality, FmuModel, ModelInfo, ModelResult, Values, Var};
 use quick_xml::events::{BytesStart, Event};
-use serde::{Deserialize, Serialize};
 
 /// One element of the document: the names from the root down to it, and its attributes.
 #[derive(Debug)]
@@ -172,15 +171,17 @@ fn the_model_description_lists_every_variable_and_carries_the_instantiate_guid()
 /// A model declared by `$info`; its equations are never reached (the declaration is refused).
 macro_rules! broken_model {
     ($ty:ident, $info:expr) => {
-        #[derive(Clone, Serialize, Deserialize)]
+        #[derive(Clone)]
         struct $ty;
         impl FmuModel for $ty {
             const INFO: ModelInfo = $info;
             fn initialize(_: &mut Values, _: f64) -> ModelResult<Self> {
                 Ok($ty)
             }
-            fn check_restored(&self, _: &Values, _: f64) -> ModelResult {
-                Ok(())
+            type Evolving = ();
+            fn evolving(&self) {}
+            fn restore(_: &Values, _: f64, (): ()) -> ModelResult<Self> {
+                Ok($ty)
             }
             fn evaluate(&mut self, _: &mut Values, _: f64) {}
         }

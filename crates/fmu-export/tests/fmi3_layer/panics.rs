@@ -6,7 +6,6 @@ use fmu_export::fmi3::entry as e3;
 use fmu_export::fmi3::ffi::fmi3Status::*;
 use fmu_export::{declare_variables, DefaultExperiment, FmuModel, ModelInfo, ModelResult};
 use fmu_export::{Values, Var};
-use serde::{Deserialize, Serialize};
 
 declare_variables! {
     pub static CRASH_VARS;
@@ -16,7 +15,7 @@ declare_variables! {
 }
 
 /// y' = -y, whose equations panic while `trigger` is non-zero.
-#[derive(Clone, Serialize, Deserialize)]
+#[derive(Clone)]
 struct Crash;
 
 fn equations(v: &mut Values) {
@@ -48,8 +47,12 @@ impl FmuModel for Crash {
         Ok(Crash)
     }
 
-    fn check_restored(&self, _: &Values, _: f64) -> ModelResult {
-        Ok(())
+    type Evolving = ();
+
+    fn evolving(&self) {}
+
+    fn restore(_: &Values, _: f64, (): ()) -> ModelResult<Self> {
+        Ok(Crash)
     }
 
     fn evaluate(&mut self, v: &mut Values, _t: f64) {
