@@ -691,3 +691,87 @@ per_fmu!(foreign_fake_and_corrupt_fmu_states_are_refused, |f| {
     }
     Ok(())
 });
+
+/// One value reference at the very end of a readable page, the next page inaccessible: a body
+/// that reads past the first element faults at once.
+struct EndOfPage {
+    base: *mut libc::c_void,
+    len: usize,
+    at: *mut u32,
+}
+
+impl EndOfPage {
+    fn new(vr: u32) -> EndOfPage {
+        // SAFETY: sysconf has no preconditions.
+        let page = unsafe { libc::sysconf(libc::_SC_PAGESIZE) } as usize;
+        let len = 2 * page;
+        // SAFETY: an anonymous private mapping with no address hint.
+        let base = unsafe {
+            libc::mmap(
+                std::ptr::null_mut(),
+                len,
+                libc::PROT_READ | libc::PROT_WRITE,
+                libc::MAP_PRIVATE | libc::MAP_ANONYMOUS,
+                -1,
+                0,
+            )
+        };
+        assert_ne!(base, libc::MAP_FAILED);
+        // SAFETY: the second page lies inside the mapping.
+        let rc = unsafe { libc::mprotect((base as usize + page) as *mut _, page, libc::PROT_NONE) };
+        assert_eq!(rc, 0);
+        let at = (base as usize + page - 4) as *mut u32;
+        // SAFETY: the last four bytes of the first, writable page.
+        unsafe { at.write(vr) };
+        EndOfPage { base, len, at }
+    }
+}
+
+impl Drop for EndOfPage {
+    fn drop(&mut self) {
+        // SAFETY: the mapping made in `new`, unmapped once.
+        unsafe { libc::munmap(self.base, self.len) };
+    }
+}
+
+per_fmu!(impossible_counts_stop_at_the_first_bad_reference, |f| {
+    // nValueReferences = nValues = 2^31 with arrays of one element whose value reference is
+    // unknown (or of another type): refused at that first reference, nothing read past it.
+    let api = Api3::load(f)?;
+    let n = 1usize << 31;
+    let unknown = u32::MAX - 3;
+    let real = f
+        .info
+        .variables
+        .iter()
+        .position(|v| v.ty == VarType::Real)
+        .ok_or("no Float64 variable")? as u32;
+    for cs in kinds(f) {
+        // (what, first value reference, whether the Float64 functions are called too: a
+        // Float64 variable is refused only by the others)
+        for (what, vr, float) in [("unknown", unknown, true), ("a Float64", real, false)] {
+            let r = Raw3::new(&api, f, cs)?;
+            expect("init", r.init(f.info.default_experiment.start), OK)?;
+            r.log();
+            let refs = EndOfPage::new(vr);
+            let vals = EndOfPage::new(0);
+            let mut statuses = Vec::new();
+            // SAFETY: a live instance; the counts are wrong on purpose, the arrays hold one
+            // element each and end at an inaccessible page.
+            unsafe {
+                if float {
+                    statuses.push((api.fmi3GetFloat64)(r.inst, refs.at, n, vals.at.cast(), n));
+                    statuses.push((api.fmi3SetFloat64)(r.inst, refs.at, n, vals.at.cast(), n));
+                }
+                statuses.push((api.fmi3GetInt32)(r.inst, refs.at, n, vals.at.cast(), n));
+                statuses.push((api.fmi3SetInt32)(r.inst, refs.at, n, vals.at.cast(), n));
+                statuses.push((api.fmi3GetBoolean)(r.inst, refs.at, n, vals.at.cast(), n));
+                statuses.push((api.fmi3SetBoolean)(r.inst, refs.at, n, vals.at.cast(), n));
+            }
+            if statuses.iter().any(|s| *s != ERR) {
+                return Err(format!("first reference {what} (cs = {cs}): {statuses:?}"));
+            }
+        }
+    }
+    Ok(())
+});

@@ -1,5 +1,6 @@
 //! The FMI 2.0 C ABI as the fuzzer calls it: the function table of one library, the callbacks
-//! (a logger that counts messages), and arrays that end right before an inaccessible page.
+//! (a logger that counts messages, also for FMI 3.0's, api3.rs), and arrays that end right before
+//! an inaccessible page.
 #![allow(non_snake_case)]
 
 use std::ffi::{c_char, c_int, c_uint, c_void, CStr};
@@ -19,14 +20,15 @@ pub const ERROR: Status = 3;
 pub const FATAL: Status = 4;
 pub const PENDING: Status = 5;
 
+/// A status by its name (FMI 3.0 numbers them as FMI 2.0 does, without Pending).
 pub fn status_name(s: Status) -> String {
     match s {
-        OK => "fmi2OK".into(),
-        WARNING => "fmi2Warning".into(),
-        DISCARD => "fmi2Discard".into(),
-        ERROR => "fmi2Error".into(),
-        FATAL => "fmi2Fatal".into(),
-        PENDING => "fmi2Pending".into(),
+        OK => "OK".into(),
+        WARNING => "Warning".into(),
+        DISCARD => "Discard".into(),
+        ERROR => "Error".into(),
+        FATAL => "Fatal".into(),
+        PENDING => "Pending".into(),
         s => format!("invalid status {s}"),
     }
 }
@@ -93,6 +95,15 @@ unsafe extern "C" fn log_message(
     category: *const c_char,
     message: *const c_char,
 ) {
+    // SAFETY: the FMI 2.0 standard makes the strings NUL-terminated (or NULL, handled).
+    unsafe { record_message(status, category, message) }
+}
+
+/// Count and keep one message of either version's logger.
+///
+/// # Safety
+/// `category` and `message` are NULL or NUL-terminated strings.
+pub unsafe fn record_message(status: Status, category: *const c_char, message: *const c_char) {
     LOGGED.fetch_add(1, Ordering::SeqCst);
     let line = format!(
         "[{}] {}: {}",

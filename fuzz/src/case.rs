@@ -74,6 +74,9 @@ pub enum Tamper {
     Truncate(usize),
     /// Append bytes to the payload (the length field follows).
     Append(Vec<u8>),
+    /// Write the 8 bytes of `x` at offset `at` (modulo its length) of the model's part of the
+    /// payload, the bytes after the values.
+    ModelBytes { at: usize, x: f64 },
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -93,6 +96,26 @@ pub enum StatusFn {
     String,
 }
 
+/// The FMI 3.0 functions this project's FMUs do not serve, called with plausible arguments by
+/// [`Call::Unsupported`]: each must be refused (the FMU declares no variable, clock or mode
+/// they need).
+pub const UNSUPPORTED: [&str; 14] = [
+    "GetFloat32",
+    "SetInt8",
+    "GetUInt64",
+    "GetString",
+    "SetBinary",
+    "GetClock",
+    "GetNumberOfVariableDependencies",
+    "EnterConfigurationMode",
+    "GetIntervalDecimal",
+    "SetShiftFraction",
+    "EvaluateDiscreteStates",
+    "EnterStepMode",
+    "ActivateModelPartition",
+    "InstantiateScheduledExecution",
+];
+
 #[derive(Clone, Debug, PartialEq)]
 pub enum Call {
     Instantiate {
@@ -102,6 +125,9 @@ pub enum Call {
         resource: Resource,
         callbacks: Cb,
         logging: bool,
+        /// FMI 3.0 Co-Simulation: eventModeUsed and earlyReturnAllowed.
+        event_mode: bool,
+        early_return: bool,
     },
     FreeInstance,
     /// Categories None: NULL array with `n` entries claimed.
@@ -161,11 +187,25 @@ pub enum Call {
         tamper: Option<Tamper>,
         null_bytes: bool,
     },
+    /// Directional derivative with `seed` for every known.
     DirDeriv {
         unknowns: Vec<u32>,
         knowns: Vec<u32>,
         arrays: Arrays,
+        seed: f64,
     },
+    /// FMI 3.0 adjoint derivative with `seed` for every unknown.
+    AdjDeriv {
+        unknowns: Vec<u32>,
+        knowns: Vec<u32>,
+        arrays: Arrays,
+        seed: f64,
+    },
+    /// FMI 3.0: the function `UNSUPPORTED[k]` with plausible arguments.
+    Unsupported(usize),
+    /// After a restored (possibly tampered) state was accepted: what the instance computes next
+    /// must equal what it computes after restoring a state it serialized itself right now.
+    RoundTrip,
     EnterEventMode,
     NewDiscreteStates {
         null: bool,
@@ -290,13 +330,21 @@ impl Call {
                 resource,
                 callbacks,
                 logging,
+                event_mode,
+                early_return,
             } => {
                 let t = match ty {
                     0 => "ME".to_string(),
                     1 => "CS".to_string(),
                     t => format!("type={t}"),
                 };
-                let mut s = format!("fmi2Instantiate({t}");
+                let f = match (md.fmi3, ty) {
+                    (false, _) => "fmi2Instantiate",
+                    (true, 0) => "fmi3InstantiateModelExchange",
+                    (true, 1) => "fmi3InstantiateCoSimulation",
+                    (true, _) => "fmi3InstantiateScheduledExecution",
+                };
+                let mut s = format!("{f}({t}");
                 match name {
                     Name::Good => {}
                     Name::Null => s += ", name=NULL",
@@ -325,15 +373,21 @@ impl Call {
                 if *logging {
                     s += ", loggingOn";
                 }
+                if *event_mode {
+                    s += ", eventModeUsed";
+                }
+                if *early_return {
+                    s += ", earlyReturnAllowed";
+                }
                 s + ")"
             }
-            Call::FreeInstance => "fmi2FreeInstance".into(),
+            Call::FreeInstance => md.func("FreeInstance"),
             Call::SetDebugLogging { on, cats, n } => match cats {
-                Some(c) => format!("fmi2SetDebugLogging({on}, {c:?})"),
-                None => format!("fmi2SetDebugLogging({on}, NULL, n={n})"),
+                Some(c) => format!("{}({on}, {c:?})", md.func("SetDebugLogging")),
+                None => format!("{}({on}, NULL, n={n})", md.func("SetDebugLogging")),
             },
             Call::SetupExperiment { tol, start, stop } => {
-                let mut s = format!("fmi2SetupExperiment(start={}", num(*start));
+                let mut s = format!("{}(start={}", md.func("SetupExperiment"), num(*start));
                 if let Some(t) = tol {
                     let _ = write!(s, ", tol={}", num(*t));
                 }
@@ -342,13 +396,13 @@ impl Call {
                 }
                 s + ")"
             }
-            Call::EnterInit => "fmi2EnterInitializationMode".into(),
-            Call::ExitInit => "fmi2ExitInitializationMode".into(),
-            Call::Terminate => "fmi2Terminate".into(),
-            Call::Reset => "fmi2Reset".into(),
+            Call::EnterInit => md.func("EnterInitializationMode"),
+            Call::ExitInit => md.func("ExitInitializationMode"),
+            Call::Terminate => md.func("Terminate"),
+            Call::Reset => md.func("Reset"),
             Call::Get { ty, vrs, arrays } => format!(
-                "fmi2Get{}({}{})",
-                ty_name(*ty),
+                "{}({}{})",
+                md.func(&format!("Get{}", ty_name(*ty))),
                 names(md, vrs),
                 arrays_note(arrays)
             ),
@@ -364,35 +418,37 @@ impl Call {
                     .map(|(v, x)| format!("{}={}", md.name(*v), num(*x)))
                     .collect();
                 format!(
-                    "fmi2Set{}({}{})",
-                    ty_name(*ty),
+                    "{}({}{})",
+                    md.func(&format!("Set{}", ty_name(*ty))),
                     pairs.join(", "),
                     arrays_note(arrays)
                 )
             }
             Call::SetString { vrs, null_strings } => format!(
-                "fmi2SetString({}{})",
+                "{}({}{})",
+                md.func("SetString"),
                 names(md, vrs),
                 if *null_strings { ", NULL strings" } else { "" }
             ),
             Call::GetState { slot, null_out } => {
                 if *null_out {
-                    "fmi2GetFMUstate(NULL)".into()
+                    format!("{}(NULL)", md.func("GetFMUstate"))
                 } else {
-                    format!("fmi2GetFMUstate(-> s{slot})")
+                    format!("{}(-> s{slot})", md.func("GetFMUstate"))
                 }
             }
-            Call::SetState { slot } => format!("fmi2SetFMUstate(s{slot})"),
-            Call::FreeState { slot } => format!("fmi2FreeFMUstate(s{slot})"),
+            Call::SetState { slot } => format!("{}(s{slot})", md.func("SetFMUstate")),
+            Call::FreeState { slot } => format!("{}(s{slot})", md.func("FreeFMUstate")),
             Call::SerializedSize { slot, null_out } => format!(
-                "fmi2SerializedFMUstateSize(s{slot}{})",
+                "{}(s{slot}{})",
+                md.func("SerializedFMUstateSize"),
                 if *null_out { ", NULL" } else { "" }
             ),
             Call::Serialize { slot, buf, short } => {
                 if *short > 0 {
-                    format!("fmi2SerializeFMUstate(s{slot} -> b{buf}, size {short} too small)")
+                    format!("{}(s{slot} -> b{buf}, size {short} too small)", md.func("SerializeFMUstate"))
                 } else {
-                    format!("fmi2SerializeFMUstate(s{slot} -> b{buf})")
+                    format!("{}(s{slot} -> b{buf})", md.func("SerializeFMUstate"))
                 }
             }
             Call::Deserialize {
@@ -416,6 +472,9 @@ impl Call {
                         Some(Tamper::Append(a)) => {
                             format!("b{buf} with {} bytes appended to the payload", a.len())
                         }
+                        Some(Tamper::ModelBytes { at, x }) => {
+                            format!("b{buf} with {} written at model byte {at}", num(*x))
+                        }
                     }
                 };
                 let crc = if tamper.is_some() {
@@ -423,84 +482,109 @@ impl Call {
                 } else {
                     ""
                 };
-                format!("fmi2DeSerializeFMUstate({what}{crc} -> s{slot})")
+                format!("{}({what}{crc} -> s{slot})", md.func("DeSerializeFMUstate"))
             }
             Call::DirDeriv {
                 unknowns,
                 knowns,
                 arrays,
+                seed,
             } => format!(
-                "fmi2GetDirectionalDerivative(d[{}]/d[{}]{})",
+                "{}(d[{}]/d[{}], seeds {}{})",
+                md.func("GetDirectionalDerivative"),
                 names(md, unknowns),
                 names(md, knowns),
+                num(*seed),
                 arrays_note(arrays)
             ),
-            Call::EnterEventMode => "fmi2EnterEventMode".into(),
+            Call::AdjDeriv {
+                unknowns,
+                knowns,
+                arrays,
+                seed,
+            } => format!(
+                "fmi3GetAdjointDerivative(d[{}]/d[{}], seeds {}{})",
+                names(md, unknowns),
+                names(md, knowns),
+                num(*seed),
+                arrays_note(arrays)
+            ),
+            Call::Unsupported(k) => format!("fmi3{}(plausible arguments)", UNSUPPORTED[*k % UNSUPPORTED.len()]),
+            Call::RoundTrip => {
+                "round_trip(serialize, step and read; restore that state, step and read again)"
+                    .into()
+            }
+            Call::EnterEventMode => md.func("EnterEventMode"),
             Call::NewDiscreteStates { null } => {
                 if *null {
-                    "fmi2NewDiscreteStates(NULL)".into()
+                    format!("{}(NULL)", md.func("NewDiscreteStates"))
                 } else {
-                    "fmi2NewDiscreteStates".into()
+                    md.func("NewDiscreteStates")
                 }
             }
-            Call::EnterCT => "fmi2EnterContinuousTimeMode".into(),
+            Call::EnterCT => md.func("EnterContinuousTimeMode"),
             Call::CompletedIntegratorStep { null_out } => {
                 if *null_out {
-                    "fmi2CompletedIntegratorStep(NULL outputs)".into()
+                    format!("{}(NULL outputs)", md.func("CompletedIntegratorStep"))
                 } else {
-                    "fmi2CompletedIntegratorStep".into()
+                    md.func("CompletedIntegratorStep")
                 }
             }
-            Call::SetTime(t) => format!("fmi2SetTime({})", time(t)),
+            Call::SetTime(t) => format!("{}({})", md.func("SetTime"), time(t)),
             Call::SetStates { n, val } => {
                 let n = n.map_or("nx".to_string(), |n| n.to_string());
                 match val {
-                    Some(v) => format!("fmi2SetContinuousStates(n={n}, all {})", num(*v)),
-                    None => format!("fmi2SetContinuousStates(n={n}, current)"),
+                    Some(v) => format!("{}(n={n}, all {})", md.func("SetContinuousStates"), num(*v)),
+                    None => format!("{}(n={n}, current)", md.func("SetContinuousStates")),
                 }
             }
             Call::GetVec { kind, n, null } => {
                 let f = match kind {
-                    VecKind::Derivatives => "fmi2GetDerivatives",
-                    VecKind::EventIndicators => "fmi2GetEventIndicators",
-                    VecKind::States => "fmi2GetContinuousStates",
-                    VecKind::Nominals => "fmi2GetNominalsOfContinuousStates",
+                    VecKind::Derivatives => "GetDerivatives",
+                    VecKind::EventIndicators => "GetEventIndicators",
+                    VecKind::States => "GetContinuousStates",
+                    VecKind::Nominals => "GetNominalsOfContinuousStates",
                 };
+                let f = md.func(f);
                 let n = n.map_or("declared".to_string(), |n| n.to_string());
                 format!("{f}(n={n}{})", if *null { ", NULL" } else { "" })
             }
             Call::MeStep { h } => format!("me_step(h={}: SetTime, SetContinuousStates(x+h*dx), CompletedIntegratorStep, events)", num(*h)),
             Call::EventIteration => "event_iteration(EnterEventMode, NewDiscreteStates*, EnterContinuousTimeMode)".into(),
             Call::DoStep { t, h, no_prior } => {
-                let mut s = format!("fmi2DoStep(t={}, h={}", time(t), num(*h));
+                let mut s = format!("{}(t={}, h={}", md.func("DoStep"), time(t), num(*h));
                 if *no_prior != 1 {
                     let _ = write!(s, ", noSetFMUStatePriorToCurrentPoint={no_prior}");
                 }
                 s + ")"
             }
-            Call::CancelStep => "fmi2CancelStep".into(),
+            Call::CancelStep => md.func("CancelStep"),
             Call::GetStatus {
                 which,
                 kind,
                 null_out,
             } => {
                 let f = match which {
-                    StatusFn::Status => "fmi2GetStatus",
-                    StatusFn::Real => "fmi2GetRealStatus",
-                    StatusFn::Integer => "fmi2GetIntegerStatus",
-                    StatusFn::Boolean => "fmi2GetBooleanStatus",
-                    StatusFn::String => "fmi2GetStringStatus",
+                    StatusFn::Status => "GetStatus",
+                    StatusFn::Real => "GetRealStatus",
+                    StatusFn::Integer => "GetIntegerStatus",
+                    StatusFn::Boolean => "GetBooleanStatus",
+                    StatusFn::String => "GetStringStatus",
                 };
+                let f = md.func(f);
                 format!("{f}(kind={kind}{})", if *null_out { ", NULL" } else { "" })
             }
             Call::SetInputDerivatives { vrs, order } => format!(
-                "fmi2SetRealInputDerivatives({}, order {order})",
+                "{}({}, order {order})",
+                md.func("SetRealInputDerivatives"),
                 names(md, vrs)
             ),
             Call::GetOutputDerivatives { vrs, order } => format!(
-                "fmi2GetRealOutputDerivatives({}, order {order})",
+                "{}({}, order {order})",
+                md.func("GetRealOutputDerivatives"),
                 names(md, vrs)
             ),
+            Call::TypesPlatformVersion if md.fmi3 => md.func("GetVersion"),
             Call::TypesPlatformVersion => "fmi2GetTypesPlatform ; fmi2GetVersion".into(),
             Call::NullComponent(c) => format!("{} with component NULL", c.show(md)),
         }
@@ -799,6 +883,9 @@ impl<'a> Gen<'a> {
             },
             callbacks: Cb::Good,
             logging: self.rng.random_bool(0.3),
+            event_mode: false,
+            // A permission FMI 3.0 Co-Simulation must accept (and need not use).
+            early_return: self.md.fmi3 && self.cs && self.rng.random_bool(0.3),
         });
     }
 
@@ -811,6 +898,8 @@ impl<'a> Gen<'a> {
             resource: Resource::Good,
             callbacks: Cb::Good,
             logging: false,
+            event_mode: false,
+            early_return: false,
         };
         if let Call::Instantiate {
             ty,
@@ -818,10 +907,17 @@ impl<'a> Gen<'a> {
             guid,
             resource,
             callbacks,
+            event_mode,
             ..
         } = &mut c
         {
-            match self.rng.random_range(0..9) {
+            let kinds = if self.md.fmi3 { 10 } else { 9 };
+            match self.rng.random_range(0..kinds) {
+                // FMI 3.0: Event Mode in Co-Simulation, which these FMUs declare they lack.
+                9 => {
+                    *ty = 1;
+                    *event_mode = true;
+                }
                 0 => *name = Name::Null,
                 1 => *name = Name::Empty,
                 2 | 3 => *name = Name::Blank(BLANKS.choose(&mut self.rng).copied().unwrap_or(" ")),
@@ -978,8 +1074,13 @@ impl<'a> Gen<'a> {
                     self.calls.push(s);
                 }
                 40..55 => {
+                    let md = self.md;
                     let vars = if self.cs {
                         self.vars(Self::settable_running)
+                    } else if md.fmi3 {
+                        // FMI 3.0.2 lets fmi3SetFloat64 set continuous states in
+                        // Continuous-Time Mode too.
+                        self.vars(|v| Self::settable_ct(v) || md.is_state(v.vr))
                     } else {
                         self.vars(Self::settable_ct)
                     };
@@ -1035,6 +1136,9 @@ impl<'a> Gen<'a> {
                                 null_bytes: false,
                             });
                             self.calls.push(Call::SetState { slot: to });
+                            if self.rng.random_bool(0.5) {
+                                self.calls.push(Call::RoundTrip);
+                            }
                         }
                         _ => self.calls.push(Call::FreeState { slot }),
                     }
@@ -1057,22 +1161,32 @@ impl<'a> Gen<'a> {
                 87..92 if dd => {
                     let unknowns = self.pick_vrs(|v| {
                         v.ty == VarType::Real
-                            && (v.causality == Causality::Output || v.derivative.is_some())
+                            && v.variability == Variability::Continuous
+                            && (v.causality == Causality::Output || v.derivative_of.is_some())
                     });
+                    let md = self.md;
                     let knowns = self.pick_vrs(|v| {
                         v.ty == VarType::Real
-                            && (v.causality == Causality::Input
-                                || self.md.variables.iter().any(|d| {
-                                    d.derivative
-                                        .and_then(|i| self.md.variables.get(i - 1))
-                                        .is_some_and(|s| s.vr == v.vr)
-                                }))
+                            && (v.causality == Causality::Input || md.is_state(v.vr))
                     });
                     if !unknowns.is_empty() && !knowns.is_empty() {
-                        self.calls.push(Call::DirDeriv {
-                            unknowns,
-                            knowns,
-                            arrays: Arrays::Exact,
+                        let seed = self.seed();
+                        let adjoint = states.as_ref().is_some_and(|i| i.adjoint_derivative)
+                            && self.rng.random_bool(0.5);
+                        self.calls.push(if adjoint {
+                            Call::AdjDeriv {
+                                unknowns,
+                                knowns,
+                                arrays: Arrays::Exact,
+                                seed,
+                            }
+                        } else {
+                            Call::DirDeriv {
+                                unknowns,
+                                knowns,
+                                arrays: Arrays::Exact,
+                                seed,
+                            }
                         });
                     }
                 }
@@ -1127,6 +1241,70 @@ impl<'a> Gen<'a> {
         }
         let n = self.rng.random_range(1..=all.len().min(4));
         all.choose_multiple(&mut self.rng, n).copied().collect()
+    }
+
+    /// A derivative seed: mostly 1, sometimes at the edges of the f64 range.
+    fn seed(&mut self) -> f64 {
+        if self.rng.random_bool(0.7) {
+            1.0
+        } else {
+            *[f64::MAX, -f64::MAX, 1e308, 1e154, 5e-324, -1e-300, 0.0]
+                .choose(&mut self.rng)
+                .unwrap_or(&f64::MAX)
+        }
+    }
+
+    /// Derivative calls that must be refused or answered with finite numbers: unknown value
+    /// references (also where the other list is empty), NULL arrays, extreme seeds; and, in
+    /// FMI 3.0, a function these FMUs do not serve.
+    fn derivative_misuse(&mut self, real: u32, unknown: u32) -> Call {
+        let fmi3 = self.md.fmi3;
+        let bad = *[unknown, u32::MAX, u32::MAX - 15]
+            .choose(&mut self.rng)
+            .unwrap_or(&unknown);
+        let (unknowns, knowns) = match self.rng.random_range(0..5) {
+            // nKnowns = 0 or nUnknowns = 0 with an unknown reference in the other list.
+            0 => (vec![bad], vec![]),
+            1 => (vec![], vec![bad]),
+            2 => (vec![real], vec![bad]),
+            3 => (vec![bad, real], vec![real]),
+            _ => {
+                let u = self.pick_vrs(|v| v.ty == VarType::Real);
+                let k = self.pick_vrs(|v| v.ty == VarType::Real);
+                (u, k)
+            }
+        };
+        let arrays = *[
+            Arrays::Exact,
+            Arrays::Exact,
+            Arrays::Exact,
+            Arrays::NullVr,
+            Arrays::NullValues,
+        ]
+        .choose(&mut self.rng)
+        .unwrap_or(&Arrays::Exact);
+        let seed = if self.rng.random_bool(0.5) {
+            1.0
+        } else {
+            *[f64::MAX, -f64::MAX, 1e308, f64::NAN, f64::INFINITY]
+                .choose(&mut self.rng)
+                .unwrap_or(&f64::MAX)
+        };
+        match self.rng.random_range(0..if fmi3 { 3 } else { 1 }) {
+            1 => Call::AdjDeriv {
+                unknowns,
+                knowns,
+                arrays,
+                seed,
+            },
+            2 => Call::Unsupported(self.rng.random_range(0..UNSUPPORTED.len())),
+            _ => Call::DirDeriv {
+                unknowns,
+                knowns,
+                arrays,
+                seed,
+            },
+        }
     }
 
     fn any_var(&mut self, ty: VarType) -> Option<u32> {
@@ -1270,16 +1448,7 @@ impl<'a> Gen<'a> {
                 },
                 n: 3,
             },
-            15 => {
-                let unknowns = vec![*[unknown, real].choose(&mut self.rng).unwrap_or(&real)];
-                Call::DirDeriv {
-                    unknowns,
-                    knowns: vec![unknown],
-                    arrays: *[Arrays::Exact, Arrays::NullVr, Arrays::NullValues]
-                        .choose(&mut self.rng)
-                        .unwrap_or(&Arrays::Exact),
-                }
-            }
+            15 => self.derivative_misuse(real, unknown),
             16 => Call::GetVec {
                 kind: *[
                     VecKind::Derivatives,
@@ -1395,10 +1564,21 @@ impl<'a> Gen<'a> {
             15 => {
                 let u = self.pick_vrs(|v| v.ty == VarType::Real);
                 let k = self.pick_vrs(|v| v.ty == VarType::Real);
-                Call::DirDeriv {
-                    unknowns: u,
-                    knowns: k,
-                    arrays: Arrays::Exact,
+                let seed = self.seed();
+                if self.md.fmi3 && self.rng.random_bool(0.5) {
+                    Call::AdjDeriv {
+                        unknowns: u,
+                        knowns: k,
+                        arrays: Arrays::Exact,
+                        seed,
+                    }
+                } else {
+                    Call::DirDeriv {
+                        unknowns: u,
+                        knowns: k,
+                        arrays: Arrays::Exact,
+                        seed,
+                    }
                 }
             }
             16 => Call::EnterEventMode,
@@ -1449,6 +1629,9 @@ impl<'a> Gen<'a> {
                 n: 1,
             },
             30 => Call::EventIteration,
+            31 if self.md.fmi3 && self.rng.random_bool(0.5) => {
+                Call::Unsupported(self.rng.random_range(0..UNSUPPORTED.len()))
+            }
             31 => Call::TypesPlatformVersion,
             32 => {
                 let real = self.all_vrs(VarType::Real);
@@ -1470,6 +1653,8 @@ impl<'a> Gen<'a> {
                         resource: Resource::Good,
                         callbacks: Cb::Good,
                         logging: false,
+                        event_mode: false,
+                        early_return: false,
                     }
                 }
             }
@@ -1584,7 +1769,25 @@ impl<'a> Gen<'a> {
             buf: 0,
             short: 0,
         });
-        let tamper = match self.rng.random_range(0..10) {
+        let tamper = match self.rng.random_range(0..13) {
+            10..13 => Tamper::ModelBytes {
+                at: self.rng.random_range(0..4096),
+                x: *[
+                    f64::NAN,
+                    f64::INFINITY,
+                    1e308,
+                    -1e308,
+                    0.0,
+                    -0.0,
+                    5e-324,
+                    1e19,
+                    -3.7,
+                    0.5,
+                    123.456,
+                ]
+                .choose(&mut self.rng)
+                .unwrap_or(&f64::NAN),
+            },
             0 => Tamper::Time(
                 *[f64::NAN, f64::INFINITY, -1.0, 1e300, f64::NEG_INFINITY]
                     .choose(&mut self.rng)
@@ -1643,6 +1846,7 @@ impl<'a> Gen<'a> {
             null_bytes: false,
         });
         self.calls.push(Call::SetState { slot: 1 });
+        self.calls.push(Call::RoundTrip);
         self.calls.push(Call::Get {
             ty: VarType::Real,
             vrs: self.all_vrs(VarType::Real),

@@ -1,11 +1,13 @@
-//! Running the calls of a case against an FMU library, with the oracles checked after every
-//! call. Arrays are exact-size and followed by an inaccessible page.
+//! Running the calls of a case against an FMU library of either FMI version, with the oracles
+//! checked after every call. Arrays are exact-size and followed by an inaccessible page. The
+//! calls both versions share go through [`Lib`]; FMI 3.0 folds fmi2SetupExperiment into
+//! fmi3EnterInitializationMode, so there a SetupExperiment call only records its arguments.
 
-use crate::api::{
-    self, accepted, status_name, Api, Callbacks, Component, EventInfo, Guarded, Status,
-};
+use crate::abi::Lib;
+use crate::api::{self, accepted, status_name, Callbacks, Component, EventInfo, Guarded, Status};
+use crate::api3;
 use crate::case::{
-    num, Arrays, Call, Cb, Guid, Name, Resource, StatusFn, Tamper, TimeArg, VecKind,
+    num, Arrays, Call, Cb, Guid, Name, Resource, StatusFn, Tamper, TimeArg, VecKind, UNSUPPORTED,
 };
 use crate::fmu::Fmu;
 use crate::md::{Causality, VarType, Variability};
@@ -87,6 +89,19 @@ fn varint(b: &[u8]) -> Option<(u64, usize)> {
     None
 }
 
+/// How many of `md`'s variables a state's `count` values hold: the variables with value
+/// references below `count`, which must be exactly `count` (value reference = index). A version
+/// may add variables of its own above them (FMI 3.0's time and event indicators): those are not
+/// stored. `None` when the values are not the declared variables in that order.
+fn stored_values(md: &crate::md::ModelDescription, count: u64) -> Option<usize> {
+    let below = md
+        .variables
+        .iter()
+        .filter(|v| u64::from(v.vr) < count)
+        .count();
+    (below as u64 == count).then_some(below)
+}
+
 fn fix(b: &mut Vec<u8>, l: &Layout, new_payload: usize) {
     let g = u16::from_le_bytes([b[10], b[11]]) as usize;
     b[12 + g..l.head].copy_from_slice(&(new_payload as u64).to_le_bytes());
@@ -98,9 +113,18 @@ fn fix(b: &mut Vec<u8>, l: &Layout, new_payload: usize) {
 
 pub struct Exec<'a> {
     fmu: &'a Fmu,
-    api: &'a Api,
+    api: &'a Lib,
     comp: Component,
     cs: bool,
+    /// FMI 3.0: the arguments of the last SetupExperiment (tolerance, start, stop), given to
+    /// fmi3EnterInitializationMode.
+    setup: (Option<f64>, f64, Option<f64>),
+    /// FMI 3.0 Co-Simulation: the instance was made with earlyReturnAllowed.
+    early_return_allowed: bool,
+    /// The last SetState of the instance was accepted (a round trip may follow).
+    restored: bool,
+    /// FMI 3.0: the instance was made without logMessage, so it logs nothing at all.
+    silent: bool,
     /// Boxed so that each keeps its address while an instance holds a pointer to it.
     #[allow(clippy::vec_box)]
     callbacks: Vec<Box<Callbacks>>,
@@ -123,7 +147,7 @@ pub struct Exec<'a> {
 
 impl<'a> Exec<'a> {
     pub fn new(fmu: &'a Fmu, trace: bool) -> Exec<'a> {
-        let api: &Api = fmu
+        let api: &Lib = fmu
             .cs
             .as_deref()
             .or(fmu.me.as_deref())
@@ -133,6 +157,10 @@ impl<'a> Exec<'a> {
             api,
             comp: null_mut(),
             cs: fmu.cs.is_some(),
+            setup: (None, 0.0, None),
+            early_return_allowed: false,
+            restored: false,
+            silent: false,
             callbacks: Vec::new(),
             slots: (0..3)
                 .map(|_| Slot {
@@ -167,31 +195,39 @@ impl<'a> Exec<'a> {
         }
     }
 
-    /// One FMI call with the checks every call gets: a valid fmi2Status, no fmi2Fatal (the
-    /// FMU's last resort for internal errors), fmi2Error only with a log message.
+    /// The name of the FMI 2.0 function `f` in this FMU's version.
+    fn fname(&self, f: &str) -> String {
+        match f.strip_prefix("fmi2") {
+            Some(rest) => self.fmu.md.func(rest),
+            None => f.to_string(),
+        }
+    }
+
+    fn fmi3(&self) -> bool {
+        self.fmu.md.fmi3
+    }
+
+    /// One FMI call with the checks every call gets: a valid status, no Fatal (the FMU's last
+    /// resort for internal errors), Error only with a log message. `f` is the FMI 2.0 name.
     fn call(
         &mut self,
         f: &str,
         pending_ok: bool,
-        g: impl FnOnce(&Api, Component) -> Status,
+        g: impl FnOnce(&Lib, Component) -> Status,
     ) -> Result<Status, Failure> {
+        let f = &self.fname(f);
         let before = api::logged();
         let s = g(self.api, self.comp());
         self.note(|| format!("    {f} -> {}", status_name(s)));
-        let valid = (api::OK..=api::FATAL).contains(&s) || (pending_ok && s == api::PENDING);
+        let valid = (api::OK..=api::FATAL).contains(&s)
+            || (pending_ok && !self.fmi3() && s == api::PENDING);
         if !valid {
-            return fail(
-                "status-value",
-                format!("{f} returned {s}, not an fmi2Status"),
-            );
+            return fail("status-value", format!("{f} returned {s}, not a status"));
         }
         if s == api::FATAL {
             return fail(
                 "fatal",
-                format!(
-                    "{f} returned fmi2Fatal: {}",
-                    api::last_messages().join(" | ")
-                ),
+                format!("{f} returned Fatal: {}", api::last_messages().join(" | ")),
             );
         }
         if s == api::ERROR && !self.null_comp && self.error_after.is_none() {
@@ -207,7 +243,7 @@ impl<'a> Exec<'a> {
         } else if s == api::ERROR && api::logged() == before && !self.quiet {
             return fail(
                 "error-without-log",
-                format!("{f} returned fmi2Error without a log message"),
+                format!("{f} returned Error without a log message"),
             );
         }
         Ok(s)
@@ -232,7 +268,7 @@ impl<'a> Exec<'a> {
                     names(i),
                     num(*v),
                     self.error_after.as_ref().map_or(String::new(), |e| format!(
-                        " (in the Error state since {e} returned fmi2Error)"
+                        " (in the Error state since {e} returned Error)"
                     ))
                 ),
             );
@@ -254,7 +290,7 @@ impl<'a> Exec<'a> {
                 let mut p = self.slots[i].state;
                 self.call("fmi2FreeFMUstate", false, |a, c| {
                     // SAFETY: p is a state this instance returned and that was not freed yet.
-                    unsafe { (a.fmi2FreeFMUstate)(c, &mut p) }
+                    unsafe { a.free_state(c, &mut p) }
                 })?;
                 self.slots[i].state = null_mut();
             }
@@ -269,7 +305,7 @@ impl<'a> Exec<'a> {
         self.free_states()?;
         let c = self.comp;
         // SAFETY: c was returned by fmi2Instantiate of this library and is freed once.
-        unsafe { (self.api.fmi2FreeInstance)(c) };
+        unsafe { self.api.free_instance(c) };
         self.note(|| "    fmi2FreeInstance".into());
         self.comp = null_mut();
         Ok(())
@@ -309,15 +345,17 @@ impl<'a> Exec<'a> {
                 resource,
                 callbacks,
                 logging,
+                event_mode,
+                early_return,
             } => {
                 if self.null_comp {
-                    // fmi2Instantiate takes no component: the NULL variant is fmi2FreeInstance(NULL).
-                    // SAFETY: FMI 2.0 makes fmi2FreeInstance(NULL) a no-op.
-                    unsafe { (self.api.fmi2FreeInstance)(null_mut()) };
+                    // Instantiation takes no component: the NULL variant is FreeInstance(NULL).
+                    // SAFETY: both versions make FreeInstance(NULL) a no-op.
+                    unsafe { self.api.free_instance(null_mut()) };
                     return Ok(());
                 }
                 self.free_instance()?;
-                let api: &'a Api = match ty {
+                let api: &'a Lib = match ty {
                     0 => self.fmu.me.as_deref().unwrap_or(self.api),
                     _ => self.fmu.cs.as_deref().unwrap_or(self.api),
                 };
@@ -347,6 +385,10 @@ impl<'a> Exec<'a> {
                     1 => md.cs.is_some(),
                     _ => false,
                 };
+                let fmi3 = self.fmi3();
+                // FMI 3.0 allows logMessage = NULL (the FMU then logs nothing).
+                let no_logger = !fmi3 && matches!(callbacks, Cb::Null | Cb::NoLogger);
+                let no_event_mode = md.cs.as_ref().is_some_and(|i| !i.has_event_mode);
                 let must_refuse = match (name, guid, callbacks) {
                     (Name::Blank(b), _, _) => {
                         Some(("blank-name-accepted", format!("instance name {b:?}")))
@@ -358,52 +400,121 @@ impl<'a> Exec<'a> {
                     (_, Guid::Null | Guid::Wrong, _) => {
                         Some(("bad-instantiate-accepted", "NULL or wrong GUID".to_string()))
                     }
-                    (_, _, Cb::Null | Cb::NoLogger) => Some((
+                    _ if no_logger => Some((
                         "bad-instantiate-accepted",
                         "NULL callbacks or logger".to_string(),
                     )),
                     _ if !supported => Some((
                         "bad-instantiate-accepted",
-                        format!("fmuType {ty}, which the FMU does not declare"),
+                        format!("interface {ty}, which the FMU does not declare"),
+                    )),
+                    _ if fmi3 && *ty == 1 && *event_mode && no_event_mode => Some((
+                        "bad-instantiate-accepted",
+                        "eventModeUsed, but the FMU declares hasEventMode=\"false\"".to_string(),
                     )),
                     _ => None,
                 };
-                // SAFETY: every pointer is NULL or a NUL-terminated string / callbacks struct that
-                // lives as long as this Exec (the callbacks box is kept in self.callbacks).
-                let c = unsafe {
-                    (api.fmi2Instantiate)(
-                        p(&name_c),
-                        *ty as c_int,
-                        p(&guid_c),
-                        p(&res_c),
-                        cb_ptr,
-                        0,
-                        c_int::from(*logging),
-                    )
+                let c = match api {
+                    // SAFETY: every pointer is NULL or a NUL-terminated string / callbacks struct
+                    // that lives as long as this Exec (the callbacks box is kept in
+                    // self.callbacks).
+                    Lib::V2(a) => unsafe {
+                        (a.fmi2Instantiate)(
+                            p(&name_c),
+                            *ty as c_int,
+                            p(&guid_c),
+                            p(&res_c),
+                            cb_ptr,
+                            0,
+                            c_int::from(*logging),
+                        )
+                    },
+                    Lib::V3(a) => {
+                        let log = (*callbacks == Cb::Good)
+                            .then_some(api3::log_message as api3::LogMessage);
+                        // SAFETY: every pointer is NULL or a NUL-terminated string that lives
+                        // for the call; the logger is a function of this program; no
+                        // intermediate variables, no other callbacks.
+                        unsafe {
+                            match ty {
+                                0 => (a.fmi3InstantiateModelExchange)(
+                                    p(&name_c),
+                                    p(&guid_c),
+                                    p(&res_c),
+                                    false,
+                                    *logging,
+                                    null_mut(),
+                                    log,
+                                ),
+                                1 => (a.fmi3InstantiateCoSimulation)(
+                                    p(&name_c),
+                                    p(&guid_c),
+                                    p(&res_c),
+                                    false,
+                                    *logging,
+                                    *event_mode,
+                                    *early_return,
+                                    null(),
+                                    0,
+                                    null_mut(),
+                                    log,
+                                    None,
+                                ),
+                                _ => (a.fmi3InstantiateScheduledExecution)(
+                                    p(&name_c),
+                                    p(&guid_c),
+                                    p(&res_c),
+                                    false,
+                                    *logging,
+                                    null_mut(),
+                                    log,
+                                    None,
+                                    None,
+                                    None,
+                                ),
+                            }
+                        }
+                    }
                 };
+                let f = self.fname("fmi2Instantiate");
                 self.note(|| {
                     format!(
-                        "    fmi2Instantiate -> {}",
+                        "    {f} -> {}",
                         if c.is_null() { "NULL" } else { "instance" }
                     )
                 });
                 self.track = Track::default();
-                self.quiet = false;
+                self.silent = fmi3 && *callbacks != Cb::Good;
+                self.quiet = self.silent;
+                self.setup = (None, 0.0, None);
+                self.early_return_allowed = *early_return;
+                self.restored = false;
                 self.error_after = None;
                 self.in_init = false;
                 self.cs = *ty == 1;
                 if !c.is_null() {
                     self.comp = c;
                     if let Some((oracle, what)) = must_refuse {
-                        return fail(oracle, format!("fmi2Instantiate accepted {what}"));
+                        return fail(oracle, format!("{f} accepted {what}"));
                     }
+                } else if must_refuse.is_none()
+                    && matches!(resource, Resource::Good | Resource::Null)
+                {
+                    // Everything asked is legal (earlyReturnAllowed included: a permission).
+                    return fail(
+                        "instantiate-refused",
+                        format!(
+                            "{f} returned NULL for legal arguments: {}",
+                            api::last_messages().join(" | ")
+                        ),
+                    );
                 }
                 Ok(())
             }
             Call::FreeInstance => {
                 if self.null_comp {
                     // SAFETY: FMI 2.0 makes fmi2FreeInstance(NULL) a no-op.
-                    unsafe { (self.api.fmi2FreeInstance)(null_mut()) };
+                    unsafe { self.api.free_instance(null_mut()) };
                     return Ok(());
                 }
                 self.free_instance()
@@ -421,23 +532,33 @@ impl<'a> Exec<'a> {
                 };
                 let s = self.call("fmi2SetDebugLogging", false, |a, c| {
                     // SAFETY: p is NULL or points to n valid C strings.
-                    unsafe { (a.fmi2SetDebugLogging)(c, c_int::from(*on), n, p) }
+                    unsafe { a.set_debug_logging(c, *on, n, p) }
                 })?;
                 if accepted(s) && !self.null_comp {
                     if !*on {
                         self.quiet = true;
-                    } else if n == 0
-                        || owned
-                            .iter()
-                            .any(|c| matches!(c.to_bytes(), b"logAll" | b"logStatusError"))
+                    } else if !self.silent
+                        && (n == 0
+                            || owned
+                                .iter()
+                                .any(|c| matches!(c.to_bytes(), b"logAll" | b"logStatusError")))
                     {
                         self.quiet = false;
                     }
                 }
                 Ok(())
             }
+            Call::SetupExperiment { tol, start, stop } if self.fmi3() => {
+                // FMI 3.0 passes these to fmi3EnterInitializationMode.
+                if !self.null_comp {
+                    self.setup = (*tol, *start, *stop);
+                }
+                self.note(|| "    (kept for fmi3EnterInitializationMode)".into());
+                Ok(())
+            }
             Call::SetupExperiment { tol, start, stop } => {
                 let s = self.call("fmi2SetupExperiment", false, |a, c| {
+                    let Lib::V2(a) = a else { return api::ERROR };
                     // SAFETY: plain values.
                     unsafe {
                         (a.fmi2SetupExperiment)(
@@ -469,11 +590,40 @@ impl<'a> Exec<'a> {
                 Ok(())
             }
             Call::EnterInit => {
-                let s = self.call("fmi2EnterInitializationMode", false, |a, c| {
+                let (tol, start, stop) = self.setup;
+                let s = self.call("fmi2EnterInitializationMode", false, |a, c| match a {
                     // SAFETY: the component pointer is the instance or NULL.
-                    unsafe { (a.fmi2EnterInitializationMode)(c) }
+                    Lib::V2(a) => unsafe { (a.fmi2EnterInitializationMode)(c) },
+                    // SAFETY: as above, and plain values.
+                    Lib::V3(a) => unsafe {
+                        (a.fmi3EnterInitializationMode)(
+                            c,
+                            tol.is_some(),
+                            tol.unwrap_or(0.0),
+                            start,
+                            stop.is_some(),
+                            stop.unwrap_or(0.0),
+                        )
+                    },
                 })?;
                 if accepted(s) && !self.null_comp {
+                    if self.fmi3() {
+                        let bad = !start.is_finite()
+                            || stop.is_some_and(|x| !x.is_finite())
+                            || tol.is_some_and(|x| !x.is_finite());
+                        if bad {
+                            return fail(
+                                "nonfinite-time-accepted",
+                                format!(
+                                    "fmi3EnterInitializationMode returned {} for a non-finite \
+                                     start, stop or tolerance",
+                                    status_name(s)
+                                ),
+                            );
+                        }
+                        self.track.time = start;
+                        self.track.stop = stop;
+                    }
                     self.in_init = true;
                 }
                 Ok(())
@@ -481,7 +631,7 @@ impl<'a> Exec<'a> {
             Call::ExitInit => {
                 let s = self.call("fmi2ExitInitializationMode", false, |a, c| {
                     // SAFETY: the component pointer is the instance or NULL.
-                    unsafe { (a.fmi2ExitInitializationMode)(c) }
+                    unsafe { a.exit_init(c) }
                 })?;
                 if accepted(s) && !self.null_comp {
                     self.in_init = false;
@@ -493,17 +643,18 @@ impl<'a> Exec<'a> {
             Call::Terminate => {
                 self.call("fmi2Terminate", false, |a, c| {
                     // SAFETY: the component pointer is the instance or NULL.
-                    unsafe { (a.fmi2Terminate)(c) }
+                    unsafe { a.terminate(c) }
                 })?;
                 Ok(())
             }
             Call::Reset => {
                 let s = self.call("fmi2Reset", false, |a, c| {
                     // SAFETY: the component pointer is the instance or NULL.
-                    unsafe { (a.fmi2Reset)(c) }
+                    unsafe { a.reset(c) }
                 })?;
                 if accepted(s) && !self.null_comp {
                     self.track = Track::default();
+                    self.setup = (None, 0.0, None);
                     self.in_init = false;
                     self.error_after = None;
                 }
@@ -524,9 +675,12 @@ impl<'a> Exec<'a> {
                     .map(|_| if *null_strings { null() } else { text.as_ptr() })
                     .collect();
                 let strs = Guarded::new(&strs);
-                self.call("fmi2SetString", false, |a, c| {
-                    // SAFETY: both arrays hold exactly vrs.len() elements.
-                    unsafe { (a.fmi2SetString)(c, v.ptr(), vrs.len(), strs.ptr()) }
+                let n = vrs.len();
+                self.call("fmi2SetString", false, |a, c| match a {
+                    // SAFETY: both arrays hold exactly n elements.
+                    Lib::V2(a) => unsafe { (a.fmi2SetString)(c, v.ptr(), n, strs.ptr()) },
+                    // SAFETY: as above.
+                    Lib::V3(a) => unsafe { (a.fmi3SetString)(c, v.ptr(), n, strs.ptr(), n) },
                 })?;
                 Ok(())
             }
@@ -534,14 +688,14 @@ impl<'a> Exec<'a> {
                 if *null_out {
                     self.call("fmi2GetFMUstate", false, |a, c| {
                         // SAFETY: a NULL output pointer is what is being tested; the FMU must refuse it.
-                        unsafe { (a.fmi2GetFMUstate)(c, null_mut()) }
+                        unsafe { a.get_state(c, null_mut()) }
                     })?;
                     return Ok(());
                 }
                 let mut p = self.slots[*slot].state;
                 let s = self.call("fmi2GetFMUstate", false, |a, c| {
                     // SAFETY: p is NULL or a state of this instance not modified since it was returned.
-                    unsafe { (a.fmi2GetFMUstate)(c, &mut p) }
+                    unsafe { a.get_state(c, &mut p) }
                 })?;
                 if !self.null_comp {
                     self.slots[*slot].state = p;
@@ -556,7 +710,7 @@ impl<'a> Exec<'a> {
                 let p = self.slots[*slot].state;
                 let s = self.call("fmi2SetFMUstate", false, |a, c| {
                     // SAFETY: p is NULL or a state this instance returned.
-                    unsafe { (a.fmi2SetFMUstate)(c, p) }
+                    unsafe { a.set_state(c, p) }
                 })?;
                 if accepted(s) && !self.null_comp {
                     if let Some(why) = self.slots[*slot].must_refuse.clone() {
@@ -572,13 +726,16 @@ impl<'a> Exec<'a> {
                     self.in_init = false;
                     self.error_after = None;
                 }
+                if !self.null_comp {
+                    self.restored = accepted(s);
+                }
                 Ok(())
             }
             Call::FreeState { slot } => {
                 let mut p = self.slots[*slot].state;
                 self.call("fmi2FreeFMUstate", false, |a, c| {
                     // SAFETY: p is NULL or a state this instance returned and did not free.
-                    unsafe { (a.fmi2FreeFMUstate)(c, &mut p) }
+                    unsafe { a.free_state(c, &mut p) }
                 })?;
                 if !self.null_comp {
                     self.slots[*slot].state = p;
@@ -591,7 +748,7 @@ impl<'a> Exec<'a> {
                 let out: *mut usize = if *null_out { null_mut() } else { &mut n };
                 self.call("fmi2SerializedFMUstateSize", false, |a, c| {
                     // SAFETY: p is NULL or a state of this instance; out is NULL or valid.
-                    unsafe { (a.fmi2SerializedFMUstateSize)(c, p, out) }
+                    unsafe { a.serialized_size(c, p, out) }
                 })?;
                 Ok(())
             }
@@ -600,7 +757,7 @@ impl<'a> Exec<'a> {
                 let mut n = 0usize;
                 let s = self.call("fmi2SerializedFMUstateSize", false, |a, c| {
                     // SAFETY: p is NULL or a state of this instance; &mut n is valid.
-                    unsafe { (a.fmi2SerializedFMUstateSize)(c, p, &mut n) }
+                    unsafe { a.serialized_size(c, p, &mut n) }
                 })?;
                 if !accepted(s) {
                     return Ok(());
@@ -615,7 +772,7 @@ impl<'a> Exec<'a> {
                 let mut b = Guarded::new(&vec![0 as c_char; len]);
                 let s = self.call("fmi2SerializeFMUstate", false, |a, c| {
                     // SAFETY: the buffer holds exactly len bytes.
-                    unsafe { (a.fmi2SerializeFMUstate)(c, p, b.mut_ptr(), len) }
+                    unsafe { a.serialize(c, p, b.mut_ptr().cast(), len) }
                 })?;
                 if accepted(s) && *short == 0 && !self.null_comp {
                     let bytes: Vec<u8> = b.to_vec().into_iter().map(|x| x as u8).collect();
@@ -648,7 +805,7 @@ impl<'a> Exec<'a> {
                 let s = self.call("fmi2DeSerializeFMUstate", false, |a, c| {
                     // SAFETY: ptr is NULL or holds exactly n bytes; p is NULL or a state of this
                     // instance.
-                    unsafe { (a.fmi2DeSerializeFMUstate)(c, ptr, n, &mut p) }
+                    unsafe { a.deserialize(c, ptr.cast(), n, &mut p) }
                 })?;
                 if !self.null_comp {
                     self.slots[*slot].state = p;
@@ -666,39 +823,26 @@ impl<'a> Exec<'a> {
                 unknowns,
                 knowns,
                 arrays,
+                seed,
+            } => self.derivative(false, unknowns, knowns, *arrays, *seed),
+            Call::AdjDeriv {
+                unknowns,
+                knowns,
+                arrays,
+                seed,
             } => {
-                let u = Guarded::new(unknowns);
-                let k = Guarded::new(knowns);
-                let dv = Guarded::new(&vec![1.0; knowns.len()]);
-                let mut out = Guarded::new(&vec![0.0; unknowns.len()]);
-                let (up, dvp) = match arrays {
-                    Arrays::NullVr => (null(), dv.ptr()),
-                    Arrays::NullValues => (u.ptr(), null()),
-                    _ => (u.ptr(), dv.ptr()),
-                };
-                let s = self.call("fmi2GetDirectionalDerivative", false, |a, c| {
-                    // SAFETY: every array is NULL or exactly as long as the count passed with it.
-                    unsafe {
-                        (a.fmi2GetDirectionalDerivative)(
-                            c,
-                            up,
-                            unknowns.len(),
-                            k.ptr(),
-                            knowns.len(),
-                            dvp,
-                            out.mut_ptr(),
-                        )
-                    }
-                })?;
-                let vals = out.to_vec();
-                self.finite("fmi2GetDirectionalDerivative", s, &vals, |i| {
-                    format!("d{}", md.name(unknowns[i]))
-                })
+                if !self.fmi3() {
+                    self.note(|| "    (FMI 2.0 has no adjoint derivatives)".into());
+                    return Ok(());
+                }
+                self.derivative(true, unknowns, knowns, *arrays, *seed)
             }
+            Call::Unsupported(k) => self.unsupported(*k),
+            Call::RoundTrip => self.round_trip(),
             Call::EnterEventMode => {
                 let s = self.call("fmi2EnterEventMode", false, |a, c| {
                     // SAFETY: the component pointer is the instance or NULL.
-                    unsafe { (a.fmi2EnterEventMode)(c) }
+                    unsafe { a.enter_event_mode(c) }
                 })?;
                 if accepted(s) && !self.null_comp {
                     self.track.event_mode = true;
@@ -706,12 +850,7 @@ impl<'a> Exec<'a> {
                 Ok(())
             }
             Call::NewDiscreteStates { null } => {
-                let mut info = EventInfo::default();
-                let p: *mut EventInfo = if *null { null_mut() } else { &mut info };
-                let s = self.call("fmi2NewDiscreteStates", false, |a, c| {
-                    // SAFETY: p is NULL or a valid fmi2EventInfo.
-                    unsafe { (a.fmi2NewDiscreteStates)(c, p) }
-                })?;
+                let (s, info) = self.new_discrete_states(*null)?;
                 if accepted(s) && !*null && !self.null_comp {
                     self.track.next_event =
                         (info.next_event_time_defined != 0).then_some(info.next_event_time);
@@ -721,7 +860,7 @@ impl<'a> Exec<'a> {
             Call::EnterCT => {
                 let s = self.call("fmi2EnterContinuousTimeMode", false, |a, c| {
                     // SAFETY: the component pointer is the instance or NULL.
-                    unsafe { (a.fmi2EnterContinuousTimeMode)(c) }
+                    unsafe { a.enter_continuous_time_mode(c) }
                 })?;
                 if accepted(s) && !self.null_comp {
                     self.track.event_mode = false;
@@ -729,16 +868,7 @@ impl<'a> Exec<'a> {
                 Ok(())
             }
             Call::CompletedIntegratorStep { null_out } => {
-                let (mut e, mut t) = (0, 0);
-                let (ep, tp): (*mut c_int, *mut c_int) = if *null_out {
-                    (null_mut(), null_mut())
-                } else {
-                    (&mut e, &mut t)
-                };
-                self.call("fmi2CompletedIntegratorStep", false, |a, c| {
-                    // SAFETY: ep/tp are NULL or valid.
-                    unsafe { (a.fmi2CompletedIntegratorStep)(c, 1, ep, tp) }
-                })?;
+                self.completed_integrator_step(*null_out)?;
                 Ok(())
             }
             Call::SetTime(t) => {
@@ -772,14 +902,12 @@ impl<'a> Exec<'a> {
                         // SAFETY: a NULL array is what is being tested; the FMU must not touch it.
                         unsafe {
                             match kind {
-                                VecKind::Derivatives => (a.fmi2GetDerivatives)(c, null_mut(), n),
+                                VecKind::Derivatives => a.get_derivatives(c, null_mut(), n),
                                 VecKind::EventIndicators => {
-                                    (a.fmi2GetEventIndicators)(c, null_mut(), n)
+                                    a.get_event_indicators(c, null_mut(), n)
                                 }
-                                VecKind::States => (a.fmi2GetContinuousStates)(c, null_mut(), n),
-                                VecKind::Nominals => {
-                                    (a.fmi2GetNominalsOfContinuousStates)(c, null_mut(), n)
-                                }
+                                VecKind::States => a.get_continuous_states(c, null_mut(), n),
+                                VecKind::Nominals => a.get_nominals(c, null_mut(), n),
                             }
                         }
                     })?;
@@ -791,10 +919,34 @@ impl<'a> Exec<'a> {
             Call::EventIteration => self.event_iteration(),
             Call::DoStep { t, h, no_prior } => {
                 let t = self.time(t);
-                let s = self.call("fmi2DoStep", true, |a, c| {
+                // FMI 3.0's results: eventHandlingNeeded, terminateSimulation, earlyReturn (as
+                // bytes) and lastSuccessfulTime.
+                let mut flags = [0u8; 3];
+                let mut last = f64::NAN;
+                let s = self.call("fmi2DoStep", true, |a, c| match a {
                     // SAFETY: plain values.
-                    unsafe { (a.fmi2DoStep)(c, t, *h, *no_prior) }
+                    Lib::V2(a) => unsafe { (a.fmi2DoStep)(c, t, *h, *no_prior) },
+                    Lib::V3(a) => {
+                        let b: *mut bool = flags.as_mut_ptr().cast();
+                        // SAFETY: plain values, and pointers to three bytes (C bools) and an
+                        // f64 of this frame.
+                        unsafe {
+                            (a.fmi3DoStep)(
+                                c,
+                                t,
+                                *h,
+                                *no_prior != 0,
+                                b,
+                                b.wrapping_add(1),
+                                b.wrapping_add(2),
+                                &mut last,
+                            )
+                        }
+                    }
                 })?;
+                if self.fmi3() && !self.null_comp {
+                    self.do_step_results(s, t, *h, flags, last)?;
+                }
                 if !accepted(s) || self.null_comp {
                     return Ok(());
                 }
@@ -826,8 +978,15 @@ impl<'a> Exec<'a> {
                 self.track.time = t + h;
                 Ok(())
             }
+            Call::CancelStep | Call::GetStatus { .. } | Call::SetInputDerivatives { .. }
+                if self.fmi3() =>
+            {
+                self.note(|| "    (no FMI 3.0 function)".into());
+                Ok(())
+            }
             Call::CancelStep => {
                 self.call("fmi2CancelStep", false, |a, c| {
+                    let Lib::V2(a) = a else { return api::ERROR };
                     // SAFETY: the component pointer is the instance or NULL.
                     unsafe { (a.fmi2CancelStep)(c) }
                 })?;
@@ -845,6 +1004,7 @@ impl<'a> Exec<'a> {
                         let mut v: Status = 0;
                         let p: *mut Status = if nul { null_mut() } else { &mut v };
                         let s = self.call("fmi2GetStatus", false, |a, c| {
+                            let Lib::V2(a) = a else { return api::ERROR };
                             // SAFETY: p is NULL or valid.
                             unsafe { (a.fmi2GetStatus)(c, k, p) }
                         })?;
@@ -859,6 +1019,7 @@ impl<'a> Exec<'a> {
                         let mut v = 0.0;
                         let p: *mut f64 = if nul { null_mut() } else { &mut v };
                         let s = self.call("fmi2GetRealStatus", false, |a, c| {
+                            let Lib::V2(a) = a else { return api::ERROR };
                             // SAFETY: p is NULL or valid.
                             unsafe { (a.fmi2GetRealStatus)(c, k, p) }
                         })?;
@@ -870,6 +1031,7 @@ impl<'a> Exec<'a> {
                         let mut v = 0;
                         let p: *mut c_int = if nul { null_mut() } else { &mut v };
                         self.call("fmi2Get{Integer,Boolean}Status", false, |a, c| {
+                            let Lib::V2(a) = a else { return api::ERROR };
                             // SAFETY: p is NULL or valid.
                             unsafe {
                                 if *which == StatusFn::Integer {
@@ -884,6 +1046,7 @@ impl<'a> Exec<'a> {
                         let mut v: *const c_char = null();
                         let p: *mut *const c_char = if nul { null_mut() } else { &mut v };
                         self.call("fmi2GetStringStatus", false, |a, c| {
+                            let Lib::V2(a) = a else { return api::ERROR };
                             // SAFETY: p is NULL or valid.
                             unsafe { (a.fmi2GetStringStatus)(c, k, p) }
                         })?;
@@ -896,6 +1059,7 @@ impl<'a> Exec<'a> {
                 let o = Guarded::new(&vec![*order as c_int; vrs.len()]);
                 let x = Guarded::new(&vec![0.0; vrs.len()]);
                 self.call("fmi2SetRealInputDerivatives", false, |a, c| {
+                    let Lib::V2(a) = a else { return api::ERROR };
                     // SAFETY: the arrays hold exactly vrs.len() elements.
                     unsafe {
                         (a.fmi2SetRealInputDerivatives)(c, v.ptr(), vrs.len(), o.ptr(), x.ptr())
@@ -907,17 +1071,16 @@ impl<'a> Exec<'a> {
                 let v = Guarded::new(vrs);
                 let o = Guarded::new(&vec![*order as c_int; vrs.len()]);
                 let mut x = Guarded::new(&vec![0.0; vrs.len()]);
-                let s = self.call("fmi2GetRealOutputDerivatives", false, |a, c| {
-                    // SAFETY: the arrays hold exactly vrs.len() elements.
-                    unsafe {
-                        (a.fmi2GetRealOutputDerivatives)(
-                            c,
-                            v.ptr(),
-                            vrs.len(),
-                            o.ptr(),
-                            x.mut_ptr(),
-                        )
-                    }
+                let n = vrs.len();
+                let s = self.call("fmi2GetRealOutputDerivatives", false, |a, c| match a {
+                    // SAFETY: the arrays hold exactly n elements.
+                    Lib::V2(a) => unsafe {
+                        (a.fmi2GetRealOutputDerivatives)(c, v.ptr(), n, o.ptr(), x.mut_ptr())
+                    },
+                    // SAFETY: as above.
+                    Lib::V3(a) => unsafe {
+                        (a.fmi3GetOutputDerivatives)(c, v.ptr(), n, o.ptr(), x.mut_ptr(), n)
+                    },
                 })?;
                 let vals = x.to_vec();
                 self.finite("fmi2GetRealOutputDerivatives", s, &vals, |i| {
@@ -925,12 +1088,11 @@ impl<'a> Exec<'a> {
                 })
             }
             Call::TypesPlatformVersion => {
-                // SAFETY: no arguments; the FMU returns static strings.
-                let (tp, v) = unsafe {
-                    (
-                        (self.api.fmi2GetTypesPlatform)(),
-                        (self.api.fmi2GetVersion)(),
-                    )
+                let (tp, v) = match self.api {
+                    // SAFETY: no arguments; the FMU returns static strings.
+                    Lib::V2(a) => unsafe { ((a.fmi2GetTypesPlatform)(), (a.fmi2GetVersion)()) },
+                    // SAFETY: as above (FMI 3.0 has no types platform).
+                    Lib::V3(a) => (c"default".as_ptr(), unsafe { (a.fmi3GetVersion)() }),
                 };
                 let s = |p: *const c_char| {
                     if p.is_null() {
@@ -941,10 +1103,11 @@ impl<'a> Exec<'a> {
                     }
                 };
                 let (tp, v) = (s(tp), s(v));
-                if tp.as_deref() != Some("default") || v.as_deref() != Some("2.0") {
+                let want = if self.fmi3() { "3.0" } else { "2.0" };
+                if tp.as_deref() != Some("default") || v.as_deref() != Some(want) {
                     return fail(
                         "version",
-                        format!("fmi2GetTypesPlatform = {tp:?}, fmi2GetVersion = {v:?}"),
+                        format!("types platform {tp:?}, version {v:?} (expected {want:?})"),
                     );
                 }
                 Ok(())
@@ -983,7 +1146,7 @@ impl<'a> Exec<'a> {
                 let s = self.call("fmi2GetReal", false, |a, c| {
                     // SAFETY: the arrays are NULL or exactly n long, except in the Huge case
                     // where they end at a guard page (a read past it is the crash we look for).
-                    unsafe { (a.fmi2GetReal)(c, vp, n, op) }
+                    unsafe { a.get_real(c, vp, n, op) }
                 })?;
                 if arrays != Arrays::Exact || self.null_comp {
                     return Ok(());
@@ -1015,10 +1178,38 @@ impl<'a> Exec<'a> {
             VarType::String => {
                 let mut out = Guarded::new(&vec![null::<c_char>(); vr_src.len()]);
                 let op = if null_vals { null_mut() } else { out.mut_ptr() };
-                self.call("fmi2GetString", false, |a, c| {
+                self.call("fmi2GetString", false, |a, c| match a {
                     // SAFETY: as for fmi2GetReal.
-                    unsafe { (a.fmi2GetString)(c, vp, n, op) }
+                    Lib::V2(a) => unsafe { (a.fmi2GetString)(c, vp, n, op) },
+                    // SAFETY: as above.
+                    Lib::V3(a) => unsafe { (a.fmi3GetString)(c, vp, n, op, n) },
                 })?;
+                Ok(())
+            }
+            VarType::Boolean if self.fmi3() => {
+                // fmi3Boolean is a C bool: read back as bytes, which may hold anything.
+                let mut out = Guarded::new(&vec![0u8; vr_src.len()]);
+                let op: *mut bool = if null_vals {
+                    null_mut()
+                } else {
+                    out.mut_ptr().cast()
+                };
+                let s = self.call("fmi2GetBoolean", false, |a, c| {
+                    let Lib::V3(a) = a else { return api::ERROR };
+                    // SAFETY: as for fmi2GetReal, with one byte per value.
+                    unsafe { (a.fmi3GetBoolean)(c, vp, n, op, n) }
+                })?;
+                if accepted(s) && arrays == Arrays::Exact && !self.null_comp {
+                    if let Some((i, b)) = out.to_vec().iter().enumerate().find(|(_, b)| **b > 1) {
+                        return fail(
+                            "boolean-value",
+                            format!(
+                                "fmi3GetBoolean returned {b} for {}",
+                                self.fmu.md.name(vrs[i])
+                            ),
+                        );
+                    }
+                }
                 Ok(())
             }
             _ => {
@@ -1035,10 +1226,9 @@ impl<'a> Exec<'a> {
                     |a, c| {
                         // SAFETY: as for fmi2GetReal.
                         unsafe {
-                            if bool_ {
-                                (a.fmi2GetBoolean)(c, vp, n, op)
-                            } else {
-                                (a.fmi2GetInteger)(c, vp, n, op)
+                            match a {
+                                Lib::V2(a) if bool_ => (a.fmi2GetBoolean)(c, vp, n, op),
+                                _ => a.get_integer(c, vp, n, op),
                             }
                         }
                     },
@@ -1093,7 +1283,17 @@ impl<'a> Exec<'a> {
                 self.call("fmi2SetReal", false, |a, c| {
                     // SAFETY: the arrays are NULL or exactly n long, except in the Huge case
                     // where they end at a guard page.
-                    unsafe { (a.fmi2SetReal)(c, vp, n, xp) }
+                    unsafe { a.set_real(c, vp, n, xp) }
+                })?
+            }
+            VarType::Boolean if self.fmi3() => {
+                let bools: Vec<bool> = val_src.iter().map(|x| *x != 0.0).collect();
+                let x = Guarded::new(&bools);
+                let xp = if null_vals { null() } else { x.ptr() };
+                self.call("fmi2SetBoolean", false, |a, c| {
+                    let Lib::V3(a) = a else { return api::ERROR };
+                    // SAFETY: as for fmi2SetReal.
+                    unsafe { (a.fmi3SetBoolean)(c, vp, n, xp, n) }
                 })?
             }
             _ => {
@@ -1111,10 +1311,9 @@ impl<'a> Exec<'a> {
                     |a, c| {
                         // SAFETY: as for fmi2SetReal.
                         unsafe {
-                            if bool_ {
-                                (a.fmi2SetBoolean)(c, vp, n, xp)
-                            } else {
-                                (a.fmi2SetInteger)(c, vp, n, xp)
+                            match a {
+                                Lib::V2(a) if bool_ => (a.fmi2SetBoolean)(c, vp, n, xp),
+                                _ => a.set_integer(c, vp, n, xp),
                             }
                         }
                     },
@@ -1164,10 +1363,10 @@ impl<'a> Exec<'a> {
             // SAFETY: the array holds exactly n elements.
             unsafe {
                 match kind {
-                    VecKind::Derivatives => (a.fmi2GetDerivatives)(c, out.mut_ptr(), n),
-                    VecKind::EventIndicators => (a.fmi2GetEventIndicators)(c, out.mut_ptr(), n),
-                    VecKind::States => (a.fmi2GetContinuousStates)(c, out.mut_ptr(), n),
-                    VecKind::Nominals => (a.fmi2GetNominalsOfContinuousStates)(c, out.mut_ptr(), n),
+                    VecKind::Derivatives => a.get_derivatives(c, out.mut_ptr(), n),
+                    VecKind::EventIndicators => a.get_event_indicators(c, out.mut_ptr(), n),
+                    VecKind::States => a.get_continuous_states(c, out.mut_ptr(), n),
+                    VecKind::Nominals => a.get_nominals(c, out.mut_ptr(), n),
                 }
             }
         })?;
@@ -1179,7 +1378,7 @@ impl<'a> Exec<'a> {
     fn set_time(&mut self, t: f64) -> Result<Status, Failure> {
         let s = self.call("fmi2SetTime", false, |a, c| {
             // SAFETY: plain values.
-            unsafe { (a.fmi2SetTime)(c, t) }
+            unsafe { a.set_time(c, t) }
         })?;
         if accepted(s) && !self.null_comp {
             if !t.is_finite() {
@@ -1197,7 +1396,7 @@ impl<'a> Exec<'a> {
         let g = Guarded::new(x);
         self.call("fmi2SetContinuousStates", false, |a, c| {
             // SAFETY: the array holds exactly x.len() elements.
-            unsafe { (a.fmi2SetContinuousStates)(c, g.ptr(), x.len()) }
+            unsafe { a.set_continuous_states(c, g.ptr(), x.len()) }
         })
     }
 
@@ -1228,11 +1427,7 @@ impl<'a> Exec<'a> {
         if nx > 0 && !accepted(self.set_states(&x1)?) {
             return Ok(());
         }
-        let (mut enter, mut term) = (0, 0);
-        let s = self.call("fmi2CompletedIntegratorStep", false, |a, c| {
-            // SAFETY: both outputs are valid.
-            unsafe { (a.fmi2CompletedIntegratorStep)(c, 1, &mut enter, &mut term) }
-        })?;
+        let (s, enter, term) = self.completed_integrator_step(false)?;
         if accepted(s) && term == 0 && (event || enter != 0) {
             self.event_iteration()?;
         }
@@ -1243,7 +1438,7 @@ impl<'a> Exec<'a> {
         if !self.track.event_mode {
             let s = self.call("fmi2EnterEventMode", false, |a, c| {
                 // SAFETY: the component pointer is the instance or NULL.
-                unsafe { (a.fmi2EnterEventMode)(c) }
+                unsafe { a.enter_event_mode(c) }
             })?;
             if !accepted(s) {
                 return Ok(());
@@ -1258,11 +1453,7 @@ impl<'a> Exec<'a> {
                     format!("fmi2NewDiscreteStates still asks for another iteration after {MAX}"),
                 );
             }
-            let mut info = EventInfo::default();
-            let s = self.call("fmi2NewDiscreteStates", false, |a, c| {
-                // SAFETY: info is a valid fmi2EventInfo.
-                unsafe { (a.fmi2NewDiscreteStates)(c, &mut info) }
-            })?;
+            let (s, info) = self.new_discrete_states(false)?;
             if !accepted(s) {
                 return Ok(());
             }
@@ -1289,12 +1480,476 @@ impl<'a> Exec<'a> {
         }
         let s = self.call("fmi2EnterContinuousTimeMode", false, |a, c| {
             // SAFETY: the component pointer is the instance or NULL.
-            unsafe { (a.fmi2EnterContinuousTimeMode)(c) }
+            unsafe { a.enter_continuous_time_mode(c) }
         })?;
         if accepted(s) {
             self.track.event_mode = false;
         }
         Ok(())
+    }
+
+    /// A directional (or, FMI 3.0, adjoint) derivative with `seed` for every seed entry. An
+    /// accepted call must carry only finite numbers, come from an FMU that declares the
+    /// capability, and name only Real variables it has (also when one list is empty).
+    fn derivative(
+        &mut self,
+        adjoint: bool,
+        unknowns: &[u32],
+        knowns: &[u32],
+        arrays: Arrays,
+        seed: f64,
+    ) -> Result<(), Failure> {
+        let md: &'a crate::md::ModelDescription = &self.fmu.md;
+        let (nu, nk) = (unknowns.len(), knowns.len());
+        let (n_seed, n_out) = if adjoint { (nu, nk) } else { (nk, nu) };
+        let u = Guarded::new(unknowns);
+        let k = Guarded::new(knowns);
+        let dv = Guarded::new(&vec![seed; n_seed]);
+        let mut out = Guarded::new(&vec![0.0; n_out]);
+        let (up, dvp) = match arrays {
+            Arrays::NullVr => (null(), dv.ptr()),
+            Arrays::NullValues => (u.ptr(), null()),
+            _ => (u.ptr(), dv.ptr()),
+        };
+        let f = if adjoint {
+            "fmi3GetAdjointDerivative".to_string()
+        } else {
+            self.fname("fmi2GetDirectionalDerivative")
+        };
+        let s = self.call(&f, false, |a, c| match a {
+            // SAFETY: every array is NULL or exactly as long as the count passed with it.
+            Lib::V3(a) if adjoint => unsafe {
+                (a.fmi3GetAdjointDerivative)(
+                    c,
+                    up,
+                    nu,
+                    k.ptr(),
+                    nk,
+                    dvp,
+                    n_seed,
+                    out.mut_ptr(),
+                    n_out,
+                )
+            },
+            // SAFETY: as above.
+            _ => unsafe { a.directional_derivative(c, up, nu, k.ptr(), nk, dvp, out.mut_ptr()) },
+        })?;
+        let vals = out.to_vec();
+        self.finite(&f, s, &vals, |i| {
+            if adjoint {
+                format!("the sensitivity for {}", md.name(knowns[i]))
+            } else {
+                format!("d{}", md.name(unknowns[i]))
+            }
+        })?;
+        if !accepted(s) || self.null_comp {
+            return Ok(());
+        }
+        let iface = if self.cs { &md.cs } else { &md.me };
+        let provided = iface.as_ref().is_some_and(|i| {
+            if adjoint {
+                i.adjoint_derivative
+            } else {
+                i.directional_derivative
+            }
+        });
+        if !provided {
+            return fail(
+                "derivative-not-provided",
+                format!(
+                    "{f} returned {} from an FMU that declares it does not provide it",
+                    status_name(s)
+                ),
+            );
+        }
+        let unknown = unknowns
+            .iter()
+            .chain(knowns)
+            .find(|vr| md.by_vr(**vr).is_none_or(|v| v.ty != VarType::Real));
+        if let Some(vr) = unknown {
+            return fail(
+                "derivative-unknown-vr-accepted",
+                format!(
+                    "{f} returned {} with value reference {vr} (nUnknowns = {nu}, nKnowns = {nk}), which names no Real variable",
+                    status_name(s)
+                ),
+            );
+        }
+        let null_with_entries = match arrays {
+            Arrays::NullVr => nu > 0,
+            Arrays::NullValues => n_seed > 0,
+            _ => false,
+        };
+        if null_with_entries {
+            return fail(
+                "null-array-accepted",
+                format!(
+                    "{f} returned {} for a NULL array with entries",
+                    status_name(s)
+                ),
+            );
+        }
+        Ok(())
+    }
+
+    /// FMI 3.0: one of the functions these FMUs do not serve, with plausible arguments (one
+    /// value reference of the FMU, arrays of one element): it must be refused.
+    fn unsupported(&mut self, k: usize) -> Result<(), Failure> {
+        let Lib::V3(a3) = self.api else {
+            self.note(|| "    (an FMI 3.0 function)".into());
+            return Ok(());
+        };
+        let name = UNSUPPORTED[k % UNSUPPORTED.len()];
+        let vr = self.fmu.md.variables.first().map_or(0, |v| v.vr);
+        let v = Guarded::new(&[vr]);
+        if name == "InstantiateScheduledExecution" {
+            let tok = CString::new(self.fmu.md.guid.clone()).unwrap_or_default();
+            // SAFETY: NUL-terminated strings that live for the call, this program's logger.
+            let c = unsafe {
+                (a3.fmi3InstantiateScheduledExecution)(
+                    c"fuzz".as_ptr(),
+                    tok.as_ptr(),
+                    self.fmu.resources.as_ptr(),
+                    false,
+                    false,
+                    null_mut(),
+                    Some(api3::log_message),
+                    None,
+                    None,
+                    None,
+                )
+            };
+            if !c.is_null() {
+                // SAFETY: the instance just made, freed once.
+                unsafe { (a3.fmi3FreeInstance)(c) };
+                return fail(
+                    "unsupported-accepted",
+                    "fmi3InstantiateScheduledExecution returned an instance, but the FMU declares no Scheduled Execution",
+                );
+            }
+            return Ok(());
+        }
+        let mut f32s = Guarded::new(&[0f32]);
+        let i8s = Guarded::new(&[1i8]);
+        let mut u64s = Guarded::new(&[0u64]);
+        let mut u64b = Guarded::new(&[1u64]);
+        let mut strs = Guarded::new(&[null::<c_char>()]);
+        let byte = [7u8];
+        let sizes = Guarded::new(&[1usize]);
+        let bins = Guarded::new(&[byte.as_ptr()]);
+        let mut bytes = Guarded::new(&[0u8]);
+        let mut f64s = Guarded::new(&[0f64]);
+        let mut i32s = Guarded::new(&[0i32]);
+        let mut n = 0usize;
+        let t = self.track.time;
+        let f = format!("fmi3{name}");
+        let s = self.call(&f, false, |a, c| {
+            let Lib::V3(a) = a else { return api::ERROR };
+            // SAFETY: every array holds exactly the one element its count says; the Binary
+            // value points to one byte of this frame.
+            unsafe {
+                match name {
+                    "GetFloat32" => (a.fmi3GetFloat32)(c, v.ptr(), 1, f32s.mut_ptr(), 1),
+                    "SetInt8" => (a.fmi3SetInt8)(c, v.ptr(), 1, i8s.ptr(), 1),
+                    "GetUInt64" => (a.fmi3GetUInt64)(c, v.ptr(), 1, u64s.mut_ptr(), 1),
+                    "GetString" => (a.fmi3GetString)(c, v.ptr(), 1, strs.mut_ptr(), 1),
+                    "SetBinary" => (a.fmi3SetBinary)(c, v.ptr(), 1, sizes.ptr(), bins.ptr(), 1),
+                    "GetClock" => (a.fmi3GetClock)(c, v.ptr(), 1, bytes.mut_ptr().cast()),
+                    "GetNumberOfVariableDependencies" => {
+                        (a.fmi3GetNumberOfVariableDependencies)(c, vr, &mut n)
+                    }
+                    "EnterConfigurationMode" => (a.fmi3EnterConfigurationMode)(c),
+                    "GetIntervalDecimal" => {
+                        (a.fmi3GetIntervalDecimal)(c, v.ptr(), 1, f64s.mut_ptr(), i32s.mut_ptr())
+                    }
+                    "SetShiftFraction" => {
+                        (a.fmi3SetShiftFraction)(c, v.ptr(), 1, u64s.ptr(), u64b.mut_ptr())
+                    }
+                    "EvaluateDiscreteStates" => (a.fmi3EvaluateDiscreteStates)(c),
+                    "EnterStepMode" => (a.fmi3EnterStepMode)(c),
+                    _ => (a.fmi3ActivateModelPartition)(c, vr, t),
+                }
+            }
+        })?;
+        if accepted(s) && !self.null_comp {
+            return fail(
+                "unsupported-accepted",
+                format!(
+                    "{f} returned {}, but the FMU declares nothing it needs",
+                    status_name(s)
+                ),
+            );
+        }
+        Ok(())
+    }
+
+    /// What the instance computes next: in Co-Simulation a step of the default size and then
+    /// every Real, in Model Exchange every Real and the derivatives; with each call's status.
+    fn observe(&mut self) -> Result<Vec<u64>, Failure> {
+        let md: &'a crate::md::ModelDescription = &self.fmu.md;
+        let mut seen = Vec::new();
+        if self.cs {
+            let (t, h) = (self.track.time, md.default_step.unwrap_or(1e-3));
+            self.run(&Call::DoStep {
+                t: TimeArg::Abs(t),
+                h,
+                no_prior: 1,
+            })?;
+            seen.push(self.track.time.to_bits());
+        }
+        let reals = md.vrs(VarType::Real, |_| true);
+        let v = Guarded::new(&reals);
+        let mut out = Guarded::new(&vec![0.0f64; reals.len()]);
+        let n = reals.len();
+        let s = self.call("fmi2GetReal", false, |a, c| {
+            // SAFETY: both arrays hold exactly n elements.
+            unsafe { a.get_real(c, v.ptr(), n, out.mut_ptr()) }
+        })?;
+        seen.push(s as u64);
+        seen.extend(out.to_vec().iter().map(|x| x.to_bits()));
+        if !self.cs && md.states() > 0 {
+            let (s, dx) = self.get_vec(VecKind::Derivatives, md.states())?;
+            seen.push(s as u64);
+            seen.extend(dx.iter().map(|x| x.to_bits()));
+        }
+        Ok(seen)
+    }
+
+    /// After an accepted SetState (of a state that may have been tampered with): serialize the
+    /// instance's own state, observe what it computes next, restore the serialized state and
+    /// observe again. The two must be identical: an accepted state behaves exactly like one the
+    /// FMU produced itself.
+    fn round_trip(&mut self) -> Result<(), Failure> {
+        let md: &'a crate::md::ModelDescription = &self.fmu.md;
+        let iface = if self.cs { &md.cs } else { &md.me };
+        let capable = iface
+            .as_ref()
+            .is_some_and(|i| i.can_get_and_set_state && i.can_serialize_state);
+        if !self.restored || self.null_comp || !capable {
+            self.note(|| "    (no restored state to round-trip)".into());
+            return Ok(());
+        }
+        let mut st: crate::abi::State = null_mut();
+        let s = self.call("fmi2GetFMUstate", false, |a, c| {
+            // SAFETY: a pointer to a NULL state variable: a new state.
+            unsafe { a.get_state(c, &mut st) }
+        })?;
+        if !accepted(s) || st.is_null() {
+            return Ok(());
+        }
+        let mut size = 0usize;
+        let s = self.call("fmi2SerializedFMUstateSize", false, |a, c| {
+            // SAFETY: the state this instance just returned and a valid out-pointer.
+            unsafe { a.serialized_size(c, st, &mut size) }
+        })?;
+        let mut bytes = Guarded::new(&vec![0u8; if accepted(s) { size.min(1 << 30) } else { 0 }]);
+        let len = bytes.to_vec().len();
+        let s = if accepted(s) {
+            self.call("fmi2SerializeFMUstate", false, |a, c| {
+                // SAFETY: the buffer holds exactly len bytes.
+                unsafe { a.serialize(c, st, bytes.mut_ptr(), len) }
+            })?
+        } else {
+            s
+        };
+        let free = |me: &mut Exec, mut p: crate::abi::State| -> Result<(), Failure> {
+            me.call("fmi2FreeFMUstate", false, |a, c| {
+                // SAFETY: a state this instance returned, freed once.
+                unsafe { a.free_state(c, &mut p) }
+            })
+            .map(|_| ())
+        };
+        if !accepted(s) {
+            return free(self, st);
+        }
+        let track = self.track.clone();
+        let first = self.observe()?;
+        let mut back: crate::abi::State = null_mut();
+        let s = self.call("fmi2DeSerializeFMUstate", false, |a, c| {
+            // SAFETY: the bytes the instance serialized, and a pointer to a NULL state.
+            unsafe { a.deserialize(c, bytes.ptr(), len, &mut back) }
+        })?;
+        if !accepted(s) {
+            free(self, st)?;
+            return fail(
+                "state-round-trip",
+                format!(
+                    "{} refused a state the FMU serialized itself",
+                    self.fname("fmi2DeSerializeFMUstate")
+                ),
+            );
+        }
+        let s = self.call("fmi2SetFMUstate", false, |a, c| {
+            // SAFETY: the state just deserialized by this instance.
+            unsafe { a.set_state(c, back) }
+        })?;
+        free(self, back)?;
+        free(self, st)?;
+        if !accepted(s) {
+            return fail(
+                "state-round-trip",
+                format!(
+                    "{} refused a state the FMU serialized itself",
+                    self.fname("fmi2SetFMUstate")
+                ),
+            );
+        }
+        self.track = track;
+        self.error_after = None;
+        let second = self.observe()?;
+        if first != second {
+            let at = first.iter().zip(&second).position(|(a, b)| a != b);
+            return fail(
+                "state-round-trip",
+                format!(
+                    "after an accepted state the instance computes otherwise than after restoring the state it then serialized (first difference at observation {at:?})"
+                ),
+            );
+        }
+        Ok(())
+    }
+
+    /// FMI 3.0 fmi3DoStep's results: Booleans are 0 or 1, no early return unless it was
+    /// allowed, and an accepted full step ends at t + h.
+    fn do_step_results(
+        &mut self,
+        s: Status,
+        t: f64,
+        h: f64,
+        flags: [u8; 3],
+        last: f64,
+    ) -> Result<(), Failure> {
+        if !accepted(s) {
+            return Ok(());
+        }
+        if let Some(i) = flags.iter().position(|&b| b > 1) {
+            return fail(
+                "boolean-value",
+                format!("fmi3DoStep returned {} in its Boolean result {i}", flags[i]),
+            );
+        }
+        let early = flags[2] == 1;
+        if early && !self.early_return_allowed {
+            return fail(
+                "early-return",
+                "fmi3DoStep returned earlyReturn = true, but the instance was made without earlyReturnAllowed",
+            );
+        }
+        if !last.is_finite() {
+            return fail(
+                "nonfinite-ok",
+                format!(
+                    "fmi3DoStep returned {} with lastSuccessfulTime = {}",
+                    status_name(s),
+                    num(last)
+                ),
+            );
+        }
+        if !early && (last - (t + h)).abs() > 1e-9 * (t + h).abs().max(1.0) {
+            return fail(
+                "last-successful-time",
+                format!(
+                    "fmi3DoStep(t={}, h={}) returned {} with lastSuccessfulTime = {}",
+                    num(t),
+                    num(h),
+                    status_name(s),
+                    num(last)
+                ),
+            );
+        }
+        Ok(())
+    }
+
+    /// fmi2NewDiscreteStates or fmi3UpdateDiscreteStates, its results as an fmi2EventInfo;
+    /// `null`: every output pointer NULL. An FMI 3.0 Boolean result must be 0 or 1.
+    fn new_discrete_states(&mut self, null: bool) -> Result<(Status, EventInfo), Failure> {
+        let mut info = EventInfo::default();
+        // FMI 3.0's six results: five Booleans (read as bytes) and the next event time.
+        let mut flags = [0u8; 5];
+        let mut next = 0.0f64;
+        let s = self.call("fmi2NewDiscreteStates", false, |a, c| match a {
+            Lib::V2(a) => {
+                let p: *mut EventInfo = if null { null_mut() } else { &mut info };
+                // SAFETY: p is NULL or a valid fmi2EventInfo.
+                unsafe { (a.fmi2NewDiscreteStates)(c, p) }
+            }
+            Lib::V3(a) => {
+                let base: *mut bool = flags.as_mut_ptr().cast();
+                // The i-th Boolean result (NULL for `null`).
+                let b = |i: usize| {
+                    if null {
+                        null_mut()
+                    } else {
+                        base.wrapping_add(i)
+                    }
+                };
+                let t: *mut f64 = if null { null_mut() } else { &mut next };
+                // SAFETY: each pointer is NULL or one byte (a C bool) or the f64 of this frame.
+                unsafe { (a.fmi3UpdateDiscreteStates)(c, b(0), b(1), b(2), b(3), b(4), t) }
+            }
+        })?;
+        if self.fmi3() && !null {
+            if accepted(s) && !self.null_comp {
+                if let Some(i) = flags.iter().position(|&x| x > 1) {
+                    return fail(
+                        "boolean-value",
+                        format!(
+                            "fmi3UpdateDiscreteStates returned {} in its Boolean result {i}",
+                            flags[i]
+                        ),
+                    );
+                }
+            }
+            info = EventInfo {
+                new_discrete_states_needed: c_int::from(flags[0]),
+                terminate_simulation: c_int::from(flags[1]),
+                nominals_changed: c_int::from(flags[2]),
+                values_changed: c_int::from(flags[3]),
+                next_event_time_defined: c_int::from(flags[4]),
+                next_event_time: next,
+            };
+        }
+        Ok((s, info))
+    }
+
+    /// fmi2/fmi3CompletedIntegratorStep: status, enterEventMode, terminateSimulation.
+    fn completed_integrator_step(
+        &mut self,
+        null_out: bool,
+    ) -> Result<(Status, c_int, c_int), Failure> {
+        let (mut e, mut t) = (0 as c_int, 0 as c_int);
+        let (mut e3, mut t3) = (0u8, 0u8);
+        let s = self.call("fmi2CompletedIntegratorStep", false, |a, c| match a {
+            Lib::V2(a) => {
+                let (ep, tp): (*mut c_int, *mut c_int) = if null_out {
+                    (null_mut(), null_mut())
+                } else {
+                    (&mut e, &mut t)
+                };
+                // SAFETY: ep/tp are NULL or valid.
+                unsafe { (a.fmi2CompletedIntegratorStep)(c, 1, ep, tp) }
+            }
+            Lib::V3(a) => {
+                let (ep, tp): (*mut bool, *mut bool) = if null_out {
+                    (null_mut(), null_mut())
+                } else {
+                    ((&mut e3 as *mut u8).cast(), (&mut t3 as *mut u8).cast())
+                };
+                // SAFETY: ep/tp are NULL or one byte each (a C bool).
+                unsafe { (a.fmi3CompletedIntegratorStep)(c, true, ep, tp) }
+            }
+        })?;
+        if self.fmi3() {
+            if accepted(s) && !null_out && !self.null_comp && (e3 > 1 || t3 > 1) {
+                return fail(
+                    "boolean-value",
+                    format!("fmi3CompletedIntegratorStep returned {e3} and {t3} as Booleans"),
+                );
+            }
+            e = c_int::from(e3);
+            t = c_int::from(t3);
+        }
+        Ok((s, e, t))
     }
 
     /// Apply a tamper to serialized bytes and recompute the checksum; returns why the FMU must
@@ -1329,11 +1984,14 @@ impl<'a> Exec<'a> {
                 let Some((count, k)) = varint(&b[p0 + 9..p0 + np]) else {
                     return layout_err("no value count");
                 };
-                if count as usize != md.variables.len() || 9 + k + 8 * md.variables.len() > np {
+                let n = stored_values(md, count);
+                if n.is_none() || 9 + k + 8 * count as usize > np {
                     return layout_err(&format!("value count {count}"));
                 }
-                if *vr as usize >= md.variables.len() {
-                    return layout_err(&format!("value reference {vr} is not an index"));
+                if u64::from(*vr) >= count {
+                    // A variable the FMI version adds (FMI 3.0's time): not in the state.
+                    fix(b, &l, np);
+                    return Ok(None);
                 }
                 let off = p0 + 9 + k + 8 * *vr as usize;
                 b[off..off + 8].copy_from_slice(&v.to_le_bytes());
@@ -1384,6 +2042,24 @@ impl<'a> Exec<'a> {
                 b.splice(at..at, extra.iter().copied());
                 fix(b, &l, np + extra.len());
                 return Ok(None);
+            }
+            Tamper::ModelBytes { at, x } => {
+                if np < 9 || b[p0] >= 0x80 {
+                    return layout_err("no one-byte state tag and time");
+                }
+                let Some((count, k)) = varint(&b[p0 + 9..p0 + np]) else {
+                    return layout_err("no value count");
+                };
+                let model = p0 + 9 + k + 8 * count as usize;
+                let end = p0 + np;
+                if model > end {
+                    return layout_err(&format!("value count {count}"));
+                }
+                // The model's part (after the values); nothing to change before initialization.
+                if end - model >= 8 {
+                    let off = model + at % (end - model - 7);
+                    b[off..off + 8].copy_from_slice(&x.to_le_bytes());
+                }
             }
         }
         fix(b, &l, np);

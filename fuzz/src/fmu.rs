@@ -1,6 +1,8 @@
 //! An FMU archive unpacked to a temporary directory: its modelDescription and its libraries.
 
+use crate::abi::Lib;
 use crate::api::Api;
+use crate::api3::Api3;
 use crate::md::ModelDescription;
 use std::ffi::CString;
 use std::io::Read;
@@ -10,16 +12,20 @@ use std::rc::Rc;
 pub struct Fmu {
     pub path: PathBuf,
     pub md: ModelDescription,
-    pub me: Option<Rc<Api>>,
-    pub cs: Option<Rc<Api>>,
-    /// `file://` URI of the unpacked resources directory.
+    pub me: Option<Rc<Lib>>,
+    pub cs: Option<Rc<Lib>>,
+    /// The unpacked resources directory as the FMU's version passes it: a `file://` URI
+    /// (FMI 2.0) or a path ending in `/` (FMI 3.0).
     pub resources: CString,
     /// Where the archive was unpacked (removed on drop).
     _dir: tempfile::TempDir,
 }
 
-/// The binaries directory of this platform inside an FMU.
+/// The binaries directory of this platform inside an FMI 2.0 FMU.
 pub const PLATFORM: &str = "linux64";
+
+/// The same inside an FMI 3.0 FMU (its platform tuple).
+pub const PLATFORM3: &str = "x86_64-linux";
 
 fn entry(
     zip: &mut zip::ZipArchive<std::fs::File>,
@@ -83,8 +89,9 @@ impl Fmu {
             }
             std::fs::write(&to, bytes).map_err(|e| format!("{}: {e}", to.display()))?;
         }
-        let mut loaded: Vec<(String, Rc<Api>)> = Vec::new();
-        let mut load = |id: &str| -> Result<Rc<Api>, String> {
+        let mut loaded: Vec<(String, Rc<Lib>)> = Vec::new();
+        let fmi3 = md.fmi3;
+        let mut load = |id: &str| -> Result<Rc<Lib>, String> {
             if let Some((_, a)) = loaded.iter().find(|(i, _)| i == id) {
                 return Ok(a.clone());
             }
@@ -94,11 +101,16 @@ impl Fmu {
                     path.display()
                 ));
             }
-            let name = format!("binaries/{PLATFORM}/{id}.so");
+            let folder = if fmi3 { PLATFORM3 } else { PLATFORM };
+            let name = format!("binaries/{folder}/{id}.so");
             let bytes = entry(&mut zip, &name, path)?;
             let so = dir.path().join(format!("{id}.so"));
             std::fs::write(&so, bytes).map_err(|e| format!("{}: {e}", so.display()))?;
-            let api = Rc::new(Api::load(&so)?);
+            let api = Rc::new(if fmi3 {
+                Lib::V3(Box::new(Api3::load(&so)?))
+            } else {
+                Lib::V2(Box::new(Api::load(&so)?))
+            });
             loaded.push((id.to_string(), api.clone()));
             Ok(api)
         };
@@ -110,7 +122,12 @@ impl Fmu {
             Some(i) => Some(load(&i.model_identifier)?),
             None => None,
         };
-        let resources = CString::new(format!("file://{}/resources/", dir.path().display()))
+        let resources = if md.fmi3 {
+            format!("{}/resources/", dir.path().display())
+        } else {
+            format!("file://{}/resources/", dir.path().display())
+        };
+        let resources = CString::new(resources)
             .map_err(|_| "temporary directory path contains NUL".to_string())?;
         Ok(Fmu {
             path: path.to_path_buf(),

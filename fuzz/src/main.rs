@@ -1,5 +1,5 @@
-//! `fmi-fuzz`: fuzz every FMU in a directory through its FMI 2.0 C ABI (see docs/FMI.md,
-//! "Fuzzing the C ABI").
+//! `fmi-fuzz`: fuzz every FMU in a directory through its FMI 2.0 or FMI 3.0 C ABI, whichever its
+//! modelDescription.xml declares (see docs/FMI.md, "Fuzzing the C ABI").
 
 use clap::Parser;
 use fmi_fuzz::case::{self, Kind};
@@ -11,11 +11,17 @@ use std::process::ExitCode;
 use std::time::{Duration, Instant};
 
 #[derive(Parser)]
-#[command(about = "Seeded fuzzer of the FMI 2.0 C ABI of the FMUs in a directory")]
+#[command(
+    about = "Seeded fuzzer of the FMI 2.0 and FMI 3.0 C ABIs of the FMUs in a directory (the version of each from its modelDescription.xml)"
+)]
 struct FuzzArgs {
-    /// Directory of the .fmu files (default: $FMU_DIR, else <target>/fmu).
+    /// Directory of the .fmu files (default: $FMU_DIR, else <target>/fmu; with --fmi3
+    /// <that>/fmi3).
     #[arg(long)]
     dir: Option<PathBuf>,
+    /// Fuzz the FMI 3.0 FMUs: the default directory's fmi3/ subdirectory.
+    #[arg(long)]
+    fmi3: bool,
     /// Only this FMU (file name without .fmu); repeatable. Default: every .fmu in the directory.
     #[arg(long = "fmu")]
     fmus: Vec<String>,
@@ -72,7 +78,14 @@ fn main() -> ExitCode {
         eprintln!("fmi-fuzz: --timeout must be at least 1 second");
         return ExitCode::from(2);
     }
-    let dir = args.dir.clone().unwrap_or_else(default_dir);
+    let dir = args.dir.clone().unwrap_or_else(|| {
+        let d = default_dir();
+        if args.fmi3 {
+            d.join("fmi3")
+        } else {
+            d
+        }
+    });
     let paths = match Fmu::list(&dir) {
         Ok(p) => p,
         Err(e) => {
@@ -117,6 +130,7 @@ fn main() -> ExitCode {
             }
         };
         let name = fmu.name();
+        let version = if fmu.md.fmi3 { "FMI 3.0" } else { "FMI 2.0" };
         if let Some(k) = args.case {
             let (kind, calls) = case::generate(&fmu.md, args.seed, k);
             println!(
@@ -200,12 +214,13 @@ fn main() -> ExitCode {
             .map(|(k, n)| format!("{} {n}", k.name()))
             .collect();
         println!(
-            "{name}: {} cases ({}) in {secs:.1} s: {crashes} crashes, {hangs} hangs, {oracle} oracle failures",
+            "{name}: {} cases ({version}; {}) in {secs:.1} s: {crashes} crashes, {hangs} hangs, {oracle} oracle failures",
             args.cases,
             mix.join(", ")
         );
         let dir_arg = match &args.dir {
             Some(d) => format!(" --dir {}", d.display()),
+            None if args.fmi3 => " --fmi3".to_string(),
             None => String::new(),
         };
         for (o, (n, ex)) in &by_oracle {

@@ -1,6 +1,7 @@
-//! The fuzzer in CI: every FMU in the FMU directory gets a bounded number of cases (each in a
-//! forked child) with no crash, hang or oracle failure; and a shorter in-process run of every FMU
-//! under valgrind memcheck shows no memory error or leak whose stack passes through the FMU.
+//! The fuzzer in CI: every FMU in the FMU directory and its FMI 3.0 twin in `fmi3/` gets a
+//! bounded number of cases (each in a forked child) with no crash, hang or oracle failure; and a
+//! shorter in-process run of every FMU under valgrind memcheck shows no memory error or leak
+//! whose stack passes through the FMU.
 //!
 //! `FMI_FUZZ_CASES` (default 4000) and `FMI_FUZZ_SEED` (default 1) change the forked run,
 //! `FMI_FUZZ_VALGRIND_CASES` (default 300) the valgrind run. The FMUs are the ones in `$FMU_DIR`
@@ -42,12 +43,14 @@ fn list(dir: &Path) -> Vec<String> {
     v
 }
 
-/// The FMU names, building the FMUs first if the directory has none.
-fn fmus() -> &'static (PathBuf, Vec<String>) {
-    static FMUS: OnceLock<(PathBuf, Vec<String>)> = OnceLock::new();
+/// The FMU directories (FMI 2.0, then FMI 3.0) and the FMUs' names in each, building the FMUs
+/// first if a directory has none.
+fn fmus() -> &'static Vec<(PathBuf, Vec<String>)> {
+    static FMUS: OnceLock<Vec<(PathBuf, Vec<String>)>> = OnceLock::new();
     FMUS.get_or_init(|| {
         let dir = fmu_dir();
-        if list(&dir).is_empty() {
+        let dir3 = dir.join("fmi3");
+        if list(&dir).is_empty() || list(&dir3).is_empty() {
             let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
             let st = Command::new(cargo)
                 .current_dir(root())
@@ -56,9 +59,14 @@ fn fmus() -> &'static (PathBuf, Vec<String>) {
                 .expect("cannot run cargo to build the FMUs");
             assert!(st.success(), "building the FMUs with fmu-build failed");
         }
-        let names = list(&dir);
-        assert!(!names.is_empty(), "no .fmu files in {}", dir.display());
-        (dir, names)
+        [dir, dir3]
+            .into_iter()
+            .map(|d| {
+                let names = list(&d);
+                assert!(!names.is_empty(), "no .fmu files in {}", d.display());
+                (d, names)
+            })
+            .collect()
     })
 }
 
@@ -76,9 +84,9 @@ fn fuzzer() -> Command {
     Command::new(env!("CARGO_BIN_EXE_fmi-fuzz"))
 }
 
-/// Run `make(name)` for every FMU, two processes at a time (the CI machine has 2 cores).
-fn for_each(make: impl Fn(&str) -> Command) -> Vec<(String, Output)> {
-    let (_, names) = fmus();
+/// Run `make(dir, name)` for every FMU of both versions, two processes at a time (the CI machine
+/// has 2 cores); the results are named `<name>` (FMI 2.0) and `fmi3/<name>`.
+fn for_each(make: impl Fn(&Path, &str) -> Command) -> Vec<(String, Output)> {
     let mut out = Vec::new();
     let mut running: Vec<(String, Child)> = Vec::new();
     let wait_one = |running: &mut Vec<(String, Child)>, out: &mut Vec<(String, Output)>| {
@@ -86,16 +94,23 @@ fn for_each(make: impl Fn(&str) -> Command) -> Vec<(String, Output)> {
         let o = c.wait_with_output().expect("cannot wait for the fuzzer");
         out.push((n, o));
     };
-    for n in names {
-        if running.len() >= 2 {
-            wait_one(&mut running, &mut out);
+    for (version, (dir, names)) in fmus().iter().enumerate() {
+        for n in names {
+            if running.len() >= 2 {
+                wait_one(&mut running, &mut out);
+            }
+            let child = make(dir, n)
+                .stdout(Stdio::piped())
+                .stderr(Stdio::piped())
+                .spawn()
+                .expect("cannot start fmi-fuzz");
+            let label = if version == 0 {
+                n.clone()
+            } else {
+                format!("fmi3/{n}")
+            };
+            running.push((label, child));
         }
-        let child = make(n)
-            .stdout(Stdio::piped())
-            .stderr(Stdio::piped())
-            .spawn()
-            .expect("cannot start fmi-fuzz");
-        running.push((n.clone(), child));
     }
     while !running.is_empty() {
         wait_one(&mut running, &mut out);
@@ -111,12 +126,16 @@ fn text(o: &Output) -> String {
     )
 }
 
+/// The FMU's name in a result label (`fmi3/<name>` for FMI 3.0).
+fn stem(label: &str) -> &str {
+    label.strip_prefix("fmi3/").unwrap_or(label)
+}
+
 #[test]
 fn every_fmu_survives_the_fuzzer() {
-    let (dir, _) = fmus();
     let cases = env_u64("FMI_FUZZ_CASES", 4000);
     let seed = env_u64("FMI_FUZZ_SEED", 1);
-    let runs = for_each(|name| {
+    let runs = for_each(|dir, name| {
         let mut c = fuzzer();
         c.arg("--dir").arg(dir).args([
             "--fmu",
@@ -129,13 +148,14 @@ fn every_fmu_survives_the_fuzzer() {
         c
     });
     let mut bad = Vec::new();
-    for (name, o) in &runs {
+    for (label, o) in &runs {
+        let name = stem(label);
         let t = text(o);
         println!("{}", t.trim_end());
         let clean = t.contains(&format!("{name}: {cases} cases"))
             && t.contains("0 crashes, 0 hangs, 0 oracle failures");
         if !o.status.success() || !clean {
-            bad.push(format!("{name}:\n{t}"));
+            bad.push(format!("{label}:\n{t}"));
         }
     }
     assert!(
@@ -192,11 +212,13 @@ fn fuzzer_run_under_valgrind_is_clean() {
         );
         return;
     }
-    let (dir, _) = fmus();
     let cases = env_u64("FMI_FUZZ_VALGRIND_CASES", 300);
     let tmp = tempfile::tempdir().expect("temporary directory");
-    let xml = |name: &str| tmp.path().join(format!("{name}.memcheck.xml"));
-    let runs = for_each(|name| {
+    let xml = |dir: &Path, name: &str| {
+        let version = if dir.ends_with("fmi3") { "fmi3-" } else { "" };
+        tmp.path().join(format!("{version}{name}.memcheck.xml"))
+    };
+    let runs = for_each(|dir, name| {
         let mut c = Command::new("valgrind");
         c.args([
             "--tool=memcheck",
@@ -205,7 +227,7 @@ fn fuzzer_run_under_valgrind_is_clean() {
             "--error-exitcode=99",
             "--xml=yes",
         ])
-        .arg(format!("--xml-file={}", xml(name).display()))
+        .arg(format!("--xml-file={}", xml(dir, name).display()))
         .arg(env!("CARGO_BIN_EXE_fmi-fuzz"))
         .arg("--no-fork")
         .arg("--dir")
@@ -221,28 +243,34 @@ fn fuzzer_run_under_valgrind_is_clean() {
         c
     });
     let mut bad = Vec::new();
-    for (name, o) in &runs {
+    for (label, o) in &runs {
+        let name = stem(label);
+        let dir = if label.starts_with("fmi3/") {
+            fmu_dir().join("fmi3")
+        } else {
+            fmu_dir()
+        };
         let t = text(o);
         println!("valgrind: {}", t.trim_end());
-        let report = std::fs::read_to_string(xml(name)).unwrap_or_default();
+        let report = std::fs::read_to_string(xml(&dir, name)).unwrap_or_default();
         let errors = fmu_errors(&report);
         // Exit 0: clean; 1: the fuzzer's oracles failed (the forked test reports those);
         // 99: memcheck errors, judged by their stacks below; anything else: the run died.
         let code = o.status.code();
         if !matches!(code, Some(0) | Some(1) | Some(99)) {
             bad.push(format!(
-                "{name}: the run under valgrind ended with {:?}:\n{t}",
+                "{label}: the run under valgrind ended with {:?}:\n{t}",
                 o.status
             ));
         }
         if !t.contains(&format!("{name}: {cases} cases")) {
             bad.push(format!(
-                "{name}: the run under valgrind did not finish:\n{t}"
+                "{label}: the run under valgrind did not finish:\n{t}"
             ));
         }
         if !errors.is_empty() {
             bad.push(format!(
-                "{name}: memcheck errors in the FMU:\n  {}",
+                "{label}: memcheck errors in the FMU:\n  {}",
                 errors.join("\n  ")
             ));
         }

@@ -13,7 +13,7 @@ mod co_simulation;
 mod fmu_state;
 mod lifecycle;
 mod model_exchange;
-mod pointers;
+pub(crate) mod pointers;
 mod values;
 
 pub use co_simulation::*;

@@ -1,14 +1,15 @@
 //! Raw pointers from the importer made into slices, values and strings: NULL and length checks,
-//! one element at a time where a length cannot be trusted up front.
+//! one element at a time where a length cannot be trusted up front ([`CArray`], also used by the
+//! FMI 3.0 getters and setters).
 
 use crate::instance::{error, FmiResult};
 use std::ffi::{c_char, CStr};
 
 /// The longest array an importer can mean: more elements than 32-bit value references can
 /// address is a wrong length, refused before anything is read.
-pub(super) const MAX_ARRAY: usize = u32::MAX as usize;
+pub(crate) const MAX_ARRAY: usize = u32::MAX as usize;
 
-pub(super) fn checked_len<T>(n: usize, what: &str) -> FmiResult {
+pub(crate) fn checked_len<T>(n: usize, what: &str) -> FmiResult {
     if n > MAX_ARRAY || n > isize::MAX as usize / std::mem::size_of::<T>().max(1) {
         return Err(error(format!("{what}: length {n} is impossibly large")));
     }
@@ -17,7 +18,7 @@ pub(super) fn checked_len<T>(n: usize, what: &str) -> FmiResult {
 
 /// A C array read or written one element at a time, so that a length larger than the array
 /// is caught at the first bad element instead of being trusted up front.
-pub(super) struct CArray<T> {
+pub(crate) struct CArray<T> {
     p: *mut T,
     n: usize,
 }
@@ -25,7 +26,7 @@ pub(super) struct CArray<T> {
 impl<T: Copy> CArray<T> {
     /// # Safety
     /// `p` must be NULL or point to `n` elements of `T`, as the FMI function's contract says.
-    pub(super) unsafe fn new(p: *const T, n: usize, what: &str) -> FmiResult<CArray<T>> {
+    pub(crate) unsafe fn new(p: *const T, n: usize, what: &str) -> FmiResult<CArray<T>> {
         if n > 0 && p.is_null() {
             return Err(error(format!("{what} is NULL, but its length is {n}")));
         }
@@ -33,13 +34,13 @@ impl<T: Copy> CArray<T> {
         Ok(CArray { p: p as *mut T, n })
     }
 
-    pub(super) fn at(&self, k: usize) -> T {
+    pub(crate) fn at(&self, k: usize) -> T {
         assert!(k < self.n, "CArray index {k} out of 0..{}", self.n);
         // SAFETY: k < n and, by the contract of `new`, the array has n readable elements.
         unsafe { self.p.add(k).read() }
     }
 
-    pub(super) fn put(&self, k: usize, x: T) {
+    pub(crate) fn put(&self, k: usize, x: T) {
         assert!(k < self.n, "CArray index {k} out of 0..{}", self.n);
         // SAFETY: k < n; output arrays are writable for n elements (contract of `new`).
         unsafe { self.p.add(k).write(x) }

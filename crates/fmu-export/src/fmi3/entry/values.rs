@@ -4,6 +4,7 @@
 
 use super::args::*;
 use super::{call, Fmi3Instance};
+use crate::entry::pointers::CArray;
 use crate::fmi3::ffi::*;
 use crate::fmi3::fsm::Fmi3Func;
 use crate::fmi3::xml::{EVENT_INDICATOR_VR, TIME_VR};
@@ -40,6 +41,28 @@ fn check_scalars(f: Fmi3Func, n_vr: usize, n_values: usize) -> FmiResult {
     Ok(())
 }
 
+/// What the value references `vrs.at(0..n)` name, in order, up to and including the first one
+/// the FMI 2.0 instance will refuse (unknown, or not of type `ty`): an array shorter than `n`
+/// says so at its first bad reference and is never read past it, as in FMI 2.0.
+fn targets<M: FmuModel>(ty: VarType, vrs: &CArray<u32>, n: usize) -> Vec<(usize, Target)> {
+    let mut out = Vec::new();
+    for k in 0..n {
+        let r = vrs.at(k);
+        let t = if ty == VarType::Real {
+            target::<M>(r)
+        } else {
+            Target::Declared
+        };
+        out.push((k, t));
+        let refused =
+            t == Target::Declared && M::INFO.variables.get(r as usize).is_none_or(|v| v.ty != ty);
+        if refused {
+            break;
+        }
+    }
+    out
+}
+
 /// Shared body of the three getters; `conv` turns the stored f64 into the C type. Time and event
 /// indicators are only Float64 variables: for another type their value references fall through
 /// to the declared ones and are refused as unknown there.
@@ -58,42 +81,38 @@ unsafe fn get_typed<M: FmuModel, T: Copy>(
         // SAFETY: the importer passes nValueReferences references and room for nValues values.
         let (vrs, out) = unsafe {
             (
-                input(vr, n_vr, "valueReferences")?,
-                output(values, n_values, "values")?,
+                CArray::new(vr, n_vr, "valueReferences")?,
+                CArray::new(values as *const T, n_values, "values")?,
             )
         };
-        let float = ty == VarType::Real;
-        let kinds: Vec<Target> = vrs
+        let kinds = targets::<M>(ty, &vrs, n_vr);
+        let declared: Vec<usize> = kinds
             .iter()
-            .map(|&r| {
-                if float {
-                    target::<M>(r)
-                } else {
-                    Target::Declared
-                }
-            })
+            .filter(|(_, t)| *t == Target::Declared)
+            .map(|(k, _)| *k)
             .collect();
-        let declared: Vec<usize> = (0..n_vr)
-            .filter(|&k| kinds[k] == Target::Declared)
-            .collect();
+        // The declared variables first: a bad reference is refused before anything is written.
         inst.inner.get(
             ty,
             declared.len(),
-            |j| vrs[declared[j]],
-            |j, x| out[declared[j]] = conv(x),
+            |j| vrs.at(declared[j]),
+            |j, x| out.put(declared[j], conv(x)),
         )?;
-        if kinds.iter().any(|k| matches!(k, Target::EventIndicator(_))) {
+        if kinds
+            .iter()
+            .any(|(_, t)| matches!(t, Target::EventIndicator(_)))
+        {
             let mut z = vec![0.0; M::INFO.event_indicators];
             inst.inner.get_event_indicators(&mut z)?;
-            for (k, kind) in kinds.iter().enumerate() {
-                if let Target::EventIndicator(i) = kind {
-                    out[k] = conv(z[*i]);
+            for (k, t) in &kinds {
+                if let Target::EventIndicator(i) = t {
+                    out.put(*k, conv(z[*i]));
                 }
             }
         }
-        for (k, kind) in kinds.iter().enumerate() {
-            if *kind == Target::Time {
-                out[k] = conv(inst.inner.time());
+        for (k, t) in &kinds {
+            if *t == Target::Time {
+                out.put(*k, conv(inst.inner.time()));
             }
         }
         Ok(())
@@ -116,31 +135,33 @@ unsafe fn set_typed<M: FmuModel, T: Copy>(
         // SAFETY: the importer passes nValueReferences references and nValues values.
         let (vrs, vals) = unsafe {
             (
-                input(vr, n_vr, "valueReferences")?,
-                input(values, n_values, "values")?,
+                CArray::new(vr, n_vr, "valueReferences")?,
+                CArray::new(values, n_values, "values")?,
             )
         };
-        if ty == VarType::Real {
-            for &r in vrs {
-                match target::<M>(r) {
-                    Target::Time => {
-                        return Err(error(format!(
-                            "cannot set \"time\" (value reference {r}): it is the independent \
-                             variable; use fmi3SetTime or fmi3DoStep"
-                        )))
-                    }
-                    Target::EventIndicator(i) => {
-                        return Err(error(format!(
-                            "cannot set \"eventIndicator{}\" (value reference {r}): event \
-                             indicators are computed by the FMU",
-                            i + 1
-                        )))
-                    }
-                    Target::Declared => {}
+        for (k, t) in targets::<M>(ty, &vrs, n_vr) {
+            let r = vrs.at(k);
+            match t {
+                Target::Time => {
+                    return Err(error(format!(
+                        "cannot set \"time\" (value reference {r}): it is the independent \
+                         variable; use fmi3SetTime or fmi3DoStep"
+                    )))
                 }
+                Target::EventIndicator(i) => {
+                    return Err(error(format!(
+                        "cannot set \"eventIndicator{}\" (value reference {r}): event \
+                         indicators are computed by the FMU",
+                        i + 1
+                    )))
+                }
+                Target::Declared => {}
             }
         }
-        inst.inner.set(ty, n_vr, |k| vrs[k], |k| conv(vals[k]))
+        // The instance checks every reference and value in order, stopping at the first it
+        // refuses, before it stores any.
+        inst.inner
+            .set(ty, n_vr, |k| vrs.at(k), |k| conv(vals.at(k)))
     })
 }
 
