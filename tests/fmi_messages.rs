@@ -256,8 +256,8 @@ fn fmi2_messages(f: &Fmu) -> Result<Vec<String>, String> {
             on(&r);
             r
         };
-        // SAFETY (all blocks below): live instances and arrays of at least the lengths passed.
         let r = new();
+        // SAFETY: a live instance and arrays of at least the lengths passed.
         unsafe { (api.fmi2SetupExperiment)(r.c, fmi2False, 0.0, t0, fmi2True, f64::NAN) };
         keep(&r);
         let r = new();
@@ -268,6 +268,7 @@ fn fmi2_messages(f: &Fmu) -> Result<Vec<String>, String> {
         let r = new();
         r.init(t0);
         let (u, k, seed, mut out) = ([u32::MAX - 7], [fixed_parameter(f)], [1.0], [0.0]);
+        // SAFETY: a live instance and arrays of at least the lengths passed.
         unsafe {
             (api.fmi2GetDirectionalDerivative)(
                 r.c,
@@ -296,6 +297,7 @@ fn fmi2_messages(f: &Fmu) -> Result<Vec<String>, String> {
         keep(&r);
         if cs {
             let r = new();
+            // SAFETY: a live instance and arrays of at least the lengths passed.
             unsafe {
                 (api.fmi2SetupExperiment)(r.c, fmi2False, 0.0, t0, fmi2True, t0 + h);
                 (api.fmi2EnterInitializationMode)(r.c);
@@ -308,6 +310,7 @@ fn fmi2_messages(f: &Fmu) -> Result<Vec<String>, String> {
             let r = new();
             r.init(t0);
             let mut x = [0.0; 64];
+            // SAFETY: a live instance and arrays of at least the lengths passed.
             unsafe {
                 (api.fmi2GetContinuousStates)(r.c, x.as_mut_ptr(), 63);
                 (api.fmi2EnterContinuousTimeMode)(r.c);

@@ -216,7 +216,7 @@ impl<'a> Library<'a> {
     }
 
     /// A fresh Co-Simulation instance.
-    fn new(self, f: &'a Fmu) -> Result<Box<dyn Instance + 'a>, String> {
+    fn instance(self, f: &'a Fmu) -> Result<Box<dyn Instance + 'a>, String> {
         Ok(match self {
             Library::Fmi2(api) => Box::new(Raw::new(api, f, true)),
             Library::Fmi3(api) => Box::new(Raw3::new(api, f, true)?),
@@ -226,7 +226,7 @@ impl<'a> Library<'a> {
 
 /// Forge every copy found; Err lists what a forged copy changed and which copies exist.
 fn check(f: &Fmu, lib: Library, mode: Option<i32>) -> Result<(), String> {
-    let new = || lib.new(f);
+    let new = || lib.instance(f);
     let version = lib.name();
     let steps = 5;
     let a = new()?;

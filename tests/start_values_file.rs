@@ -109,11 +109,12 @@ fn bounded<T: Send + 'static>(
         .map_err(|_| format!("{what}: instantiation did not return within 10 s"))
 }
 
-/// Whether instantiation in each version gave an instance, and the messages it logged.
-fn instantiate_both(
-    f: &Fmu,
-    what: Special,
-) -> Result<Vec<(&'static str, bool, Vec<String>)>, String> {
+/// What instantiation in one version did: the version, whether it gave an instance, and the
+/// messages it logged.
+type Answer = (&'static str, bool, Vec<String>);
+
+/// Instantiation in each version, with `resources/start_values.ssv` made `what`.
+fn instantiate_both(f: &Fmu, what: Special) -> Result<Vec<Answer>, String> {
     let f: &'static Fmu = common::named(f.info.name);
     let mut out = Vec::new();
     // FMI 2.0: the library of the unpacked archive, the resources as a file URI.
