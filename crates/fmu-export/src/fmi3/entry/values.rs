@@ -4,10 +4,10 @@
 
 use super::args::*;
 use super::{call, Fmi3Instance};
+use crate::entry::pointers::CArray;
 use crate::fmi3::ffi::*;
 use crate::fmi3::fsm::Fmi3Func;
 use crate::fmi3::xml::{EVENT_INDICATOR_VR, TIME_VR};
-use crate::fsm::Func;
 use crate::instance::{error, FmiResult};
 use crate::model::{FmuModel, VarType};
 
@@ -41,13 +41,34 @@ fn check_scalars(f: Fmi3Func, n_vr: usize, n_values: usize) -> FmiResult {
     Ok(())
 }
 
+/// What the value references `vrs.at(0..n)` name, in order, up to and including the first one
+/// the FMI 2.0 instance will refuse (unknown, or not of type `ty`): an array shorter than `n`
+/// says so at its first bad reference and is never read past it, as in FMI 2.0.
+fn targets<M: FmuModel>(ty: VarType, vrs: &CArray<u32>, n: usize) -> Vec<(usize, Target)> {
+    let mut out = Vec::new();
+    for k in 0..n {
+        let r = vrs.at(k);
+        let t = if ty == VarType::Real {
+            target::<M>(r)
+        } else {
+            Target::Declared
+        };
+        out.push((k, t));
+        let refused =
+            t == Target::Declared && M::INFO.variables.get(r as usize).is_none_or(|v| v.ty != ty);
+        if refused {
+            break;
+        }
+    }
+    out
+}
+
 /// Shared body of the three getters; `conv` turns the stored f64 into the C type. Time and event
 /// indicators are only Float64 variables: for another type their value references fall through
 /// to the declared ones and are refused as unknown there.
 unsafe fn get_typed<M: FmuModel, T: Copy>(
     c: fmi3Instance,
     f: Fmi3Func,
-    f2: Func,
     ty: VarType,
     vr: *const fmi3ValueReference,
     n_vr: usize,
@@ -60,43 +81,38 @@ unsafe fn get_typed<M: FmuModel, T: Copy>(
         // SAFETY: the importer passes nValueReferences references and room for nValues values.
         let (vrs, out) = unsafe {
             (
-                input(vr, n_vr, "valueReferences")?,
-                output(values, n_values, "values")?,
+                CArray::new(vr, n_vr, "valueReferences")?,
+                CArray::new(values as *const T, n_values, "values")?,
             )
         };
-        let float = ty == VarType::Real;
-        let kinds: Vec<Target> = vrs
+        let kinds = targets::<M>(ty, &vrs, n_vr);
+        let declared: Vec<usize> = kinds
             .iter()
-            .map(|&r| {
-                if float {
-                    target::<M>(r)
-                } else {
-                    Target::Declared
-                }
-            })
+            .filter(|(_, t)| *t == Target::Declared)
+            .map(|(k, _)| *k)
             .collect();
-        let declared: Vec<usize> = (0..n_vr)
-            .filter(|&k| kinds[k] == Target::Declared)
-            .collect();
+        // The declared variables first: a bad reference is refused before anything is written.
         inst.inner.get(
-            f2,
             ty,
             declared.len(),
-            |j| vrs[declared[j]],
-            |j, x| out[declared[j]] = conv(x),
+            |j| vrs.at(declared[j]),
+            |j, x| out.put(declared[j], conv(x)),
         )?;
-        if kinds.iter().any(|k| matches!(k, Target::EventIndicator(_))) {
+        if kinds
+            .iter()
+            .any(|(_, t)| matches!(t, Target::EventIndicator(_)))
+        {
             let mut z = vec![0.0; M::INFO.event_indicators];
             inst.inner.get_event_indicators(&mut z)?;
-            for (k, kind) in kinds.iter().enumerate() {
-                if let Target::EventIndicator(i) = kind {
-                    out[k] = conv(z[*i]);
+            for (k, t) in &kinds {
+                if let Target::EventIndicator(i) = t {
+                    out.put(*k, conv(z[*i]));
                 }
             }
         }
-        for (k, kind) in kinds.iter().enumerate() {
-            if *kind == Target::Time {
-                out[k] = conv(inst.inner.time());
+        for (k, t) in &kinds {
+            if *t == Target::Time {
+                out.put(*k, conv(inst.inner.time()));
             }
         }
         Ok(())
@@ -107,7 +123,6 @@ unsafe fn get_typed<M: FmuModel, T: Copy>(
 unsafe fn set_typed<M: FmuModel, T: Copy>(
     c: fmi3Instance,
     f: Fmi3Func,
-    f2: Func,
     ty: VarType,
     vr: *const fmi3ValueReference,
     n_vr: usize,
@@ -120,31 +135,33 @@ unsafe fn set_typed<M: FmuModel, T: Copy>(
         // SAFETY: the importer passes nValueReferences references and nValues values.
         let (vrs, vals) = unsafe {
             (
-                input(vr, n_vr, "valueReferences")?,
-                input(values, n_values, "values")?,
+                CArray::new(vr, n_vr, "valueReferences")?,
+                CArray::new(values, n_values, "values")?,
             )
         };
-        if ty == VarType::Real {
-            for &r in vrs {
-                match target::<M>(r) {
-                    Target::Time => {
-                        return Err(error(format!(
-                            "cannot set \"time\" (value reference {r}): it is the independent \
-                             variable; use fmi3SetTime or fmi3DoStep"
-                        )))
-                    }
-                    Target::EventIndicator(i) => {
-                        return Err(error(format!(
-                            "cannot set \"eventIndicator{}\" (value reference {r}): event \
-                             indicators are computed by the FMU",
-                            i + 1
-                        )))
-                    }
-                    Target::Declared => {}
+        for (k, t) in targets::<M>(ty, &vrs, n_vr) {
+            let r = vrs.at(k);
+            match t {
+                Target::Time => {
+                    return Err(error(format!(
+                        "cannot set \"time\" (value reference {r}): it is the independent \
+                         variable; use fmi3SetTime or fmi3DoStep"
+                    )))
                 }
+                Target::EventIndicator(i) => {
+                    return Err(error(format!(
+                        "cannot set \"eventIndicator{}\" (value reference {r}): event \
+                         indicators are computed by the FMU",
+                        i + 1
+                    )))
+                }
+                Target::Declared => {}
             }
         }
-        inst.inner.set(f2, ty, n_vr, |k| vrs[k], |k| conv(vals[k]))
+        // The instance checks every reference and value in order, stopping at the first it
+        // refuses, before it stores any.
+        inst.inner
+            .set(ty, n_vr, |k| vrs.at(k), |k| conv(vals.at(k)))
     })
 }
 
@@ -160,7 +177,6 @@ pub unsafe fn get_float64<M: FmuModel>(
         get_typed::<M, f64>(
             c,
             Fmi3Func::GetFloat64,
-            Func::GetReal,
             VarType::Real,
             vr,
             n_vr,
@@ -183,7 +199,6 @@ pub unsafe fn get_int32<M: FmuModel>(
         get_typed::<M, i32>(
             c,
             Fmi3Func::GetInt32,
-            Func::GetInteger,
             VarType::Integer,
             vr,
             n_vr,
@@ -207,7 +222,6 @@ pub unsafe fn get_boolean<M: FmuModel>(
         get_typed::<M, bool>(
             c,
             Fmi3Func::GetBoolean,
-            Func::GetBoolean,
             VarType::Boolean,
             vr,
             n_vr,
@@ -230,7 +244,6 @@ pub unsafe fn set_float64<M: FmuModel>(
         set_typed::<M, f64>(
             c,
             Fmi3Func::SetFloat64,
-            Func::SetReal,
             VarType::Real,
             vr,
             n_vr,
@@ -253,7 +266,6 @@ pub unsafe fn set_int32<M: FmuModel>(
         set_typed::<M, i32>(
             c,
             Fmi3Func::SetInt32,
-            Func::SetInteger,
             VarType::Integer,
             vr,
             n_vr,
@@ -276,7 +288,6 @@ pub unsafe fn set_boolean<M: FmuModel>(
         set_typed::<M, bool>(
             c,
             Fmi3Func::SetBoolean,
-            Func::SetBoolean,
             VarType::Boolean,
             vr,
             n_vr,
@@ -352,7 +363,10 @@ pub unsafe fn get_directional_derivative<M: FmuModel>(
 
 /// The adjoint derivative `sensitivity[j] = sum_i seed[i] * d unknown_i / d known_j`, one
 /// directional derivative per known (its column of the Jacobian): exact, and bounded by
-/// nKnowns x nUnknowns evaluations of the model's Jacobian rows.
+/// nKnowns x nUnknowns evaluations of the model's Jacobian rows. Every value reference of both
+/// lists is checked before anything is computed, also when the other list is empty, and an FMU
+/// without derivatives refuses the call. fmi3OK never comes with a non-finite sensitivity: a
+/// weighted sum that overflows is refused, naming the known and the unknown at which it did.
 pub unsafe fn get_adjoint_derivative<M: FmuModel>(
     c: fmi3Instance,
     unknowns: *const fmi3ValueReference,
@@ -375,6 +389,9 @@ pub unsafe fn get_adjoint_derivative<M: FmuModel>(
                 (sensitivity, n_sensitivity),
             )
         }?;
+        let (u, k) = inst
+            .inner
+            .derivative_variables(u, k, "providesAdjointDerivatives")?;
         crate::check_work(n_knowns as f64 * n_unknowns as f64, || {
             (
                 "Jacobian entries".into(),
@@ -382,15 +399,33 @@ pub unsafe fn get_adjoint_derivative<M: FmuModel>(
             )
         })
         .map_err(error)?;
+        let name = |i: usize| M::INFO.variables[i].name;
         if let Some((i, x)) = s.iter().enumerate().find(|(_, x)| !x.is_finite()) {
-            return Err(error(format!("seed[{i}] = {x} is not finite")));
+            return Err(error(format!(
+                "seed[{i}] = {x} for \"{}\" is not finite",
+                name(u[i])
+            )));
         }
         let mut column = vec![0.0; u.len()];
+        let mut sums = vec![0.0; k.len()];
         for (j, &known) in k.iter().enumerate() {
             inst.inner
-                .directional_derivative(u, &[known], &[1.0], &mut column)?;
-            out[j] = column.iter().zip(s).map(|(d, w)| d * w).sum();
+                .derivatives_of(&u, &[known], &[1.0], &mut column)?;
+            for (i, (&d, &w)) in column.iter().zip(s).enumerate() {
+                sums[j] += d * w;
+                if !sums[j].is_finite() {
+                    return Err(error(format!(
+                        "the sensitivity for \"{}\" is {}: adding seed[{i}] = {w} times \
+                         d \"{}\" / d \"{}\" = {d} leaves the range of a Float64 (use smaller seeds)",
+                        name(known),
+                        sums[j],
+                        name(u[i]),
+                        name(known)
+                    )));
+                }
+            }
         }
+        out.copy_from_slice(&sums);
         Ok(())
     })
 }
