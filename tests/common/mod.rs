@@ -2,6 +2,7 @@
 //! binary with the fmu-build library (release profile, same target dir as the tests).
 #![allow(dead_code)]
 
+pub mod cli;
 pub mod ident;
 pub mod md;
 pub mod raw;
