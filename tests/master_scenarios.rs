@@ -610,3 +610,24 @@ fn components_of_one_model_get_a_copy_each() {
     // Each copy starts from its own value; the FMU as built from its default (1).
     assert_eq!((x0("a"), x0("b"), x0("c")), (0.25, -0.5, 1.0));
 }
+
+/// A signal on an input that a connection drives would change nothing (the connection sets the
+/// input at every step): refused, naming the connection, by name wiring and by explicit
+/// connections alike.
+#[test]
+fn a_signal_on_a_connected_input_is_refused() {
+    let s = scenarios::by_name("balance").unwrap();
+    let mut spec = scenarios::system_spec(&s, fmus(), &RunOptions::default());
+    spec.signals.insert("theta_x".into(), Signal::Constant(0.1));
+    let e = System::new(spec.clone()).err().expect("refused");
+    assert!(
+        e.contains("signal theta_x") && e.contains("plant.theta_x -> controller.theta_x"),
+        "{e}"
+    );
+    spec.connections = Some(vec![Connection {
+        from: ("plant".into(), "theta_x".into()),
+        to: ("controller".into(), "theta_x".into()),
+    }]);
+    let e = System::new(spec).err().expect("refused");
+    assert!(e.contains("plant.theta_x -> controller.theta_x"), "{e}");
+}

@@ -285,6 +285,23 @@ fn run_ssp(
         sys.spec.stop_time = t;
     }
     for (name, v) in inputs {
+        if let Some(k) = sys
+            .spec
+            .connections
+            .iter()
+            .flatten()
+            .find(|k| k.to.1 == *name)
+        {
+            return Err(format!(
+                "--input {name}={v}: the connection {}.{} -> {}.{} of {} drives it; --input \
+                 sets only inputs that no connection drives (system inputs, open references)",
+                k.from.0,
+                k.from.1,
+                k.to.0,
+                k.to.1,
+                file.display()
+            ));
+        }
         sys.spec.signals.insert(name.clone(), Signal::Constant(*v));
     }
     if let Some(start) = jacobi {

@@ -235,3 +235,42 @@ pub fn ssp_with_speed_loops(ssp: &Path, fmu: &Path, dst: &Path) {
         &[],
     );
 }
+
+/// The text of the SystemStructure.ssd in the .ssp `ssp`.
+pub fn ssd_of(ssp: &Path) -> String {
+    let mut z = zip::ZipArchive::new(std::fs::File::open(ssp).unwrap()).unwrap();
+    let mut s = String::new();
+    z.by_name("SystemStructure.ssd")
+        .unwrap()
+        .read_to_string(&mut s)
+        .unwrap();
+    s
+}
+
+/// `src` with the first `from` in its SystemStructure.ssd replaced by `to`.
+pub fn edit_ssd(src: &Path, dst: &Path, from: &str, to: &str) {
+    rewrite_zip(
+        src,
+        dst,
+        |name, bytes| {
+            if name != "SystemStructure.ssd" {
+                return Some(bytes);
+            }
+            let xml = String::from_utf8(bytes).unwrap();
+            assert!(xml.contains(from), "{from} not in the .ssd");
+            Some(xml.replacen(from, to, 1).into_bytes())
+        },
+        &[],
+    );
+}
+
+/// Runs the binary and expects success; returns its stdout.
+pub fn succeeded(work: &Work, args: &[&str], limit: Duration) -> String {
+    let out = work.run(args, limit);
+    assert!(
+        out.status.success(),
+        "ballbot {args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}

@@ -314,7 +314,7 @@ impl System {
                     {
                         Some(k) => {
                             let from = self.find(&k.from.0)?;
-                            Some((from, self.comps[from].fmu.var(&k.from.1)?.vr))
+                            Some((from, self.comps[from].fmu.var(&k.from.1)?.vr, &k.from.1))
                         }
                         None => None,
                     },
@@ -324,7 +324,7 @@ impl System {
                             .collect();
                         match sources.as_slice() {
                             [] => None,
-                            [o] => Some((*o, self.comps[*o].fmu.var(&input)?.vr)),
+                            [o] => Some((*o, self.comps[*o].fmu.var(&input)?.vr, &input)),
                             many => {
                                 let names: Vec<&str> =
                                     many.iter().map(|&o| self.comps[o].name.as_str()).collect();
@@ -338,8 +338,16 @@ impl System {
                     }
                 };
                 match source {
-                    Some((from, from_vr)) => {
+                    Some((from, from_vr, from_name)) => {
                         let src = &self.comps[from];
+                        if self.spec.signals.contains_key(&input) {
+                            return Err(format!(
+                                "signal {input}: the connection {}.{from_name} -> {}.{input} \
+                                 drives that input; a signal sets only inputs that no \
+                                 connection drives",
+                                src.name, c.name
+                            ));
+                        }
                         let from_idx = src.out_vrs.iter().position(|&vr| vr == from_vr).ok_or_else(|| {
                             format!("{}.{input} is connected to a variable of {} that is not a Real output", c.name, src.name)
                         })?;
