@@ -492,3 +492,31 @@ fn negative_times_get_the_range_message_not_a_parse_error() {
         );
     }
 }
+
+#[test]
+fn a_parameter_file_with_an_unknown_key_is_refused_in_one_line() {
+    let work = Work::new();
+    let dir = work.fmu_dir(None);
+    for key in ["energy", "no_such_var"] {
+        let p = work.path(&format!("{key}.toml"));
+        std::fs::write(&p, format!("M_b = 2.16\n{key} = 1.0\n")).unwrap();
+        work.refused(
+            &[
+                "scenario",
+                "balance",
+                "--fmu-dir",
+                dir.to_str().unwrap(),
+                "--out",
+                work.path("out").to_str().unwrap(),
+                "--params",
+                p.to_str().unwrap(),
+            ],
+            &[
+                &format!("{key}.toml"),
+                "line 2",
+                &format!("unknown field `{key}`"),
+            ],
+            QUICK,
+        );
+    }
+}

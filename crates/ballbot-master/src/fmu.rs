@@ -91,6 +91,52 @@ impl Description {
         }
     }
 
+    /// The variables as the master sees them, by name (FMI 3.0 types as [`var_info3`] maps them).
+    pub fn variables(&self) -> BTreeMap<String, VarInfo> {
+        match self {
+            Description::V2(md) => md
+                .model_variables
+                .variables
+                .iter()
+                .map(|sv| {
+                    let (kind, start) = match &sv.elem {
+                        ScalarVariableElement::Real(r) => (Kind::Real, r.start),
+                        ScalarVariableElement::Integer(i) => {
+                            (Kind::Integer, i.start.map(f64::from))
+                        }
+                        ScalarVariableElement::Boolean(b) => {
+                            (Kind::Boolean, b.start.map(|b| if b { 1.0 } else { 0.0 }))
+                        }
+                        _ => (Kind::Other, None),
+                    };
+                    let v = VarInfo {
+                        name: sv.name.clone(),
+                        vr: sv.value_reference,
+                        causality: sv.causality.clone(),
+                        kind,
+                        start,
+                    };
+                    (v.name.clone(), v)
+                })
+                .collect(),
+            Description::V3(md) => md
+                .model_variables
+                .variables
+                .iter()
+                .filter_map(var_info3)
+                .map(|v| (v.name.clone(), v))
+                .collect(),
+        }
+    }
+
+    /// The `modelName` attribute.
+    pub fn model_name(&self) -> &str {
+        match self {
+            Description::V2(md) => &md.model_name,
+            Description::V3(md) => &md.model_name,
+        }
+    }
+
     /// (interface element, modelIdentifier) of the CS and of the ME interface, where declared.
     fn identifiers(&self) -> [Option<(&'static str, &str)>; 2] {
         match self {
@@ -527,7 +573,7 @@ impl LoadedFmu {
         let (mut zip, xml, md) = read_description(path)?;
         let dir = zip.extract("ballbot-fmu")?;
         let load_err = |e: fmi::Error| format!("cannot load FMU {}: {e}", path.display());
-        let mut variables = BTreeMap::new();
+        let variables = md.variables();
         let (import, libraries, model_name) = match &md {
             Description::V2(md) => {
                 let import = <Fmi2Import as FmiImport>::new(dir, &xml).map_err(load_err)?;
@@ -544,28 +590,6 @@ impl LoadedFmu {
                         .as_ref()
                         .map(|m| m.model_identifier.as_str()),
                 )?;
-                for sv in &md.model_variables.variables {
-                    let (kind, start) = match &sv.elem {
-                        ScalarVariableElement::Real(r) => (Kind::Real, r.start),
-                        ScalarVariableElement::Integer(i) => {
-                            (Kind::Integer, i.start.map(f64::from))
-                        }
-                        ScalarVariableElement::Boolean(b) => {
-                            (Kind::Boolean, b.start.map(|b| if b { 1.0 } else { 0.0 }))
-                        }
-                        _ => (Kind::Other, None),
-                    };
-                    variables.insert(
-                        sv.name.clone(),
-                        VarInfo {
-                            name: sv.name.clone(),
-                            vr: sv.value_reference,
-                            causality: sv.causality.clone(),
-                            kind,
-                            start,
-                        },
-                    );
-                }
                 (FmuImport::V2(import), libraries, md.model_name.clone())
             }
             Description::V3(md) => {
@@ -583,9 +607,6 @@ impl LoadedFmu {
                         .as_ref()
                         .map(|m| m.model_identifier.as_str()),
                 )?;
-                for v in md.model_variables.variables.iter().filter_map(var_info3) {
-                    variables.insert(v.name.clone(), v);
-                }
                 (FmuImport::V3(import), libraries, md.model_name.clone())
             }
         };

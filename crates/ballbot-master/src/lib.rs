@@ -13,6 +13,7 @@ pub mod record;
 pub mod replace;
 pub mod run_size;
 pub mod scenarios;
+pub mod settable;
 pub mod signal;
 pub mod ssp;
 pub mod summary;

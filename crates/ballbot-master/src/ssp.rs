@@ -370,6 +370,13 @@ pub fn write_ssp(spec: &SystemSpec, system_inputs: &[&str], path: &Path) -> Resu
     let (conns, open) = name_wiring(&fmus)?;
     let mut typed = Vec::new();
     for (c, (_, f)) in spec.components.iter().zip(&fmus) {
+        super::settable::check_starts(
+            "start value",
+            &c.name,
+            &f.model_name,
+            &f.variables,
+            &c.start,
+        )?;
         let mut t = Vec::new();
         for (name, value) in bindings(&c.name, f, &c.start)? {
             let kind = f.var(&name)?.kind;
@@ -617,6 +624,17 @@ pub fn read_ssp(path: &Path, base_step: f64) -> Result<SspSystem, String> {
                     path.display()
                 ));
             }
+            // Every binding names a variable it may set, checked from the description before
+            // any of the FMU's code is loaded.
+            let (_, _, md) = super::fmu::read_description(&fmu)?;
+            super::settable::check_starts(
+                "parameter binding",
+                name,
+                md.model_name(),
+                &md.variables(),
+                start,
+            )
+            .map_err(|e| format!("{}: {e}", path.display()))?;
             Ok(ComponentSpec {
                 name: name.clone(),
                 fmu,

@@ -20,6 +20,7 @@ use super::fmu::{self, ImportedInstance, Kind, LoadedFmu};
 use super::fmu_cache;
 use super::read_plan::{self, Feed};
 use super::record::Recording;
+use super::settable;
 use super::signal::Signal;
 
 /// How one component of the system is set up.
@@ -197,6 +198,13 @@ impl System {
         let loaded = fmu_cache::shared_all(&paths);
         for (cs, fmu) in spec.components.iter().zip(loaded) {
             let fmu = fmu?;
+            settable::check_starts(
+                "start value",
+                &cs.name,
+                &fmu.model_name,
+                &fmu.variables,
+                &cs.start,
+            )?;
             if cs.model_exchange && !fmu.supports_me() {
                 return Err(format!(
                     "{} ({}) does not support Model Exchange",

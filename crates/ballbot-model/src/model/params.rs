@@ -142,6 +142,18 @@ pub struct Range {
     pub why_max: &'static str,
 }
 
+/// A TOML error in one line: where (line of `text`) and what, without the parser's source excerpt.
+fn toml_message(text: &str, e: &toml::de::Error) -> String {
+    let what = e.message().split_whitespace().collect::<Vec<_>>().join(" ");
+    match e.span() {
+        Some(span) => {
+            let line = text[..span.start.min(text.len())].matches('\n').count() + 1;
+            format!("line {line}: {what}")
+        }
+        None => what,
+    }
+}
+
 /// What is wrong with a parameter set or a parameter file.
 #[derive(Clone, Debug, PartialEq)]
 pub enum ParamError {
@@ -281,7 +293,7 @@ impl Params {
     pub fn from_toml_str(s: &str) -> Result<Self, ParamError> {
         let p: Params = toml::from_str(s).map_err(|e| ParamError::Parse {
             format: "TOML",
-            message: e.to_string(),
+            message: toml_message(s, &e),
         })?;
         p.validate()?;
         Ok(p)
@@ -454,6 +466,13 @@ mod tests {
         std::fs::write(&bad, "M_b = -2\n").unwrap();
         let e = Params::load(&bad).unwrap_err().to_string();
         assert!(e.contains("bad.toml") && e.contains("M_b = -2"), "{e}");
+        // An unknown key: one line naming the line and the key.
+        std::fs::write(&bad, "M_b = 2.16\nenergy = 1\n").unwrap();
+        let e = Params::load(&bad).unwrap_err().to_string();
+        assert!(
+            !e.contains('\n') && e.contains("line 2") && e.contains("unknown field `energy`"),
+            "{e}"
+        );
         std::fs::remove_dir_all(&dir).ok();
     }
 }
