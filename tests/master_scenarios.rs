@@ -450,7 +450,7 @@ fn exported_ssp_binds_the_initial_state_and_names_every_connection() {
         "every connection names its start element (libcosim needs it)"
     );
     // Read back, the file is the scenario: it starts from the tilt.
-    let mut back = ssp::read_ssp(&path, 1e-3).unwrap();
+    let mut back = ssp::read_ssp(&path).unwrap();
     back.spec.stop_time = 0.1;
     let rec = System::new(back.spec.clone()).unwrap().run().unwrap();
     let theta0 = rec.column("theta_x").unwrap()[0];
@@ -513,7 +513,7 @@ fn exported_ssp_carries_fmu_copies_with_the_start_values() {
         "two exports of the same scenario differ"
     );
 
-    let mut back = ssp::read_ssp(&path, 1e-3).unwrap();
+    let mut back = ssp::read_ssp(&path).unwrap();
     back.spec.stop_time = 0.5;
     let plant = back
         .spec
@@ -601,7 +601,7 @@ fn components_of_one_model_get_a_copy_each() {
             "resources/Oscillator.fmu"
         ]
     );
-    let mut back = ssp::read_ssp(&path, 1e-3).unwrap();
+    let mut back = ssp::read_ssp(&path).unwrap();
     for c in &mut back.spec.components {
         c.start.clear();
     }

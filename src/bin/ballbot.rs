@@ -4,10 +4,12 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use clap::builder::TypedValueParser;
-use clap::{Parser, Subcommand};
+use clap::parser::ValueSource;
+use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 
 use ballbot_fmu::master::archive;
 use ballbot_fmu::master::csv_thread::CsvWriterThread;
+use ballbot_fmu::master::fmu::{read_description, Description};
 use ballbot_fmu::master::output_guard::refuse_overwrite;
 use ballbot_fmu::master::plot::plot_scenario;
 use ballbot_fmu::master::record::CsvStream;
@@ -65,7 +67,7 @@ struct LoopArgs {
     /// settings apply on top; the controller keeps its gains.
     #[arg(long, value_name = "FILE")]
     params: Option<PathBuf>,
-    /// Output directory for CSV and SVG files.
+    /// Output directory for CSV and SVG files (export-ssp: for the .ssp file, only when given).
     #[arg(long, default_value = "out")]
     out: PathBuf,
 }
@@ -88,11 +90,13 @@ enum Command {
     },
     /// Write a scenario's three-FMU loop as an SSP 1.0 file (FMPy's simulate_ssp, libcosim,
     /// fmucontainer, OMSimulator). The initial state is bound to the plant's parameters theta_x_0,
-    /// ...; the references x_ref, y_ref, theta_z_ref stay at 0 unless --system-inputs.
+    /// ...; the references x_ref, y_ref, theta_z_ref stay at 0 unless --system-inputs. --plant-me
+    /// and --controllers-me are written as implementation="ModelExchange", --step and
+    /// --output-interval as an annotation that `ballbot ssp` reads (docs/INTEROP.md).
     ExportSsp {
         /// Scenario whose start values go into the parameter bindings.
         scenario: String,
-        /// The .ssp file to write.
+        /// The .ssp file to write (a name inside --out DIR when --out is given).
         output: PathBuf,
         /// Make x_ref, y_ref, theta_z_ref system input connectors (to drive them with FMPy's
         /// simulate_ssp `input=`, OMSimulator or `ballbot ssp --input`). libcosim cannot read
@@ -262,11 +266,73 @@ fn parse_input(s: &str) -> Result<(String, f64), String> {
     Ok((name.trim().to_string(), v))
 }
 
+/// `ballbot export-ssp`: the scenario's loop as an SSP file, written to `output` (inside `--out`
+/// when that is given), with every option that SSP can record in it: the FMUs (`--fmu-dir`,
+/// `--controller`), the start values (`--params`), the stop time, the components integrated as
+/// Model Exchange, and the base step and recording interval.
+fn export_ssp(
+    scenario: &str,
+    output: &Path,
+    system_inputs: bool,
+    args: &LoopArgs,
+    out_given: bool,
+) -> Result<(), String> {
+    let output = if out_given {
+        if output.is_absolute() {
+            return Err(format!(
+                "--out {} and the absolute path {}: give the file name only (it is written \
+                 into --out), or leave --out out",
+                args.out.display(),
+                output.display()
+            ));
+        }
+        args.out.join(output)
+    } else {
+        output.to_path_buf()
+    };
+    let s = prepared(&scenarios::by_name(scenario)?, args)?;
+    let fmus = fmu_set(args);
+    let mut inputs = vec![fmus.plant.as_path(), &fmus.speed_loops, &fmus.controller];
+    inputs.extend(args.params.as_deref());
+    refuse_overwrite("export-ssp output", &output, &inputs)?;
+    let opts = RunOptions {
+        plant_me: args.plant_me,
+        controllers_me: args.controllers_me,
+        base_step: args.step,
+        record_every: recording_steps(args, args.step)?,
+    };
+    let spec = scenarios::system_spec(&s, &fmus, &opts);
+    run_size::base_steps(&spec).map_err(|e| format!("scenario {}: {e}", s.name))?;
+    let sys_in: &[&str] = if system_inputs {
+        &["x_ref", "y_ref", "theta_z_ref"]
+    } else {
+        &[]
+    };
+    ssp::write_ssp(&spec, sys_in, &output)?;
+    println!("written: {}", output.display());
+    let mut fmi3 = Vec::new();
+    for c in &spec.components {
+        if let (_, _, Description::V3(_)) = read_description(&c.fmu)? {
+            fmi3.push(c.name.as_str());
+        }
+    }
+    if !fmi3.is_empty() {
+        println!(
+            "note: {} {} FMI 3.0: FMPy's simulate_ssp runs FMI 2.0 only (`ballbot ssp` runs this \
+             file; docs/INTEROP.md)",
+            fmi3.join(", "),
+            if fmi3.len() == 1 { "is" } else { "are" }
+        );
+    }
+    Ok(())
+}
+
 fn run_ssp(
     file: &Path,
     jacobi: Option<JacobiStart>,
     inputs: &[(String, f64)],
     args: &LoopArgs,
+    step_given: bool,
 ) -> Result<(), String> {
     if args.params.is_some() {
         return Err("--params applies to scenarios; an SSP file sets parameters in its own \
@@ -276,13 +342,17 @@ fn run_ssp(
     if args.controller.is_some() || args.plant_me || args.controllers_me {
         return Err(
             "--controller, --plant-me and --controllers-me apply to scenarios; an SSP \
-                    file names its own FMUs and is run as Co-Simulation"
+             file names its own FMUs and the interface of each (implementation=\"ModelExchange\", \
+             which export-ssp --plant-me and --controllers-me write)"
                 .into(),
         );
     }
-    let mut sys = ssp::read_ssp(file, args.step)?;
+    let mut sys = ssp::read_ssp(file)?;
     if let Some(t) = args.stop {
         sys.spec.stop_time = t;
+    }
+    if step_given {
+        sys.spec.base_step = args.step;
     }
     for (name, v) in inputs {
         if let Some(k) = sys
@@ -307,7 +377,20 @@ fn run_ssp(
     if let Some(start) = jacobi {
         sys.spec.ordering = Ordering::Jacobi(start);
     }
-    sys.spec.record_every = recording_steps(args, sys.spec.base_step)?;
+    // --output-interval, else the file's, else the default.
+    sys.spec.record_every = match (args.output_interval, sys.recorded.output_interval) {
+        (None, Some(interval)) => {
+            run_size::record_every(interval, sys.spec.base_step).map_err(|e| {
+                format!(
+                    "{}: the file records every {interval} s, which --step {} does not divide \
+                     ({e}): give --output-interval too",
+                    file.display(),
+                    sys.spec.base_step
+                )
+            })?
+        }
+        _ => recording_steps(args, sys.spec.base_step)?,
+    };
     // The results stream to the CSV file, so only the number of steps is limited here.
     run_size::estimate(&sys.spec).map_err(|e| {
         let from = if args.stop.is_none() {
@@ -337,7 +420,15 @@ fn main() -> ExitCode {
         eprintln!("ballbot: {e}");
         return ExitCode::FAILURE;
     }
-    let cli = Cli::parse();
+    let matches = Cli::command().get_matches();
+    let cli = Cli::from_arg_matches(&matches).unwrap_or_else(|e| e.exit());
+    // Whether an option of a subcommand was given on the command line (not its default).
+    let given = |command: &str, option: &str| {
+        matches
+            .subcommand_matches(command)
+            .and_then(|m| m.value_source(option))
+            == Some(ValueSource::CommandLine)
+    };
     let result = match cli.command {
         Command::List => {
             for s in scenarios::all() {
@@ -367,28 +458,19 @@ fn main() -> ExitCode {
             output,
             system_inputs,
             args,
-        } => scenarios::by_name(&scenario).and_then(|s| {
-            let s = prepared(&s, &args)?;
-            let fmus = fmu_set(&args);
-            let mut inputs = vec![fmus.plant.as_path(), &fmus.speed_loops, &fmus.controller];
-            inputs.extend(args.params.as_deref());
-            refuse_overwrite("export-ssp output", &output, &inputs)?;
-            let spec = scenarios::system_spec(&s, &fmus, &RunOptions::default());
-            let sys_in: &[&str] = if system_inputs {
-                &["x_ref", "y_ref", "theta_z_ref"]
-            } else {
-                &[]
-            };
-            ssp::write_ssp(&spec, sys_in, &output)?;
-            println!("written: {}", output.display());
-            Ok(())
-        }),
+        } => export_ssp(
+            &scenario,
+            &output,
+            system_inputs,
+            &args,
+            given("export-ssp", "out"),
+        ),
         Command::Ssp {
             file,
             jacobi,
             inputs,
             args,
-        } => run_ssp(&file, jacobi, &inputs, &args),
+        } => run_ssp(&file, jacobi, &inputs, &args, given("ssp", "step")),
         Command::Identify(args) => {
             ballbot_fmu::identify::run(&args).map(|report| println!("{report}"))
         }

@@ -36,7 +36,7 @@ pub fn record_every(interval: f64, base_step: f64) -> Result<usize, String> {
     let k = (interval / base_step).round();
     if k < 1.0 || (k * base_step - interval).abs() > 1e-9 * interval.max(1.0) {
         return Err(format!(
-            "--output-interval {} s is not a whole multiple of the base step {} s",
+            "--output-interval {} s is not a whole multiple of the base step (--step) {} s",
             short_number(interval),
             short_number(base_step)
         ));

@@ -17,6 +17,10 @@
 //!   ([`write_ssp`]'s `system_inputs`): a connection from a system connector has no
 //!   `startElement`, which SSP 1.0 allows and FMPy, OMSimulator and fmucontainer read, but
 //!   libcosim refuses the whole file.
+//! - How the loop was run: a component integrated by the master is
+//!   `implementation="ModelExchange"` (SSP 1.0's attribute for it), and the base step and the
+//!   recording interval are an annotation of the DefaultExperiment ([`MASTER_ANNOTATION`]), since
+//!   SSP 1.0 has no attribute for a step size.
 
 use std::collections::BTreeMap;
 use std::io::Write;
@@ -32,6 +36,14 @@ use fmi::schema::fmi2::Causality;
 const SSD_NS: &str = "http://ssp-standard.org/SSP1/SystemStructureDescription";
 const SSC_NS: &str = "http://ssp-standard.org/SSP1/SystemStructureCommon";
 const SSV_NS: &str = "http://ssp-standard.org/SSP1/SystemStructureParameterValues";
+
+/// The annotation of the DefaultExperiment that records the master's settings: SSP 1.0 keeps step
+/// sizes out of DefaultExperiment (they belong to a master algorithm) and leaves them to
+/// annotations (SSP 1.0, section 5.1 "Default Experiment"). `ballbot ssp` reads it back; other
+/// tools ignore it.
+const MASTER_ANNOTATION: &str = "ballbot-fmu.master";
+/// Its one element: `stepSize` (the base step, s) and `outputInterval` (s between recorded rows).
+const MASTER_ELEMENT: &str = "MasterAlgorithm";
 
 fn esc(s: &str) -> String {
     quick_xml::escape::escape(s).into_owned()
@@ -367,6 +379,14 @@ pub fn write_ssp(spec: &SystemSpec, system_inputs: &[&str], path: &Path) -> Resu
             ));
         }
     }
+    for (c, (_, f)) in spec.components.iter().zip(&fmus) {
+        if c.model_exchange && !f.supports_me() {
+            return Err(format!(
+                "{} ({}) has no Model Exchange interface",
+                c.name, f.model_name
+            ));
+        }
+    }
     let (conns, open) = name_wiring(&fmus)?;
     let mut typed = Vec::new();
     for (c, (_, f)) in spec.components.iter().zip(&fmus) {
@@ -410,8 +430,13 @@ pub fn write_ssp(spec: &SystemSpec, system_inputs: &[&str], path: &Path) -> Resu
     }
     x.push_str("    <ssd:Elements>\n");
     for (i, (c, (_, f))) in spec.components.iter().zip(&fmus).enumerate() {
+        let implementation = if c.model_exchange {
+            " implementation=\"ModelExchange\""
+        } else {
+            ""
+        };
         x.push_str(&format!(
-            "      <ssd:Component name=\"{}\" type=\"application/x-fmu-sharedlibrary\" source=\"{}\">\n",
+            "      <ssd:Component name=\"{}\" type=\"application/x-fmu-sharedlibrary\" source=\"{}\"{implementation}>\n",
             esc(&c.name),
             esc(&entries.source[i])
         ));
@@ -467,8 +492,12 @@ pub fn write_ssp(spec: &SystemSpec, system_inputs: &[&str], path: &Path) -> Resu
     }
     x.push_str("    </ssd:Connections>\n  </ssd:System>\n");
     x.push_str(&format!(
-        "  <ssd:DefaultExperiment startTime=\"0.0\" stopTime=\"{:?}\"/>\n</ssd:SystemStructureDescription>\n",
-        spec.stop_time
+        "  <ssd:DefaultExperiment startTime=\"0.0\" stopTime=\"{:?}\">\n    <ssd:Annotations>\n      \
+         <ssc:Annotation type=\"{MASTER_ANNOTATION}\"><{MASTER_ELEMENT} stepSize=\"{:?}\" outputInterval=\"{:?}\"/></ssc:Annotation>\n    \
+         </ssd:Annotations>\n  </ssd:DefaultExperiment>\n</ssd:SystemStructureDescription>\n",
+        spec.stop_time,
+        spec.base_step,
+        spec.record_every.max(1) as f64 * spec.base_step
     ));
 
     let err = |e: &dyn std::fmt::Display| format!("cannot write {}: {e}", path.display());
@@ -501,6 +530,11 @@ pub struct Ssd {
     /// Connections between components (system connectors are dropped: those inputs are signals).
     pub connections: Vec<Connection>,
     pub stop_time: Option<f64>,
+    /// The components whose `implementation` is `ModelExchange`.
+    pub model_exchange: Vec<String>,
+    /// The base step and recording interval of the master annotation ([`MASTER_ANNOTATION`]).
+    pub step_size: Option<f64>,
+    pub output_interval: Option<f64>,
 }
 
 fn attr(e: &quick_xml::events::BytesStart, key: &str) -> Result<Option<String>, String> {
@@ -522,6 +556,8 @@ pub fn parse_ssd(xml: &str) -> Result<Ssd, String> {
     let mut r = Reader::from_str(xml);
     let mut ssd = Ssd::default();
     let mut param: Option<String> = None;
+    // Inside an ssc:Annotation of type MASTER_ANNOTATION.
+    let mut in_master = false;
     loop {
         let ev = r
             .read_event()
@@ -529,6 +565,10 @@ pub fn parse_ssd(xml: &str) -> Result<Ssd, String> {
         let (e, _empty) = match &ev {
             Event::Start(e) => (e.clone(), false),
             Event::Empty(e) => (e.clone(), true),
+            Event::End(e) if e.local_name().as_ref() == b"Annotation" => {
+                in_master = false;
+                continue;
+            }
             Event::Eof => break,
             _ => continue,
         };
@@ -538,6 +578,16 @@ pub fn parse_ssd(xml: &str) -> Result<Ssd, String> {
                 let name = attr(&e, "name")?.ok_or("ssd:Component without name")?;
                 let source = attr(&e, "source")?
                     .ok_or_else(|| format!("ssd:Component {name} without source"))?;
+                match attr(&e, "implementation")?.as_deref() {
+                    None | Some("any") | Some("CoSimulation") => {}
+                    Some("ModelExchange") => ssd.model_exchange.push(name.clone()),
+                    Some(other) => {
+                        return Err(format!(
+                            "ssd:Component {name}: implementation {other:?} is none of any, \
+                             ModelExchange, CoSimulation"
+                        ))
+                    }
+                }
                 ssd.components.push((name, source, BTreeMap::new()));
             }
             "Parameter" => param = attr(&e, "name")?,
@@ -571,6 +621,27 @@ pub fn parse_ssd(xml: &str) -> Result<Ssd, String> {
                     });
                 }
             }
+            "Annotation" => {
+                in_master = attr(&e, "type")?.as_deref() == Some(MASTER_ANNOTATION);
+            }
+            name if in_master && name == MASTER_ELEMENT => {
+                let number = |key: &str| -> Result<Option<f64>, String> {
+                    attr(&e, key)?
+                        .map(|s| {
+                            s.parse::<f64>()
+                                .ok()
+                                .filter(|v| v.is_finite() && *v > 0.0)
+                                .ok_or_else(|| {
+                                    format!(
+                                        "{MASTER_ELEMENT} {key}={s:?}: not a positive number of seconds"
+                                    )
+                                })
+                        })
+                        .transpose()
+                };
+                ssd.step_size = number("stepSize")?;
+                ssd.output_interval = number("outputInterval")?;
+            }
             "DefaultExperiment" => {
                 if let Some(s) = attr(&e, "stopTime")? {
                     ssd.stop_time = Some(s.parse().map_err(|e| format!("stopTime {s:?}: {e}"))?);
@@ -589,11 +660,28 @@ pub fn parse_ssd(xml: &str) -> Result<Ssd, String> {
 /// directory that holds its FMUs (kept alive as long as this value).
 pub struct SspSystem {
     pub spec: SystemSpec,
+    /// What of the run's settings the file gave.
+    pub recorded: Recorded,
     _dir: tempfile::TempDir,
 }
 
-/// Reads an `.ssp` into a system spec for our master (base step and recording left at defaults).
-pub fn read_ssp(path: &Path, base_step: f64) -> Result<SspSystem, String> {
+/// Which settings of a run an `.ssp` file gave (the others are defaults).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Recorded {
+    /// A DefaultExperiment stopTime.
+    pub stop_time: bool,
+    /// A master annotation stepSize.
+    pub step_size: bool,
+    /// A master annotation outputInterval [s].
+    pub output_interval: Option<f64>,
+}
+
+/// Reads an `.ssp` into a system spec for our master: components in file order (Model Exchange
+/// where `implementation="ModelExchange"`), explicit connections, the stop time of its
+/// DefaultExperiment (else 10 s), and the base step and recording interval of its master
+/// annotation (else 1 ms and [`run_size::DEFAULT_OUTPUT_INTERVAL`], or every step where that
+/// is no multiple of the step). [`SspSystem::recorded`] says which of these the file gave.
+pub fn read_ssp(path: &Path) -> Result<SspSystem, String> {
     // Size limits, unique names, paths inside the archive; removed on SIGINT/SIGTERM.
     let mut zip = super::archive::Archive::open(path)?;
     let dir = zip.extract("ballbot-ssp")?;
@@ -638,22 +726,44 @@ pub fn read_ssp(path: &Path, base_step: f64) -> Result<SspSystem, String> {
             Ok(ComponentSpec {
                 name: name.clone(),
                 fmu,
-                model_exchange: false,
+                model_exchange: ssd.model_exchange.contains(name),
                 start: start.clone(),
             })
         })
         .collect::<Result<Vec<_>, String>>()?;
+    let base_step = ssd.step_size.unwrap_or(1e-3);
+    let interval = ssd
+        .output_interval
+        .unwrap_or(super::run_size::DEFAULT_OUTPUT_INTERVAL);
+    let record_every = match super::run_size::record_every(interval, base_step) {
+        Ok(k) => k,
+        Err(e) if ssd.output_interval.is_some() => {
+            return Err(format!(
+                "{}: the outputInterval of its {MASTER_ELEMENT} annotation: {e}",
+                path.display()
+            ))
+        }
+        Err(_) => 1,
+    };
     let spec = SystemSpec {
         components,
         connections: Some(ssd.connections),
         signals: BTreeMap::new(),
         base_step,
         stop_time: ssd.stop_time.unwrap_or(10.0),
-        record_every: 8,
+        record_every,
         me_substeps: 1,
         ordering: Default::default(),
     };
-    Ok(SspSystem { spec, _dir: dir })
+    Ok(SspSystem {
+        spec,
+        recorded: Recorded {
+            stop_time: ssd.stop_time.is_some(),
+            step_size: ssd.step_size.is_some(),
+            output_interval: ssd.output_interval,
+        },
+        _dir: dir,
+    })
 }
 
 #[cfg(test)]
@@ -678,7 +788,7 @@ mod tests {
             )
             .unwrap();
             zip.finish().unwrap();
-            let e = read_ssp(&path, 1e-3).err().expect("refused");
+            let e = read_ssp(&path).err().expect("refused");
             assert!(
                 e.contains("outside the archive") && e.contains(source),
                 "{e}"
@@ -696,12 +806,15 @@ mod tests {
     <ssv:Parameter name="k"><ssv:Real value="2.5"/></ssv:Parameter>
     <ssv:Parameter name="on"><ssv:Boolean value="true"/></ssv:Parameter>
    </ssv:Parameters></ssv:ParameterSet></ssd:ParameterValues></ssd:ParameterBinding></ssd:ParameterBindings></ssd:Component>
-  <ssd:Component name="b" source="resources/B.fmu"/>
+  <ssd:Component name="b" source="resources/B.fmu" implementation="ModelExchange"/>
  </ssd:Elements><ssd:Connections>
   <ssd:Connection startElement="a" startConnector="y" endElement="b" endConnector="u"/>
   <ssd:Connection startConnector="r" endElement="a" endConnector="r"/>
  </ssd:Connections></ssd:System>
- <ssd:DefaultExperiment startTime="0" stopTime="3.5"/>
+ <ssd:DefaultExperiment startTime="0" stopTime="3.5"><ssd:Annotations>
+  <ssc:Annotation type="other.tool"><MasterAlgorithm stepSize="9"/></ssc:Annotation>
+  <ssc:Annotation type="ballbot-fmu.master"><MasterAlgorithm stepSize="0.0005" outputInterval="0.02"/></ssc:Annotation>
+ </ssd:Annotations></ssd:DefaultExperiment>
 </ssd:SystemStructureDescription>"#;
         let s = parse_ssd(xml).unwrap();
         assert_eq!(s.components.len(), 2);
@@ -710,6 +823,13 @@ mod tests {
         assert_eq!(s.connections.len(), 1);
         assert_eq!(s.connections[0].from, ("a".to_string(), "y".to_string()));
         assert_eq!(s.stop_time, Some(3.5));
+        assert_eq!(s.model_exchange, ["b"]);
+        assert_eq!((s.step_size, s.output_interval), (Some(0.0005), Some(0.02)));
+        let bad = xml.replace(
+            "implementation=\"ModelExchange\"",
+            "implementation=\"Both\"",
+        );
+        assert!(parse_ssd(&bad).unwrap_err().contains("\"Both\""));
     }
 
     #[test]
