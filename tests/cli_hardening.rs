@@ -6,7 +6,7 @@
 
 mod common;
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 use common::cli::*;
@@ -519,4 +519,149 @@ fn a_parameter_file_with_an_unknown_key_is_refused_in_one_line() {
             QUICK,
         );
     }
+}
+
+/// The effective user id is root's: permission bits do not stop it writing.
+fn is_root() -> bool {
+    // SAFETY: geteuid has no preconditions and cannot fail.
+    unsafe { libc::geteuid() == 0 }
+}
+
+/// Every output of a command is checked before its work: an output that is a directory, lies under
+/// a regular file, or (for a user other than root) in a directory without write permission is
+/// refused with "cannot write <path>" before any record, simulation or fit, not after.
+#[test]
+fn outputs_that_cannot_be_written_are_refused_before_the_work() {
+    let work = Work::new();
+    let fmus = work.fmu_dir(None);
+    let d = fmus.to_str().unwrap();
+    let file = work.path("a_file");
+    std::fs::write(&file, "x").unwrap();
+    let taken = work.path("taken");
+    std::fs::create_dir_all(taken.join("id.toml")).unwrap();
+    std::fs::create_dir_all(taken.join("p.uncertainty.toml")).unwrap();
+    std::fs::create_dir_all(taken.join("balance.svg")).unwrap();
+    let good = work.path("good");
+    let p = |p: PathBuf| p.to_str().unwrap().to_string();
+    let under_file = p(file.join("id.toml"));
+    let cases: Vec<(Vec<String>, String)> = vec![
+        (
+            vec!["-o".into(), p(taken.join("id.toml"))],
+            p(taken.join("id.toml")),
+        ),
+        (
+            vec!["-o".into(), p(taken.join("p.toml"))],
+            p(taken.join("p.uncertainty.toml")),
+        ),
+        (vec!["-o".into(), under_file.clone()], under_file),
+        (
+            vec!["--out-dir".into(), p(file.join("sub"))],
+            p(file.join("sub")),
+        ),
+    ];
+    for (extra, culprit) in cases {
+        let mut args = vec!["identify", "--synthetic", "--quiet"];
+        args.extend(extra.iter().map(String::as_str));
+        if !extra.contains(&"--out-dir".to_string()) {
+            args.extend(["--out-dir", good.to_str().unwrap()]);
+        }
+        work.refused(&args, &[&format!("cannot write {culprit}")], QUICK);
+        // Refused before the experiments were simulated (their records go to --out-dir).
+        assert!(!good.exists(), "{args:?} wrote {good:?} before refusing");
+    }
+    // A scenario whose plot cannot be written, before its run writes the CSV; every scenario
+    // (`all`, `demo`) before the first runs when the summary cannot be written.
+    let t = taken.to_str().unwrap();
+    work.refused(
+        &[
+            "scenario",
+            "balance",
+            "--fmu-dir",
+            d,
+            "--out",
+            t,
+            "--stop",
+            "0.1",
+        ],
+        &[&format!(
+            "cannot write {}",
+            taken.join("balance.svg").display()
+        )],
+        QUICK,
+    );
+    assert!(!taken.join("balance.csv").exists(), "the run went ahead");
+    let demo = work.path("demo");
+    std::fs::create_dir_all(demo.join("summary.md")).unwrap();
+    work.refused(
+        &[
+            "demo",
+            "--fmu-dir",
+            d,
+            "--out",
+            &p(demo.clone()),
+            "--stop",
+            "0.1",
+        ],
+        &[&format!(
+            "cannot write {}",
+            demo.join("summary.md").display()
+        )],
+        QUICK,
+    );
+    assert!(!demo.join("balance.csv").exists(), "the runs went ahead");
+    // ssp and export-ssp.
+    work.refused(
+        &[
+            "export-ssp",
+            "balance",
+            &p(file.join("x.ssp")),
+            "--fmu-dir",
+            d,
+        ],
+        &[&format!("cannot write {}", file.join("x.ssp").display())],
+        QUICK,
+    );
+    // A sweep into a regular file.
+    let sweep = work.path("s.toml");
+    std::fs::write(
+        &sweep,
+        "scenario = \"balance\"\nstop_time = 0.1\n[[grid]]\nname = \"B_vk\"\nfrom = 1.0\nto = 2.0\nsteps = 2\n",
+    )
+    .unwrap();
+    work.refused(
+        &[
+            "sweep",
+            sweep.to_str().unwrap(),
+            "--fmu-dir",
+            d,
+            "--out",
+            file.to_str().unwrap(),
+            "--quiet",
+        ],
+        &[&format!("cannot write {}", file.display())],
+        QUICK,
+    );
+    if is_root() {
+        eprintln!("running as root: the permission case is skipped (root writes anywhere)");
+        return;
+    }
+    let ro = work.path("ro");
+    std::fs::create_dir(&ro).unwrap();
+    let mut perm = std::fs::metadata(&ro).unwrap().permissions();
+    std::os::unix::fs::PermissionsExt::set_mode(&mut perm, 0o555);
+    std::fs::set_permissions(&ro, perm).unwrap();
+    work.refused(
+        &[
+            "identify",
+            "--synthetic",
+            "--quiet",
+            "-o",
+            &p(ro.join("id.toml")),
+        ],
+        &[
+            &format!("cannot write {}", ro.join("id.toml").display()),
+            "Permission denied",
+        ],
+        QUICK,
+    );
 }

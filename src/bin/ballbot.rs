@@ -10,7 +10,7 @@ use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 use ballbot_fmu::master::archive;
 use ballbot_fmu::master::csv_thread::CsvWriterThread;
 use ballbot_fmu::master::fmu::{read_description, Description};
-use ballbot_fmu::master::output_guard::refuse_overwrite;
+use ballbot_fmu::master::output_guard::{check_writable, refuse_overwrite};
 use ballbot_fmu::master::plot::plot_scenario;
 use ballbot_fmu::master::record::CsvStream;
 use ballbot_fmu::master::run_size;
@@ -239,13 +239,30 @@ fn run_one(s: &Scenario, args: &LoopArgs) -> Result<Summary, String> {
     Ok(summary)
 }
 
-fn run_many(list: &[Scenario], args: &LoopArgs) -> Result<Vec<Summary>, String> {
+/// Runs the scenarios of `list` one after the other; `summary` (the table of them all) is written
+/// afterwards. Every output path is checked before the first run.
+fn run_many(
+    list: &[Scenario],
+    args: &LoopArgs,
+    summary: Option<&Path>,
+) -> Result<Vec<Summary>, String> {
+    for s in list {
+        for ext in ["csv", "svg"] {
+            check_writable(&args.out.join(format!("{}.{ext}", s.name)))?;
+        }
+    }
+    if let Some(path) = summary {
+        check_writable(path)?;
+    }
     list.iter().map(|s| run_one(s, args)).collect()
 }
 
+/// The table of a run of several scenarios, in the output directory.
+const SUMMARY_FILE: &str = "summary.md";
+
 fn write_summary(rows: &[Summary], out: &Path) -> Result<(), String> {
     let table = markdown_table(rows);
-    let path = out.join("summary.md");
+    let path = out.join(SUMMARY_FILE);
     std::fs::write(&path, &table).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
     println!("\n{table}\nwritten: {}", path.display());
     Ok(())
@@ -295,6 +312,7 @@ fn export_ssp(
     let mut inputs = vec![fmus.plant.as_path(), &fmus.speed_loops, &fmus.controller];
     inputs.extend(args.params.as_deref());
     refuse_overwrite("export-ssp output", &output, &inputs)?;
+    check_writable(&output)?;
     let opts = RunOptions {
         plant_me: args.plant_me,
         controllers_me: args.controllers_me,
@@ -405,6 +423,7 @@ fn run_ssp(
         .map_or("ssp".into(), |s| s.to_string_lossy().into_owned());
     let csv = args.out.join(format!("{stem}.csv"));
     refuse_overwrite("ssp result", &csv, &[file])?;
+    check_writable(&csv)?;
     let mut system =
         System::new(sys.spec.clone()).map_err(|e| format!("{}: {e}", file.display()))?;
     let mut out = CsvStream::create(&csv, &system.columns())?;
@@ -442,16 +461,19 @@ fn main() -> ExitCode {
             } else {
                 scenarios::by_name(&name).map(|s| vec![s])
             };
-            list.and_then(|l| run_many(&l, &args)).and_then(|rows| {
-                if rows.len() > 1 {
-                    write_summary(&rows, &args.out)
-                } else {
-                    Ok(())
-                }
-            })
+            let summary = args.out.join(SUMMARY_FILE);
+            list.and_then(|l| run_many(&l, &args, (l.len() > 1).then_some(summary.as_path())))
+                .and_then(|rows| {
+                    if rows.len() > 1 {
+                        write_summary(&rows, &args.out)
+                    } else {
+                        Ok(())
+                    }
+                })
         }
         Command::Demo { args } => {
-            run_many(&scenarios::all(), &args).and_then(|rows| write_summary(&rows, &args.out))
+            run_many(&scenarios::all(), &args, Some(&args.out.join(SUMMARY_FILE)))
+                .and_then(|rows| write_summary(&rows, &args.out))
         }
         Command::ExportSsp {
             scenario,

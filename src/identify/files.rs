@@ -1,5 +1,5 @@
-//! The files `ballbot identify` writes: refused before any work if they would overwrite an input
-//! or land in a missing directory, then the experiment records of a synthetic run, the parameter
+//! The files `ballbot identify` writes: refused before any work if they would overwrite an input,
+//! land in a missing directory or cannot be written, then the experiment records of a synthetic run, the parameter
 //! file (`-o`) with its uncertainty file beside it (standard errors and correlation, which
 //! `ballbot sweep` draws from, docs/SWEEPS.md) and the Fig. 20/21-style validation curves and
 //! plots (`--out-dir`).
@@ -9,7 +9,9 @@ use ballbot_ident::experiment::SyntheticData;
 use ballbot_ident::validation::to_recording;
 use ballbot_ident::validation_plot::validation_svg;
 use ballbot_ident::Report;
-use ballbot_master::output_guard::{parent_exists, refuse_overwrite};
+use ballbot_master::output_guard::{
+    check_writable, check_writable_dir, parent_exists, refuse_overwrite,
+};
 use ballbot_sweep::uncertainty::{beside, ParamUncertainty};
 use std::path::Path;
 
@@ -32,8 +34,11 @@ pub fn check_outputs(args: &IdentifyArgs) -> Result<(), String> {
         refuse_overwrite("-o", o, &inputs)?;
         parent_exists("-o", o)?;
         refuse_overwrite("the uncertainty file beside -o", &beside(o), &inputs)?;
+        check_writable(o)?;
+        check_writable(&beside(o))?;
     }
     if let Some(dir) = &args.out_dir {
+        check_writable_dir(dir)?;
         // The files --out-dir writes: validation_* always, experiment_* for synthetic runs.
         let written = |name: &str| {
             name.starts_with("validation_") || (args.synthetic && name.starts_with("experiment_"))

@@ -3,8 +3,10 @@
 use std::path::PathBuf;
 use std::time::Instant;
 
+use ballbot_master::output_guard::{check_writable, check_writable_dir};
 use ballbot_master::scenarios::FmuSet;
-use ballbot_sweep::outputs::SUMMARY_FILE;
+use ballbot_sweep::outputs::{HEAT_MAP_FILE, HISTOGRAMS_FILE, SCATTER_FILE, SUMMARY_FILE};
+use ballbot_sweep::table::TABLE_FILE;
 use ballbot_sweep::{execute, merge, Plan, SweepSpec};
 
 use super::args::SweepArgs;
@@ -49,6 +51,17 @@ pub fn run(args: &SweepArgs) -> Result<String, String> {
             .map_or("sweep".into(), |s| s.to_string_lossy().into_owned());
         PathBuf::from("out").join(stem)
     });
+    // Everything the sweep writes, before the first run.
+    check_writable_dir(&out)?;
+    for name in [
+        TABLE_FILE,
+        SUMMARY_FILE,
+        HEAT_MAP_FILE,
+        HISTOGRAMS_FILE,
+        SCATTER_FILE,
+    ] {
+        check_writable(&out.join(name))?;
+    }
     let start = Instant::now();
     let result = if args.merge.is_empty() {
         let jobs = args.jobs.map_or_else(
