@@ -9,5 +9,6 @@ pub use ballbot_master as master;
 pub use ballbot_model::{control, model, sim};
 pub use fmu_export;
 
+pub mod fmu_dir;
 pub mod identify;
 pub mod sweep;

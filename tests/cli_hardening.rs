@@ -451,8 +451,23 @@ fn interrupted(signal: libc::c_int) {
         }
         std::thread::sleep(Duration::from_millis(10));
     }
-    let status = child.wait().unwrap();
-    assert_eq!(status.code(), Some(128 + signal), "{status:?}");
+    let done = child.wait_with_output().unwrap();
+    assert_eq!(done.status.code(), Some(128 + signal), "{:?}", done.status);
+    // One line: what the run kept.
+    let err = String::from_utf8_lossy(&done.stderr);
+    assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+    let name = if signal == libc::SIGINT {
+        "SIGINT"
+    } else {
+        "SIGTERM"
+    };
+    for part in [
+        format!("ballbot: interrupted by {name}"),
+        out.join("balance.csv").display().to_string(),
+        "keep".to_string(),
+    ] {
+        assert!(err.contains(&part), "{part:?} not in {err}");
+    }
     assert!(
         work.leftovers().is_empty(),
         "left in TMPDIR after signal {signal}: {:?}",
@@ -463,6 +478,58 @@ fn interrupted(signal: libc::c_int) {
 #[test]
 fn sigint_removes_the_unpacked_fmus() {
     interrupted(libc::SIGINT);
+}
+
+/// An interrupted sweep says how many runs its table keeps and that `--resume` runs the rest,
+/// and `--resume` does.
+#[test]
+fn an_interrupted_sweep_says_what_it_kept_and_how_to_go_on() {
+    let work = Work::new();
+    let dir = work.fmu_dir(None);
+    let sweep = work.path("s.toml");
+    std::fs::write(
+        &sweep,
+        "scenario = \"balance\"\nstop_time = 5.0\n[[grid]]\nname = \"B_vk\"\nfrom = 1.0\nto = 15.0\nsteps = 400\n",
+    )
+    .unwrap();
+    let out = work.path("sw");
+    let args = [
+        "sweep",
+        sweep.to_str().unwrap(),
+        "--fmu-dir",
+        dir.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ];
+    let mut child = work.spawn(&args);
+    let table = out.join("runs.csv");
+    let t0 = Instant::now();
+    while std::fs::read_to_string(&table).map_or(0, |t| t.lines().count()) < 3 {
+        assert!(t0.elapsed() < QUICK, "no rows written");
+        assert!(child.try_wait().unwrap().is_none(), "the sweep ended early");
+        std::thread::sleep(Duration::from_millis(10));
+    }
+    // SAFETY: sends a signal to our own child process, whose id is valid until it is waited for.
+    let rc = unsafe { libc::kill(child.id() as libc::pid_t, libc::SIGINT) };
+    assert_eq!(rc, 0);
+    let done = child.wait_with_output().unwrap();
+    assert_eq!(done.status.code(), Some(130));
+    let err = String::from_utf8_lossy(&done.stderr);
+    assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+    for part in [
+        "interrupted by SIGINT",
+        "of 400 runs",
+        "runs.csv",
+        "--resume",
+    ] {
+        assert!(err.contains(part), "{part:?} not in {err}");
+    }
+    let mut resumed = args.to_vec();
+    resumed.push("--resume");
+    let r = work.run(&resumed, Duration::from_secs(300));
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    assert!(String::from_utf8_lossy(&r.stdout).contains("kept from the earlier run"));
 }
 
 #[test]
@@ -664,4 +731,66 @@ fn outputs_that_cannot_be_written_are_refused_before_the_work() {
         ],
         QUICK,
     );
+}
+
+/// A missing FMU says how to build the FMUs and how to point at another directory.
+#[test]
+fn a_missing_fmu_names_the_build_command_and_fmu_dir() {
+    let work = Work::new();
+    let empty = work.path("empty");
+    std::fs::create_dir(&empty).unwrap();
+    let e = empty.to_str().unwrap();
+    let sweep = work.path("s.toml");
+    std::fs::write(
+        &sweep,
+        "scenario = \"balance\"\n[[grid]]\nname = \"B_vk\"\nfrom = 1.0\nto = 2.0\nsteps = 2\n",
+    )
+    .unwrap();
+    let out = work.path("out");
+    let o = out.to_str().unwrap();
+    let s = sweep.to_str().unwrap();
+    let cases: [(&[&str], &str); 5] = [
+        (
+            &["scenario", "balance", "--fmu-dir", e, "--out", o],
+            "--fmu-dir",
+        ),
+        (&["demo", "--fmu-dir", e, "--out", o], "--fmu-dir"),
+        (
+            &["export-ssp", "balance", "x.ssp", "--fmu-dir", e],
+            "--fmu-dir",
+        ),
+        (&["sweep", s, "--fmu-dir", e, "--out", o], "--fmu-dir"),
+        (
+            &["identify", "--synthetic", "--quiet", "--through-fmus", e],
+            "--through-fmus",
+        ),
+    ];
+    for (args, option) in cases {
+        work.refused(
+            args,
+            &[
+                &format!("{}", empty.join("BallbotPlant.fmu").display()),
+                "not found",
+                "cargo run --release -p fmu-build",
+                &format!("{option} DIR"),
+            ],
+            QUICK,
+        );
+    }
+    let fmus = work.fmu_dir(None);
+    work.refused(
+        &[
+            "scenario",
+            "balance",
+            "--fmu-dir",
+            fmus.to_str().unwrap(),
+            "--controller",
+            "mine.fmu",
+            "--out",
+            o,
+        ],
+        &["--controller mine.fmu: no such file"],
+        QUICK,
+    );
+    assert!(!out.exists());
 }

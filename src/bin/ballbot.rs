@@ -7,6 +7,7 @@ use clap::builder::TypedValueParser;
 use clap::parser::ValueSource;
 use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 
+use ballbot_fmu::fmu_dir;
 use ballbot_fmu::master::archive;
 use ballbot_fmu::master::csv_thread::CsvWriterThread;
 use ballbot_fmu::master::fmu::{read_description, Description};
@@ -134,27 +135,15 @@ enum Command {
     },
 }
 
-/// Where fmu-build puts the FMUs.
-fn default_fmu_dir() -> PathBuf {
-    let var = |k: &str| {
-        std::env::var_os(k)
-            .filter(|v| !v.is_empty())
-            .map(PathBuf::from)
-    };
-    var("FMU_DIR").unwrap_or_else(|| {
-        var("CARGO_TARGET_DIR")
-            .unwrap_or_else(|| PathBuf::from("target"))
-            .join("fmu")
-    })
-}
-
-fn fmu_set(args: &LoopArgs) -> FmuSet {
-    let dir = args.fmu_dir.clone().unwrap_or_else(default_fmu_dir);
+/// The loop's FMUs (`--fmu-dir`, else where fmu-build puts them; `--controller`), all present.
+fn fmu_set(args: &LoopArgs) -> Result<FmuSet, String> {
+    let dir = args.fmu_dir.clone().unwrap_or_else(fmu_dir::default_dir);
     let mut set = FmuSet::in_dir(&dir);
     if let Some(c) = &args.controller {
         set.controller = c.clone();
     }
-    set
+    fmu_dir::require(&set, "--fmu-dir", args.controller.as_deref())?;
+    Ok(set)
 }
 
 /// The scenario as the options change it: the plant parameters of `--params`, no controller
@@ -197,7 +186,8 @@ fn run_one(s: &Scenario, args: &LoopArgs) -> Result<Summary, String> {
         base_step: args.step,
         record_every: recording_steps(args, args.step)?,
     };
-    let spec = scenarios::system_spec(&s, &fmu_set(args), &opts);
+    let fmus = fmu_set(args)?;
+    let spec = scenarios::system_spec(&s, &fmus, &opts);
     run_size::base_steps(&spec).map_err(|e| format!("scenario {}: {e}", s.name))?;
     let csv = args.out.join(format!("{}.csv", s.name));
     let svg = args.out.join(format!("{}.svg", s.name));
@@ -206,7 +196,7 @@ fn run_one(s: &Scenario, args: &LoopArgs) -> Result<Summary, String> {
     refuse_overwrite("scenario result", &csv, &inputs)?;
     refuse_overwrite("scenario plot", &svg, &inputs)?;
     // The CSV is written on a second core while the run goes on; the plot needs the whole run.
-    let mut sys = scenarios::prepare(&s, &fmu_set(args), &opts)?;
+    let mut sys = scenarios::prepare(&s, &fmus, &opts)?;
     // The recording's size from the loaded system, so the descriptions are not read again.
     run_size::check_columns(&spec, sys.columns().len())
         .map_err(|e| format!("scenario {}: {e}", s.name))?;
@@ -246,6 +236,7 @@ fn run_many(
     args: &LoopArgs,
     summary: Option<&Path>,
 ) -> Result<Vec<Summary>, String> {
+    fmu_set(args)?;
     for s in list {
         for ext in ["csv", "svg"] {
             check_writable(&args.out.join(format!("{}.{ext}", s.name)))?;
@@ -254,7 +245,29 @@ fn run_many(
     if let Some(path) = summary {
         check_writable(path)?;
     }
-    list.iter().map(|s| run_one(s, args)).collect()
+    list.iter()
+        .enumerate()
+        .map(|(k, s)| {
+            let before = match k {
+                0 => String::new(),
+                1 => format!(
+                    "; the scenario before it is written in {}",
+                    args.out.display()
+                ),
+                k => format!(
+                    "; the {k} scenarios before it are written in {}",
+                    args.out.display()
+                ),
+            };
+            archive::set_interrupt_note(format!(
+                "{} and {} keep what they held before (a scenario's files are put in place \
+                 only when its run succeeds){before}",
+                args.out.join(format!("{}.csv", s.name)).display(),
+                args.out.join(format!("{}.svg", s.name)).display(),
+            ));
+            run_one(s, args)
+        })
+        .collect()
 }
 
 /// The table of a run of several scenarios, in the output directory.
@@ -308,7 +321,7 @@ fn export_ssp(
         output.to_path_buf()
     };
     let s = prepared(&scenarios::by_name(scenario)?, args)?;
-    let fmus = fmu_set(args);
+    let fmus = fmu_set(args)?;
     let mut inputs = vec![fmus.plant.as_path(), &fmus.speed_loops, &fmus.controller];
     inputs.extend(args.params.as_deref());
     refuse_overwrite("export-ssp output", &output, &inputs)?;
@@ -427,6 +440,10 @@ fn run_ssp(
     let mut system =
         System::new(sys.spec.clone()).map_err(|e| format!("{}: {e}", file.display()))?;
     let mut out = CsvStream::create(&csv, &system.columns())?;
+    archive::set_interrupt_note(format!(
+        "{} holds the rows up to the interrupt (the last one may be cut off)",
+        csv.display()
+    ));
     system.run_with(|row| out.row(row))?;
     out.finish()?;
     println!("written: {}", csv.display());
@@ -439,6 +456,7 @@ fn main() -> ExitCode {
         eprintln!("ballbot: {e}");
         return ExitCode::FAILURE;
     }
+    archive::set_interrupt_note("nothing was written");
     let matches = Cli::command().get_matches();
     let cli = Cli::from_arg_matches(&matches).unwrap_or_else(|e| e.exit());
     // Whether an option of a subcommand was given on the command line (not its default).

@@ -34,14 +34,8 @@ pub struct FitData {
 /// The FMU experiment source for `dir`.
 fn fmu_source(dir: &Path) -> Result<Box<dyn ExperimentSource>, String> {
     let fmus = FmuSet::in_dir(dir);
-    for f in [&fmus.plant, &fmus.speed_loops, &fmus.controller] {
-        if !f.is_file() {
-            return Err(format!(
-                "--through-fmus: {} not found (run `cargo run --release -p fmu-build`)",
-                f.display()
-            ));
-        }
-    }
+    crate::fmu_dir::require(&fmus, "--through-fmus", None)
+        .map_err(|e| format!("--through-fmus: {e}"))?;
     Ok(Box::new(FmuClosedLoop { fmus }))
 }
 

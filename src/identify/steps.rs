@@ -10,6 +10,7 @@ use ballbot_ident::plane::PlaneModel;
 use ballbot_ident::procedure::{identify, Identification};
 use ballbot_ident::report::Report;
 use ballbot_ident::validation::{free_run_validation, segment_validation, PlaneValidation};
+use ballbot_master::archive::set_interrupt_note;
 use std::time::Instant;
 
 /// Checks the arguments, loads or simulates the records, fits, validates, writes the files and
@@ -18,6 +19,9 @@ use std::time::Instant;
 pub fn run(args: &IdentifyArgs) -> Result<Report, String> {
     let options = check_options(args)?;
     check_outputs(args)?;
+    set_interrupt_note(
+        "the fit did not finish: no parameter file and no validation plot was written",
+    );
     let start = starting_point(args, &options.fixed)?;
     let records = load_records(args, start.truth.as_ref())?;
     let data = plane_data(args, &records, &start.initial)?;

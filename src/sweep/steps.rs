@@ -3,6 +3,7 @@
 use std::path::PathBuf;
 use std::time::Instant;
 
+use ballbot_master::archive::set_interrupt_note;
 use ballbot_master::output_guard::{check_writable, check_writable_dir};
 use ballbot_master::scenarios::FmuSet;
 use ballbot_sweep::outputs::{HEAT_MAP_FILE, HISTOGRAMS_FILE, SCATTER_FILE, SUMMARY_FILE};
@@ -12,28 +13,19 @@ use ballbot_sweep::{execute, merge, Plan, SweepSpec};
 use super::args::SweepArgs;
 use super::progress::SweepBar;
 
-/// Where fmu-build puts the FMUs (as the other subcommands look for them).
+/// `--fmu-dir`, else where fmu-build puts the FMUs (as the other subcommands look for them).
 fn fmu_dir(args: &SweepArgs) -> PathBuf {
-    let var = |k: &str| {
-        std::env::var_os(k)
-            .filter(|v| !v.is_empty())
-            .map(PathBuf::from)
-    };
     args.fmu_dir
         .clone()
-        .or_else(|| var("FMU_DIR"))
-        .unwrap_or_else(|| {
-            var("CARGO_TARGET_DIR")
-                .unwrap_or_else(|| PathBuf::from("target"))
-                .join("fmu")
-        })
+        .unwrap_or_else(crate::fmu_dir::default_dir)
 }
 
 /// Runs the command and returns what it prints: the summary and where the files are.
 pub fn run(args: &SweepArgs) -> Result<String, String> {
     let spec = SweepSpec::load(&args.file)?;
-    let plan = Plan::new(&spec, &FmuSet::in_dir(&fmu_dir(args)))
-        .map_err(|e| format!("{}: {e}", args.file.display()))?;
+    let fmus = FmuSet::in_dir(&fmu_dir(args));
+    crate::fmu_dir::require(&fmus, "--fmu-dir", None)?;
+    let plan = Plan::new(&spec, &fmus).map_err(|e| format!("{}: {e}", args.file.display()))?;
     if args.check {
         return Ok(format!(
             "{}: {} runs of {} ({} over {})",
@@ -69,7 +61,14 @@ pub fn run(args: &SweepArgs) -> Result<String, String> {
             |j| j as usize,
         );
         let mut bar = SweepBar::new(!args.quiet);
+        let table = out.join(TABLE_FILE);
         execute(&plan, &out, args.chunk, jobs, args.resume, &mut |p| {
+            set_interrupt_note(format!(
+                "{} of {} runs are in {}; the same command with --resume runs the rest",
+                p.done,
+                p.total,
+                table.display()
+            ));
             bar.show(p)
         })?
     } else {

@@ -295,8 +295,44 @@ fn remove_all_and_hold() -> MutexGuard<'static, Vec<PathBuf>> {
     live
 }
 
-/// Makes SIGINT, SIGTERM and SIGHUP remove the temporary directories of [`temp_dir`] and end the
-/// process with status 128 + the signal number (130 for SIGINT, 143 for SIGTERM).
+/// What an interrupted run has kept, as the program's last line (see [`set_interrupt_note`]).
+static INTERRUPT_NOTE: Mutex<Option<String>> = Mutex::new(None);
+
+/// Sets the line printed when a signal ends the process: `<program>: interrupted by SIGINT:
+/// <note>`, where the note says what the run kept (and how to go on, for a sweep: `--resume`).
+/// Until a note is set, an interrupt prints nothing. Called again as the run goes on (a sweep's
+/// count of finished runs), the newest note is printed.
+pub fn set_interrupt_note(note: impl Into<String>) {
+    *INTERRUPT_NOTE.lock().unwrap_or_else(|p| p.into_inner()) = Some(note.into());
+}
+
+/// The line [`set_interrupt_note`] describes, if a note was set.
+#[cfg(unix)]
+fn interrupt_line(signal: libc::c_int) -> Option<String> {
+    let note = INTERRUPT_NOTE
+        .lock()
+        .unwrap_or_else(|p| p.into_inner())
+        .clone()?;
+    let name = match signal {
+        libc::SIGINT => "SIGINT".to_string(),
+        libc::SIGTERM => "SIGTERM".to_string(),
+        libc::SIGHUP => "SIGHUP".to_string(),
+        n => format!("signal {n}"),
+    };
+    let program = std::env::args()
+        .next()
+        .and_then(|a| {
+            Path::new(&a)
+                .file_name()
+                .map(|n| n.to_string_lossy().into_owned())
+        })
+        .unwrap_or_else(|| "ballbot".into());
+    Some(format!("{program}: interrupted by {name}: {note}"))
+}
+
+/// Makes SIGINT, SIGTERM and SIGHUP remove the temporary directories of [`temp_dir`], print the
+/// note of [`set_interrupt_note`] and end the process with status 128 + the signal number (130 for
+/// SIGINT, 143 for SIGTERM).
 ///
 /// Call it first thing in `main`, before any thread is started: it blocks the three signals in the
 /// calling thread (threads started later inherit that) and waits for them in a thread of its own.
@@ -325,6 +361,16 @@ pub fn install_interrupt_cleanup() -> Result<(), String> {
             // valid out-pointer; sigwait only reads the one and writes the other.
             if unsafe { libc::sigwait(&set, &mut sig) } == 0 {
                 let _held = remove_all_and_hold();
+                if let Some(line) = interrupt_line(sig) {
+                    // On a terminal, below a progress bar's line rather than on it.
+                    let mut err = std::io::stderr();
+                    let lead = if std::io::IsTerminal::is_terminal(&err) {
+                        "\n"
+                    } else {
+                        ""
+                    };
+                    let _ = writeln!(err, "{lead}{line}");
+                }
                 // SAFETY: _exit ends the process at once, without running atexit handlers or
                 // the destructors of FMU libraries that the main thread may still be inside.
                 unsafe { libc::_exit(128 + sig) };
