@@ -35,6 +35,35 @@ pub enum Kind {
     Other,
 }
 
+impl Kind {
+    /// The type's name in messages (FMI 2.0's; FMI 3.0 Float64 and Int32 are Real and Integer).
+    pub fn name(self) -> &'static str {
+        match self {
+            Kind::Real => "Real",
+            Kind::Integer => "Integer",
+            Kind::Boolean => "Boolean",
+            Kind::Other => "of another type (not Real, Integer or Boolean)",
+        }
+    }
+}
+
+/// Boolean values as the master keeps them (C booleans, 0 or 1, FMI 2.0's fmi2Boolean), with the
+/// buffer FMI 3.0's `bool` arrays need, so that reading and setting them allocates nothing.
+#[derive(Clone, Debug, Default)]
+pub struct Booleans {
+    pub values: Vec<i32>,
+    flags: Vec<bool>,
+}
+
+impl Booleans {
+    pub fn new(n: usize) -> Booleans {
+        Booleans {
+            values: vec![0; n],
+            flags: vec![false; n],
+        }
+    }
+}
+
 /// What the master knows of one model variable.
 #[derive(Clone, Debug)]
 pub struct VarInfo {
@@ -68,27 +97,13 @@ pub enum Description {
 }
 
 impl Description {
-    /// The number of Real (FMI 3.0: Float64) outputs, the columns a recording gets.
-    pub fn real_output_count(&self) -> usize {
-        match self {
-            Description::V2(md) => md
-                .model_variables
-                .variables
-                .iter()
-                .filter(|v| {
-                    v.causality == Causality::Output
-                        && matches!(v.elem, ScalarVariableElement::Real(_))
-                })
-                .count(),
-            Description::V3(md) => md
-                .model_variables
-                .variables
-                .iter()
-                .filter(
-                    |v| matches!(v, Variable::Float64(f) if f.causality() == Causality3::Output),
-                )
-                .count(),
-        }
+    /// The number of Real, Integer and Boolean outputs (FMI 3.0: Float64, Int32, Boolean), the
+    /// columns a recording gets.
+    pub fn recorded_output_count(&self) -> usize {
+        self.variables()
+            .values()
+            .filter(|v| v.causality == Causality::Output && v.kind != Kind::Other)
+            .count()
     }
 
     /// The variables as the master sees them, by name (FMI 3.0 types as [`var_info3`] maps them).
@@ -835,6 +850,61 @@ impl ImportedInstance {
             ImportedInstance::Me(i) => i.set_boolean(vrs, values).map(|_| ()).map_err(dbg),
             ImportedInstance::Cs3(i) => i.set_boolean(vrs, &bools).map(|_| ()).map_err(dbg),
             ImportedInstance::Me3(i) => i.set_boolean(vrs, &bools).map(|_| ()).map_err(dbg),
+        };
+        self.checked("fmi2SetBoolean", "fmi3SetBoolean", r)
+    }
+
+    pub fn get_integer(&mut self, vrs: &[u32], values: &mut [i32]) -> Result<(), String> {
+        let r = match self {
+            ImportedInstance::Cs(i) => i.get_integer(vrs, values).map(|_| ()).map_err(dbg),
+            ImportedInstance::Me(i) => i.get_integer(vrs, values).map(|_| ()).map_err(dbg),
+            ImportedInstance::Cs3(i) => i.get_int32(vrs, values).map(|_| ()).map_err(dbg),
+            ImportedInstance::Me3(i) => i.get_int32(vrs, values).map(|_| ()).map_err(dbg),
+        };
+        self.checked("fmi2GetInteger", "fmi3GetInt32", r)
+    }
+
+    /// Reads Boolean variables into `values.values` (0 false, 1 true).
+    pub fn get_booleans(&mut self, vrs: &[u32], values: &mut Booleans) -> Result<(), String> {
+        let r = match self {
+            ImportedInstance::Cs(i) => i
+                .get_boolean(vrs, &mut values.values)
+                .map(|_| ())
+                .map_err(dbg),
+            ImportedInstance::Me(i) => i
+                .get_boolean(vrs, &mut values.values)
+                .map(|_| ())
+                .map_err(dbg),
+            ImportedInstance::Cs3(i) => i
+                .get_boolean(vrs, &mut values.flags)
+                .map(|_| ())
+                .map_err(dbg),
+            ImportedInstance::Me3(i) => i
+                .get_boolean(vrs, &mut values.flags)
+                .map(|_| ())
+                .map_err(dbg),
+        };
+        let v3 = self.is_v3();
+        for (c, f) in values.values.iter_mut().zip(&values.flags) {
+            if v3 {
+                *c = i32::from(*f);
+            } else {
+                *c = i32::from(*c != 0);
+            }
+        }
+        self.checked("fmi2GetBoolean", "fmi3GetBoolean", r)
+    }
+
+    /// Sets Boolean variables from `values.values` (0 false, anything else true).
+    pub fn set_booleans(&mut self, vrs: &[u32], values: &mut Booleans) -> Result<(), String> {
+        for (f, c) in values.flags.iter_mut().zip(&values.values) {
+            *f = *c != 0;
+        }
+        let r = match self {
+            ImportedInstance::Cs(i) => i.set_boolean(vrs, &values.values).map(|_| ()).map_err(dbg),
+            ImportedInstance::Me(i) => i.set_boolean(vrs, &values.values).map(|_| ()).map_err(dbg),
+            ImportedInstance::Cs3(i) => i.set_boolean(vrs, &values.flags).map(|_| ()).map_err(dbg),
+            ImportedInstance::Me3(i) => i.set_boolean(vrs, &values.flags).map(|_| ()).map_err(dbg),
         };
         self.checked("fmi2SetBoolean", "fmi3SetBoolean", r)
     }

@@ -1,7 +1,8 @@
 //! The size of a run, estimated before it starts: base steps and the recording it keeps in memory.
 //!
 //! A run takes `stop / step` base steps and records one row of `1 + columns` values every
-//! `record_every` steps (the columns are the components' Real outputs and the external signals).
+//! `record_every` steps (the columns are the components' Real, Integer and Boolean outputs and the
+//! external signals).
 //! [`check`] refuses a run of more than [`MAX_BASE_STEPS`] steps, or one whose recording would
 //! take more than [`MAX_RECORDING_BYTES`] of memory, with a message naming the options that change
 //! it (`--stop`, `--step`, `--output-interval`); [`record_every`] turns an interval in seconds
@@ -69,7 +70,7 @@ pub fn estimate(spec: &SystemSpec) -> Result<RunSize, String> {
     let mut columns = spec.signals.len();
     for c in &spec.components {
         let (_, _, md) = read_description(&c.fmu)?;
-        columns += md.real_output_count();
+        columns += md.recorded_output_count();
     }
     Ok(sized(spec, base_steps, columns))
 }

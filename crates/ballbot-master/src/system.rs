@@ -16,7 +16,7 @@ use std::sync::Arc;
 
 use fmi::schema::fmi2::Causality;
 
-use super::fmu::{self, ImportedInstance, Kind, LoadedFmu};
+use super::fmu::{self, Booleans, ImportedInstance, Kind, LoadedFmu};
 use super::fmu_cache;
 use super::read_plan::{self, Feed};
 use super::record::Recording;
@@ -131,9 +131,89 @@ pub struct SystemSpec {
 
 struct Link {
     from: usize,
-    /// Index of the source in the source component's `out_vrs`.
+    /// Index of the source in the source component's `out_vrs` (a Real link), or in its
+    /// `discrete` outputs of the link's type.
     from_idx: usize,
     to_vr: u32,
+}
+
+/// A link between Integer or Boolean variables.
+struct DiscreteLink {
+    kind: Kind,
+    link: Link,
+}
+
+/// The Integer and Boolean outputs of a component (names, value references, values), all read
+/// after each of its steps: the read plan (read_plan.rs) covers the Real outputs, which are all
+/// the loop's FMUs have.
+#[derive(Default)]
+struct DiscreteOutputs {
+    int_names: Vec<String>,
+    int_vrs: Vec<u32>,
+    ints: Vec<i32>,
+    bool_names: Vec<String>,
+    bool_vrs: Vec<u32>,
+    bools: Booleans,
+}
+
+impl DiscreteOutputs {
+    fn of(fmu: &LoadedFmu) -> DiscreteOutputs {
+        let mut d = DiscreteOutputs::default();
+        for v in fmu.variables.values() {
+            match (v.causality == Causality::Output, v.kind) {
+                (true, Kind::Integer) => {
+                    d.int_names.push(v.name.clone());
+                    d.int_vrs.push(v.vr);
+                }
+                (true, Kind::Boolean) => {
+                    d.bool_names.push(v.name.clone());
+                    d.bool_vrs.push(v.vr);
+                }
+                _ => {}
+            }
+        }
+        d.ints = vec![0; d.int_vrs.len()];
+        d.bools = Booleans::new(d.bool_vrs.len());
+        d
+    }
+
+    /// The names in recording order: Integer outputs, then Boolean ones.
+    fn names(&self) -> impl Iterator<Item = &String> {
+        self.int_names.iter().chain(&self.bool_names)
+    }
+
+    /// Position of output `vr` of type `kind` in its list.
+    fn position(&self, kind: Kind, vr: u32) -> Option<usize> {
+        match kind {
+            Kind::Integer => self.int_vrs.iter().position(|&v| v == vr),
+            Kind::Boolean => self.bool_vrs.iter().position(|&v| v == vr),
+            _ => None,
+        }
+    }
+
+    fn read(&mut self, inst: &mut ImportedInstance) -> Result<(), String> {
+        if !self.int_vrs.is_empty() {
+            inst.get_integer(&self.int_vrs, &mut self.ints)?;
+        }
+        if !self.bool_vrs.is_empty() {
+            inst.get_booleans(&self.bool_vrs, &mut self.bools)?;
+        }
+        Ok(())
+    }
+
+    fn zero(&mut self) {
+        self.ints.fill(0);
+        self.bools.values.fill(0);
+    }
+}
+
+/// The Integer and Boolean inputs a component's links set at every step, and their values.
+#[derive(Default)]
+struct DiscreteInputs {
+    int_vrs: Vec<u32>,
+    ints: Vec<i32>,
+    bool_vrs: Vec<u32>,
+    bools: Booleans,
 }
 
 /// Outputs read together: positions in the component's `out_vrs`, their value references and a
@@ -151,7 +231,12 @@ struct Component {
     inst: ImportedInstance,
     every: usize,
     links: Vec<Link>,
+    /// Links between Integer or Boolean variables, and the inputs they set.
+    discrete_links: Vec<DiscreteLink>,
+    discrete_in: DiscreteInputs,
     externals: Vec<(u32, Signal)>,
+    /// The Integer and Boolean outputs.
+    discrete: DiscreteOutputs,
     /// The Real outputs: names, and value references (read after every step).
     out_names: Vec<String>,
     out_vrs: Vec<u32>,
@@ -239,13 +324,17 @@ impl System {
                 .unzip();
             let n_out = out_vrs.len();
             let n_states = if cs.model_exchange { fmu.n_states() } else { 0 };
+            let discrete = DiscreteOutputs::of(&fmu);
             comps.push(Component {
                 name: cs.name.clone(),
                 fmu,
                 inst,
                 every,
                 links: Vec::new(),
+                discrete_links: Vec::new(),
+                discrete_in: DiscreteInputs::default(),
                 externals: Vec::new(),
+                discrete,
                 in_vrs: Vec::new(),
                 in_vals: Vec::new(),
                 out_names,
@@ -272,7 +361,11 @@ impl System {
     pub fn input_source(&self, component: &str, input: &str) -> Option<&str> {
         let c = self.comps.iter().find(|c| c.name == component)?;
         let vr = c.fmu.variables.get(input)?.vr;
-        let l = c.links.iter().find(|l| l.to_vr == vr)?;
+        let l = c
+            .links
+            .iter()
+            .chain(c.discrete_links.iter().map(|d| &d.link))
+            .find(|l| l.to_vr == vr)?;
         Some(self.comps[l.from].name.as_str())
     }
 
@@ -298,6 +391,17 @@ impl System {
             if v.causality != Causality::Input {
                 return Err(format!("{what}: {}.{} is not an input", k.to.0, k.to.1));
             }
+            let from = self.find(&k.from.0).map_err(|e| format!("{what}: {e}"))?;
+            let src = self.comps[from]
+                .fmu
+                .var(&k.from.1)
+                .map_err(|e| format!("{what}: {e}"))?;
+            if src.causality != Causality::Output {
+                return Err(format!(
+                    "{what}: {}.{} is not an output",
+                    k.from.0, k.from.1
+                ));
+            }
             if conns[..n].iter().any(|j| j.to == k.to) {
                 return Err(format!(
                     "{what}: {}.{} already has a connection",
@@ -313,6 +417,7 @@ impl System {
             self.check_connections(conns)?;
         }
         let mut links: Vec<(usize, Link)> = Vec::new();
+        let mut discrete_links: Vec<(usize, DiscreteLink)> = Vec::new();
         let mut externals: Vec<(usize, u32, Signal)> = Vec::new();
         for (ci, c) in self.comps.iter().enumerate() {
             for input in c.fmu.names_with(Causality::Input) {
@@ -328,7 +433,12 @@ impl System {
                     },
                     None => {
                         let sources: Vec<usize> = (0..self.comps.len())
-                            .filter(|&o| o != ci && self.comps[o].out_names.contains(&input))
+                            .filter(|&o| {
+                                o != ci
+                                    && self.comps[o].fmu.variables.get(&input).is_some_and(|v| {
+                                        v.causality == Causality::Output && v.kind != Kind::Other
+                                    })
+                            })
                             .collect();
                         match sources.as_slice() {
                             [] => None,
@@ -356,20 +466,48 @@ impl System {
                                 src.name, c.name
                             ));
                         }
-                        let from_idx = src.out_vrs.iter().position(|&vr| vr == from_vr).ok_or_else(|| {
-                            format!("{}.{input} is connected to a variable of {} that is not a Real output", c.name, src.name)
+                        let what =
+                            format!("connection {}.{from_name} -> {}.{input}", src.name, c.name);
+                        let (out_kind, in_kind) =
+                            (src.fmu.var(from_name)?.kind, c.fmu.var(&input)?.kind);
+                        if out_kind != in_kind || in_kind == Kind::Other {
+                            return Err(format!(
+                                "{what}: {}.{from_name} is {}, {}.{input} is {}; a connection \
+                                 joins two variables of one type (Real, Integer or Boolean)",
+                                src.name,
+                                out_kind.name(),
+                                c.name,
+                                in_kind.name()
+                            ));
+                        }
+                        let from_idx = match in_kind {
+                            Kind::Real => src.out_vrs.iter().position(|&vr| vr == from_vr),
+                            kind => src.discrete.position(kind, from_vr),
+                        }
+                        .ok_or_else(|| {
+                            format!("{what}: {}.{from_name} is not an output", src.name)
                         })?;
-                        links.push((
-                            ci,
-                            Link {
-                                from,
-                                from_idx,
-                                to_vr,
-                            },
-                        ))
+                        let link = Link {
+                            from,
+                            from_idx,
+                            to_vr,
+                        };
+                        match in_kind {
+                            Kind::Real => links.push((ci, link)),
+                            kind => discrete_links.push((ci, DiscreteLink { kind, link })),
+                        }
                     }
                     None => {
                         if let Some(s) = self.spec.signals.get(&input) {
+                            let kind = c.fmu.var(&input)?.kind;
+                            if kind != Kind::Real {
+                                return Err(format!(
+                                    "signal {input}: {}.{input} is {}; signals set Real inputs \
+                                     only",
+                                    c.name,
+                                    kind.name()
+                                ));
+                            }
                             externals.push((ci, to_vr, s.clone()));
                         }
                     }
@@ -397,6 +535,9 @@ impl System {
             .collect();
         for (ci, l) in links {
             self.comps[ci].links.push(l);
+        }
+        for (ci, l) in discrete_links {
+            self.comps[ci].discrete_links.push(l);
         }
         let every: Vec<usize> = self.comps.iter().map(|c| c.every).collect();
         let plan = read_plan::plan(&every, &feeds, !self.spec.ordering.is_jacobi());
@@ -431,6 +572,20 @@ impl System {
                 .chain(c.externals.iter().map(|e| e.0))
                 .collect();
             c.in_vals = vec![0.0; c.in_vrs.len()];
+            let of = |kind| {
+                c.discrete_links
+                    .iter()
+                    .filter(move |d| d.kind == kind)
+                    .map(|d| d.link.to_vr)
+            };
+            let int_vrs: Vec<u32> = of(Kind::Integer).collect();
+            let bool_vrs: Vec<u32> = of(Kind::Boolean).collect();
+            c.discrete_in = DiscreteInputs {
+                ints: vec![0; int_vrs.len()],
+                bools: Booleans::new(bool_vrs.len()),
+                int_vrs,
+                bool_vrs,
+            };
         }
         Ok(())
     }
@@ -486,6 +641,9 @@ impl System {
     /// recorded before the component's next step, those that an input takes before then
     /// (`planned`: the phase of the base step, read_plan.rs).
     fn read_outputs(c: &mut Component, planned: Option<usize>) -> Result<(), String> {
+        c.discrete
+            .read(&mut c.inst)
+            .map_err(|e| format!("{}: {e}", c.name))?;
         let r = &mut c.reads[c.read_at[planned.unwrap_or(0)]];
         let subset = planned.is_some() && r.at.len() < c.out_vrs.len();
         if subset && r.at.is_empty() {
@@ -536,6 +694,36 @@ impl System {
             c.inst.set_real(&c.in_vrs, &vals)
         };
         c.in_vals = vals;
+        r.map_err(|e| format!("{} at t = {t}: {e}", c.name))?;
+        if self.comps[i].discrete_links.is_empty() {
+            return Ok(());
+        }
+        let mut d = std::mem::take(&mut self.comps[i].discrete_in);
+        let (mut ni, mut nb) = (0, 0);
+        for l in &self.comps[i].discrete_links {
+            let src = &self.comps[l.link.from].discrete;
+            if l.kind == Kind::Integer {
+                d.ints[ni] = src.ints[l.link.from_idx];
+                ni += 1;
+            } else {
+                d.bools.values[nb] = src.bools.values[l.link.from_idx];
+                nb += 1;
+            }
+        }
+        let c = &mut self.comps[i];
+        let r = (if d.int_vrs.is_empty() {
+            Ok(())
+        } else {
+            c.inst.set_integer(&d.int_vrs, &d.ints)
+        })
+        .and_then(|()| {
+            if d.bool_vrs.is_empty() {
+                Ok(())
+            } else {
+                c.inst.set_booleans(&d.bool_vrs, &mut d.bools)
+            }
+        });
+        c.discrete_in = d;
         r.map_err(|e| format!("{} at t = {t}: {e}", c.name))
     }
 
@@ -609,19 +797,23 @@ impl System {
     pub fn columns(&self) -> Vec<String> {
         let mut count: BTreeMap<&str, usize> = BTreeMap::new();
         for c in &self.comps {
-            for n in &c.out_names {
+            for n in c.out_names.iter().chain(c.discrete.names()) {
                 *count.entry(n).or_default() += 1;
             }
         }
         let mut cols = Vec::new();
-        for c in &self.comps {
-            for n in &c.out_names {
-                cols.push(if count[n.as_str()] > 1 {
-                    format!("{}.{n}", c.name)
-                } else {
-                    n.clone()
-                });
+        let name = |c: &Component, n: &String| {
+            if count[n.as_str()] > 1 {
+                format!("{}.{n}", c.name)
+            } else {
+                n.clone()
             }
+        };
+        for c in &self.comps {
+            cols.extend(c.out_names.iter().map(|n| name(c, n)));
+        }
+        for c in &self.comps {
+            cols.extend(c.discrete.names().map(|n| name(c, n)));
         }
         for k in self.spec.signals.keys() {
             cols.push(k.clone());
@@ -635,6 +827,10 @@ impl System {
         r.push(t);
         for c in &self.comps {
             r.extend_from_slice(&c.out_values);
+        }
+        for c in &self.comps {
+            r.extend(c.discrete.ints.iter().map(|&n| f64::from(n)));
+            r.extend(c.discrete.bools.values.iter().map(|&b| f64::from(b)));
         }
         for s in self.spec.signals.values() {
             r.push(s.at(t));
@@ -680,6 +876,7 @@ impl System {
             // every connection, not the outputs after initialization.
             for c in &mut self.comps {
                 c.out_values.fill(0.0);
+                c.discrete.zero();
             }
         }
         // Counters instead of remainders (an integer division costs tens of cycles, a few per
