@@ -205,7 +205,18 @@ fn run_one(s: &Scenario, args: &LoopArgs) -> Result<Summary, String> {
         .run_also(|r| csv_out.row(r))
         .map_err(|e| format!("scenario {}: {e}", s.name))?;
     let summary = summarize(s.name, &rec)?;
-    let title = format!("{}: {} ({})", s.name, s.description, s.source);
+    // The description names the scenario's controller, which --controller replaced.
+    let title = match &args.controller {
+        Some(c) => format!(
+            "{}: controller {} in place of BalanceController ({})",
+            s.name,
+            c.file_name().map_or(c.display().to_string(), |n| n
+                .to_string_lossy()
+                .into_owned()),
+            s.source
+        ),
+        None => format!("{}: {} ({})", s.name, s.description, s.source),
+    };
     std::thread::scope(|scope| {
         let plotted = scope.spawn(|| plot_scenario(&rec, &title, &svg));
         let written = csv_out.finish();

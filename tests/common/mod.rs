@@ -6,6 +6,7 @@ pub mod cli;
 pub mod ident;
 pub mod md;
 pub mod raw;
+pub mod svg;
 
 use fmu_build::registry::Fmu;
 use std::collections::HashMap;

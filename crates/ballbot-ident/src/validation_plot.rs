@@ -4,6 +4,7 @@
 
 use crate::plane::CHANNELS;
 use crate::validation::PlaneValidation;
+use ballbot_master::plot_style::{place_legend, tick_label, ChartResult};
 use plotters::prelude::*;
 
 /// The SVG of three panels (tilt or heading, rate, wheel angle), measured in blue, simulated in red.
@@ -56,24 +57,37 @@ fn draw_validation(svg: &mut String, v: &PlaneValidation) -> Result<(), String> 
         };
         let pad = 0.08 * (hi - lo);
         let fit = &v.fits[c];
+        // The RMSE in the unit of the axis below it (the fit's own unit scaled as the curves).
         let caption = format!(
             "{}: BFR {} %, RMSE {:.3e} {}",
             names[c],
             fit.bfr.map_or("-".to_string(), |b| format!("{b:.1}")),
-            fit.rmse,
-            v.plane.channel_units()[c]
+            fit.rmse * scales[c],
+            units[c]
         );
-        let mut chart = ChartBuilder::on(area)
-            .caption(caption, ("sans-serif", 15))
-            .margin(8)
-            .x_label_area_size(30)
-            .y_label_area_size(60)
-            .build_cartesian_2d(t0..t1, (lo - pad)..(hi + pad))
-            .map_err(|e| err(&e))?;
+        let (xs, ys) = ((t0, t1), (lo - pad, hi + pad));
+        // The legend goes where it covers no curve (above them if need be), placed on the
+        // plotting area's size from the same layout on a scratch document.
+        let area_px = {
+            let mut scratch = String::new();
+            let probe =
+                SVGBackend::with_string(&mut scratch, area.dim_in_pixel()).into_drawing_area();
+            let chart = layout(&probe, &caption, xs, ys).map_err(|e| err(&e))?;
+            chart.plotting_area().dim_in_pixel()
+        };
+        let curves: Vec<Vec<(f64, f64)>> = [&m, &s]
+            .iter()
+            .map(|vals| v.time.iter().copied().zip(vals.iter().copied()).collect())
+            .collect();
+        let labels = ["measured".to_string(), "simulated".to_string()];
+        let place = place_legend(&labels, area_px, xs, ys, &curves, 2.0);
+        let mut chart = layout(area, &caption, xs, (ys.0, place.y_top)).map_err(|e| err(&e))?;
         chart
             .configure_mesh()
             .x_desc("time [s]")
             .y_desc(units[c])
+            .x_label_formatter(&tick_label)
+            .y_label_formatter(&tick_label)
             .draw()
             .map_err(|e| err(&e))?;
         for (vals, color, label) in [(&m, BLUE, "measured"), (&s, RED, "simulated")] {
@@ -90,12 +104,30 @@ fn draw_validation(svg: &mut String, v: &PlaneValidation) -> Result<(), String> 
         }
         chart
             .configure_series_labels()
+            .position(place.corner.position())
             .background_style(WHITE.mix(0.8))
             .border_style(BLACK)
             .draw()
             .map_err(|e| err(&e))?;
     }
     root.present().map_err(|e| err(&e))
+}
+
+/// A panel's chart: caption, margins (room on the right for the last time tick's label), label
+/// areas and ranges.
+fn layout<'a, DB: DrawingBackend>(
+    area: &'a DrawingArea<DB, plotters::coord::Shift>,
+    caption: &str,
+    x: (f64, f64),
+    y: (f64, f64),
+) -> ChartResult<'a, DB> {
+    ChartBuilder::on(area)
+        .caption(caption, ("sans-serif", 15))
+        .margin(8)
+        .margin_right(22)
+        .x_label_area_size(30)
+        .y_label_area_size(60)
+        .build_cartesian_2d(x.0..x.1, y.0..y.1)
 }
 
 #[cfg(test)]
@@ -130,5 +162,14 @@ mod tests {
         ] {
             assert!(svg.contains(part), "{part} missing");
         }
+        // Each caption gives the RMSE in the unit of its axis (deg for angles, as plotted).
+        for (name, unit) in [("theta_y", "deg"), ("omega_y", "deg/s"), ("psi_y", "rad")] {
+            let k = svg
+                .find(&format!("{name}: BFR"))
+                .unwrap_or_else(|| panic!("{name}"));
+            let caption = svg[k..k + svg[k..].find('<').unwrap()].trim();
+            assert!(caption.ends_with(&format!(" {unit}")), "{caption}");
+        }
+        assert!(!svg.contains("\n-0.0\n"), "a -0.0 tick label");
     }
 }

@@ -8,6 +8,7 @@ pub mod fmu_cache;
 pub mod fmu_log;
 pub mod output_guard;
 pub mod plot;
+pub mod plot_style;
 pub mod read_plan;
 pub mod record;
 pub mod replace;

@@ -4,6 +4,7 @@ use std::path::Path;
 
 use plotters::prelude::*;
 
+use super::plot_style::{place_legend, same_as_earlier, tick_label, ChartResult};
 use super::record::Recording;
 use super::replace;
 
@@ -159,7 +160,8 @@ fn title_svg(title: &str, size: (u32, u32)) -> Result<String, String> {
     Ok(out)
 }
 
-/// One panel as an SVG document of `size`.
+/// One panel as an SVG document of `size`: its curves, a curve that coincides with an earlier one
+/// dashed over it (its legend entry says which), and the legend where it covers no curve.
 fn panel_svg(
     rec: &Recording,
     panel: &Panel,
@@ -168,63 +170,94 @@ fn panel_svg(
     size: (u32, u32),
 ) -> Result<String, String> {
     let err = |e: &dyn std::fmt::Display| e.to_string();
+    let colors = [BLUE, RED, GREEN, MAGENTA];
+    let curves: Vec<(Vec<f64>, &str)> = panel
+        .curves
+        .iter()
+        .filter_map(|(col, scale, legend)| {
+            rec.column(col)
+                .ok()
+                .map(|v| (v.iter().map(|x| x * scale).collect(), *legend))
+        })
+        .collect();
+    let same = same_as_earlier(&curves.iter().map(|(v, _)| v.as_slice()).collect::<Vec<_>>());
+    let labels: Vec<String> = curves
+        .iter()
+        .zip(&same)
+        .map(|((_, legend), s)| match s {
+            Some(i) => format!("{legend} (= {}, dashed)", curves[*i].1),
+            None => legend.to_string(),
+        })
+        .collect();
+    let points: Vec<Vec<(f64, f64)>> = curves
+        .iter()
+        .map(|(v, _)| decimate(time, v, PANEL_COLUMNS))
+        .collect();
+    let (mut lo, mut hi) = curves
+        .iter()
+        .flat_map(|(v, _)| v.iter())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
+            (a.min(x), b.max(x))
+        });
+    if !lo.is_finite() {
+        (lo, hi) = (-1.0, 1.0);
+    }
+    // A flat curve gets a unit-sized window instead of a window of rounding noise.
+    let pad = if hi - lo < 1e-6 {
+        1.0
+    } else {
+        (hi - lo) * 0.08
+    };
+    let (x_range, y_range) = ((0.0, t_end), (lo - pad, hi + pad));
+    // The plotting area's size, from the same layout on a scratch document.
+    let area_px = {
+        let mut scratch = String::new();
+        let area = SVGBackend::with_string(&mut scratch, size).into_drawing_area();
+        let chart = layout(&area, panel.title, x_range, y_range).map_err(|e| err(&e))?;
+        chart.plotting_area().dim_in_pixel()
+    };
+    let place = place_legend(&labels, area_px, x_range, y_range, &points, 3.0);
     let mut out = String::new();
     {
         let area = SVGBackend::with_string(&mut out, size).into_drawing_area();
         area.fill(&WHITE).map_err(|e| err(&e))?;
-        let colors = [BLUE, RED, GREEN, MAGENTA];
-        let curves: Vec<(Vec<f64>, &str)> = panel
-            .curves
-            .iter()
-            .filter_map(|(col, scale, legend)| {
-                rec.column(col)
-                    .ok()
-                    .map(|v| (v.iter().map(|x| x * scale).collect(), *legend))
-            })
-            .collect();
-        let (mut lo, mut hi) = curves
-            .iter()
-            .flat_map(|(v, _)| v.iter())
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
-                (a.min(x), b.max(x))
-            });
-        if !lo.is_finite() {
-            (lo, hi) = (-1.0, 1.0);
-        }
-        // A flat curve gets a unit-sized window instead of a window of rounding noise.
-        let pad = if hi - lo < 1e-6 {
-            1.0
-        } else {
-            (hi - lo) * 0.08
-        };
-        let mut chart = ChartBuilder::on(&area)
-            .caption(panel.title, ("sans-serif", 16))
-            .margin(8)
-            .x_label_area_size(30)
-            .y_label_area_size(50)
-            .build_cartesian_2d(0.0..t_end, (lo - pad)..(hi + pad))
-            .map_err(|e| err(&e))?;
+        let mut chart =
+            layout(&area, panel.title, x_range, (y_range.0, place.y_top)).map_err(|e| err(&e))?;
         chart
             .configure_mesh()
             .x_desc("time [s]")
             .y_desc(panel.y_label)
+            .x_label_formatter(&tick_label)
+            .y_label_formatter(&tick_label)
             .draw()
             .map_err(|e| err(&e))?;
-        for (k, (v, legend)) in curves.iter().enumerate() {
+        let mut repeats = 0;
+        for (k, (pts, label)) in points.into_iter().zip(labels).enumerate() {
             let color = colors[k % colors.len()];
-            chart
-                .draw_series(LineSeries::new(
-                    decimate(time, v, PANEL_COLUMNS),
-                    color.stroke_width(2),
-                ))
+            let drawn = if same[k].is_some() {
+                // Each further copy with shorter dashes and longer gaps, so that the ones
+                // beneath show through.
+                let (dash, gap) = [(8, 6), (3, 11), (2, 16)][repeats % 3];
+                repeats += 1;
+                chart.draw_series(DashedLineSeries::new(pts, dash, gap, color.stroke_width(2)))
+            } else {
+                chart.draw_series(LineSeries::new(pts, color.stroke_width(2)))
+            };
+            let dashed = same[k].is_some();
+            drawn
                 .map_err(|e| err(&e))?
-                .label(*legend)
+                .label(label)
                 .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 16, y)], color.stroke_width(2))
+                    if dashed {
+                        PathElement::new(vec![(x, y), (x + 6, y)], color.stroke_width(2))
+                    } else {
+                        PathElement::new(vec![(x, y), (x + 16, y)], color.stroke_width(2))
+                    }
                 });
         }
         chart
             .configure_series_labels()
+            .position(place.corner.position())
             .background_style(WHITE.mix(0.8))
             .border_style(BLACK)
             .draw()
@@ -232,6 +265,26 @@ fn panel_svg(
         area.present().map_err(|e| err(&e))?;
     }
     Ok(out)
+}
+
+/// Pixels right of the plotting area: room for half of the last time tick's label, which sits
+/// on the area's right edge.
+const RIGHT_MARGIN: u32 = 22;
+
+/// A panel's chart: caption, margins, label areas and ranges.
+fn layout<'a, DB: DrawingBackend>(
+    area: &'a DrawingArea<DB, plotters::coord::Shift>,
+    title: &str,
+    x: (f64, f64),
+    y: (f64, f64),
+) -> ChartResult<'a, DB> {
+    ChartBuilder::on(area)
+        .caption(title, ("sans-serif", 16))
+        .margin(8)
+        .margin_right(RIGHT_MARGIN)
+        .x_label_area_size(30)
+        .y_label_area_size(50)
+        .build_cartesian_2d(x.0..x.1, y.0..y.1)
 }
 
 #[cfg(test)]

@@ -4,7 +4,7 @@
 use std::path::Path;
 
 use crate::plan::Plan;
-use crate::plots::{heat_map, histograms, scatter};
+use crate::plots::{heat_map, histograms, metric_label, scatter};
 use crate::row::SweepRow;
 use crate::statistics::SweepStatistics;
 use crate::target::label;
@@ -40,8 +40,11 @@ pub fn write_outputs(plan: &Plan, rows: &[SweepRow], out: &Path) -> Result<(), S
             rows,
             plan.heat_map_metric,
             &format!(
-                "{}: {} and the stability boundary",
-                plan.scenario.name, plan.heat_map_metric
+                "{}: {} over {} x {}",
+                plan.scenario.name,
+                metric_label(plan.heat_map_metric),
+                names[0],
+                names[1],
             ),
         )?,
         _ if names.len() >= 2 => {
