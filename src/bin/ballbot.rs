@@ -523,7 +523,10 @@ fn main() -> ExitCode {
             args,
         } => run_ssp(&file, jacobi, &inputs, &args, given("ssp", "step")),
         Command::Identify(args) => {
-            ballbot_fmu::identify::run(&args).map(|report| println!("{report}"))
+            ballbot_fmu::identify::run(&args).map(|report| match args.markdown {
+                Some(section) => println!("{}", report.markdown(section)),
+                None => println!("{report}"),
+            })
         }
         Command::Sweep(args) => ballbot_fmu::sweep::run(&args).map(|report| println!("{report}")),
     };

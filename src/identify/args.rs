@@ -2,6 +2,7 @@
 //! [`IdentifyArgs::default`], which the tests start from).
 
 use ballbot_ident::input::InputChoice;
+use ballbot_ident::report_markdown::Section;
 use clap::builder::{PossibleValuesParser, TypedValueParser};
 use std::path::PathBuf;
 
@@ -102,6 +103,10 @@ pub struct IdentifyArgs {
     /// No progress spinner.
     #[arg(long)]
     pub quiet: bool,
+    /// Print one part of the report as Markdown instead of the tables (summary, parameters, fit,
+    /// validation), as the documents quote it (docs/IDENTIFICATION.md).
+    #[arg(long, value_name = "SECTION", value_parser = markdown_section())]
+    pub markdown: Option<Section>,
 }
 
 impl Default for IdentifyArgs {
@@ -136,8 +141,14 @@ impl Default for IdentifyArgs {
             output: None,
             out_dir: None,
             quiet: false,
+            markdown: None,
         }
     }
+}
+
+/// `--markdown`: one of the names of [`Section`], listed in the help.
+fn markdown_section() -> impl TypedValueParser<Value = Section> {
+    PossibleValuesParser::new(Section::NAMED.map(|(n, _)| n)).try_map(|s| s.parse::<Section>())
 }
 
 /// `--input`: one of the names of [`InputChoice`], listed in the help.

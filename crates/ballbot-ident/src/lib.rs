@@ -35,6 +35,7 @@ pub mod plane_sensitivity;
 pub mod plane_simulation;
 pub mod procedure;
 pub mod report;
+pub mod report_markdown;
 pub mod validation;
 pub mod validation_plot;
 
