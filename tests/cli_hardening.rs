@@ -794,3 +794,18 @@ fn a_missing_fmu_names_the_build_command_and_fmu_dir() {
     );
     assert!(!out.exists());
 }
+
+/// Output into a pipe whose reader has gone (`ballbot ... | head -1`) ends the output quietly:
+/// no panic, and the run's own result decides the exit status.
+#[test]
+fn a_closed_output_pipe_is_not_a_panic() {
+    let work = Work::new();
+    for args in [&["list"][..], &["identify", "--synthetic", "--quiet"][..]] {
+        let mut child = work.spawn(args);
+        drop(child.stdout.take());
+        let out = child.wait_with_output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(!err.contains("panicked"), "ballbot {args:?}: {err}");
+        assert_eq!(out.status.code(), Some(0), "ballbot {args:?}: {err}");
+    }
+}

@@ -135,6 +135,15 @@ enum Command {
     },
 }
 
+/// `println!` that stops writing, without a panic, once stdout's reader has gone (`ballbot ... |
+/// head`): what the command does does not depend on who reads its report.
+macro_rules! say {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stdout(), $($arg)*);
+    }};
+}
+
 /// The loop's FMUs (`--fmu-dir`, else where fmu-build puts them; `--controller`), all present.
 fn fmu_set(args: &LoopArgs) -> Result<FmuSet, String> {
     let dir = args.fmu_dir.clone().unwrap_or_else(fmu_dir::default_dir);
@@ -228,7 +237,7 @@ fn run_one(s: &Scenario, args: &LoopArgs) -> Result<Summary, String> {
             .unwrap_or_else(|_| Err(format!("plotting {} failed", svg.display())))
             .and(written)
     })?;
-    println!(
+    say!(
         "{:<20} peak tilt {:7.3} deg  settling {:>11}  final position error {:.4} m  heading error {:.3} deg   -> {}",
         s.name,
         summary.peak_tilt_deg,
@@ -288,7 +297,7 @@ fn write_summary(rows: &[Summary], out: &Path) -> Result<(), String> {
     let table = markdown_table(rows);
     let path = out.join(SUMMARY_FILE);
     std::fs::write(&path, &table).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
-    println!("\n{table}\nwritten: {}", path.display());
+    say!("\n{table}\nwritten: {}", path.display());
     Ok(())
 }
 
@@ -351,7 +360,7 @@ fn export_ssp(
         &[]
     };
     ssp::write_ssp(&spec, sys_in, &output)?;
-    println!("written: {}", output.display());
+    say!("written: {}", output.display());
     let mut fmi3 = Vec::new();
     for c in &spec.components {
         if let (_, _, Description::V3(_)) = read_description(&c.fmu)? {
@@ -359,7 +368,7 @@ fn export_ssp(
         }
     }
     if !fmi3.is_empty() {
-        println!(
+        say!(
             "note: {} {} FMI 3.0: FMPy's simulate_ssp runs FMI 2.0 only (`ballbot ssp` runs this \
              file; docs/INTEROP.md)",
             fmi3.join(", "),
@@ -457,7 +466,7 @@ fn run_ssp(
     ));
     system.run_with(|row| out.row(row))?;
     out.finish()?;
-    println!("written: {}", csv.display());
+    say!("written: {}", csv.display());
     Ok(())
 }
 
@@ -480,7 +489,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::List => {
             for s in scenarios::all() {
-                println!("{:<20} {:<26} {}", s.name, s.source, s.description);
+                say!("{:<20} {:<26} {}", s.name, s.source, s.description);
             }
             Ok(())
         }
@@ -524,11 +533,11 @@ fn main() -> ExitCode {
         } => run_ssp(&file, jacobi, &inputs, &args, given("ssp", "step")),
         Command::Identify(args) => {
             ballbot_fmu::identify::run(&args).map(|report| match args.markdown {
-                Some(section) => println!("{}", report.markdown(section)),
-                None => println!("{report}"),
+                Some(section) => say!("{}", report.markdown(section)),
+                None => say!("{report}"),
             })
         }
-        Command::Sweep(args) => ballbot_fmu::sweep::run(&args).map(|report| println!("{report}")),
+        Command::Sweep(args) => ballbot_fmu::sweep::run(&args).map(|report| say!("{report}")),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
