@@ -53,14 +53,15 @@ struct LoopArgs {
     /// Run BalanceController and SpeedLoops as Model Exchange FMUs (samples as time events).
     #[arg(long)]
     controllers_me: bool,
-    /// Base communication step [s]. A run may take at most 10^8 base steps.
+    /// Base communication step [s] (ballbot ssp: default the file's, written by export-ssp). A
+    /// run may take at most 10^8 base steps.
     #[arg(long, default_value_t = 1e-3, allow_hyphen_values = true)]
     step: f64,
     /// Interval between recorded rows [s], as FMPy's output_interval: a whole multiple of
     /// --step (default 0.008 s, the balance controller's sample period; every base step where
     /// 0.008 s is not a multiple of --step). A scenario's recording is held in memory and may take at most
     /// 256 MiB; a longer run needs a longer interval (`ballbot ssp` streams its rows to the CSV
-    /// file instead).
+    /// file instead, and defaults to the file's interval when export-ssp wrote one).
     #[arg(long, value_name = "SECONDS", allow_hyphen_values = true)]
     output_interval: Option<f64>,
     /// Plant parameters from this file (TOML, or JSON for .json; as `ballbot identify -o` writes,
