@@ -1,244 +1,16 @@
 //! The `ballbot` binary on hostile input: FMUs and SSP files that try to load code from outside
 //! the archive, lack fmi2 functions, declare FMI 3.0 or carry oversized entries; runs too large to
 //! record; bad identification options; and interrupted runs. Every case runs the built binary
-//! with a private `TMPDIR` and checks the exit status, the one-line message, and that nothing was
-//! left in `TMPDIR`.
+//! with a private `TMPDIR` (tests/common/cli.rs) and checks the exit status, the one-line message,
+//! and that nothing was left in `TMPDIR`.
 
 mod common;
 
-use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
-use std::process::{Child, Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
+use common::cli::*;
 use common::packaged as fmu;
-
-/// A scratch directory for one test, with an empty `tmp/` to serve as the binary's TMPDIR.
-struct Work {
-    dir: tempfile::TempDir,
-}
-
-impl Work {
-    fn new() -> Work {
-        let dir = tempfile::Builder::new()
-            .prefix("ballbot-cli-hardening")
-            .tempdir()
-            .unwrap();
-        std::fs::create_dir(dir.path().join("tmp")).unwrap();
-        Work { dir }
-    }
-
-    fn path(&self, rel: &str) -> PathBuf {
-        self.dir.path().join(rel)
-    }
-
-    fn tmp(&self) -> PathBuf {
-        self.path("tmp")
-    }
-
-    /// What the binary left in its TMPDIR.
-    fn leftovers(&self) -> Vec<String> {
-        std::fs::read_dir(self.tmp())
-            .unwrap()
-            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-            .collect()
-    }
-
-    /// A directory with the three FMUs of the loop, `replace` standing in for one of them.
-    fn fmu_dir(&self, replace: Option<(&str, &Path)>) -> PathBuf {
-        let d = self.path("fmus");
-        std::fs::create_dir_all(&d).unwrap();
-        for name in ["BallbotPlant", "SpeedLoops", "BalanceController"] {
-            let src = match replace {
-                Some((n, p)) if n == name => p.to_path_buf(),
-                _ => fmu(name),
-            };
-            std::fs::copy(&src, d.join(format!("{name}.fmu"))).unwrap();
-        }
-        d
-    }
-
-    fn spawn(&self, args: &[&str]) -> Child {
-        Command::new(env!("CARGO_BIN_EXE_ballbot"))
-            .args(args)
-            .current_dir(self.dir.path())
-            .env("TMPDIR", self.tmp())
-            .stdin(Stdio::null())
-            .stdout(Stdio::piped())
-            .stderr(Stdio::piped())
-            .spawn()
-            .unwrap()
-    }
-
-    /// Runs the binary; a run still going after `limit` is killed and fails the test.
-    fn run(&self, args: &[&str], limit: Duration) -> Output {
-        let mut child = self.spawn(args);
-        let t0 = Instant::now();
-        while child.try_wait().unwrap().is_none() {
-            if t0.elapsed() > limit {
-                let _ = child.kill();
-                let out = child.wait_with_output().unwrap();
-                panic!(
-                    "ballbot {args:?} still running after {limit:?} (killed); stderr: {}",
-                    String::from_utf8_lossy(&out.stderr)
-                );
-            }
-            std::thread::sleep(Duration::from_millis(20));
-        }
-        child.wait_with_output().unwrap()
-    }
-
-    /// Runs the binary, expects a refusal (status 1, one line on stderr containing every string
-    /// of `expect`) within `limit`, and nothing left in TMPDIR; returns the message.
-    fn refused(&self, args: &[&str], expect: &[&str], limit: Duration) -> String {
-        let out = self.run(args, limit);
-        let err = String::from_utf8_lossy(&out.stderr).into_owned();
-        assert_eq!(out.status.code(), Some(1), "ballbot {args:?}: {err}");
-        assert_eq!(
-            err.trim_end().lines().count(),
-            1,
-            "one line expected: {err}"
-        );
-        for e in expect {
-            assert!(err.contains(e), "{e:?} not in: {err}");
-        }
-        assert!(
-            self.leftovers().is_empty(),
-            "left in TMPDIR: {:?}",
-            self.leftovers()
-        );
-        err
-    }
-}
-
-const QUICK: Duration = Duration::from_secs(20);
-
-/// Copies the zip `src` to `dst`: each entry through `edit` (`None` drops it), then `extra`.
-fn rewrite_zip(
-    src: &Path,
-    dst: &Path,
-    edit: impl Fn(&str, Vec<u8>) -> Option<Vec<u8>>,
-    extra: &[(&str, Vec<u8>)],
-) {
-    let mut zin = zip::ZipArchive::new(std::fs::File::open(src).unwrap()).unwrap();
-    let mut zout = zip::ZipWriter::new(std::fs::File::create(dst).unwrap());
-    let opts = zip::write::SimpleFileOptions::default()
-        .compression_method(zip::CompressionMethod::Deflated);
-    for i in 0..zin.len() {
-        let mut e = zin.by_index(i).unwrap();
-        if e.is_dir() {
-            continue;
-        }
-        let name = e.name().unwrap().into_owned();
-        let mut bytes = Vec::new();
-        e.read_to_end(&mut bytes).unwrap();
-        if let Some(b) = edit(&name, bytes) {
-            zout.start_file(name.as_str(), opts).unwrap();
-            zout.write_all(&b).unwrap();
-        }
-    }
-    for (name, bytes) in extra {
-        zout.start_file(*name, opts).unwrap();
-        zout.write_all(bytes).unwrap();
-    }
-    zout.finish().unwrap();
-}
-
-/// Adds an entry of `n` zero bytes to the zip `path`.
-fn append_zeros(path: &Path, name: &str, n: usize) {
-    let file = std::fs::OpenOptions::new()
-        .read(true)
-        .write(true)
-        .open(path)
-        .unwrap();
-    let mut z = zip::ZipWriter::new_append(file).unwrap();
-    let opts = zip::write::SimpleFileOptions::default()
-        .compression_method(zip::CompressionMethod::Deflated)
-        .large_file(false);
-    z.start_file(name, opts).unwrap();
-    let chunk = vec![0u8; 1 << 20];
-    let mut left = n;
-    while left > 0 {
-        let k = left.min(chunk.len());
-        z.write_all(&chunk[..k]).unwrap();
-        left -= k;
-    }
-    z.finish().unwrap();
-}
-
-/// `src` with every `from` in its modelDescription.xml replaced by `to`.
-fn edit_description(src: &Path, dst: &Path, from: &str, to: &str) {
-    rewrite_zip(
-        src,
-        dst,
-        |name, bytes| {
-            if name != "modelDescription.xml" {
-                return Some(bytes);
-            }
-            let xml = String::from_utf8(bytes).unwrap();
-            assert!(xml.contains(from), "{from} not in the model description");
-            Some(xml.replace(from, to).into_bytes())
-        },
-        &[],
-    );
-}
-
-/// Compiles C source to a shared library with the system C compiler.
-fn shared_library(work: &Work, name: &str, source: &str) -> PathBuf {
-    let c = work.path(&format!("{name}.c"));
-    std::fs::write(&c, source).unwrap();
-    let so = work.path(&format!("{name}.so"));
-    let out = Command::new("cc")
-        .args(["-shared", "-fPIC", "-o"])
-        .arg(&so)
-        .arg(&c)
-        .output()
-        .expect("a C compiler `cc` on PATH");
-    assert!(
-        out.status.success(),
-        "cc: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    so
-}
-
-/// `ballbot export-ssp balance` into `work`.
-fn exported_ssp(work: &Work, fmus: &Path) -> PathBuf {
-    let ssp = work.path("loop.ssp");
-    let out = work.run(
-        &[
-            "export-ssp",
-            "balance",
-            ssp.to_str().unwrap(),
-            "--fmu-dir",
-            fmus.to_str().unwrap(),
-        ],
-        QUICK,
-    );
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    ssp
-}
-
-/// `ssp` with its resources/SpeedLoops.fmu replaced by `fmu`.
-fn ssp_with_speed_loops(ssp: &Path, fmu: &Path, dst: &Path) {
-    let bytes = std::fs::read(fmu).unwrap();
-    rewrite_zip(
-        ssp,
-        dst,
-        |name, b| {
-            Some(if name == "resources/SpeedLoops.fmu" {
-                bytes.clone()
-            } else {
-                b
-            })
-        },
-        &[],
-    );
-}
 
 #[test]
 fn a_model_identifier_that_is_a_path_is_refused_before_loading() {
@@ -679,8 +451,23 @@ fn interrupted(signal: libc::c_int) {
         }
         std::thread::sleep(Duration::from_millis(10));
     }
-    let status = child.wait().unwrap();
-    assert_eq!(status.code(), Some(128 + signal), "{status:?}");
+    let done = child.wait_with_output().unwrap();
+    assert_eq!(done.status.code(), Some(128 + signal), "{:?}", done.status);
+    // One line: what the run kept.
+    let err = String::from_utf8_lossy(&done.stderr);
+    assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+    let name = if signal == libc::SIGINT {
+        "SIGINT"
+    } else {
+        "SIGTERM"
+    };
+    for part in [
+        format!("ballbot: interrupted by {name}"),
+        out.join("balance.csv").display().to_string(),
+        "keep".to_string(),
+    ] {
+        assert!(err.contains(&part), "{part:?} not in {err}");
+    }
     assert!(
         work.leftovers().is_empty(),
         "left in TMPDIR after signal {signal}: {:?}",
@@ -691,6 +478,58 @@ fn interrupted(signal: libc::c_int) {
 #[test]
 fn sigint_removes_the_unpacked_fmus() {
     interrupted(libc::SIGINT);
+}
+
+/// An interrupted sweep says how many runs its table keeps and that `--resume` runs the rest,
+/// and `--resume` does.
+#[test]
+fn an_interrupted_sweep_says_what_it_kept_and_how_to_go_on() {
+    let work = Work::new();
+    let dir = work.fmu_dir(None);
+    let sweep = work.path("s.toml");
+    std::fs::write(
+        &sweep,
+        "scenario = \"balance\"\nstop_time = 5.0\n[[grid]]\nname = \"B_vk\"\nfrom = 1.0\nto = 15.0\nsteps = 400\n",
+    )
+    .unwrap();
+    let out = work.path("sw");
+    let args = [
+        "sweep",
+        sweep.to_str().unwrap(),
+        "--fmu-dir",
+        dir.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ];
+    let mut child = work.spawn(&args);
+    let table = out.join("runs.csv");
+    let t0 = Instant::now();
+    while std::fs::read_to_string(&table).map_or(0, |t| t.lines().count()) < 3 {
+        assert!(t0.elapsed() < QUICK, "no rows written");
+        assert!(child.try_wait().unwrap().is_none(), "the sweep ended early");
+        std::thread::sleep(Duration::from_millis(10));
+    }
+    // SAFETY: sends a signal to our own child process, whose id is valid until it is waited for.
+    let rc = unsafe { libc::kill(child.id() as libc::pid_t, libc::SIGINT) };
+    assert_eq!(rc, 0);
+    let done = child.wait_with_output().unwrap();
+    assert_eq!(done.status.code(), Some(130));
+    let err = String::from_utf8_lossy(&done.stderr);
+    assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+    for part in [
+        "interrupted by SIGINT",
+        "of 400 runs",
+        "runs.csv",
+        "--resume",
+    ] {
+        assert!(err.contains(part), "{part:?} not in {err}");
+    }
+    let mut resumed = args.to_vec();
+    resumed.push("--resume");
+    let r = work.run(&resumed, Duration::from_secs(300));
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    assert!(String::from_utf8_lossy(&r.stdout).contains("kept from the earlier run"));
 }
 
 #[test]
@@ -718,5 +557,255 @@ fn negative_times_get_the_range_message_not_a_parse_error() {
             &[opt, "must be a positive number of seconds"],
             QUICK,
         );
+    }
+}
+
+#[test]
+fn a_parameter_file_with_an_unknown_key_is_refused_in_one_line() {
+    let work = Work::new();
+    let dir = work.fmu_dir(None);
+    for key in ["energy", "no_such_var"] {
+        let p = work.path(&format!("{key}.toml"));
+        std::fs::write(&p, format!("M_b = 2.16\n{key} = 1.0\n")).unwrap();
+        work.refused(
+            &[
+                "scenario",
+                "balance",
+                "--fmu-dir",
+                dir.to_str().unwrap(),
+                "--out",
+                work.path("out").to_str().unwrap(),
+                "--params",
+                p.to_str().unwrap(),
+            ],
+            &[
+                &format!("{key}.toml"),
+                "line 2",
+                &format!("unknown field `{key}`"),
+            ],
+            QUICK,
+        );
+    }
+}
+
+/// The effective user id is root's: permission bits do not stop it writing.
+fn is_root() -> bool {
+    // SAFETY: geteuid has no preconditions and cannot fail.
+    unsafe { libc::geteuid() == 0 }
+}
+
+/// Every output of a command is checked before its work: an output that is a directory, lies under
+/// a regular file, or (for a user other than root) in a directory without write permission is
+/// refused with "cannot write <path>" before any record, simulation or fit, not after.
+#[test]
+fn outputs_that_cannot_be_written_are_refused_before_the_work() {
+    let work = Work::new();
+    let fmus = work.fmu_dir(None);
+    let d = fmus.to_str().unwrap();
+    let file = work.path("a_file");
+    std::fs::write(&file, "x").unwrap();
+    let taken = work.path("taken");
+    std::fs::create_dir_all(taken.join("id.toml")).unwrap();
+    std::fs::create_dir_all(taken.join("p.uncertainty.toml")).unwrap();
+    std::fs::create_dir_all(taken.join("balance.svg")).unwrap();
+    let good = work.path("good");
+    let p = |p: PathBuf| p.to_str().unwrap().to_string();
+    let under_file = p(file.join("id.toml"));
+    let cases: Vec<(Vec<String>, String)> = vec![
+        (
+            vec!["-o".into(), p(taken.join("id.toml"))],
+            p(taken.join("id.toml")),
+        ),
+        (
+            vec!["-o".into(), p(taken.join("p.toml"))],
+            p(taken.join("p.uncertainty.toml")),
+        ),
+        (vec!["-o".into(), under_file.clone()], under_file),
+        (
+            vec!["--out-dir".into(), p(file.join("sub"))],
+            p(file.join("sub")),
+        ),
+    ];
+    for (extra, culprit) in cases {
+        let mut args = vec!["identify", "--synthetic", "--quiet"];
+        args.extend(extra.iter().map(String::as_str));
+        if !extra.contains(&"--out-dir".to_string()) {
+            args.extend(["--out-dir", good.to_str().unwrap()]);
+        }
+        work.refused(&args, &[&format!("cannot write {culprit}")], QUICK);
+        // Refused before the experiments were simulated (their records go to --out-dir).
+        assert!(!good.exists(), "{args:?} wrote {good:?} before refusing");
+    }
+    // A scenario whose plot cannot be written, before its run writes the CSV; every scenario
+    // (`all`, `demo`) before the first runs when the summary cannot be written.
+    let t = taken.to_str().unwrap();
+    work.refused(
+        &[
+            "scenario",
+            "balance",
+            "--fmu-dir",
+            d,
+            "--out",
+            t,
+            "--stop",
+            "0.1",
+        ],
+        &[&format!(
+            "cannot write {}",
+            taken.join("balance.svg").display()
+        )],
+        QUICK,
+    );
+    assert!(!taken.join("balance.csv").exists(), "the run went ahead");
+    let demo = work.path("demo");
+    std::fs::create_dir_all(demo.join("summary.md")).unwrap();
+    work.refused(
+        &[
+            "demo",
+            "--fmu-dir",
+            d,
+            "--out",
+            &p(demo.clone()),
+            "--stop",
+            "0.1",
+        ],
+        &[&format!(
+            "cannot write {}",
+            demo.join("summary.md").display()
+        )],
+        QUICK,
+    );
+    assert!(!demo.join("balance.csv").exists(), "the runs went ahead");
+    // ssp and export-ssp.
+    work.refused(
+        &[
+            "export-ssp",
+            "balance",
+            &p(file.join("x.ssp")),
+            "--fmu-dir",
+            d,
+        ],
+        &[&format!("cannot write {}", file.join("x.ssp").display())],
+        QUICK,
+    );
+    // A sweep into a regular file.
+    let sweep = work.path("s.toml");
+    std::fs::write(
+        &sweep,
+        "scenario = \"balance\"\nstop_time = 0.1\n[[grid]]\nname = \"B_vk\"\nfrom = 1.0\nto = 2.0\nsteps = 2\n",
+    )
+    .unwrap();
+    work.refused(
+        &[
+            "sweep",
+            sweep.to_str().unwrap(),
+            "--fmu-dir",
+            d,
+            "--out",
+            file.to_str().unwrap(),
+            "--quiet",
+        ],
+        &[&format!("cannot write {}", file.display())],
+        QUICK,
+    );
+    if is_root() {
+        eprintln!("running as root: the permission case is skipped (root writes anywhere)");
+        return;
+    }
+    let ro = work.path("ro");
+    std::fs::create_dir(&ro).unwrap();
+    let mut perm = std::fs::metadata(&ro).unwrap().permissions();
+    std::os::unix::fs::PermissionsExt::set_mode(&mut perm, 0o555);
+    std::fs::set_permissions(&ro, perm).unwrap();
+    work.refused(
+        &[
+            "identify",
+            "--synthetic",
+            "--quiet",
+            "-o",
+            &p(ro.join("id.toml")),
+        ],
+        &[
+            &format!("cannot write {}", ro.join("id.toml").display()),
+            "Permission denied",
+        ],
+        QUICK,
+    );
+}
+
+/// A missing FMU says how to build the FMUs and how to point at another directory.
+#[test]
+fn a_missing_fmu_names_the_build_command_and_fmu_dir() {
+    let work = Work::new();
+    let empty = work.path("empty");
+    std::fs::create_dir(&empty).unwrap();
+    let e = empty.to_str().unwrap();
+    let sweep = work.path("s.toml");
+    std::fs::write(
+        &sweep,
+        "scenario = \"balance\"\n[[grid]]\nname = \"B_vk\"\nfrom = 1.0\nto = 2.0\nsteps = 2\n",
+    )
+    .unwrap();
+    let out = work.path("out");
+    let o = out.to_str().unwrap();
+    let s = sweep.to_str().unwrap();
+    let cases: [(&[&str], &str); 5] = [
+        (
+            &["scenario", "balance", "--fmu-dir", e, "--out", o],
+            "--fmu-dir",
+        ),
+        (&["demo", "--fmu-dir", e, "--out", o], "--fmu-dir"),
+        (
+            &["export-ssp", "balance", "x.ssp", "--fmu-dir", e],
+            "--fmu-dir",
+        ),
+        (&["sweep", s, "--fmu-dir", e, "--out", o], "--fmu-dir"),
+        (
+            &["identify", "--synthetic", "--quiet", "--through-fmus", e],
+            "--through-fmus",
+        ),
+    ];
+    for (args, option) in cases {
+        work.refused(
+            args,
+            &[
+                &format!("{}", empty.join("BallbotPlant.fmu").display()),
+                "not found",
+                "cargo run --release -p fmu-build",
+                &format!("{option} DIR"),
+            ],
+            QUICK,
+        );
+    }
+    let fmus = work.fmu_dir(None);
+    work.refused(
+        &[
+            "scenario",
+            "balance",
+            "--fmu-dir",
+            fmus.to_str().unwrap(),
+            "--controller",
+            "mine.fmu",
+            "--out",
+            o,
+        ],
+        &["--controller mine.fmu: no such file"],
+        QUICK,
+    );
+    assert!(!out.exists());
+}
+
+/// Output into a pipe whose reader has gone (`ballbot ... | head -1`) ends the output quietly:
+/// no panic, and the run's own result decides the exit status.
+#[test]
+fn a_closed_output_pipe_is_not_a_panic() {
+    let work = Work::new();
+    for args in [&["list"][..], &["identify", "--synthetic", "--quiet"][..]] {
+        let mut child = work.spawn(args);
+        drop(child.stdout.take());
+        let out = child.wait_with_output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(!err.contains("panicked"), "ballbot {args:?}: {err}");
+        assert_eq!(out.status.code(), Some(0), "ballbot {args:?}: {err}");
     }
 }

@@ -450,7 +450,7 @@ fn exported_ssp_binds_the_initial_state_and_names_every_connection() {
         "every connection names its start element (libcosim needs it)"
     );
     // Read back, the file is the scenario: it starts from the tilt.
-    let mut back = ssp::read_ssp(&path, 1e-3).unwrap();
+    let mut back = ssp::read_ssp(&path).unwrap();
     back.spec.stop_time = 0.1;
     let rec = System::new(back.spec.clone()).unwrap().run().unwrap();
     let theta0 = rec.column("theta_x").unwrap()[0];
@@ -513,7 +513,7 @@ fn exported_ssp_carries_fmu_copies_with_the_start_values() {
         "two exports of the same scenario differ"
     );
 
-    let mut back = ssp::read_ssp(&path, 1e-3).unwrap();
+    let mut back = ssp::read_ssp(&path).unwrap();
     back.spec.stop_time = 0.5;
     let plant = back
         .spec
@@ -601,7 +601,7 @@ fn components_of_one_model_get_a_copy_each() {
             "resources/Oscillator.fmu"
         ]
     );
-    let mut back = ssp::read_ssp(&path, 1e-3).unwrap();
+    let mut back = ssp::read_ssp(&path).unwrap();
     for c in &mut back.spec.components {
         c.start.clear();
     }
@@ -609,4 +609,25 @@ fn components_of_one_model_get_a_copy_each() {
     let x0 = |c: &str| rec.column(&format!("{c}.x")).unwrap()[0];
     // Each copy starts from its own value; the FMU as built from its default (1).
     assert_eq!((x0("a"), x0("b"), x0("c")), (0.25, -0.5, 1.0));
+}
+
+/// A signal on an input that a connection drives would change nothing (the connection sets the
+/// input at every step): refused, naming the connection, by name wiring and by explicit
+/// connections alike.
+#[test]
+fn a_signal_on_a_connected_input_is_refused() {
+    let s = scenarios::by_name("balance").unwrap();
+    let mut spec = scenarios::system_spec(&s, fmus(), &RunOptions::default());
+    spec.signals.insert("theta_x".into(), Signal::Constant(0.1));
+    let e = System::new(spec.clone()).err().expect("refused");
+    assert!(
+        e.contains("signal theta_x") && e.contains("plant.theta_x -> controller.theta_x"),
+        "{e}"
+    );
+    spec.connections = Some(vec![Connection {
+        from: ("plant".into(), "theta_x".into()),
+        to: ("controller".into(), "theta_x".into()),
+    }]);
+    let e = System::new(spec).err().expect("refused");
+    assert!(e.contains("plant.theta_x -> controller.theta_x"), "{e}");
 }

@@ -4,11 +4,14 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use clap::builder::TypedValueParser;
-use clap::{Parser, Subcommand};
+use clap::parser::ValueSource;
+use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 
+use ballbot_fmu::fmu_dir;
 use ballbot_fmu::master::archive;
 use ballbot_fmu::master::csv_thread::CsvWriterThread;
-use ballbot_fmu::master::output_guard::{parent_exists, refuse_overwrite};
+use ballbot_fmu::master::fmu::{read_description, Description};
+use ballbot_fmu::master::output_guard::{check_writable, parent_exists, refuse_overwrite};
 use ballbot_fmu::master::plot::plot_scenario;
 use ballbot_fmu::master::record::CsvStream;
 use ballbot_fmu::master::replace::write_in_place;
@@ -52,14 +55,15 @@ struct LoopArgs {
     /// Run BalanceController and SpeedLoops as Model Exchange FMUs (samples as time events).
     #[arg(long)]
     controllers_me: bool,
-    /// Base communication step [s]. A run may take at most 10^8 base steps.
+    /// Base communication step [s] (ballbot ssp: default the file's, written by export-ssp). A
+    /// run may take at most 10^8 base steps.
     #[arg(long, default_value_t = 1e-3, allow_hyphen_values = true)]
     step: f64,
     /// Interval between recorded rows [s], as FMPy's output_interval: a whole multiple of
     /// --step (default 0.008 s, the balance controller's sample period; every base step where
     /// 0.008 s is not a multiple of --step). A scenario's recording is held in memory and may take at most
     /// 256 MiB; a longer run needs a longer interval (`ballbot ssp` streams its rows to the CSV
-    /// file instead).
+    /// file instead, and defaults to the file's interval when export-ssp wrote one).
     #[arg(long, value_name = "SECONDS", allow_hyphen_values = true)]
     output_interval: Option<f64>,
     /// Plant parameters from this file (TOML, or JSON for .json; as `ballbot identify -o` writes,
@@ -67,7 +71,7 @@ struct LoopArgs {
     /// settings apply on top; the controller keeps its gains.
     #[arg(long, value_name = "FILE")]
     params: Option<PathBuf>,
-    /// Output directory for CSV, SVG and HTML files.
+    /// Output directory for CSV, SVG and HTML files (export-ssp: for the .ssp file, only when given).
     #[arg(long, default_value = "out")]
     out: PathBuf,
 }
@@ -90,11 +94,13 @@ enum Command {
     },
     /// Write a scenario's three-FMU loop as an SSP 1.0 file (FMPy's simulate_ssp, libcosim,
     /// fmucontainer, OMSimulator). The initial state is bound to the plant's parameters theta_x_0,
-    /// ...; the references x_ref, y_ref, theta_z_ref stay at 0 unless --system-inputs.
+    /// ...; the references x_ref, y_ref, theta_z_ref stay at 0 unless --system-inputs. --plant-me
+    /// and --controllers-me are written as implementation="ModelExchange", --step and
+    /// --output-interval as an annotation that `ballbot ssp` reads (docs/INTEROP.md).
     ExportSsp {
         /// Scenario whose start values go into the parameter bindings.
         scenario: String,
-        /// The .ssp file to write.
+        /// The .ssp file to write (a name inside --out DIR when --out is given).
         output: PathBuf,
         /// Make x_ref, y_ref, theta_z_ref system input connectors (to drive them with FMPy's
         /// simulate_ssp `input=`, OMSimulator or `ballbot ssp --input`). libcosim cannot read
@@ -145,27 +151,24 @@ enum Command {
     },
 }
 
-/// Where fmu-build puts the FMUs.
-fn default_fmu_dir() -> PathBuf {
-    let var = |k: &str| {
-        std::env::var_os(k)
-            .filter(|v| !v.is_empty())
-            .map(PathBuf::from)
-    };
-    var("FMU_DIR").unwrap_or_else(|| {
-        var("CARGO_TARGET_DIR")
-            .unwrap_or_else(|| PathBuf::from("target"))
-            .join("fmu")
-    })
+/// `println!` that stops writing, without a panic, once stdout's reader has gone (`ballbot ... |
+/// head`): what the command does does not depend on who reads its report.
+macro_rules! say {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stdout(), $($arg)*);
+    }};
 }
 
-fn fmu_set(args: &LoopArgs) -> FmuSet {
-    let dir = args.fmu_dir.clone().unwrap_or_else(default_fmu_dir);
+/// The loop's FMUs (`--fmu-dir`, else where fmu-build puts them; `--controller`), all present.
+fn fmu_set(args: &LoopArgs) -> Result<FmuSet, String> {
+    let dir = args.fmu_dir.clone().unwrap_or_else(fmu_dir::default_dir);
     let mut set = FmuSet::in_dir(&dir);
     if let Some(c) = &args.controller {
         set.controller = c.clone();
     }
-    set
+    fmu_dir::require(&set, "--fmu-dir", args.controller.as_deref())?;
+    Ok(set)
 }
 
 /// The scenario as the options change it: the plant parameters of `--params`, no controller
@@ -208,7 +211,8 @@ fn run_one(s: &Scenario, args: &LoopArgs) -> Result<Summary, String> {
         base_step: args.step,
         record_every: recording_steps(args, args.step)?,
     };
-    let spec = scenarios::system_spec(&s, &fmu_set(args), &opts);
+    let fmus = fmu_set(args)?;
+    let spec = scenarios::system_spec(&s, &fmus, &opts);
     run_size::base_steps(&spec).map_err(|e| format!("scenario {}: {e}", s.name))?;
     let csv = args.out.join(format!("{}.csv", s.name));
     let svg = args.out.join(format!("{}.svg", s.name));
@@ -219,7 +223,7 @@ fn run_one(s: &Scenario, args: &LoopArgs) -> Result<Summary, String> {
     refuse_overwrite("scenario plot", &svg, &inputs)?;
     refuse_overwrite("scenario replay page", &html, &inputs)?;
     // The CSV is written on a second core while the run goes on; the plot needs the whole run.
-    let mut sys = scenarios::prepare(&s, &fmu_set(args), &opts)?;
+    let mut sys = scenarios::prepare(&s, &fmus, &opts)?;
     // The recording's size from the loaded system, so the descriptions are not read again.
     run_size::check_columns(&spec, sys.columns().len())
         .map_err(|e| format!("scenario {}: {e}", s.name))?;
@@ -228,7 +232,18 @@ fn run_one(s: &Scenario, args: &LoopArgs) -> Result<Summary, String> {
         .run_also(|r| csv_out.row(r))
         .map_err(|e| format!("scenario {}: {e}", s.name))?;
     let summary = summarize(s.name, &rec)?;
-    let title = format!("{}: {} ({})", s.name, s.description, s.source);
+    // The description names the scenario's controller, which --controller replaced.
+    let title = match &args.controller {
+        Some(c) => format!(
+            "{}: controller {} in place of BalanceController ({})",
+            s.name,
+            c.file_name().map_or(c.display().to_string(), |n| n
+                .to_string_lossy()
+                .into_owned()),
+            s.source
+        ),
+        None => format!("{}: {} ({})", s.name, s.description, s.source),
+    };
     let header: Vec<&str> = std::iter::once("time")
         .chain(rec.columns.iter().map(String::as_str))
         .collect();
@@ -251,7 +266,7 @@ fn run_one(s: &Scenario, args: &LoopArgs) -> Result<Summary, String> {
             .and(written)
             .and(paged)
     })?;
-    println!(
+    say!(
         "{:<20} peak tilt {:7.3} deg  settling {:>11}  final position error {:.4} m  heading error {:.3} deg   -> {}",
         s.name,
         summary.peak_tilt_deg,
@@ -263,15 +278,55 @@ fn run_one(s: &Scenario, args: &LoopArgs) -> Result<Summary, String> {
     Ok(summary)
 }
 
-fn run_many(list: &[Scenario], args: &LoopArgs) -> Result<Vec<Summary>, String> {
-    list.iter().map(|s| run_one(s, args)).collect()
+/// Runs the scenarios of `list` one after the other; `summary` (the table of them all) is written
+/// afterwards. Every output path is checked before the first run.
+fn run_many(
+    list: &[Scenario],
+    args: &LoopArgs,
+    summary: Option<&Path>,
+) -> Result<Vec<Summary>, String> {
+    fmu_set(args)?;
+    for s in list {
+        for ext in ["csv", "svg", "html"] {
+            check_writable(&args.out.join(format!("{}.{ext}", s.name)))?;
+        }
+    }
+    if let Some(path) = summary {
+        check_writable(path)?;
+    }
+    list.iter()
+        .enumerate()
+        .map(|(k, s)| {
+            let before = match k {
+                0 => String::new(),
+                1 => format!(
+                    "; the scenario before it is written in {}",
+                    args.out.display()
+                ),
+                k => format!(
+                    "; the {k} scenarios before it are written in {}",
+                    args.out.display()
+                ),
+            };
+            archive::set_interrupt_note(format!(
+                "{} and {} keep what they held before (a scenario's files are put in place \
+                 only when its run succeeds){before}",
+                args.out.join(format!("{}.csv", s.name)).display(),
+                args.out.join(format!("{}.svg", s.name)).display(),
+            ));
+            run_one(s, args)
+        })
+        .collect()
 }
+
+/// The table of a run of several scenarios, in the output directory.
+const SUMMARY_FILE: &str = "summary.md";
 
 fn write_summary(rows: &[Summary], out: &Path) -> Result<(), String> {
     let table = markdown_table(rows);
-    let path = out.join("summary.md");
+    let path = out.join(SUMMARY_FILE);
     std::fs::write(&path, &table).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
-    println!("\n{table}\nwritten: {}", path.display());
+    say!("\n{table}\nwritten: {}", path.display());
     Ok(())
 }
 
@@ -290,11 +345,74 @@ fn parse_input(s: &str) -> Result<(String, f64), String> {
     Ok((name.trim().to_string(), v))
 }
 
+/// `ballbot export-ssp`: the scenario's loop as an SSP file, written to `output` (inside `--out`
+/// when that is given), with every option that SSP can record in it: the FMUs (`--fmu-dir`,
+/// `--controller`), the start values (`--params`), the stop time, the components integrated as
+/// Model Exchange, and the base step and recording interval.
+fn export_ssp(
+    scenario: &str,
+    output: &Path,
+    system_inputs: bool,
+    args: &LoopArgs,
+    out_given: bool,
+) -> Result<(), String> {
+    let output = if out_given {
+        if output.is_absolute() {
+            return Err(format!(
+                "--out {} and the absolute path {}: give the file name only (it is written \
+                 into --out), or leave --out out",
+                args.out.display(),
+                output.display()
+            ));
+        }
+        args.out.join(output)
+    } else {
+        output.to_path_buf()
+    };
+    let s = prepared(&scenarios::by_name(scenario)?, args)?;
+    let fmus = fmu_set(args)?;
+    let mut inputs = vec![fmus.plant.as_path(), &fmus.speed_loops, &fmus.controller];
+    inputs.extend(args.params.as_deref());
+    refuse_overwrite("export-ssp output", &output, &inputs)?;
+    check_writable(&output)?;
+    let opts = RunOptions {
+        plant_me: args.plant_me,
+        controllers_me: args.controllers_me,
+        base_step: args.step,
+        record_every: recording_steps(args, args.step)?,
+    };
+    let spec = scenarios::system_spec(&s, &fmus, &opts);
+    run_size::base_steps(&spec).map_err(|e| format!("scenario {}: {e}", s.name))?;
+    let sys_in: &[&str] = if system_inputs {
+        &["x_ref", "y_ref", "theta_z_ref"]
+    } else {
+        &[]
+    };
+    ssp::write_ssp(&spec, sys_in, &output)?;
+    say!("written: {}", output.display());
+    let mut fmi3 = Vec::new();
+    for c in &spec.components {
+        if let (_, _, Description::V3(_)) = read_description(&c.fmu)? {
+            fmi3.push(c.name.as_str());
+        }
+    }
+    if !fmi3.is_empty() {
+        say!(
+            "note: {} {} FMI 3.0: FMPy's simulate_ssp runs FMI 2.0 only (`ballbot ssp` runs this \
+             file; docs/INTEROP.md)",
+            fmi3.join(", "),
+            if fmi3.len() == 1 { "is" } else { "are" }
+        );
+    }
+    Ok(())
+}
+
 fn run_ssp(
     file: &Path,
     jacobi: Option<JacobiStart>,
     inputs: &[(String, f64)],
     args: &LoopArgs,
+    step_given: bool,
 ) -> Result<(), String> {
     if args.params.is_some() {
         return Err("--params applies to scenarios; an SSP file sets parameters in its own \
@@ -304,21 +422,55 @@ fn run_ssp(
     if args.controller.is_some() || args.plant_me || args.controllers_me {
         return Err(
             "--controller, --plant-me and --controllers-me apply to scenarios; an SSP \
-                    file names its own FMUs and is run as Co-Simulation"
+             file names its own FMUs and the interface of each (implementation=\"ModelExchange\", \
+             which export-ssp --plant-me and --controllers-me write)"
                 .into(),
         );
     }
-    let mut sys = ssp::read_ssp(file, args.step)?;
+    let mut sys = ssp::read_ssp(file)?;
     if let Some(t) = args.stop {
         sys.spec.stop_time = t;
     }
+    if step_given {
+        sys.spec.base_step = args.step;
+    }
     for (name, v) in inputs {
+        if let Some(k) = sys
+            .spec
+            .connections
+            .iter()
+            .flatten()
+            .find(|k| k.to.1 == *name)
+        {
+            return Err(format!(
+                "--input {name}={v}: the connection {}.{} -> {}.{} of {} drives it; --input \
+                 sets only inputs that no connection drives (system inputs, open references)",
+                k.from.0,
+                k.from.1,
+                k.to.0,
+                k.to.1,
+                file.display()
+            ));
+        }
         sys.spec.signals.insert(name.clone(), Signal::Constant(*v));
     }
     if let Some(start) = jacobi {
         sys.spec.ordering = Ordering::Jacobi(start);
     }
-    sys.spec.record_every = recording_steps(args, sys.spec.base_step)?;
+    // --output-interval, else the file's, else the default.
+    sys.spec.record_every = match (args.output_interval, sys.recorded.output_interval) {
+        (None, Some(interval)) => {
+            run_size::record_every(interval, sys.spec.base_step).map_err(|e| {
+                format!(
+                    "{}: the file records every {interval} s, which --step {} does not divide \
+                     ({e}): give --output-interval too",
+                    file.display(),
+                    sys.spec.base_step
+                )
+            })?
+        }
+        _ => recording_steps(args, sys.spec.base_step)?,
+    };
     // The results stream to the CSV file, so only the number of steps is limited here.
     run_size::estimate(&sys.spec).map_err(|e| {
         let from = if args.stop.is_none() {
@@ -335,12 +487,18 @@ fn run_ssp(
     let html = args.out.join(format!("{stem}.html"));
     refuse_overwrite("ssp result", &csv, &[file])?;
     refuse_overwrite("ssp replay page", &html, &[file])?;
+    check_writable(&csv)?;
+    check_writable(&html)?;
     let mut system =
         System::new(sys.spec.clone()).map_err(|e| format!("{}: {e}", file.display()))?;
     let mut out = CsvStream::create(&csv, &system.columns())?;
+    archive::set_interrupt_note(format!(
+        "{} holds the rows up to the interrupt (the last one may be cut off)",
+        csv.display()
+    ));
     system.run_with(|row| out.row(row))?;
     out.finish()?;
-    println!("written: {}", csv.display());
+    say!("written: {}", csv.display());
     let mut info = PageInfo::titled(&stem, &format!("{} in our master", file.display()));
     let plant = sys.spec.components.iter().find(|c| c.name == "plant");
     info.geometry = Geometry::from_named(
@@ -349,7 +507,7 @@ fn run_ssp(
             .flat_map(|c| c.start.iter().map(|(k, v)| (k.as_str(), *v))),
     );
     write_page(&html, view::page_from_csv(&csv, &info))?;
-    println!("written: {}", html.display());
+    say!("written: {}", html.display());
     Ok(())
 }
 
@@ -366,6 +524,7 @@ fn run_view(file: &Path, output: Option<&Path>, params: Option<&Path>) -> Result
     inputs.extend(params);
     refuse_overwrite("view output", &out, &inputs)?;
     parent_exists("view output", &out)?;
+    check_writable(&out)?;
     let name = file
         .file_stem()
         .map_or("recording".into(), |s| s.to_string_lossy().into_owned());
@@ -375,7 +534,7 @@ fn run_view(file: &Path, output: Option<&Path>, params: Option<&Path>) -> Result
         info.geometry = Geometry::from_named(p.fields());
     }
     write_page(&out, view::page_from_csv(file, &info))?;
-    println!("written: {}", out.display());
+    say!("written: {}", out.display());
     Ok(())
 }
 
@@ -385,11 +544,20 @@ fn main() -> ExitCode {
         eprintln!("ballbot: {e}");
         return ExitCode::FAILURE;
     }
-    let cli = Cli::parse();
+    archive::set_interrupt_note("nothing was written");
+    let matches = Cli::command().get_matches();
+    let cli = Cli::from_arg_matches(&matches).unwrap_or_else(|e| e.exit());
+    // Whether an option of a subcommand was given on the command line (not its default).
+    let given = |command: &str, option: &str| {
+        matches
+            .subcommand_matches(command)
+            .and_then(|m| m.value_source(option))
+            == Some(ValueSource::CommandLine)
+    };
     let result = match cli.command {
         Command::List => {
             for s in scenarios::all() {
-                println!("{:<20} {:<26} {}", s.name, s.source, s.description);
+                say!("{:<20} {:<26} {}", s.name, s.source, s.description);
             }
             Ok(())
         }
@@ -399,53 +567,50 @@ fn main() -> ExitCode {
             } else {
                 scenarios::by_name(&name).map(|s| vec![s])
             };
-            list.and_then(|l| run_many(&l, &args)).and_then(|rows| {
-                if rows.len() > 1 {
-                    write_summary(&rows, &args.out)
-                } else {
-                    Ok(())
-                }
-            })
+            let summary = args.out.join(SUMMARY_FILE);
+            list.and_then(|l| run_many(&l, &args, (l.len() > 1).then_some(summary.as_path())))
+                .and_then(|rows| {
+                    if rows.len() > 1 {
+                        write_summary(&rows, &args.out)
+                    } else {
+                        Ok(())
+                    }
+                })
         }
         Command::Demo { args } => {
-            run_many(&scenarios::all(), &args).and_then(|rows| write_summary(&rows, &args.out))
+            run_many(&scenarios::all(), &args, Some(&args.out.join(SUMMARY_FILE)))
+                .and_then(|rows| write_summary(&rows, &args.out))
         }
         Command::ExportSsp {
             scenario,
             output,
             system_inputs,
             args,
-        } => scenarios::by_name(&scenario).and_then(|s| {
-            let s = prepared(&s, &args)?;
-            let fmus = fmu_set(&args);
-            let mut inputs = vec![fmus.plant.as_path(), &fmus.speed_loops, &fmus.controller];
-            inputs.extend(args.params.as_deref());
-            refuse_overwrite("export-ssp output", &output, &inputs)?;
-            let spec = scenarios::system_spec(&s, &fmus, &RunOptions::default());
-            let sys_in: &[&str] = if system_inputs {
-                &["x_ref", "y_ref", "theta_z_ref"]
-            } else {
-                &[]
-            };
-            ssp::write_ssp(&spec, sys_in, &output)?;
-            println!("written: {}", output.display());
-            Ok(())
-        }),
+        } => export_ssp(
+            &scenario,
+            &output,
+            system_inputs,
+            &args,
+            given("export-ssp", "out"),
+        ),
         Command::Ssp {
             file,
             jacobi,
             inputs,
             args,
-        } => run_ssp(&file, jacobi, &inputs, &args),
+        } => run_ssp(&file, jacobi, &inputs, &args, given("ssp", "step")),
         Command::View {
             file,
             output,
             params,
         } => run_view(&file, output.as_deref(), params.as_deref()),
         Command::Identify(args) => {
-            ballbot_fmu::identify::run(&args).map(|report| println!("{report}"))
+            ballbot_fmu::identify::run(&args).map(|report| match args.markdown {
+                Some(section) => say!("{}", report.markdown(section)),
+                None => say!("{report}"),
+            })
         }
-        Command::Sweep(args) => ballbot_fmu::sweep::run(&args).map(|report| println!("{report}")),
+        Command::Sweep(args) => ballbot_fmu::sweep::run(&args).map(|report| say!("{report}")),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

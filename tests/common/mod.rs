@@ -2,10 +2,12 @@
 //! binary with the fmu-build library (release profile, same target dir as the tests).
 #![allow(dead_code)]
 
+pub mod cli;
 pub mod ident;
 pub mod md;
 pub mod raw;
 pub mod state_bytes;
+pub mod svg;
 
 use fmu_build::registry::Fmu;
 use std::collections::HashMap;

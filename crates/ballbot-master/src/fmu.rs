@@ -35,6 +35,35 @@ pub enum Kind {
     Other,
 }
 
+impl Kind {
+    /// The type's name in messages (FMI 2.0's; FMI 3.0 Float64 and Int32 are Real and Integer).
+    pub fn name(self) -> &'static str {
+        match self {
+            Kind::Real => "Real",
+            Kind::Integer => "Integer",
+            Kind::Boolean => "Boolean",
+            Kind::Other => "of another type (not Real, Integer or Boolean)",
+        }
+    }
+}
+
+/// Boolean values as the master keeps them (C booleans, 0 or 1, FMI 2.0's fmi2Boolean), with the
+/// buffer FMI 3.0's `bool` arrays need, so that reading and setting them allocates nothing.
+#[derive(Clone, Debug, Default)]
+pub struct Booleans {
+    pub values: Vec<i32>,
+    flags: Vec<bool>,
+}
+
+impl Booleans {
+    pub fn new(n: usize) -> Booleans {
+        Booleans {
+            values: vec![0; n],
+            flags: vec![false; n],
+        }
+    }
+}
+
 /// What the master knows of one model variable.
 #[derive(Clone, Debug)]
 pub struct VarInfo {
@@ -68,26 +97,58 @@ pub enum Description {
 }
 
 impl Description {
-    /// The number of Real (FMI 3.0: Float64) outputs, the columns a recording gets.
-    pub fn real_output_count(&self) -> usize {
+    /// The number of Real, Integer and Boolean outputs (FMI 3.0: Float64, Int32, Boolean), the
+    /// columns a recording gets.
+    pub fn recorded_output_count(&self) -> usize {
+        self.variables()
+            .values()
+            .filter(|v| v.causality == Causality::Output && v.kind != Kind::Other)
+            .count()
+    }
+
+    /// The variables as the master sees them, by name (FMI 3.0 types as [`var_info3`] maps them).
+    pub fn variables(&self) -> BTreeMap<String, VarInfo> {
         match self {
             Description::V2(md) => md
                 .model_variables
                 .variables
                 .iter()
-                .filter(|v| {
-                    v.causality == Causality::Output
-                        && matches!(v.elem, ScalarVariableElement::Real(_))
+                .map(|sv| {
+                    let (kind, start) = match &sv.elem {
+                        ScalarVariableElement::Real(r) => (Kind::Real, r.start),
+                        ScalarVariableElement::Integer(i) => {
+                            (Kind::Integer, i.start.map(f64::from))
+                        }
+                        ScalarVariableElement::Boolean(b) => {
+                            (Kind::Boolean, b.start.map(|b| if b { 1.0 } else { 0.0 }))
+                        }
+                        _ => (Kind::Other, None),
+                    };
+                    let v = VarInfo {
+                        name: sv.name.clone(),
+                        vr: sv.value_reference,
+                        causality: sv.causality.clone(),
+                        kind,
+                        start,
+                    };
+                    (v.name.clone(), v)
                 })
-                .count(),
+                .collect(),
             Description::V3(md) => md
                 .model_variables
                 .variables
                 .iter()
-                .filter(
-                    |v| matches!(v, Variable::Float64(f) if f.causality() == Causality3::Output),
-                )
-                .count(),
+                .filter_map(var_info3)
+                .map(|v| (v.name.clone(), v))
+                .collect(),
+        }
+    }
+
+    /// The `modelName` attribute.
+    pub fn model_name(&self) -> &str {
+        match self {
+            Description::V2(md) => &md.model_name,
+            Description::V3(md) => &md.model_name,
         }
     }
 
@@ -527,7 +588,7 @@ impl LoadedFmu {
         let (mut zip, xml, md) = read_description(path)?;
         let dir = zip.extract("ballbot-fmu")?;
         let load_err = |e: fmi::Error| format!("cannot load FMU {}: {e}", path.display());
-        let mut variables = BTreeMap::new();
+        let variables = md.variables();
         let (import, libraries, model_name) = match &md {
             Description::V2(md) => {
                 let import = <Fmi2Import as FmiImport>::new(dir, &xml).map_err(load_err)?;
@@ -544,28 +605,6 @@ impl LoadedFmu {
                         .as_ref()
                         .map(|m| m.model_identifier.as_str()),
                 )?;
-                for sv in &md.model_variables.variables {
-                    let (kind, start) = match &sv.elem {
-                        ScalarVariableElement::Real(r) => (Kind::Real, r.start),
-                        ScalarVariableElement::Integer(i) => {
-                            (Kind::Integer, i.start.map(f64::from))
-                        }
-                        ScalarVariableElement::Boolean(b) => {
-                            (Kind::Boolean, b.start.map(|b| if b { 1.0 } else { 0.0 }))
-                        }
-                        _ => (Kind::Other, None),
-                    };
-                    variables.insert(
-                        sv.name.clone(),
-                        VarInfo {
-                            name: sv.name.clone(),
-                            vr: sv.value_reference,
-                            causality: sv.causality.clone(),
-                            kind,
-                            start,
-                        },
-                    );
-                }
                 (FmuImport::V2(import), libraries, md.model_name.clone())
             }
             Description::V3(md) => {
@@ -583,9 +622,6 @@ impl LoadedFmu {
                         .as_ref()
                         .map(|m| m.model_identifier.as_str()),
                 )?;
-                for v in md.model_variables.variables.iter().filter_map(var_info3) {
-                    variables.insert(v.name.clone(), v);
-                }
                 (FmuImport::V3(import), libraries, md.model_name.clone())
             }
         };
@@ -814,6 +850,61 @@ impl ImportedInstance {
             ImportedInstance::Me(i) => i.set_boolean(vrs, values).map(|_| ()).map_err(dbg),
             ImportedInstance::Cs3(i) => i.set_boolean(vrs, &bools).map(|_| ()).map_err(dbg),
             ImportedInstance::Me3(i) => i.set_boolean(vrs, &bools).map(|_| ()).map_err(dbg),
+        };
+        self.checked("fmi2SetBoolean", "fmi3SetBoolean", r)
+    }
+
+    pub fn get_integer(&mut self, vrs: &[u32], values: &mut [i32]) -> Result<(), String> {
+        let r = match self {
+            ImportedInstance::Cs(i) => i.get_integer(vrs, values).map(|_| ()).map_err(dbg),
+            ImportedInstance::Me(i) => i.get_integer(vrs, values).map(|_| ()).map_err(dbg),
+            ImportedInstance::Cs3(i) => i.get_int32(vrs, values).map(|_| ()).map_err(dbg),
+            ImportedInstance::Me3(i) => i.get_int32(vrs, values).map(|_| ()).map_err(dbg),
+        };
+        self.checked("fmi2GetInteger", "fmi3GetInt32", r)
+    }
+
+    /// Reads Boolean variables into `values.values` (0 false, 1 true).
+    pub fn get_booleans(&mut self, vrs: &[u32], values: &mut Booleans) -> Result<(), String> {
+        let r = match self {
+            ImportedInstance::Cs(i) => i
+                .get_boolean(vrs, &mut values.values)
+                .map(|_| ())
+                .map_err(dbg),
+            ImportedInstance::Me(i) => i
+                .get_boolean(vrs, &mut values.values)
+                .map(|_| ())
+                .map_err(dbg),
+            ImportedInstance::Cs3(i) => i
+                .get_boolean(vrs, &mut values.flags)
+                .map(|_| ())
+                .map_err(dbg),
+            ImportedInstance::Me3(i) => i
+                .get_boolean(vrs, &mut values.flags)
+                .map(|_| ())
+                .map_err(dbg),
+        };
+        let v3 = self.is_v3();
+        for (c, f) in values.values.iter_mut().zip(&values.flags) {
+            if v3 {
+                *c = i32::from(*f);
+            } else {
+                *c = i32::from(*c != 0);
+            }
+        }
+        self.checked("fmi2GetBoolean", "fmi3GetBoolean", r)
+    }
+
+    /// Sets Boolean variables from `values.values` (0 false, anything else true).
+    pub fn set_booleans(&mut self, vrs: &[u32], values: &mut Booleans) -> Result<(), String> {
+        for (f, c) in values.flags.iter_mut().zip(&values.values) {
+            *f = *c != 0;
+        }
+        let r = match self {
+            ImportedInstance::Cs(i) => i.set_boolean(vrs, &values.values).map(|_| ()).map_err(dbg),
+            ImportedInstance::Me(i) => i.set_boolean(vrs, &values.values).map(|_| ()).map_err(dbg),
+            ImportedInstance::Cs3(i) => i.set_boolean(vrs, &values.flags).map(|_| ()).map_err(dbg),
+            ImportedInstance::Me3(i) => i.set_boolean(vrs, &values.flags).map(|_| ()).map_err(dbg),
         };
         self.checked("fmi2SetBoolean", "fmi3SetBoolean", r)
     }
