@@ -2,7 +2,7 @@
 //! validation tests iterate.
 
 use crate::registry::{Fmu, TestSignal, TestSpec};
-use ballbot_fmus::{balance_controller, plant, speed_loops};
+use ballbot_fmus::{balance_controller, plant, plant3d, speed_loops};
 use fmu_export::example as oscillator;
 use fmu_export::FmuModel;
 
@@ -44,6 +44,36 @@ pub static ALL: &[Fmu] = &[
         start_values: &[("theta_x", 0.01), ("theta_z", 0.2)],
         stop_time: 1.0,
         ..TestSpec::default_for(&plant::BallbotPlant::INFO)
+    }),
+    // The experiment of BallbotPlant, and the ball rolling while the body turns: coupled motion.
+    Fmu::of::<plant3d::BallbotPlant3D>("BallbotPlant3D").with_test(TestSpec {
+        inputs: &[
+            (
+                "psi_ddot_1",
+                TestSignal::Sine {
+                    offset: 0.0,
+                    amplitude: 0.5,
+                    freq_hz: 1.0,
+                },
+            ),
+            (
+                "F_y",
+                TestSignal::Step {
+                    time: 0.5,
+                    before: 0.0,
+                    after: 0.2,
+                },
+            ),
+        ],
+        start_values: &[
+            ("theta_x", 0.01),
+            ("theta_y", -0.02),
+            ("theta_z", 0.2),
+            ("omega_z", 1.0),
+            ("v_x", 0.1),
+        ],
+        stop_time: 1.0,
+        ..TestSpec::default_for(&plant3d::BallbotPlant3D::INFO)
     }),
     Fmu::of::<speed_loops::SpeedLoops>("SpeedLoops").with_test(TestSpec {
         inputs: &[

@@ -109,7 +109,7 @@ pub fn check_fmu(name: &str, covered: &[&str], check: impl FnOnce(&Fmu) -> Resul
 macro_rules! per_fmu {
     ($(#[$meta:meta])* $test:ident, $check:expr $(,)?) => {
         $crate::common::per_fmu!(
-            @cases [Oscillator BallbotPlant SpeedLoops BalanceController]
+            @cases [Oscillator BallbotPlant BallbotPlant3D SpeedLoops BalanceController]
             $(#[$meta])* $test, $check
         );
     };

@@ -4,4 +4,5 @@
 
 pub mod balance_controller;
 pub mod plant;
+pub mod plant3d;
 pub mod speed_loops;

@@ -276,11 +276,22 @@ pub fn check_declaration(info: &ModelInfo) -> Result<(), String> {
             }
         }
         let is_state = vars.iter().any(|w| w.derivative_of == Some(vr));
-        let needs_dependencies =
-            (v.causality == Causality::Output && !is_state) || v.derivative_of.is_some();
-        if is_state && v.depends_on.is_some() {
+        // A state the model calculates at initialization (from other start values) declares
+        // what it is calculated from; at run time it depends on itself only.
+        let calculated_state = is_state && effective_initial(v) != Some(Initial::Exact);
+        let needs_dependencies = (v.causality == Causality::Output && !is_state)
+            || v.derivative_of.is_some()
+            || calculated_state;
+        if is_state && !calculated_state && v.depends_on.is_some() {
             return Err(format!(
                 "{who}: a continuous state depends on itself only; drop its .depends(..)"
+            ));
+        }
+        if calculated_state && v.depends_on.is_none() {
+            return Err(format!(
+                "{who}: a continuous state calculated at initialization must declare with \
+                 .depends(&[..]) the inputs and initial=\"exact\" variables it is calculated \
+                 from (parameters count without being listed)"
             ));
         }
         if needs_dependencies && v.depends_on.is_none() {
@@ -297,9 +308,17 @@ pub fn check_declaration(info: &ModelInfo) -> Result<(), String> {
                         "{who}: depends_on refers to unknown value reference {d}"
                     ));
                 };
-                let known = dv.causality == Causality::Input
-                    || vars.iter().any(|w| w.derivative_of == Some(d));
-                if !known {
+                let input = dv.causality == Causality::Input;
+                if calculated_state {
+                    if !input && effective_initial(dv) != Some(Initial::Exact) {
+                        return Err(format!(
+                            "{who}: depends_on lists \"{}\", which is neither an input nor a \
+                             variable with initial=\"exact\" (what a state is calculated from at \
+                             initialization)",
+                            dv.name
+                        ));
+                    }
+                } else if !input && !vars.iter().any(|w| w.derivative_of == Some(d)) {
                     return Err(format!(
                         "{who}: depends_on lists \"{}\", which is neither an input nor a continuous state",
                         dv.name

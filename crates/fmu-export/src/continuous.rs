@@ -8,7 +8,8 @@ use crate::{check_work, FmuModel, ModelResult, Values, MAX_WORK_PER_CALL};
 
 /// The default [`FmuModel::do_step`]: RK4 from `t` to `t + h` at sub-steps of at most the
 /// value of the model's [`FmuModel::CS_MAX_STEP`] parameter, derivatives from
-/// [`FmuModel::derivatives`]; leaves the states at `t + h`. Outputs are not computed here: the
+/// [`FmuModel::derivatives`], each sub-step followed by [`FmuModel::after_sub_step`]; leaves the
+/// states at `t + h`. Outputs are not computed here: the
 /// instance computes them when they are read ([`FmuModel::outputs`], [`FmuModel::evaluate`]).
 pub fn rk4_do_step<M: FmuModel>(m: &mut M, v: &mut Values, t: f64, h: f64) -> ModelResult {
     let vars = M::INFO.variables;
@@ -194,6 +195,7 @@ fn integrate<M: FmuModel, S: Slots>(
         });
         m.derivatives(v, tk + dt);
         slots.stage(v, x, sums, |xi, s, k4| xi + (s[0] + k4) * sixth);
+        m.after_sub_step(v);
     }
     if let Some(i) = (0..nx).find(|&i| !v[slots.state(i)].is_finite()) {
         let name = M::INFO.variables[slots.state(i)].name;

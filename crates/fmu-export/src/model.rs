@@ -67,6 +67,7 @@ pub struct Var {
     pub derivative_of: Option<usize>,
     /// For outputs, derivatives and initial unknowns: the value references this variable depends
     /// on (ModelStructure `dependencies`). `None` means "depends on all knowns" (attribute omitted).
+    /// For a state calculated at initialization: what it is calculated from (see [`Var::depends`]).
     pub depends_on: Option<&'static [usize]>,
 }
 
@@ -269,7 +270,10 @@ impl Var {
         self.nominal = Some(nominal);
         self
     }
-    /// ModelStructure dependencies (value references of states/inputs this variable depends on).
+    /// ModelStructure dependencies: the value references of the states and inputs an output or
+    /// derivative depends on; for a continuous state with `initial` other than exact, the inputs
+    /// and `initial="exact"` variables it is calculated from at initialization (its
+    /// InitialUnknowns entry; at run time a state depends on itself).
     pub const fn depends(mut self, on: &'static [usize]) -> Var {
         self.depends_on = Some(on);
         self
@@ -412,6 +416,11 @@ pub trait FmuModel: Clone + Send + Serialize + DeserializeOwned + 'static {
     fn derivatives(&mut self, v: &mut Values, t: f64) {
         self.evaluate(v, t);
     }
+
+    /// Co-Simulation by the layer's RK4 ([`do_step`](FmuModel::do_step)'s default): called after
+    /// every sub-step, to put states that live on a manifold back on it (a quaternion onto
+    /// |q| = 1, say). The default leaves the states alone.
+    fn after_sub_step(&mut self, _v: &mut Values) {}
 
     /// Model Exchange event at time `t` (time event or step event): update discrete variables in
     /// `v` and return the next time event, if any.

@@ -399,7 +399,8 @@ pub(crate) fn structure(info: &ModelInfo) -> ModelStructure {
         .filter(|&i| vars[i].causality == Causality::Parameter && known_at_init(i))
         .collect();
     // At initialization an unknown depends on the knowns it depends on at run time, on the knowns
-    // behind any unknown among those (followed through), and on every parameter.
+    // behind any unknown among those (followed through; a state calculated at initialization on
+    // what its `.depends(..)` lists), and on every parameter.
     let initial_unknowns: Vec<Unknown> = init
         .into_iter()
         .map(|i| {
@@ -412,6 +413,9 @@ pub(crate) fn structure(info: &ModelInfo) -> ModelStructure {
                 }
                 if known_at_init(d) {
                     deps.push(d);
+                } else if vars.iter().any(|w| w.derivative_of == Some(d)) {
+                    // A state calculated at initialization: what it is calculated from.
+                    todo.extend(vars[d].depends_on.unwrap_or(&[]));
                 } else {
                     todo.extend(runtime_dependencies(info, d));
                 }
