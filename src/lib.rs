@@ -6,7 +6,7 @@
 pub use ballbot_fmus as fmus;
 pub use ballbot_ident as ident;
 pub use ballbot_master as master;
-pub use ballbot_model::{control, model, sim};
+pub use ballbot_model::{control, model, model3d, sim};
 pub use fmu_export;
 
 pub mod identify;

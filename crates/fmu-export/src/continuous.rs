@@ -303,6 +303,42 @@ mod tests {
         }
     }
 
+    /// x' = -x, and every Co-Simulation sub-step ends by halving x.
+    #[derive(Clone, Serialize, Deserialize)]
+    struct Halved;
+
+    impl FmuModel for Halved {
+        const INFO: ModelInfo = ModelInfo {
+            name: "Halved",
+            ..Decay::INFO
+        };
+        const CS_MAX_STEP: Option<usize> = Some(H);
+        fn initialize(v: &mut Values, t: f64) -> ModelResult<Self> {
+            Halved.evaluate(v, t);
+            Ok(Halved)
+        }
+        fn check_restored(&self, _: &Values, _: f64) -> ModelResult {
+            Ok(())
+        }
+        fn evaluate(&mut self, v: &mut Values, _t: f64) {
+            v[DER_X] = -v[X];
+        }
+        fn after_sub_step(&mut self, v: &mut Values) {
+            v[X] *= 0.5;
+        }
+    }
+
+    #[test]
+    fn every_sub_step_ends_with_the_model_s_own_correction() {
+        let mut v: Vec<f64> = VARS.iter().map(|x| x.start).collect();
+        let mut m = Halved::initialize(&mut v, 0.0).unwrap();
+        // Three sub-steps of 1/12 s, each an RK4 step of x' = -x and then x / 2.
+        m.do_step(&mut v, 0.0, 0.25).unwrap();
+        let dt: f64 = 0.25 / 3.0;
+        let g = 1.0 - dt + dt * dt / 2.0 - dt.powi(3) / 6.0 + dt.powi(4) / 24.0;
+        assert!((v[X] - (0.5 * g).powi(3)).abs() < 1e-15, "{}", v[X]);
+    }
+
     #[test]
     fn classic_rk4_at_the_longest_sub_step() {
         let mut v: Vec<f64> = VARS.iter().map(|x| x.start).collect();

@@ -8,7 +8,7 @@ use fmu_export::access::{causality_name, type_name, variability_name};
 use fmu_export::example::{self as osc, Oscillator};
 use fmu_export::ffi::*;
 use fmu_export::metadata::{check_model, guid};
-use fmu_export::{Causality, FmuModel, ModelInfo, ModelResult, Values, Var};
+use fmu_export::{Causality, FmuModel, Initial, ModelInfo, ModelResult, Values, Var};
 use quick_xml::events::{BytesStart, Event};
 use serde::{Deserialize, Serialize};
 
@@ -249,6 +249,100 @@ broken_model!(
         ..osc::INFO
     }
 );
+
+static NO_INITIAL_DEPENDS: &[Var] = &[
+    Var::output("a", "m", "angle")
+        .initial(Initial::Exact)
+        .depends(&[1]),
+    Var::local("x", "m", "a state calculated at initialization"),
+    Var::derivative("der(x)", 1, "m/s", "its rate").depends(&[1]),
+];
+broken_model!(
+    NoInitialDepends,
+    ModelInfo {
+        name: "NoInitialDepends",
+        event_indicators: 0,
+        variables: NO_INITIAL_DEPENDS,
+        ..osc::INFO
+    }
+);
+
+static ON_A_CALCULATED_OUTPUT: &[Var] = &[
+    Var::output("y", "m", "twice x").depends(&[1]),
+    Var::local("x", "m", "a state calculated at initialization").depends(&[0]),
+    Var::derivative("der(x)", 1, "m/s", "its rate").depends(&[1]),
+];
+broken_model!(
+    OnACalculatedOutput,
+    ModelInfo {
+        name: "OnACalculatedOutput",
+        event_indicators: 0,
+        variables: ON_A_CALCULATED_OUTPUT,
+        ..osc::INFO
+    }
+);
+
+/// A state calculated at initialization from an output with initial="exact" (as the 3-D plant's
+/// quaternion from its angles): what it is calculated from is its InitialUnknowns entry.
+static CALCULATED_STATE: &[Var] = &[
+    Var::parameter("k", 1.0, "1/s", "rate"),
+    Var::output("a", "m", "the angle the state starts from")
+        .initial(Initial::Exact)
+        .depends(&[2]),
+    Var::local("x", "m", "a state calculated at initialization").depends(&[1]),
+    Var::derivative("der(x)", 2, "m/s", "its rate").depends(&[2]),
+    Var::output("y", "m", "twice x").depends(&[2]),
+];
+broken_model!(
+    CalculatedState,
+    ModelInfo {
+        name: "CalculatedState",
+        event_indicators: 0,
+        variables: CALCULATED_STATE,
+        ..osc::INFO
+    }
+);
+
+#[test]
+fn a_state_calculated_at_initialization_lists_what_it_is_calculated_from() {
+    check_model::<CalculatedState>().unwrap();
+    let xml = fmu_export::xml::model_description(&CalculatedState::INFO).unwrap();
+    let elements = parse(&xml);
+    let unknowns = |list: &str| -> Vec<(String, String)> {
+        elements
+            .iter()
+            .filter(|e| {
+                e.is(&format!(
+                    "fmiModelDescription/ModelStructure/{list}/Unknown"
+                ))
+            })
+            .map(|e| {
+                (
+                    e.attr("index").unwrap().to_string(),
+                    e.attr("dependencies").unwrap().to_string(),
+                )
+            })
+            .collect()
+    };
+    // At run time the state depends on itself; a and y on the state.
+    let outputs = unknowns("Outputs");
+    assert_eq!(
+        outputs,
+        [("2".into(), "3".into()), ("5".into(), "3".into())]
+    );
+    // At initialization x, der(x) and y follow from k and a (a is known: initial="exact").
+    let init = unknowns("InitialUnknowns");
+    let want: Vec<(String, String)> = ["3", "4", "5"]
+        .iter()
+        .map(|i| (i.to_string(), "1 2".to_string()))
+        .collect();
+    assert_eq!(init, want);
+    assert_broken::<NoInitialDepends>(&[
+        "\"x\" (value reference 1)",
+        "calculated at initialization",
+    ]);
+    assert_broken::<OnACalculatedOutput>(&["\"x\"", "\"y\"", "initial=\"exact\""]);
+}
 
 /// `check_model` refuses `M` with a message containing every part, the XML is not rendered, and
 /// fmi2Instantiate answers NULL with a message saying the declaration is broken.
