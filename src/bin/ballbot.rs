@@ -12,7 +12,7 @@ use ballbot_fmu::master::output_guard::refuse_overwrite;
 use ballbot_fmu::master::plot::plot_scenario;
 use ballbot_fmu::master::record::CsvStream;
 use ballbot_fmu::master::run_size;
-use ballbot_fmu::master::scenarios::{self, FmuSet, RunOptions, Scenario};
+use ballbot_fmu::master::scenarios::{self, FmuSet, Plant, RunOptions, Scenario};
 use ballbot_fmu::master::signal::Signal;
 use ballbot_fmu::master::ssp;
 use ballbot_fmu::master::summary::{markdown_table, summarize, Summary};
@@ -43,6 +43,12 @@ struct LoopArgs {
     /// scenario's controller parameters are then not set).
     #[arg(long)]
     controller: Option<PathBuf>,
+    /// The plant model: `planar` (BallbotPlant.fmu, the papers' model) or `3d`
+    /// (BallbotPlant3D.fmu, the fully coupled 3-D model of docs/MODEL3D.md).
+    #[arg(long, default_value = "planar", value_name = "PLANT",
+          value_parser = clap::builder::PossibleValuesParser::new(Plant::ALL.map(Plant::name))
+              .map(|s| s.parse::<Plant>().expect("one of Plant::ALL")))]
+    plant: Plant,
     /// Integrate the plant as Model Exchange in the master (RK4 at the base step) instead of
     /// stepping its Co-Simulation interface.
     #[arg(long)]
@@ -146,7 +152,7 @@ fn default_fmu_dir() -> PathBuf {
 
 fn fmu_set(args: &LoopArgs) -> FmuSet {
     let dir = args.fmu_dir.clone().unwrap_or_else(default_fmu_dir);
-    let mut set = FmuSet::in_dir(&dir);
+    let mut set = FmuSet::in_dir_for(&dir, args.plant);
     if let Some(c) = &args.controller {
         set.controller = c.clone();
     }
@@ -159,7 +165,7 @@ fn prepared(s: &Scenario, args: &LoopArgs) -> Result<Scenario, String> {
     let mut s = match &args.params {
         Some(path) => s
             .clone()
-            .with_plant_params(&Params::load(path).map_err(|e| e.to_string())?),
+            .with_plant_params_for(&Params::load(path).map_err(|e| e.to_string())?, args.plant),
         None => s.clone(),
     };
     if args.controller.is_some() {
@@ -280,6 +286,13 @@ fn run_ssp(
                 .into(),
         );
     }
+    if args.plant != Plant::Planar {
+        return Err(
+            "--plant applies to scenarios; an SSP file names its own plant FMU (write one with \
+             `ballbot export-ssp <scenario> --plant 3d`)"
+                .into(),
+        );
+    }
     let mut sys = ssp::read_ssp(file, args.step)?;
     if let Some(t) = args.stop {
         sys.spec.stop_time = t;
@@ -323,7 +336,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::List => {
-            for s in scenarios::all() {
+            for s in scenarios::all().into_iter().chain(scenarios::coupled()) {
                 println!("{:<20} {:<26} {}", s.name, s.source, s.description);
             }
             Ok(())

@@ -1,11 +1,14 @@
 //! [`run`]: `ballbot sweep` from the file to the table and summary, or the merge of chunk tables.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use ballbot_master::scenarios::FmuSet;
+use ballbot_sweep::compare::{write_comparison, COMPARISON_FIGURE, COMPARISON_FILE};
 use ballbot_sweep::outputs::SUMMARY_FILE;
-use ballbot_sweep::{execute, merge, Plan, SweepSpec};
+use ballbot_sweep::row::header;
+use ballbot_sweep::table::{read_rows, TABLE_FILE};
+use ballbot_sweep::{execute, merge, Plan, PlantChoice, SweepSpec};
 
 use super::args::SweepArgs;
 use super::progress::SweepBar;
@@ -27,19 +30,30 @@ fn fmu_dir(args: &SweepArgs) -> PathBuf {
         })
 }
 
-/// Runs the command and returns what it prints: the summary and where the files are.
+/// Runs the command and returns what it prints: the summary and where the files are. A sweep
+/// on both plants runs (or merges) once per plant into `<out>/planar` and `<out>/3d` and then
+/// compares them in `<out>`.
 pub fn run(args: &SweepArgs) -> Result<String, String> {
     let spec = SweepSpec::load(&args.file)?;
-    let plan = Plan::new(&spec, &FmuSet::in_dir(&fmu_dir(args)))
+    let dir = fmu_dir(args);
+    let plans = spec
+        .plant
+        .plants()
+        .into_iter()
+        .map(|p| Plan::for_plant(&spec, &FmuSet::in_dir_for(&dir, p), p))
+        .collect::<Result<Vec<Plan>, String>>()
         .map_err(|e| format!("{}: {e}", args.file.display()))?;
     if args.check {
+        let plan = &plans[0];
+        let plants: Vec<&str> = plans.iter().map(|p| p.plant.name()).collect();
         return Ok(format!(
-            "{}: {} runs of {} ({} over {})",
+            "{}: {} runs of {} ({} over {}) on the {} plant",
             args.file.display(),
-            plan.design.runs(),
+            plan.design.runs() * plans.len(),
             plan.scenario.name,
             plan.design.kind(),
-            plan.design.names.join(", ")
+            plan.design.names.join(", "),
+            plants.join(" and the ")
         ));
     }
     let out = args.out.clone().unwrap_or_else(|| {
@@ -49,22 +63,60 @@ pub fn run(args: &SweepArgs) -> Result<String, String> {
             .map_or("sweep".into(), |s| s.to_string_lossy().into_owned());
         PathBuf::from("out").join(stem)
     });
+    if spec.plant != PlantChoice::Both {
+        return run_one(args, &plans[0], &out, &args.merge);
+    }
+    let mut reports = Vec::new();
+    let mut rows = Vec::new();
+    for plan in &plans {
+        let name = plan.plant.name();
+        let merge: Vec<PathBuf> = args.merge.iter().map(|d| d.join(name)).collect();
+        reports.push(format!(
+            "## {name} plant\n\n{}",
+            run_one(args, plan, &out.join(name), &merge)?
+        ));
+        rows.push(read_rows(
+            &out.join(name).join(TABLE_FILE),
+            &header(&plan.design.names),
+            false,
+        )?);
+    }
+    let a = write_comparison([&plans[0], &plans[1]], [&rows[0], &rows[1]], &out)?;
+    Ok(format!(
+        "{}\n\nboth ok {}, neither ok {}, only planar ok {}, only 3d ok {}\nwritten: {} (and {} for a 2-D grid)",
+        reports.join("\n\n"),
+        a.both_ok,
+        a.neither_ok,
+        a.only_first.len(),
+        a.only_second.len(),
+        out.join(COMPARISON_FILE).display(),
+        out.join(COMPARISON_FIGURE).display()
+    ))
+}
+
+/// One plant's sweep (or chunk, or merge of `merge`) into `out`.
+fn run_one(
+    args: &SweepArgs,
+    plan: &Plan,
+    out: &Path,
+    merge_from: &[PathBuf],
+) -> Result<String, String> {
     let start = Instant::now();
-    let result = if args.merge.is_empty() {
+    let result = if merge_from.is_empty() {
         let jobs = args.jobs.map_or_else(
             || std::thread::available_parallelism().map_or(1, |n| n.get()),
             |j| j as usize,
         );
         let mut bar = SweepBar::new(!args.quiet);
-        execute(&plan, &out, args.chunk, jobs, args.resume, &mut |p| {
+        execute(plan, out, args.chunk, jobs, args.resume, &mut |p| {
             bar.show(p)
         })?
     } else {
-        merge(&plan, &args.merge, &out)?
+        merge(plan, merge_from, out)?
     };
     let seconds = start.elapsed().as_secs_f64();
     let summary = std::fs::read_to_string(out.join(SUMMARY_FILE)).unwrap_or_default();
-    let what = if args.merge.is_empty() {
+    let what = if merge_from.is_empty() {
         format!(
             "{} runs in the table: {} ran in {seconds:.1} s ({:.2} runs/s), {} kept from the earlier run",
             result.rows.len(),
@@ -76,7 +128,7 @@ pub fn run(args: &SweepArgs) -> Result<String, String> {
         format!(
             "{} runs merged from {} tables",
             result.rows.len(),
-            args.merge.len()
+            merge_from.len()
         )
     };
     Ok(format!(

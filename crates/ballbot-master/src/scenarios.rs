@@ -40,9 +40,79 @@ impl Scenario {
     /// The scenario on a plant with the parameter set `p` (a parameter file such as
     /// `ballbot identify -o` writes): every plant parameter starts at `p`'s value, and the
     /// scenario's own plant settings (initial tilt, added mass, ...) still apply on top.
-    pub fn with_plant_params(mut self, p: &Params) -> Scenario {
-        self.plant = p.fields().into_iter().chain(self.plant).collect();
+    pub fn with_plant_params(self, p: &Params) -> Scenario {
+        self.with_plant_params_for(p, Plant::Planar)
+    }
+}
+
+impl Scenario {
+    /// [`Scenario::with_plant_params`] for a loop with `plant`: the parameter set's values for
+    /// names the plant has no parameter for (the planar heading's G_z and Q_z on the 3-D plant,
+    /// docs/MODEL3D.md, "Heading") do not apply.
+    pub fn with_plant_params_for(mut self, p: &Params, plant: Plant) -> Scenario {
+        let own = std::mem::take(&mut self.plant);
+        self.plant = p
+            .fields()
+            .into_iter()
+            .filter(|(k, _)| !plant.lacks().contains(k))
+            .chain(own)
+            .collect();
         self
+    }
+}
+
+/// The plant model a loop runs: the papers' planar model (BallbotPlant) or the fully coupled
+/// 3-D model (BallbotPlant3D, docs/MODEL3D.md). Both have the same inputs and outputs, so
+/// every controller runs on either.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Plant {
+    #[default]
+    Planar,
+    ThreeD,
+}
+
+impl Plant {
+    /// Both, in the order tables and plots list them.
+    pub const ALL: [Plant; 2] = [Plant::Planar, Plant::ThreeD];
+
+    /// The name the command line and SWEEP.toml use: `planar` or `3d`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Plant::Planar => "planar",
+            Plant::ThreeD => "3d",
+        }
+    }
+
+    /// The plant FMU's modelIdentifier (its file is `<identifier>.fmu`).
+    pub fn model_identifier(self) -> &'static str {
+        match self {
+            Plant::Planar => "BallbotPlant",
+            Plant::ThreeD => "BallbotPlant3D",
+        }
+    }
+
+    /// The planar parameter set's names (`Params`) this plant has no parameter for.
+    pub fn lacks(self) -> &'static [&'static str] {
+        match self {
+            Plant::Planar => &[],
+            Plant::ThreeD => &["G_z", "Q_z"],
+        }
+    }
+}
+
+impl std::str::FromStr for Plant {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Plant, String> {
+        Plant::ALL
+            .into_iter()
+            .find(|p| p.name() == s)
+            .ok_or_else(|| format!("unknown plant {s:?}: expected \"planar\" or \"3d\""))
+    }
+}
+
+impl std::fmt::Display for Plant {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
     }
 }
 
@@ -57,8 +127,13 @@ pub struct FmuSet {
 impl FmuSet {
     /// `dir/BallbotPlant.fmu`, `dir/SpeedLoops.fmu`, `dir/BalanceController.fmu`.
     pub fn in_dir(dir: &Path) -> FmuSet {
+        FmuSet::in_dir_for(dir, Plant::Planar)
+    }
+
+    /// The loop in `dir` with `plant`'s FMU (`BallbotPlant3D.fmu` for the 3-D plant).
+    pub fn in_dir_for(dir: &Path, plant: Plant) -> FmuSet {
         FmuSet {
-            plant: dir.join("BallbotPlant.fmu"),
+            plant: dir.join(format!("{}.fmu", plant.model_identifier())),
             speed_loops: dir.join("SpeedLoops.fmu"),
             controller: dir.join("BalanceController.fmu"),
         }
@@ -231,6 +306,138 @@ pub fn all() -> Vec<Scenario> {
     ]
 }
 
+/// The `spin_*` scenarios: name, description, yaw rate [rad/s].
+const SPINS: [(&str, &str, f64); 4] = [
+    (
+        "spin_1",
+        "LQR balancing from 2 deg in both planes while the heading reference turns at 1 rad/s",
+        1.0,
+    ),
+    (
+        "spin_3",
+        "LQR balancing from 2 deg in both planes while the heading reference turns at 3 rad/s",
+        3.0,
+    ),
+    (
+        "spin_5",
+        "LQR balancing from 2 deg in both planes while the heading reference turns at 5 rad/s",
+        5.0,
+    ),
+    (
+        "spin_10",
+        "LQR balancing from 2 deg in both planes while the heading reference turns at 10 rad/s",
+        10.0,
+    ),
+];
+
+/// The `tilt_*` scenarios: name, description, initial tilt in both planes at once [deg].
+const TILTS: [(&str, &str, f64); 6] = [
+    (
+        "tilt_2",
+        "LQR balancing from 2 deg of tilt in both planes at once",
+        2.0,
+    ),
+    (
+        "tilt_5",
+        "LQR balancing from 5 deg of tilt in both planes at once",
+        5.0,
+    ),
+    (
+        "tilt_10",
+        "LQR balancing from 10 deg of tilt in both planes at once",
+        10.0,
+    ),
+    (
+        "tilt_15",
+        "LQR balancing from 15 deg of tilt in both planes at once",
+        15.0,
+    ),
+    (
+        "tilt_20",
+        "LQR balancing from 20 deg of tilt in both planes at once",
+        20.0,
+    ),
+    (
+        "tilt_25",
+        "LQR balancing from 25 deg of tilt in both planes at once",
+        25.0,
+    ),
+];
+
+/// A heading reference turning at `rate` [rad/s] from t = 0 on, for the whole run.
+pub fn turning(rate: f64, stop_time: f64) -> Signal {
+    Signal::Ramp {
+        at: 0.0,
+        from: 0.0,
+        to: rate * stop_time * 2.0,
+        rate,
+    }
+}
+
+/// The coupled scenarios of the study "where the planar design breaks" (README, docs/MODEL3D.md):
+/// the papers' controllers unchanged, in motions where the planes and the heading interact. On
+/// the planar plant they are what the papers' decoupled design assumes; `ballbot compare` runs
+/// them on both plants. A constant yaw rate comes from a heading reference that turns at that
+/// rate (the controller holds the spin; an initial yaw rate alone would be braked to rest by the
+/// heading LQR within seconds).
+pub fn coupled() -> Vec<Scenario> {
+    let lqr = vec![("mode", mode::LQR)];
+    let tilt2_both = vec![("theta_x", 2.0 * DEG), ("theta_y", 2.0 * DEG)];
+    let step = |to: f64| Signal::Step {
+        at: 0.0,
+        before: 0.0,
+        after: to,
+    };
+    let mut list = vec![Scenario {
+        name: "diagonal_turn",
+        source: "coupled study",
+        description: "two-loop transfer to (x, y) = (0.5, 0.5) m with the reference low-pass and a simultaneous 90 deg heading step",
+        stop_time: 12.0,
+        plant: vec![],
+        controller: vec![("mode", mode::TWO_LOOP), ("tl_lowpass", 1.0)],
+        signals: vec![
+            ("x_ref", step(0.5)),
+            ("y_ref", step(0.5)),
+            ("theta_z_ref", step(90.0 * DEG)),
+        ],
+    }];
+    for (name, description, rate) in SPINS {
+        list.push(Scenario {
+            name,
+            source: "coupled study",
+            description,
+            stop_time: 10.0,
+            plant: tilt2_both.clone(),
+            controller: lqr.clone(),
+            signals: vec![("theta_z_ref", turning(rate, 10.0))],
+        });
+    }
+    for (name, description, tilt) in TILTS {
+        list.push(Scenario {
+            name,
+            source: "coupled study",
+            description,
+            stop_time: 10.0,
+            plant: vec![("theta_x", tilt * DEG), ("theta_y", tilt * DEG)],
+            controller: lqr.clone(),
+            signals: vec![],
+        });
+    }
+    list.push(Scenario {
+        name: "push_turning",
+        source: "coupled study",
+        description: "LQR rejecting the 10 N, 0.1 s push (y direction) at t = 3 s while the heading reference turns at 1 rad/s",
+        stop_time: 10.0,
+        plant: vec![],
+        controller: lqr,
+        signals: vec![
+            ("F_y", Signal::Pulse { at: 3.0, width: 0.1, amplitude: 10.0 }),
+            ("theta_z_ref", turning(1.0, 10.0)),
+        ],
+    });
+    list
+}
+
 /// The FMU of the loop that must drive an input.
 type Source = fn(&FmuSet) -> &PathBuf;
 
@@ -245,10 +452,11 @@ const LOOP_PATH: [(&str, &str, Source); 6] = [
     ("plant", "psi_ddot_3", |f| &f.speed_loops),
 ];
 
-/// Looks a scenario up by name.
+/// Looks a scenario up by name: the papers' ([`all`]) and the coupled study's ([`coupled`]).
 pub fn by_name(name: &str) -> Result<Scenario, String> {
-    all().into_iter().find(|s| s.name == name).ok_or_else(|| {
-        let names: Vec<&str> = all().iter().map(|s| s.name).collect();
+    let every = || all().into_iter().chain(coupled());
+    every().find(|s| s.name == name).ok_or_else(|| {
+        let names: Vec<&str> = every().map(|s| s.name).collect();
         format!("unknown scenario {name:?}; known: {}", names.join(", "))
     })
 }

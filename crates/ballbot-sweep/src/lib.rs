@@ -13,7 +13,9 @@
 //! - [`row`], [`table`]: a row of the table and the table file (append, resume, sort).
 //! - [`execute`]: a sweep or one chunk of it from start to table; the merge of chunk tables.
 //! - [`statistics`], [`plots`], [`outputs`]: the summary and the figures.
+//! - [`compare`]: a sweep on both plants, where they disagree about success.
 
+pub mod compare;
 pub mod design;
 pub mod execute;
 pub mod outputs;
@@ -29,4 +31,4 @@ pub mod uncertainty;
 
 pub use execute::{execute, merge, Chunk, Progress, SweepResult};
 pub use plan::Plan;
-pub use spec::SweepSpec;
+pub use spec::{PlantChoice, SweepSpec};

@@ -4,21 +4,26 @@
 use std::collections::BTreeMap;
 
 use ballbot_master::record::Recording;
-use ballbot_master::scenarios::{self, FmuSet, RunOptions, Scenario};
+use ballbot_master::scenarios::{self, FmuSet, Plant, RunOptions, Scenario};
 use ballbot_master::summary::summarize;
 use ballbot_master::system::System;
 use ballbot_model::model::Params;
 
 use crate::design::Design;
 use crate::row::{RunMetrics, Status, SweepRow};
-use crate::spec::{Criteria, DesignSpec, SweepSpec};
-use crate::target::{apply, signal_target, FmuParameters, Target, SIGNAL_PREFIX};
+use crate::spec::{Criteria, DesignSpec, PlantChoice, SweepSpec};
+use crate::target::{
+    apply, signal_rate_target, signal_target, FmuParameters, Target, SIGNAL_PREFIX,
+    SIGNAL_RATE_PREFIX,
+};
 use crate::uncertainty::ParamUncertainty;
 
 /// Everything a worker needs to make run `i`.
 #[derive(Clone, Debug)]
 pub struct Plan {
     pub scenario: Scenario,
+    /// The plant model `fmus.plant` is.
+    pub plant: Plant,
     pub fmus: FmuSet,
     pub opts: RunOptions,
     pub design: Design,
@@ -37,10 +42,21 @@ const FELL: &str = "the body fell";
 const RAD: f64 = std::f64::consts::PI / 180.0;
 
 impl Plan {
-    /// Matches `spec` to the FMUs of `fmus`: every name must be a parameter of the plant or
-    /// controller FMU (or `added_mass`), an identification's files must load and match the plant.
-    /// Nothing runs before all of this holds.
+    /// Matches `spec` to the FMUs of `fmus` (whose plant is the one `spec` names): every name
+    /// must be a parameter of the plant or controller FMU (or `added_mass`), an identification's
+    /// files must load and match the plant. Nothing runs before all of this holds. A sweep on
+    /// both plants has a plan per plant ([`Plan::for_plant`]).
     pub fn new(spec: &SweepSpec, fmus: &FmuSet) -> Result<Plan, String> {
+        match spec.plant {
+            PlantChoice::One(plant) => Plan::for_plant(spec, fmus, plant),
+            PlantChoice::Both => {
+                Err("plant = \"both\" runs the sweep once per plant: one plan for each".into())
+            }
+        }
+    }
+
+    /// [`Plan::new`] on `plant`, whose FMU is `fmus.plant`.
+    pub fn for_plant(spec: &SweepSpec, fmus: &FmuSet, plant: Plant) -> Result<Plan, String> {
         let mut scenario =
             scenarios::by_name(&spec.scenario).map_err(|e| format!("scenario: {e}"))?;
         let known = FmuParameters::read(fmus)?;
@@ -57,8 +73,11 @@ impl Plan {
                 let p = Params::load(params)
                     .map_err(|e| format!("identification.params {}: {e}", params.display()))?;
                 let at = format!("identification.uncertainty {}", uncertainty.display());
+                // The planar heading's G_z and Q_z have no counterpart on the 3-D plant: their
+                // values and their share of the uncertainty (the marginal of the rest) drop out.
                 let u = ParamUncertainty::load(uncertainty)
-                    .map_err(|e| format!("identification.uncertainty: {e}"))?;
+                    .map_err(|e| format!("identification.uncertainty: {e}"))?
+                    .without(plant.lacks());
                 for name in &u.parameters {
                     if !known.plant.contains(name) {
                         return Err(format!(
@@ -67,14 +86,14 @@ impl Plan {
                     }
                 }
                 for (name, _) in p.fields() {
-                    if !known.plant.contains(name) {
+                    if !known.plant.contains(name) && !plant.lacks().contains(&name) {
                         return Err(format!(
                             "identification.params {}: {name:?} is not a parameter of the plant FMU",
                             params.display()
                         ));
                     }
                 }
-                scenario = scenario.with_plant_params(&p);
+                scenario = scenario.with_plant_params_for(&p, plant);
                 Design::identification(*runs, spec.seed, &p, &u, &at)?
             }
         };
@@ -83,9 +102,14 @@ impl Plan {
             DesignSpec::MonteCarlo { .. } => "monte_carlo.parameter",
             DesignSpec::Identification { .. } => "identification",
         };
-        let resolve = |at: &str, n: &str| match n.strip_prefix(SIGNAL_PREFIX) {
-            Some(input) => signal_target(at, input, &scenario.signals),
-            None => known.resolve(at, n),
+        let resolve = |at: &str, n: &str| {
+            if let Some(input) = n.strip_prefix(SIGNAL_RATE_PREFIX) {
+                signal_rate_target(at, input, &scenario.signals)
+            } else if let Some(input) = n.strip_prefix(SIGNAL_PREFIX) {
+                signal_target(at, input, &scenario.signals)
+            } else {
+                known.resolve(at, n)
+            }
         };
         let targets = design
             .names
@@ -110,6 +134,7 @@ impl Plan {
         }
         Ok(Plan {
             scenario,
+            plant,
             fmus: fmus.clone(),
             opts: RunOptions::default(),
             design,

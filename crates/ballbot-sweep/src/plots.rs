@@ -186,6 +186,115 @@ pub fn heat_map(
     root.present().map_err(|x| e(&x))
 }
 
+/// Where two plants agree about success, over a 2-D grid (run = i + nx * j): each cell in the
+/// colour of the pair of outcomes (both ok, both not, only the first ok, only the second ok),
+/// the second plant's falls crossed and its missed criteria circled.
+pub fn disagreement_map(
+    path: &Path,
+    names: (&str, &str),
+    axes: (&[f64], &[f64]),
+    plants: (&str, &str),
+    rows: (&[SweepRow], &[SweepRow]),
+    title: &str,
+) -> Result<(), String> {
+    let e = err(path);
+    let (xs, ys) = axes;
+    let (nx, ny) = (xs.len(), ys.len());
+    let (ex, ey) = (edges(xs), edges(ys));
+    let index = |rows: &[SweepRow]| -> std::collections::BTreeMap<usize, Status> {
+        rows.iter().map(|r| (r.run, r.status)).collect()
+    };
+    let (first, second) = (index(rows.0), index(rows.1));
+    let classes = [
+        ("both ok".to_string(), RGBColor(120, 200, 130)),
+        ("neither ok".to_string(), RGBColor(170, 170, 170)),
+        (format!("only {} ok", plants.0), RGBColor(220, 50, 40)),
+        (format!("only {} ok", plants.1), RGBColor(60, 110, 220)),
+    ];
+    let class = |run: usize| -> Option<usize> {
+        let (a, b) = (first.get(&run)?, second.get(&run)?);
+        Some(match (*a == Status::Ok, *b == Status::Ok) {
+            (true, true) => 0,
+            (false, false) => 1,
+            (true, false) => 2,
+            (false, true) => 3,
+        })
+    };
+    let root = SVGBackend::new(path, (1000, 720)).into_drawing_area();
+    root.fill(&WHITE).map_err(|x| e(&x))?;
+    // The legend in a strip of its own, so that it hides no cell.
+    let (main, side) = root.split_horizontally(790);
+    let mut chart = ChartBuilder::on(&main)
+        .caption(title, ("sans-serif", 16))
+        .margin(12)
+        .x_label_area_size(40)
+        .y_label_area_size(60)
+        .build_cartesian_2d(ex[0]..ex[nx], ey[0]..ey[ny])
+        .map_err(|x| e(&x))?;
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .x_desc(names.0)
+        .y_desc(names.1)
+        .draw()
+        .map_err(|x| e(&x))?;
+    for (k, (_, color)) in classes.iter().enumerate() {
+        let cells: Vec<Rectangle<(f64, f64)>> = (0..ny)
+            .flat_map(|j| (0..nx).map(move |i| (i, j)))
+            .filter(|&(i, j)| class(i + nx * j) == Some(k))
+            .map(|(i, j)| Rectangle::new([(ex[i], ey[j]), (ex[i + 1], ey[j + 1])], color.filled()))
+            .collect();
+        chart.draw_series(cells).map_err(|x| e(&x))?;
+    }
+    let marked = |s: Status| {
+        (0..ny)
+            .flat_map(|j| (0..nx).map(move |i| (i, j)))
+            .filter(|&(i, j)| second.get(&(i + nx * j)) == Some(&s))
+            .collect::<Vec<_>>()
+    };
+    chart
+        .draw_series(
+            marked(Status::Fell)
+                .into_iter()
+                .map(|(i, j)| Cross::new((xs[i], ys[j]), 5, BLACK.stroke_width(1))),
+        )
+        .map_err(|x| e(&x))?;
+    chart
+        .draw_series(
+            marked(Status::Failed)
+                .into_iter()
+                .map(|(i, j)| Circle::new((xs[i], ys[j]), 4, BLACK.stroke_width(1))),
+        )
+        .map_err(|x| e(&x))?;
+    let font = ("sans-serif", 13).into_font();
+    let mut y = 80;
+    for (label, color) in &classes {
+        side.draw(&Rectangle::new([(8, y - 6), (22, y + 6)], color.filled()))
+            .map_err(|x| e(&x))?;
+        side.draw(&Text::new(label.clone(), (30, y - 7), font.clone()))
+            .map_err(|x| e(&x))?;
+        y += 26;
+    }
+    side.draw(&Cross::new((15, y), 5, BLACK.stroke_width(1)))
+        .map_err(|x| e(&x))?;
+    side.draw(&Text::new(
+        format!("{} fell over", plants.1),
+        (30, y - 7),
+        font.clone(),
+    ))
+    .map_err(|x| e(&x))?;
+    y += 26;
+    side.draw(&Circle::new((15, y), 4, BLACK.stroke_width(1)))
+        .map_err(|x| e(&x))?;
+    side.draw(&Text::new(
+        format!("{} missed a criterion", plants.1),
+        (30, y - 7),
+        font,
+    ))
+    .map_err(|x| e(&x))?;
+    root.present().map_err(|x| e(&x))
+}
+
 /// Histograms of the metrics, one panel each, bars stacked by outcome.
 pub fn histograms(path: &Path, rows: &[SweepRow], title: &str) -> Result<(), String> {
     let e = err(path);

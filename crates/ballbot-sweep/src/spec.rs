@@ -3,6 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
+use ballbot_master::scenarios::Plant;
 use serde::Deserialize;
 
 /// The file as written.
@@ -11,6 +12,9 @@ use serde::Deserialize;
 pub struct SweepFile {
     /// A scenario of `ballbot list`.
     pub scenario: String,
+    /// The plant model: "planar" (default), "3d", or "both" (the sweep once per plant, and a
+    /// figure of where they disagree).
+    pub plant: Option<String>,
     /// The controller's `mode`: "pd", "lqr", "two_loop" or "double_loop" (default: the scenario's).
     pub mode: Option<String>,
     /// Stop time [s] (default: the scenario's).
@@ -144,10 +148,29 @@ pub enum DesignSpec {
     },
 }
 
+/// Which plant models a sweep runs on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PlantChoice {
+    One(Plant),
+    /// Every run on each plant: two tables and a comparison (docs/SWEEPS.md).
+    Both,
+}
+
+impl PlantChoice {
+    /// The plants, in the order they run.
+    pub fn plants(self) -> Vec<Plant> {
+        match self {
+            PlantChoice::One(p) => vec![p],
+            PlantChoice::Both => Plant::ALL.to_vec(),
+        }
+    }
+}
+
 /// The file, checked.
 #[derive(Clone, Debug)]
 pub struct SweepSpec {
     pub scenario: String,
+    pub plant: PlantChoice,
     pub mode: Option<f64>,
     pub stop_time: Option<f64>,
     pub seed: u64,
@@ -391,6 +414,14 @@ impl SweepSpec {
     /// Checks the text of a SWEEP.toml; `dir` resolves its relative paths.
     pub fn parse(text: &str, dir: &Path) -> Result<SweepSpec, String> {
         let f: SweepFile = toml::from_str(text).map_err(|e| e.to_string())?;
+        let plant =
+            match f.plant.as_deref() {
+                None => PlantChoice::One(Plant::Planar),
+                Some("both") => PlantChoice::Both,
+                Some(p) => PlantChoice::One(p.parse().map_err(|_| {
+                    format!("plant = {p:?}: expected \"planar\", \"3d\" or \"both\"")
+                })?),
+            };
         let mode = match &f.mode {
             None => None,
             Some(m) => Some(
@@ -515,6 +546,7 @@ impl SweepSpec {
         };
         Ok(SweepSpec {
             scenario: f.scenario,
+            plant,
             mode,
             stop_time: f.stop_time,
             seed: f.seed.unwrap_or(1),
@@ -555,6 +587,15 @@ mod tests {
         assert_eq!(axes[0].1, vec![0.0, 0.5, 1.0, 1.5, 2.0]);
         assert_eq!(axes[1].0, "B_vk");
         assert_eq!(s.mode, Some(3.0));
+        assert_eq!(s.plant, PlantChoice::One(Plant::Planar));
+        let text =
+            "scenario = \"spin_5\"\nplant = \"3d\"\n[[grid]]\nname = \"B_vk\"\nvalues = [1.0]\n";
+        let s = SweepSpec::parse(text, Path::new(".")).unwrap();
+        assert_eq!(s.plant, PlantChoice::One(Plant::ThreeD));
+        let s = SweepSpec::parse(&text.replace("\"3d\"", "\"both\""), Path::new(".")).unwrap();
+        assert_eq!(s.plant.plants(), Plant::ALL);
+        let e = SweepSpec::parse(&text.replace("\"3d\"", "\"3-d\""), Path::new(".")).unwrap_err();
+        assert!(e.contains("plant = \"3-d\""), "{e}");
     }
 
     #[test]

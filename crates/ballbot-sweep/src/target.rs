@@ -19,10 +19,46 @@ pub enum Target {
     /// The size of the scenario's signal on this input (a disturbance or a reference), see
     /// [`resize`].
     Signal(String),
+    /// The rate of the scenario's ramp on this input, see [`set_rate`].
+    SignalRate(String),
 }
 
 /// The prefix of a signal's size: `signal.F_y` is the push of the `push` scenario.
 pub const SIGNAL_PREFIX: &str = "signal.";
+/// The prefix of a ramp's rate: `signal_rate.theta_z_ref` is the yaw rate of a `spin_*` scenario.
+pub const SIGNAL_RATE_PREFIX: &str = "signal_rate.";
+
+/// The target of `signal_rate.INPUT` in a scenario with `signals`; `at` names the field.
+pub fn signal_rate_target(
+    at: &str,
+    input: &str,
+    signals: &[(&str, Signal)],
+) -> Result<Target, String> {
+    match signals.iter().find(|(k, _)| *k == input) {
+        Some((_, Signal::Ramp { .. })) => Ok(Target::SignalRate(input.into())),
+        Some(_) => Err(format!(
+            "{at}: the scenario's signal on {input} is not a ramp, so it has no rate to vary"
+        )),
+        None => signal_target(at, input, signals),
+    }
+}
+
+/// Sets a ramp's rate keeping its start, its start value and how long it runs (its end value
+/// moves with the rate; a negative rate ramps the other way). False for a signal that is not a
+/// ramp.
+pub fn set_rate(s: &mut Signal, value: f64) -> bool {
+    let Signal::Ramp { from, to, rate, .. } = s else {
+        return false;
+    };
+    let duration = if *rate == 0.0 {
+        0.0
+    } else {
+        (*to - *from).abs() / rate.abs()
+    };
+    *to = *from + value * duration;
+    *rate = value;
+    true
+}
 
 /// The target of `signal.INPUT` in a scenario with `signals`; `at` names the field.
 pub fn signal_target(at: &str, input: &str, signals: &[(&str, Signal)]) -> Result<Target, String> {
@@ -136,7 +172,8 @@ pub fn unit(name: &str) -> Option<&'static str> {
         "alpha" | "beta" | "theta_x_0" | "theta_y_0" | "theta_z_0" => "rad",
         "g" => "m/s2",
         "v_x_0" | "v_y_0" => "m/s",
-        "omega_x_0" | "omega_y_0" | "omega_z_0" => "rad/s",
+        "omega_x_0" | "omega_y_0" | "omega_z_0" | "signal_rate.theta_z_ref" => "rad/s",
+        "J_bx" | "J_by" | "J_bz" => "kg.m2",
         _ => return None,
     })
 }
@@ -162,6 +199,11 @@ pub fn apply(
         Target::Signal(input) => {
             if let Some(s) = signals.get_mut(input) {
                 resize(s, value);
+            }
+        }
+        Target::SignalRate(input) => {
+            if let Some(s) = signals.get_mut(input) {
+                set_rate(s, value);
             }
         }
         Target::Plant(n) => {
@@ -221,6 +263,32 @@ mod tests {
             e.contains("grid[0] (signal.F_x)") && e.contains("its signals: F_y"),
             "{e}"
         );
+    }
+
+    #[test]
+    fn a_ramp_s_rate_keeps_its_duration() {
+        let mut s = Signal::Ramp {
+            at: 1.0,
+            from: 0.5,
+            to: 20.5,
+            rate: 2.0,
+        };
+        assert!(set_rate(&mut s, 5.0));
+        // Ten seconds of ramp at 5 instead of 2, from t = 1 s.
+        assert_eq!(s.at(3.0), 10.5);
+        assert_eq!(s.at(11.0), 50.5);
+        assert_eq!(s.at(30.0), 50.5);
+        assert!(set_rate(&mut s, -1.0));
+        assert_eq!(s.at(11.0), -9.5);
+        assert!(!set_rate(&mut Signal::Constant(1.0), 3.0));
+        let spin = ballbot_master::scenarios::by_name("spin_5").unwrap();
+        assert_eq!(
+            signal_rate_target("g", "theta_z_ref", &spin.signals).unwrap(),
+            Target::SignalRate("theta_z_ref".into())
+        );
+        let push = ballbot_master::scenarios::by_name("push").unwrap();
+        let e = signal_rate_target("g", "F_y", &push.signals).unwrap_err();
+        assert!(e.contains("not a ramp"), "{e}");
     }
 
     #[test]

@@ -77,6 +77,22 @@ impl ParamUncertainty {
         Ok(())
     }
 
+    /// The uncertainty of the other parameters when `names` are left out: their standard
+    /// errors and correlations as they are (the marginal of a normal distribution).
+    pub fn without(self, names: &[&str]) -> ParamUncertainty {
+        let keep: Vec<usize> = (0..self.parameters.len())
+            .filter(|&i| !names.contains(&self.parameters[i].as_str()))
+            .collect();
+        ParamUncertainty {
+            parameters: keep.iter().map(|&i| self.parameters[i].clone()).collect(),
+            std_errors: keep.iter().map(|&i| self.std_errors[i]).collect(),
+            correlation: keep
+                .iter()
+                .map(|&i| keep.iter().map(|&j| self.correlation[i][j]).collect())
+                .collect(),
+        }
+    }
+
     pub fn load(path: &Path) -> Result<ParamUncertainty, String> {
         let at = path.display().to_string();
         let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read {at}: {e}"))?;
@@ -114,6 +130,16 @@ mod tests {
             beside(Path::new("a/ident.toml")),
             Path::new("a/ident.uncertainty.toml")
         );
+        let three = ParamUncertainty {
+            parameters: vec!["J_w".into(), "G_z".into(), "B_vk".into()],
+            std_errors: vec![0.01, 0.05, 0.2],
+            correlation: vec![
+                vec![1.0, 0.1, 0.3],
+                vec![0.1, 1.0, -0.2],
+                vec![0.3, -0.2, 1.0],
+            ],
+        };
+        assert_eq!(three.without(&["G_z", "Q_z"]), u);
         let mut bad = u.clone();
         bad.std_errors[1] = -1.0;
         assert!(bad
