@@ -7,6 +7,8 @@ use clap::builder::TypedValueParser;
 use clap::{Parser, Subcommand};
 
 use ballbot_fmu::master::archive;
+use ballbot_fmu::master::compare;
+use ballbot_fmu::master::compare_plot::plot_comparison;
 use ballbot_fmu::master::csv_thread::CsvWriterThread;
 use ballbot_fmu::master::output_guard::refuse_overwrite;
 use ballbot_fmu::master::plot::plot_scenario;
@@ -92,6 +94,15 @@ enum Command {
         #[command(flatten)]
         args: LoopArgs,
     },
+    /// Run scenarios on the planar and on the 3-D plant with the same controllers (README, "Where
+    /// the planar design breaks"): writes the table out/compare.md and a figure per scenario,
+    /// out/compare/<scenario>.svg.
+    Compare {
+        /// Scenarios (default: those of the papers and of the coupled study, `ballbot list`).
+        names: Vec<String>,
+        #[command(flatten)]
+        args: LoopArgs,
+    },
     /// Write a scenario's three-FMU loop as an SSP 1.0 file (FMPy's simulate_ssp, libcosim,
     /// fmucontainer, OMSimulator). The initial state is bound to the plant's parameters theta_x_0,
     /// ...; the references x_ref, y_ref, theta_z_ref stay at 0 unless --system-inputs.
@@ -162,10 +173,15 @@ fn fmu_set(args: &LoopArgs) -> FmuSet {
 /// The scenario as the options change it: the plant parameters of `--params`, no controller
 /// parameters for a `--controller` of the user's, the `--stop` time.
 fn prepared(s: &Scenario, args: &LoopArgs) -> Result<Scenario, String> {
+    prepared_for(s, args, args.plant)
+}
+
+/// [`prepared`] for the loop with `plant`.
+fn prepared_for(s: &Scenario, args: &LoopArgs, plant: Plant) -> Result<Scenario, String> {
     let mut s = match &args.params {
         Some(path) => s
             .clone()
-            .with_plant_params_for(&Params::load(path).map_err(|e| e.to_string())?, args.plant),
+            .with_plant_params_for(&Params::load(path).map_err(|e| e.to_string())?, plant),
         None => s.clone(),
     };
     if args.controller.is_some() {
@@ -250,6 +266,68 @@ fn write_summary(rows: &[Summary], out: &Path) -> Result<(), String> {
     let path = out.join("summary.md");
     std::fs::write(&path, &table).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
     println!("\n{table}\nwritten: {}", path.display());
+    Ok(())
+}
+
+/// `ballbot compare`: the scenarios on both plants, the table and the figures.
+fn run_compare(names: &[String], args: &LoopArgs) -> Result<(), String> {
+    if args.plant != Plant::Planar {
+        return Err(
+            "--plant does not apply to compare: it runs every scenario on both plants".into(),
+        );
+    }
+    let list = if names.is_empty() {
+        scenarios::all()
+            .into_iter()
+            .chain(scenarios::coupled())
+            .collect()
+    } else {
+        names
+            .iter()
+            .map(|n| scenarios::by_name(n))
+            .collect::<Result<Vec<_>, _>>()?
+    };
+    let table = args.out.join("compare.md");
+    let mut inputs: Vec<&Path> = args.params.iter().map(PathBuf::as_path).collect();
+    inputs.extend(args.controller.as_deref());
+    refuse_overwrite("comparison table", &table, &inputs)?;
+    let opts = RunOptions {
+        plant_me: args.plant_me,
+        controllers_me: args.controllers_me,
+        base_step: args.step,
+        record_every: recording_steps(args, args.step)?,
+    };
+    let mut rows = Vec::new();
+    for s in &list {
+        let fmus = |plant: Plant| {
+            let mut a = args.clone();
+            a.plant = plant;
+            fmu_set(&a)
+        };
+        let c = compare::compare(|plant| prepared_for(s, args, plant), fmus, &opts)?;
+        let svg = args.out.join("compare").join(format!("{}.svg", s.name));
+        refuse_overwrite("comparison figure", &svg, &inputs)?;
+        plot_comparison(&c, &svg)?;
+        let [p, q] = &c.outcomes;
+        println!(
+            "{:<20} peak tilt {:7.3} / {:7.3} deg  final position error {:.4} / {:.4} m  fell {} / {}   -> {}",
+            s.name,
+            p.summary.peak_tilt_deg,
+            q.summary.peak_tilt_deg,
+            p.summary.final_position_error_m,
+            q.summary.final_position_error_m,
+            if p.fell_at.is_some() { "yes" } else { "no" },
+            if q.fell_at.is_some() { "yes" } else { "no" },
+            svg.display()
+        );
+        rows.push(c);
+    }
+    compare::write_table(&rows, &table)?;
+    println!(
+        "\n{}\nwritten: {}",
+        compare::markdown_table(&rows),
+        table.display()
+    );
     Ok(())
 }
 
@@ -355,6 +433,7 @@ fn main() -> ExitCode {
                 }
             })
         }
+        Command::Compare { names, args } => run_compare(&names, &args),
         Command::Demo { args } => {
             run_many(&scenarios::all(), &args).and_then(|rows| write_summary(&rows, &args.out))
         }

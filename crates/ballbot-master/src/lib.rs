@@ -2,6 +2,8 @@
 //! an SSP file, runs the papers' scenarios and writes CSV, plots and summaries.
 
 pub mod archive;
+pub mod compare;
+pub mod compare_plot;
 pub mod csv_thread;
 pub mod fmu;
 pub mod fmu_cache;
