@@ -1,7 +1,9 @@
 //! The plant's step against its anchor, in one process: the packaged BallbotPlant.fmu's
 //! `fmi2DoStep` over 1 ms (the zip unpacked and dlopen'ed by the `fmi` crate, every call through
 //! the exported C symbols, as a master sees it) against a hand-written C RK4 step of the same
-//! equations (crates/plant-c-reference, gcc -O2) and the Rust model's own RK4 step.
+//! equations (crates/plant-c-reference, gcc -O2) and the Rust model's own RK4 step; and the fully
+//! coupled BallbotPlant3D.fmu's `fmi2DoStep` from the same initial angles and inputs against the
+//! planar FMU's (its model's RK4 step with the quaternion's projection, `Plant3d::step`).
 //!
 //! Method: rounds; in each round every contender runs the same 2000 steps (2 s of a tilted,
 //! driven ballbot from the same initial state), one contender after the other, and the round's
@@ -22,6 +24,7 @@ use support::{median, rounds};
 
 use ballbot_fmu::fmus::plant::start_values;
 use ballbot_fmu::model::{Inputs, Params, Plant, StateVector, N_INPUTS};
+use ballbot_fmu::model3d::{state_from_planar, Params3d, Plant3d};
 use ballbot_fmu::sim::rk4_step;
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
@@ -48,6 +51,11 @@ const INPUT_NAMES: [&str; 9] = [
     "F_y",
     "T_z",
 ];
+/// The 3-D plant's states (model3d::idx order).
+const STATE_NAMES_3D: [&str; 15] = [
+    "x_k", "y_k", "quat_w", "quat_x", "quat_y", "quat_z", "psi_1", "psi_2", "psi_3", "heading",
+    "v_x", "v_y", "w_x", "w_y", "w_z",
+];
 const OUTPUT_NAMES: [&str; 16] = [
     "theta_x",
     "theta_y",
@@ -68,13 +76,14 @@ const OUTPUT_NAMES: [&str; 16] = [
 ];
 
 fn vrs(import: &Fmi2Import, names: &[&str]) -> Vec<u32> {
-    let vars = &import.model_description().model_variables.variables;
+    let md = import.model_description();
+    let vars = &md.model_variables.variables;
     names
         .iter()
         .map(|n| {
             vars.iter()
                 .find(|v| v.name == *n)
-                .unwrap_or_else(|| panic!("BallbotPlant has no variable {n}"))
+                .unwrap_or_else(|| panic!("{} has no variable {n}", md.model_name))
                 .value_reference
         })
         .collect()
@@ -91,6 +100,12 @@ struct FmuPlant {
 
 impl FmuPlant {
     fn new(import: &Fmi2Import) -> FmuPlant {
+        FmuPlant::with_states(import, &STATE_NAMES)
+    }
+
+    /// The plant whose state variables are `states` (the initial state is still set through
+    /// the planar quantities' `_0` parameters, which both plants have).
+    fn with_states(import: &Fmi2Import, states: &[&str]) -> FmuPlant {
         let inst = import
             .instantiate_cs("bench", false, false)
             .expect("fmi2Instantiate");
@@ -98,7 +113,7 @@ impl FmuPlant {
         let initial: Vec<&str> = initial.iter().map(String::as_str).collect();
         FmuPlant {
             inst,
-            states: vrs(import, &STATE_NAMES),
+            states: vrs(import, states),
             inputs: vrs(import, &INPUT_NAMES),
             outputs: vrs(import, &OUTPUT_NAMES),
             initial: vrs(import, &initial),
@@ -127,8 +142,8 @@ impl FmuPlant {
         t0.elapsed().as_secs_f64() / STEPS as f64
     }
 
-    fn state(&mut self) -> [f64; 10] {
-        let mut x = [0.0; 10];
+    fn state<const N: usize>(&mut self) -> [f64; N] {
+        let mut x = [0.0; N];
         self.inst
             .get_real(&self.states, &mut x)
             .expect("fmi2GetReal");
@@ -136,7 +151,7 @@ impl FmuPlant {
     }
 }
 
-fn max_diff(a: &[f64; 10], b: &[f64; 10]) -> f64 {
+fn max_diff<const N: usize>(a: &[f64; N], b: &[f64; N]) -> f64 {
     a.iter()
         .zip(b)
         .map(|(x, y)| (x - y).abs())
@@ -160,6 +175,11 @@ fn main() {
         fmi::import::from_path(&p).unwrap_or_else(|e| panic!("load {}: {e}", p.display()))
     });
     let mut before = before_import.as_ref().map(FmuPlant::new);
+    let path_3d = fmu_build::fmu_dir().join("BallbotPlant3D.fmu");
+    let import_3d: Fmi2Import = fmi::import::from_path(&path_3d).expect("load BallbotPlant3D.fmu");
+    let mut fmu_3d = FmuPlant::with_states(&import_3d, &STATE_NAMES_3D);
+    let plant_3d = Plant3d::new(&Params3d::default());
+    let x0_3d = state_from_planar(&StateVector::from(X0));
     let params = Params::default();
     let named = start_values(&params);
     let c_model = PlantC::new(std::array::from_fn(|i| named[i].1));
@@ -172,10 +192,14 @@ fn main() {
         "fmi2DoStep 1 ms (BallbotPlant.fmu)",
         "fmi2SetReal 9 + fmi2DoStep + fmi2GetReal 16",
         "fmi2DoStep 1 ms, BEFORE_FMU_DIR's BallbotPlant.fmu",
+        "Rust 3-D model RK4 step + projection (Plant3d::step)",
+        "fmi2DoStep 1 ms (BallbotPlant3D.fmu)",
     ];
     let mut per_step: Vec<Vec<f64>> = vec![Vec::new(); names.len()];
     let mut ratio_step = Vec::new();
     let mut ratio_comm = Vec::new();
+    let mut ratio_3d = Vec::new();
+    let mut worst_3d = 0.0f64;
     let mut worst = 0.0f64;
     let mut y = [0.0; 16];
     for _ in 0..rounds {
@@ -199,7 +223,7 @@ fn main() {
         let r = t0.elapsed().as_secs_f64() / STEPS as f64;
 
         let f = fmu.time_steps();
-        let x_f = fmu.state();
+        let x_f: [f64; 10] = fmu.state();
 
         fmu.start();
         let t0 = Instant::now();
@@ -210,16 +234,31 @@ fn main() {
             black_box(y[0]);
         }
         let s = t0.elapsed().as_secs_f64() / STEPS as f64;
-        let x_s = fmu.state();
+        let x_s: [f64; 10] = fmu.state();
 
         if let Some(b) = &mut before {
             per_step[4].push(b.time_steps());
-            let x_b = b.state();
+            let x_b: [f64; 10] = b.state();
             assert!(
-                max_diff(&x_b, &fmu.state()) <= 1e-12,
+                max_diff(&x_b, &fmu.state::<10>()) <= 1e-12,
                 "the earlier FMU computes otherwise"
             );
         }
+
+        let mut x_3 = x0_3d;
+        let t0 = Instant::now();
+        for _ in 0..STEPS {
+            x_3 = plant_3d.step(black_box(&x_3), &u, H);
+        }
+        let r3 = t0.elapsed().as_secs_f64() / STEPS as f64;
+        let f3 = fmu_3d.time_steps();
+        let x_f3: [f64; 15] = fmu_3d.state();
+        let d3 = max_diff(&x_f3, &x_3.into());
+        assert!(d3 <= 1e-12, "the 3-D FMU and its model disagree by {d3:e}");
+        worst_3d = worst_3d.max(d3);
+        per_step[5].push(r3);
+        per_step[6].push(f3);
+        ratio_3d.push(f3 / f);
 
         let x_r: [f64; 10] = x_r.into();
         let d = max_diff(&x_c, &x_f)
@@ -255,6 +294,10 @@ fn main() {
         "  ratio fmi2DoStep / C step: {:.2}   (set + step + get) / C step: {:.2}",
         median(&mut ratio_step),
         median(&mut ratio_comm)
+    );
+    println!(
+        "  ratio fmi2DoStep BallbotPlant3D / BallbotPlant: {:.2}   (3-D FMU against its model: {worst_3d:.1e})",
+        median(&mut ratio_3d)
     );
     if let Some(c) = before_ratio(&per_step) {
         println!("  ratio BEFORE_FMU_DIR's fmi2DoStep / this fmi2DoStep: {c:.2}");
