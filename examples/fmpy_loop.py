@@ -14,6 +14,7 @@ Same algorithm as our `ballbot` master's default (Gauss-Seidel, src/master/syste
 Usage:
     python examples/fmpy_loop.py --fmu-dir target/fmu --stop 10 --out out/fmpy_balance.csv
     python examples/fmpy_loop.py --controller BallbotLqr.fmu ...   # your own controller FMU
+    python examples/fmpy_loop.py --plant 3d ...   # the fully coupled 3-D plant, BallbotPlant3D.fmu
 
 The CSV has FMPy's header ("time","name",...), one column per output (prefixed by the component,
 "plant.x", only where two components have an output of that name), like `ballbot scenario`.
@@ -122,8 +123,12 @@ def columns(comps):
     return [f"{c.name}.{n}" if count[n] > 1 else n for c in comps for n in c.outputs]
 
 
-def run_loop(fmu_dir, stop=10.0, step=1e-3, theta_x=2.0 * math.pi / 180, theta_y=0.0, mode=2, controller=None, record_every=8):
-    """Runs the loop; returns (column names, rows [time, values...])."""
+PLANTS = {"planar": "BallbotPlant.fmu", "3d": "BallbotPlant3D.fmu"}
+
+
+def run_loop(fmu_dir, stop=10.0, step=1e-3, theta_x=2.0 * math.pi / 180, theta_y=0.0, mode=2, controller=None, record_every=8, plant="planar"):
+    """Runs the loop; returns (column names, rows [time, values...]). `plant` is "planar" or
+    "3d": both plant FMUs take the initial tilt as the start value of theta_x, theta_y."""
     fmu_dir = pathlib.Path(fmu_dir)
     plant_start = {"theta_x": theta_x}
     if theta_y:
@@ -133,7 +138,7 @@ def run_loop(fmu_dir, stop=10.0, step=1e-3, theta_x=2.0 * math.pi / 180, theta_y
     comps = [
         Component("controller", controller or fmu_dir / "BalanceController.fmu", ctrl_start),
         Component("speed_loops", fmu_dir / "SpeedLoops.fmu", {}),
-        Component("plant", fmu_dir / "BallbotPlant.fmu", plant_start),
+        Component("plant", fmu_dir / PLANTS[plant], plant_start),
     ]
     try:
         wire(comps)
@@ -188,7 +193,7 @@ def write_csv(path, cols, rows):
 
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--fmu-dir", default=str(default_fmu_dir()), help="directory with BallbotPlant.fmu, SpeedLoops.fmu, BalanceController.fmu")
+    p.add_argument("--fmu-dir", default=str(default_fmu_dir()), help="directory with BallbotPlant.fmu (or BallbotPlant3D.fmu), SpeedLoops.fmu, BalanceController.fmu")
     p.add_argument("--stop", type=float, default=10.0, help="stop time [s]")
     p.add_argument("--step", type=float, default=1e-3, help="base communication step [s]")
     p.add_argument("--theta-x-deg", type=float, default=2.0, help="initial tilt about x [deg]")
@@ -196,6 +201,7 @@ def main(argv=None):
     p.add_argument("--mode", type=int, default=2, help="BalanceController mode (1 PD, 2 LQR, 3 two-loop, 4 double loop)")
     p.add_argument("--controller", help="a controller FMU of your own instead of BalanceController.fmu")
     p.add_argument("--record-every", type=int, default=8, help="record every n-th communication point")
+    p.add_argument("--plant", choices=sorted(PLANTS), default="planar", help="the plant FMU: planar (BallbotPlant) or 3d (BallbotPlant3D)")
     p.add_argument("--out", default="out/fmpy_loop.csv", help="CSV file to write")
     a = p.parse_args(argv)
     cols, rows = run_loop(
@@ -207,6 +213,7 @@ def main(argv=None):
         mode=a.mode,
         controller=a.controller,
         record_every=a.record_every,
+        plant=a.plant,
     )
     write_csv(a.out, cols, rows)
     k = cols.index("theta_x")
