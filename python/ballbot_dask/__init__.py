@@ -97,6 +97,12 @@ def run_sweep(sweep_file, chunks: int, out, client=None, scheduler: str | None =
     # A bad file is refused here, naming the field, before any task starts.
     check = [_ballbot(merge_ballbot or ballbot), "sweep", sweep_file, "--check"]
     _call(check + (["--fmu-dir", str(fmu_dir)] if fmu_dir else []), "check")
+    import tomllib
+
+    with open(sweep_file, "rb") as f:
+        if tomllib.load(f).get("plant") == "both":
+            raise ValueError(f'{sweep_file}: plant = "both" makes two tables; run it on the cluster once '
+                             'with plant = "planar" and once with plant = "3d" (docs/SWEEPS.md)')
     own = None
     if client is None:
         if scheduler is None:

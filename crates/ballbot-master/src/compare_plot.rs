@@ -22,6 +22,9 @@ struct Curve<'a> {
     color: RGBColor,
 }
 
+/// A curve of one of the two runs (0 planar, 1 3-D) with its points.
+type Drawn<'a> = (usize, &'a Curve<'a>, Vec<(f64, f64)>);
+
 struct Panel<'a> {
     title: &'a str,
     x_label: &'a str,
@@ -143,7 +146,8 @@ fn draw_panel(
     let present = |rec: &Recording, cv: &Curve| {
         rec.column(cv.y).is_ok() && cv.x.is_none_or(|x| rec.column(x).is_ok())
     };
-    let mut all: Vec<(usize, &Curve, Vec<(f64, f64)>)> = Vec::new();
+    // (which run, the curve, its points)
+    let mut all: Vec<Drawn> = Vec::new();
     for (k, o) in c.outcomes.iter().enumerate() {
         // A reference is the same signal in both runs: drawn once.
         for cv in panel
