@@ -253,6 +253,19 @@ def test_pythonfmu_controller_balances_our_plant_in_our_master(python_controller
     assert d["theta_x"] < 1e-9, d
 
 
+def test_pythonfmu_controller_balances_the_3d_plant_as_balance_controller_does(python_controller_fmu, work):
+    """A user's controller FMU runs unchanged on the fully coupled 3-D plant (`--plant 3d`), as
+    the project's BalanceController does, with the same result."""
+    theirs, ours = work / "pythonfmu_3d", work / "scenario_3d"
+    run_ballbot("scenario", "tilt_5", "--plant", "3d", "--controller", python_controller_fmu, "--stop", STOP,
+                "--out", theirs, env=pythonfmu_env())
+    run_ballbot("scenario", "tilt_5", "--plant", "3d", "--stop", STOP, "--out", ours)
+    rec, ref = read_csv(theirs / "tilt_5.csv"), read_csv(ours / "tilt_5.csv")
+    assert np.max(tail(rec, "theta_x", 4.0)) < 0.05 * DEG and np.max(tail(rec, "theta_y", 4.0)) < 0.05 * DEG
+    d = max_abs_diff(rec, ref, ["theta_x", "theta_y", "x_k", "y_k", "theta_z", "q_w"])
+    assert max(d.values()) < 1e-9, d
+
+
 def test_a_controller_without_sample_period_is_stepped_at_the_base_step(python_controller_fmu, work):
     """Our master steps a component that has no `sample_period` parameter every 1 ms. The same
     controller with that parameter renamed samples at 8 ms by its own count inside fmi2DoStep, so

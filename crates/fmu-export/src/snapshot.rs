@@ -13,10 +13,10 @@
 //! | p | payload: postcard encoding of the instance's [`InstanceData`] (state machine, time, values, model) |
 //! | 4 | CRC-32 (IEEE) of all bytes before it |
 
-use super::access::{check_kind, check_value};
+use super::access::{check_kind, check_value, effective_initial};
 use super::fsm::State;
 use super::instance::{error, FmiResult, Instance, InstanceData};
-use super::model::{Causality, FmuModel};
+use super::model::{Causality, FmuModel, Initial};
 
 pub const MAGIC: &[u8; 8] = b"RSFMI2ST";
 pub const FORMAT_VERSION: u16 = 2;
@@ -127,8 +127,11 @@ impl<M: FmuModel> Instance<M> {
             ));
         }
         for (v, &x) in M::INFO.variables.iter().zip(&data.values) {
-            // Parameters and inputs as fmi2Set* checks them; everything else by kind only.
-            let checked = if matches!(v.causality, Causality::Parameter | Causality::Input) {
+            // Parameters, inputs and start values (initial exact or approx) as fmi2Set* checks
+            // them; everything else by kind only.
+            let settable = matches!(v.causality, Causality::Parameter | Causality::Input)
+                || matches!(effective_initial(v), Some(Initial::Exact | Initial::Approx));
+            let checked = if settable {
                 check_value(v, x)
             } else {
                 check_kind(v, x)
