@@ -34,7 +34,7 @@ def read(version_dir: pathlib.Path, fmu_id: str):
 
 
 def test_every_fmu_has_both():
-    assert len(IDS) == 4, IDS
+    assert len(IDS) == 5, IDS  # Oscillator, BallbotPlant, BallbotPlant3D, SpeedLoops, BalanceController
     assert sorted(p.stem for p in FMI3.glob("*.xml")) == IDS
 
 
