@@ -224,6 +224,35 @@ fn the_command_runs_a_scenario_on_the_3d_plant_and_compares() {
         header.contains("\"q_w\"") && header.contains("\"w_z\""),
         "{header}"
     );
+    // A planar parameter file (with the heading's G_z, Q_z) applies to the 3-D plant.
+    let params = dir.join("identified.toml");
+    Params {
+        b_vk: 9.0,
+        g_z: 3.0,
+        ..Params::default()
+    }
+    .save(&params)
+    .unwrap();
+    let p = params.to_str().unwrap();
+    let (ok, _, err) = run(&[
+        "scenario", "tilt_5", "--plant", "3d", "--params", p, "--stop", "1",
+    ]);
+    assert!(ok, "{err}");
+    let (ok, _, err) = run(&["export-ssp", "tilt_5", "--plant", "3d", "--params", p]);
+    assert!(!ok, "export-ssp needs its output file: {err}");
+    let ssp = dir.join("tilt_5_3d.ssp");
+    let out = Command::new(ballbot)
+        .args(["export-ssp", "tilt_5"])
+        .arg(&ssp)
+        .args(["--plant", "3d", "--params", p, "--fmu-dir"])
+        .arg(fmu_dir())
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let (ok, _, err) = run(&["scenario", "balance", "--plant", "3-d"]);
     assert!(
         !ok && err.contains("3-d") && err.contains("planar"),
