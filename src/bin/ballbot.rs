@@ -9,6 +9,8 @@ use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 
 use ballbot_fmu::fmu_dir;
 use ballbot_fmu::master::archive;
+use ballbot_fmu::master::compare;
+use ballbot_fmu::master::compare_plot::plot_comparison;
 use ballbot_fmu::master::csv_thread::CsvWriterThread;
 use ballbot_fmu::master::fmu::{read_description, Description};
 use ballbot_fmu::master::output_guard::{check_writable, parent_exists, refuse_overwrite};
@@ -16,7 +18,7 @@ use ballbot_fmu::master::plot::plot_scenario;
 use ballbot_fmu::master::record::CsvStream;
 use ballbot_fmu::master::replace::write_in_place;
 use ballbot_fmu::master::run_size;
-use ballbot_fmu::master::scenarios::{self, FmuSet, RunOptions, Scenario};
+use ballbot_fmu::master::scenarios::{self, FmuSet, Plant, RunOptions, Scenario};
 use ballbot_fmu::master::signal::Signal;
 use ballbot_fmu::master::ssp;
 use ballbot_fmu::master::summary::{markdown_table, summarize, Summary};
@@ -48,6 +50,12 @@ struct LoopArgs {
     /// scenario's controller parameters are then not set).
     #[arg(long)]
     controller: Option<PathBuf>,
+    /// The plant model: `planar` (BallbotPlant.fmu, the papers' model) or `3d`
+    /// (BallbotPlant3D.fmu, the fully coupled 3-D model of docs/MODEL3D.md).
+    #[arg(long, default_value = "planar", value_name = "PLANT",
+          value_parser = clap::builder::PossibleValuesParser::new(Plant::ALL.map(Plant::name))
+              .map(|s| s.parse::<Plant>().expect("one of Plant::ALL")))]
+    plant: Plant,
     /// Integrate the plant as Model Exchange in the master (RK4 at the base step) instead of
     /// stepping its Co-Simulation interface.
     #[arg(long)]
@@ -89,6 +97,15 @@ enum Command {
     },
     /// Run every scenario and write out/summary.md (the README's main job).
     Demo {
+        #[command(flatten)]
+        args: LoopArgs,
+    },
+    /// Run scenarios on the planar and on the 3-D plant with the same controllers (README, "Where
+    /// the planar design breaks"): writes the table out/compare.md and a figure per scenario,
+    /// out/compare/<scenario>.svg.
+    Compare {
+        /// Scenarios (default: those of the papers and of the coupled study, `ballbot list`).
+        names: Vec<String>,
         #[command(flatten)]
         args: LoopArgs,
     },
@@ -160,10 +177,10 @@ macro_rules! say {
     }};
 }
 
-/// The loop's FMUs (`--fmu-dir`, else where fmu-build puts them; `--controller`), all present.
+/// The loop's FMUs (`--fmu-dir`, else where fmu-build puts them; `--plant`; `--controller`), all present.
 fn fmu_set(args: &LoopArgs) -> Result<FmuSet, String> {
     let dir = args.fmu_dir.clone().unwrap_or_else(fmu_dir::default_dir);
-    let mut set = FmuSet::in_dir(&dir);
+    let mut set = FmuSet::in_dir_for(&dir, args.plant);
     if let Some(c) = &args.controller {
         set.controller = c.clone();
     }
@@ -174,10 +191,15 @@ fn fmu_set(args: &LoopArgs) -> Result<FmuSet, String> {
 /// The scenario as the options change it: the plant parameters of `--params`, no controller
 /// parameters for a `--controller` of the user's, the `--stop` time.
 fn prepared(s: &Scenario, args: &LoopArgs) -> Result<Scenario, String> {
+    prepared_for(s, args, args.plant)
+}
+
+/// [`prepared`] for the loop with `plant`.
+fn prepared_for(s: &Scenario, args: &LoopArgs, plant: Plant) -> Result<Scenario, String> {
     let mut s = match &args.params {
         Some(path) => s
             .clone()
-            .with_plant_params(&Params::load(path).map_err(|e| e.to_string())?),
+            .with_plant_params_for(&Params::load(path).map_err(|e| e.to_string())?, plant),
         None => s.clone(),
     };
     if args.controller.is_some() {
@@ -330,6 +352,73 @@ fn write_summary(rows: &[Summary], out: &Path) -> Result<(), String> {
     Ok(())
 }
 
+/// `ballbot compare`: the scenarios on both plants, the table and the figures.
+fn run_compare(names: &[String], args: &LoopArgs) -> Result<(), String> {
+    if args.plant != Plant::Planar {
+        return Err(
+            "--plant does not apply to compare: it runs every scenario on both plants".into(),
+        );
+    }
+    let list = if names.is_empty() {
+        scenarios::all()
+            .into_iter()
+            .chain(scenarios::coupled())
+            .collect()
+    } else {
+        names
+            .iter()
+            .map(|n| scenarios::by_name(n))
+            .collect::<Result<Vec<_>, _>>()?
+    };
+    let table = args.out.join("compare.md");
+    let mut inputs: Vec<&Path> = args.params.iter().map(PathBuf::as_path).collect();
+    inputs.extend(args.controller.as_deref());
+    refuse_overwrite("comparison table", &table, &inputs)?;
+    let opts = RunOptions {
+        plant_me: args.plant_me,
+        controllers_me: args.controllers_me,
+        base_step: args.step,
+        record_every: recording_steps(args, args.step)?,
+    };
+    let fmus_for = |plant: Plant| {
+        let mut a = args.clone();
+        a.plant = plant;
+        fmu_set(&a)
+    };
+    let (planar, coupled) = (fmus_for(Plant::Planar)?, fmus_for(Plant::ThreeD)?);
+    let mut rows = Vec::new();
+    for s in &list {
+        let fmus = |plant: Plant| match plant {
+            Plant::Planar => planar.clone(),
+            Plant::ThreeD => coupled.clone(),
+        };
+        let c = compare::compare(|plant| prepared_for(s, args, plant), fmus, &opts)?;
+        let svg = args.out.join("compare").join(format!("{}.svg", s.name));
+        refuse_overwrite("comparison figure", &svg, &inputs)?;
+        plot_comparison(&c, &svg)?;
+        let [p, q] = &c.outcomes;
+        say!(
+            "{:<20} peak tilt {:7.3} / {:7.3} deg  final position error {:.4} / {:.4} m  fell {} / {}   -> {}",
+            s.name,
+            p.summary.peak_tilt_deg,
+            q.summary.peak_tilt_deg,
+            p.summary.final_position_error_m,
+            q.summary.final_position_error_m,
+            if p.fell_at.is_some() { "yes" } else { "no" },
+            if q.fell_at.is_some() { "yes" } else { "no" },
+            svg.display()
+        );
+        rows.push(c);
+    }
+    compare::write_table(&rows, &table)?;
+    say!(
+        "\n{}\nwritten: {}",
+        compare::markdown_table(&rows),
+        table.display()
+    );
+    Ok(())
+}
+
 /// `NAME=VALUE` of `ballbot ssp --input`.
 fn parse_input(s: &str) -> Result<(String, f64), String> {
     let (name, value) = s
@@ -427,6 +516,13 @@ fn run_ssp(
                 .into(),
         );
     }
+    if args.plant != Plant::Planar {
+        return Err(
+            "--plant applies to scenarios; an SSP file names its own plant FMU (write one with \
+             `ballbot export-ssp <scenario> --plant 3d`)"
+                .into(),
+        );
+    }
     let mut sys = ssp::read_ssp(file)?;
     if let Some(t) = args.stop {
         sys.spec.stop_time = t;
@@ -506,8 +602,14 @@ fn run_ssp(
             .iter()
             .flat_map(|c| c.start.iter().map(|(k, v)| (k.as_str(), *v))),
     );
-    write_page(&html, view::page_from_csv(&csv, &info))?;
-    say!("written: {}", html.display());
+    // A system that is not a ballbot (no tilt or ball columns) has nothing to replay.
+    match view::page_from_csv(&csv, &info) {
+        Err(ViewError::MissingColumns(why)) => say!("no replay page: {why}"),
+        page => {
+            write_page(&html, page)?;
+            say!("written: {}", html.display());
+        }
+    }
     Ok(())
 }
 
@@ -556,7 +658,7 @@ fn main() -> ExitCode {
     };
     let result = match cli.command {
         Command::List => {
-            for s in scenarios::all() {
+            for s in scenarios::all().into_iter().chain(scenarios::coupled()) {
                 say!("{:<20} {:<26} {}", s.name, s.source, s.description);
             }
             Ok(())
@@ -577,6 +679,7 @@ fn main() -> ExitCode {
                     }
                 })
         }
+        Command::Compare { names, args } => run_compare(&names, &args),
         Command::Demo { args } => {
             run_many(&scenarios::all(), &args, Some(&args.out.join(SUMMARY_FILE)))
                 .and_then(|rows| write_summary(&rows, &args.out))

@@ -8,7 +8,8 @@ use crate::{check_work, FmuModel, ModelResult, Values, MAX_WORK_PER_CALL};
 
 /// The default [`FmuModel::do_step`]: RK4 from `t` to `t + h` at sub-steps of at most the
 /// value of the model's [`FmuModel::CS_MAX_STEP`] parameter, derivatives from
-/// [`FmuModel::derivatives`]; leaves the states at `t + h`. Outputs are not computed here: the
+/// [`FmuModel::derivatives`], each sub-step followed by [`FmuModel::after_sub_step`]; leaves the
+/// states at `t + h`. Outputs are not computed here: the
 /// instance computes them when they are read ([`FmuModel::outputs`], [`FmuModel::evaluate`]).
 pub fn rk4_do_step<M: FmuModel>(m: &mut M, v: &mut Values, t: f64, h: f64) -> ModelResult {
     let vars = M::INFO.variables;
@@ -194,6 +195,7 @@ fn integrate<M: FmuModel, S: Slots>(
         });
         m.derivatives(v, tk + dt);
         slots.stage(v, x, sums, |xi, s, k4| xi + (s[0] + k4) * sixth);
+        m.after_sub_step(v);
     }
     if let Some(i) = (0..nx).find(|&i| !v[slots.state(i)].is_finite()) {
         let name = M::INFO.variables[slots.state(i)].name;
@@ -300,6 +302,44 @@ mod tests {
         fn evaluate(&mut self, v: &mut Values, _t: f64) {
             v[DER_X] = -v[X];
         }
+    }
+
+    /// x' = -x, and every Co-Simulation sub-step ends by halving x.
+    #[derive(Clone)]
+    struct Halved;
+
+    impl FmuModel for Halved {
+        const INFO: ModelInfo = ModelInfo {
+            name: "Halved",
+            ..Decay::INFO
+        };
+        const CS_MAX_STEP: Option<usize> = Some(H);
+        fn initialize(v: &mut Values, t: f64) -> ModelResult<Self> {
+            Halved.evaluate(v, t);
+            Ok(Halved)
+        }
+        type Evolving = ();
+        fn evolving(&self) {}
+        fn restore(_: &Values, _: f64, (): ()) -> ModelResult<Self> {
+            Ok(Halved)
+        }
+        fn evaluate(&mut self, v: &mut Values, _t: f64) {
+            v[DER_X] = -v[X];
+        }
+        fn after_sub_step(&mut self, v: &mut Values) {
+            v[X] *= 0.5;
+        }
+    }
+
+    #[test]
+    fn every_sub_step_ends_with_the_model_s_own_correction() {
+        let mut v: Vec<f64> = VARS.iter().map(|x| x.start).collect();
+        let mut m = Halved::initialize(&mut v, 0.0).unwrap();
+        // Three sub-steps of 1/12 s, each an RK4 step of x' = -x and then x / 2.
+        m.do_step(&mut v, 0.0, 0.25).unwrap();
+        let dt: f64 = 0.25 / 3.0;
+        let g = 1.0 - dt + dt * dt / 2.0 - dt.powi(3) / 6.0 + dt.powi(4) / 24.0;
+        assert!((v[X] - (0.5 * g).powi(3)).abs() < 1e-15, "{}", v[X]);
     }
 
     #[test]
