@@ -3,33 +3,16 @@
 //! A model implements [`FmuModel`] (model.rs) and its cdylib crate says `export_fmu!(Type);`.
 //! See docs/FMI.md.
 
-#[cfg(test)]
-mod abi_check;
-pub mod access;
-pub mod continuous;
-pub mod cs;
-pub mod entry;
-pub mod example;
-pub mod export;
-pub mod ffi;
-pub mod finite;
+mod c_abi;
+pub mod core;
+pub mod fmi2;
 pub mod fmi3;
-pub mod fsm;
-pub mod functions;
-pub mod guid;
-pub mod instance;
-pub mod logging;
-pub mod me;
-pub mod metadata;
 pub mod model;
-pub mod sample_clock;
-pub mod sampled;
-pub mod snapshot;
-pub mod start_values;
-pub mod typed;
-pub mod units;
-pub mod uri;
-pub mod version;
-pub mod xml;
 
-pub use model::*;
+pub use crate::core::{
+    access, cs, finite, guid, instance, logging, me, metadata, snapshot, start_values, units,
+    version,
+};
+pub use crate::fmi2::{entry, export, ffi, fsm, functions, uri, xml};
+pub use crate::model::fmu_model::*;
+pub use crate::model::{continuous, example, sample_clock, sampled, typed};

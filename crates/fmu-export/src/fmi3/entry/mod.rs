@@ -15,7 +15,7 @@
     clippy::too_many_arguments
 )]
 
-mod args;
+use crate::c_abi::arrays as args;
 mod co_simulation;
 mod fmu_state;
 mod lifecycle;

@@ -13,7 +13,7 @@ mod co_simulation;
 mod fmu_state;
 mod lifecycle;
 mod model_exchange;
-pub(crate) mod pointers;
+pub(crate) use crate::c_abi::arrays as pointers;
 mod values;
 
 pub use co_simulation::*;

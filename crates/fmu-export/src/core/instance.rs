@@ -118,28 +118,28 @@ impl<M: FmuModel> InstanceData<M> {
 
 /// One instance. Owned by the importer through the `fmi2Component` pointer.
 pub struct Instance<M: FmuModel> {
-    pub(super) logger: Logger,
+    pub(crate) logger: Logger,
     /// The FMI version the instance is called through: its words and rules (version.rs).
-    pub(super) version: &'static Version,
-    pub(super) guid: String,
-    pub(super) co_simulation: bool,
+    pub(crate) version: &'static Version,
+    pub(crate) guid: String,
+    pub(crate) co_simulation: bool,
     /// The decoded fmuResourceLocation, if one was given.
     resource_dir: Option<PathBuf>,
     /// (state vr, derivative vr) of the continuous states.
-    pub(super) states: Vec<(usize, usize)>,
+    pub(crate) states: Vec<(usize, usize)>,
     /// Per value reference, what getting and setting it checks.
     rules: Vec<ValueRules>,
     /// The outputs and locals: the values a step, an event or an evaluation can change
     /// (parameters and inputs change only through checked sets), as runs of consecutive value
     /// references, so that the scan after a step goes over slices.
-    pub(super) computed: Vec<Range<usize>>,
+    pub(crate) computed: Vec<Range<usize>>,
     /// Start values from the FMU's resources (start_values.rs), applied at instantiation and reset.
     start_values: Vec<(usize, f64)>,
-    pub(super) data: InstanceData<M>,
+    pub(crate) data: InstanceData<M>,
     /// Initialization Mode: the model and values fmi2ExitInitializationMode would produce from
     /// what has been set so far, computed on the first read and dropped by every set. Getters read
     /// these, so a value read in Initialization Mode is the value read right after it.
-    pub(super) preview: Option<(M, Vec<f64>)>,
+    pub(crate) preview: Option<(M, Vec<f64>)>,
     /// The value references of the last two reads that passed their checks.
     reads: ReadChecks,
 }
@@ -279,7 +279,7 @@ impl<M: FmuModel> Instance<M> {
 
     /// The model, or a refusal before initialization (the state machine lets no call that needs
     /// it through then).
-    pub(super) fn model_of<'m>(
+    pub(crate) fn model_of<'m>(
         model: &'m mut Option<M>,
         version: &Version,
     ) -> FmiResult<&'m mut M> {

@@ -51,7 +51,7 @@ impl<T: Copy> CArray<T> {
 ///
 /// # Safety
 /// `p` must be NULL or point to `n` readable, initialised `T` that outlive `'a`.
-pub(super) unsafe fn input<'a, T>(p: *const T, n: usize, what: &str) -> FmiResult<&'a [T]> {
+pub(crate) unsafe fn input<'a, T>(p: *const T, n: usize, what: &str) -> FmiResult<&'a [T]> {
     if n == 0 {
         return Ok(&[]);
     }
@@ -67,7 +67,7 @@ pub(super) unsafe fn input<'a, T>(p: *const T, n: usize, what: &str) -> FmiResul
 ///
 /// # Safety
 /// `p` must be NULL or point to `n` writable `T` that outlive `'a` and nothing else aliases.
-pub(super) unsafe fn output<'a, T>(p: *mut T, n: usize, what: &str) -> FmiResult<&'a mut [T]> {
+pub(crate) unsafe fn output<'a, T>(p: *mut T, n: usize, what: &str) -> FmiResult<&'a mut [T]> {
     if n == 0 {
         return Ok(&mut []);
     }
@@ -83,7 +83,7 @@ pub(super) unsafe fn output<'a, T>(p: *mut T, n: usize, what: &str) -> FmiResult
 ///
 /// # Safety
 /// `p` must be NULL or point to a writable `T`.
-pub(super) unsafe fn out_ref<'a, T>(p: *mut T, what: &str) -> FmiResult<&'a mut T> {
+pub(crate) unsafe fn out_ref<'a, T>(p: *mut T, what: &str) -> FmiResult<&'a mut T> {
     if p.is_null() {
         return Err(error(format!("{what} is NULL")));
     }
@@ -95,7 +95,7 @@ pub(super) unsafe fn out_ref<'a, T>(p: *mut T, what: &str) -> FmiResult<&'a mut 
 ///
 /// # Safety
 /// `p` must be NULL or a NUL-terminated string.
-pub(super) unsafe fn c_str<'a>(p: *const c_char, what: &str) -> FmiResult<&'a str> {
+pub(crate) unsafe fn c_str<'a>(p: *const c_char, what: &str) -> FmiResult<&'a str> {
     if p.is_null() {
         return Err(error(format!("{what} is NULL")));
     }
