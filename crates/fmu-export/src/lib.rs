@@ -13,6 +13,6 @@ pub use crate::core::{
     access, cs, finite, guid, instance, logging, me, metadata, snapshot, start_values, units,
     version,
 };
-pub use crate::fmi2::{entry, export, ffi, fsm, functions, uri, xml};
+pub use crate::fmi2::{entry, export, ffi, fsm, functions, xml};
 pub use crate::model::fmu_model::*;
 pub use crate::model::{continuous, example, sample_clock, sampled, typed};

@@ -1,8 +1,8 @@
-//! Raw pointers from the importer made into slices, values and strings: NULL and length checks,
-//! one element at a time where a length cannot be trusted up front ([`CArray`], also used by the
-//! FMI 3.0 getters and setters).
+//! The one reader of the importer's raw pointers, for both FMI versions: arrays made into slices
+//! or read one element at a time where a length cannot be trusted up front ([`CArray`]), single
+//! output values and strings, each with NULL and length checks naming the argument.
 
-use crate::instance::{error, FmiResult};
+use crate::core::status::{error, FmiResult};
 use std::ffi::{c_char, CStr};
 
 /// The longest array an importer can mean: more elements than 32-bit value references can

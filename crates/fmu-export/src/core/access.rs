@@ -2,9 +2,9 @@
 //! FMI 3.0.2's "Allowed Function Calls" for continuous states), the standard's default `initial`,
 //! and the checks on the declaration itself.
 
-use super::fsm::{State, ALL_STATES};
-use super::model::{Causality, Initial, ModelInfo, Var, VarType, Variability};
+use super::state::{State, ALL_STATES};
 use super::version::Version;
+use crate::model::{Causality, Initial, ModelInfo, Var, VarType, Variability};
 
 /// The `initial` a variable effectively has: the declared one, or the standard's default for
 /// its causality and variability (FMI 2.0.4 section 2.2.7). `None` for inputs and independent.
@@ -73,7 +73,7 @@ pub fn check_settable(v: &Var, is_state: bool, s: State, version: &Version) -> R
     if v.causality == Causality::Independent {
         return Err(format!(
             "it is the independent variable (use {})",
-            version.set_time_call
+            (version.function)(super::version::Operation::SetTime)
         ));
     }
     let input = v.causality == Causality::Input;
@@ -388,8 +388,8 @@ fn check_combination(v: &Var) -> Result<(), String> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::entry::FMI2;
-    use crate::fmi3::entry::FMI3;
+    use crate::fmi2::FMI2;
+    use crate::fmi3::FMI3;
 
     /// `check_settable` in FMI 2.0 for a variable that is no continuous state.
     fn settable(v: &Var, s: State) -> Result<(), String> {

@@ -1,12 +1,10 @@
-//! The Co-Simulation functions of an instance: fmi2DoStep and the status queries.
-#![allow(non_upper_case_globals)]
+//! The Co-Simulation functions of an instance: the step. (FMI 2.0's status queries are FMI 2.0's
+//! alone: fmi2/entry/co_simulation.rs.)
 
-use super::ffi::{
-    fmi2DoStepStatus, fmi2LastSuccessfulTime, fmi2PendingStatus, fmi2Status, fmi2StatusKind,
-    fmi2Terminated,
-};
-use super::instance::{discard, error, non_finite_of, FmiResult, Freshness, Instance};
-use super::model::FmuModel;
+use super::instance::{non_finite_of, Freshness, Instance};
+use super::status::{error, FmiResult};
+use super::version::Operation;
+use crate::model::FmuModel;
 
 /// Relative tolerance for "currentCommunicationPoint equals the instance's time".
 pub const TIME_RTOL: f64 = 1e-9;
@@ -15,16 +13,6 @@ pub const TIME_RTOL: f64 = 1e-9;
 pub fn same_time(a: f64, b: f64) -> bool {
     // Non-finite times never agree (inf - inf is NaN, but inf == inf must not pass either).
     a.is_finite() && b.is_finite() && (a - b).abs() <= TIME_RTOL * a.abs().max(b.abs()).max(1.0)
-}
-
-fn kind_name(kind: fmi2StatusKind) -> String {
-    match kind {
-        fmi2DoStepStatus => "fmi2DoStepStatus".into(),
-        fmi2PendingStatus => "fmi2PendingStatus".into(),
-        fmi2LastSuccessfulTime => "fmi2LastSuccessfulTime".into(),
-        fmi2Terminated => "fmi2Terminated".into(),
-        k => format!("unknown status kind {k}"),
-    }
 }
 
 impl<M: FmuModel> Instance<M> {
@@ -44,7 +32,7 @@ impl<M: FmuModel> Instance<M> {
                 return Err(error(format!(
                     "the step from t = {t} to {} passes the stopTime {t1} given in {}",
                     t + h,
-                    self.version.setup_call
+                    (self.version.function)(Operation::SetupExperiment)
                 )));
             }
         }
@@ -83,43 +71,9 @@ impl<M: FmuModel> Instance<M> {
         Ok(())
     }
 
-    pub fn get_status(&self, kind: fmi2StatusKind) -> FmiResult<fmi2Status> {
-        match kind {
-            // Steps are synchronous: the last one, if it returned at all, returned fmi2OK.
-            fmi2DoStepStatus => Ok(fmi2Status::fmi2OK),
-            k => Err(discard(format!(
-                "fmi2GetStatus: {} has no fmi2Status value",
-                kind_name(k)
-            ))),
-        }
-    }
-
-    pub fn get_real_status(&self, kind: fmi2StatusKind) -> FmiResult<f64> {
-        match kind {
-            fmi2LastSuccessfulTime => Ok(self.data.last_successful_time),
-            k => Err(discard(format!(
-                "fmi2GetRealStatus: {} has no Real value",
-                kind_name(k)
-            ))),
-        }
-    }
-
-    pub fn get_integer_status(&self, kind: fmi2StatusKind) -> FmiResult<i32> {
-        Err(discard(format!(
-            "fmi2GetIntegerStatus: {} has no Integer value",
-            kind_name(kind)
-        )))
-    }
-
-    pub fn get_boolean_status(&self, kind: fmi2StatusKind) -> FmiResult<bool> {
-        match kind {
-            // The model never asks to stop the simulation.
-            fmi2Terminated => Ok(false),
-            k => Err(discard(format!(
-                "fmi2GetBooleanStatus: {} has no Boolean value",
-                kind_name(k)
-            ))),
-        }
+    /// Where the last step ended (fmi2LastSuccessfulTime, fmi3DoStep's lastSuccessfulTime).
+    pub fn last_successful_time(&self) -> f64 {
+        self.data.last_successful_time
     }
 }
 

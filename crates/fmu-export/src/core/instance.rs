@@ -1,41 +1,16 @@
-//! One FMU instance and the safe, generic implementation of the common FMI 2.0 functions.
-//! The C entry points (entry.rs) only turn pointers into slices and call these.
+//! One FMU instance and the safe, version-neutral implementation of the common functions of
+//! both FMI versions. The backends' C entry points (fmi2/entry/, fmi3/entry/) only turn pointers
+//! into slices and call these.
 
 use super::access::{check_settable, check_value, continuous_states, ValueRules};
-use super::ffi::fmi2Status;
-use super::fsm::{Func, State};
 use super::logging::{Category, Logger};
-use super::model::{Causality, FmuModel, VarType};
-use super::version::Version;
+use super::state::State;
+use super::status::{error, FmiResult, Refusal, Status};
+use super::version::{Operation, Version};
+use crate::model::{Causality, FmuModel, VarType};
 use serde::{Deserialize, Serialize};
 use std::ops::Range;
 use std::path::PathBuf;
-
-/// A non-OK answer of an FMI function: its status and the message to log.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Refusal {
-    pub status: fmi2Status,
-    pub message: String,
-}
-
-/// What the implementation functions return: `Ok` is fmi2OK.
-pub type FmiResult<T = ()> = Result<T, Refusal>;
-
-/// An fmi2Error answer.
-pub fn error(message: impl Into<String>) -> Refusal {
-    Refusal {
-        status: fmi2Status::fmi2Error,
-        message: message.into(),
-    }
-}
-
-/// An fmi2Discard answer.
-pub fn discard(message: impl Into<String>) -> Refusal {
-    Refusal {
-        status: fmi2Status::fmi2Discard,
-        message: message.into(),
-    }
-}
 
 /// How much of what [`FmuModel::evaluate`] computes is up to date with the states, inputs,
 /// parameters and time. Derived values are computed when they are read, not when their inputs
@@ -116,7 +91,8 @@ impl<M: FmuModel> InstanceData<M> {
     }
 }
 
-/// One instance. Owned by the importer through the `fmi2Component` pointer.
+/// One instance. Owned by the importer through the `fmi2Component` or `fmi3Instance` pointer
+/// (c_abi/handle.rs).
 pub struct Instance<M: FmuModel> {
     pub(crate) logger: Logger,
     /// The FMI version the instance is called through: its words and rules (version.rs).
@@ -258,6 +234,11 @@ impl<M: FmuModel> Instance<M> {
         &self.guid
     }
 
+    /// The number of continuous states (Model Exchange).
+    pub fn continuous_state_count(&self) -> usize {
+        self.states.len()
+    }
+
     pub fn is_co_simulation(&self) -> bool {
         self.co_simulation
     }
@@ -287,66 +268,23 @@ impl<M: FmuModel> Instance<M> {
             error(format!(
                 "{} has no model before {}",
                 M::INFO.name,
-                version.exit_initialization_call
+                (version.function)(Operation::ExitInitializationMode)
             ))
         })
     }
 
-    /// Refuse a call that the state machine does not allow here.
-    #[inline]
-    pub fn check_call(&self, f: Func) -> FmiResult {
-        let s = self.data.state;
-        if f.allowed_for(self.co_simulation).contains(s) {
-            return Ok(());
-        }
-        self.refuse_call(f)
-    }
-
-    /// Why `f` may not be called now (only called when [`Instance::check_call`] found so).
-    #[cold]
-    #[inline(never)]
-    fn refuse_call(&self, f: Func) -> FmiResult {
-        let s = self.data.state;
-        let message = if f.applies_to(self.co_simulation) {
-            format!("{}: illegal call sequence in state {}", f.name(), s.name())
-        } else {
-            let kind = if self.co_simulation {
-                "Co-Simulation"
-            } else {
-                "Model Exchange"
-            };
-            format!(
-                "{}: not a function of {kind} (illegal call sequence in state {})",
-                f.name(),
-                s.name()
-            )
-        };
-        Err(error(message))
-    }
-
-    /// Log a non-OK answer and move the state machine as the standard says: fmi2Error puts the
-    /// instance into Error, fmi2Fatal into Fatal.
-    pub fn finish(&mut self, f: Func, reply: Refusal) -> fmi2Status {
-        let msg = if reply.message.starts_with(&format!("{}:", f.name())) {
-            reply.message
-        } else {
-            format!("{}: {}", f.name(), reply.message)
-        };
-        self.logger
-            .log(reply.status, Category::for_status(reply.status), &msg);
-        match reply.status {
-            fmi2Status::fmi2Error if self.data.state != State::Fatal => {
-                self.data.state = State::Error
-            }
-            fmi2Status::fmi2Fatal => self.data.state = State::Fatal,
+    /// Move the state machine as both standards say after a refused call: Error puts the
+    /// instance into Error (unless it is in Fatal already), Fatal into Fatal.
+    pub(crate) fn fail(&mut self, status: Status) {
+        match status {
+            Status::Error if self.data.state != State::Fatal => self.data.state = State::Error,
+            Status::Fatal => self.data.state = State::Fatal,
             _ => {}
         }
-        reply.status
     }
 
     pub fn log_event(&self, message: &str) {
-        self.logger
-            .log(fmi2Status::fmi2OK, Category::Events, message);
+        self.logger.log(Status::Ok, Category::Events, message);
     }
 
     fn is_me(&self) -> bool {
@@ -721,7 +659,7 @@ impl<M: FmuModel> Instance<M> {
         Ok(())
     }
 
-    /// fmi2GetDirectionalDerivative (and fmi3GetDirectionalDerivative).
+    /// fmi2GetDirectionalDerivative / fmi3GetDirectionalDerivative.
     pub fn directional_derivative(
         &mut self,
         unknowns: &[u32],

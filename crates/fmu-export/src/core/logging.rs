@@ -1,10 +1,12 @@
-//! Log categories and the calls through the importer's (printf-like) logger callback.
+//! Log categories, which of them are switched on, and the instance's way to its importer's
+//! logger ([`LogSink`], written by each backend: fmi2/logger.rs, fmi3/logger.rs).
 
-use super::ffi::{fmi2CallbackFunctions, fmi2Status};
+use super::status::Status;
 use super::version::Version;
-use std::ffi::{CStr, CString};
+use std::ffi::CStr;
 
-/// A log category: its name in the XML and in fmi2SetDebugLogging, and its description.
+/// A log category: its name in the XML and in fmi2SetDebugLogging / fmi3SetDebugLogging, and its
+/// description.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Category {
     Events,
@@ -39,25 +41,25 @@ impl Category {
     /// The description in the modelDescription.xml of `version` (status names are its own).
     pub fn description(self, version: &Version) -> String {
         let returning =
-            |s: fmi2Status| format!("Messages of calls that return {}", (version.status_name)(s));
+            |s: Status| format!("Messages of calls that return {}", (version.status_name)(s));
         match self {
             Category::Events => "Mode changes, time events and discrete-state updates".into(),
-            Category::StatusWarning => returning(fmi2Status::fmi2Warning),
-            Category::StatusDiscard => returning(fmi2Status::fmi2Discard),
-            Category::StatusError => returning(fmi2Status::fmi2Error),
-            Category::StatusFatal => returning(fmi2Status::fmi2Fatal),
+            Category::StatusWarning => returning(Status::Warning),
+            Category::StatusDiscard => returning(Status::Discard),
+            Category::StatusError => returning(Status::Error),
+            Category::StatusFatal => returning(Status::Fatal),
             Category::Calls => "Every call of an FMI function with its arguments".into(),
         }
     }
 
     /// The category a status message is logged under.
-    pub fn for_status(status: fmi2Status) -> Category {
+    pub fn for_status(status: Status) -> Category {
         match status {
-            fmi2Status::fmi2Warning => Category::StatusWarning,
-            fmi2Status::fmi2Discard => Category::StatusDiscard,
-            fmi2Status::fmi2Error => Category::StatusError,
-            fmi2Status::fmi2Fatal => Category::StatusFatal,
-            fmi2Status::fmi2OK | fmi2Status::fmi2Pending => Category::Events,
+            Status::Warning => Category::StatusWarning,
+            Status::Discard => Category::StatusDiscard,
+            Status::Error => Category::StatusError,
+            Status::Fatal => Category::StatusFatal,
+            Status::Ok => Category::Events,
         }
     }
 
@@ -69,10 +71,16 @@ impl Category {
 /// "logAll": the standard's name for every category at once.
 pub const LOG_ALL: &str = "logAll";
 
+/// Where an instance's messages go: the importer's logger, called the way the FMI version the
+/// instance was created through calls it.
+pub trait LogSink {
+    /// Hand one message to the importer (the [`Logger`] has checked that its category is on).
+    fn write(&self, status: Status, category: Category, message: &str);
+}
+
 /// The importer's logger plus which categories are switched on. One per instance.
 pub struct Logger {
-    callbacks: fmi2CallbackFunctions,
-    instance_name: CString,
+    sink: Box<dyn LogSink>,
     enabled: [bool; Category::ALL.len()],
 }
 
@@ -80,11 +88,7 @@ impl Logger {
     /// `logging_on` switches every category on; otherwise only the status categories are
     /// (warnings, discards, errors, fatal errors), so that a failing or doubtful call always
     /// explains itself while nothing is formatted for the others.
-    pub fn new(
-        callbacks: fmi2CallbackFunctions,
-        instance_name: CString,
-        logging_on: bool,
-    ) -> Logger {
+    pub fn new(sink: Box<dyn LogSink>, logging_on: bool) -> Logger {
         let mut enabled = [logging_on; Category::ALL.len()];
         for c in [
             Category::StatusWarning,
@@ -94,22 +98,16 @@ impl Logger {
         ] {
             enabled[c.index()] = true;
         }
-        Logger {
-            callbacks,
-            instance_name,
-            enabled,
-        }
+        Logger { sink, enabled }
     }
 
-    pub fn instance_name(&self) -> &str {
-        self.instance_name.to_str().unwrap_or("?")
-    }
-
+    #[inline]
     pub fn is_enabled(&self, category: Category) -> bool {
         self.enabled[category.index()]
     }
 
-    /// fmi2SetDebugLogging: no categories means all of them; "logAll" means all of them.
+    /// fmi2SetDebugLogging / fmi3SetDebugLogging: no categories means all of them; "logAll"
+    /// means all of them.
     pub fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> Result<(), String> {
         if categories.is_empty() {
             self.enabled = [on; Category::ALL.len()];
@@ -146,62 +144,25 @@ impl Logger {
     }
 
     /// Log `message` under `category` if that category is on.
-    pub fn log(&self, status: fmi2Status, category: Category, message: &str) {
-        if !self.is_enabled(category) {
-            return;
-        }
-        let Some(logger) = self.callbacks.logger else {
-            return;
-        };
-        let text = CString::new(escape_printf(message))
-            .unwrap_or_else(|_| c"(unprintable message)".into());
-        // SAFETY: the logger pointer came from the importer's fmi2CallbackFunctions, which the
-        // standard requires to stay callable for the instance's lifetime; all string arguments
-        // are NUL-terminated and outlive the call, and the message has no unescaped '%', so the
-        // printf-like logger reads no variadic arguments.
-        unsafe {
-            logger(
-                self.callbacks.componentEnvironment,
-                self.instance_name.as_ptr(),
-                status,
-                category.name().as_ptr(),
-                text.as_ptr(),
-            );
+    #[inline]
+    pub fn log(&self, status: Status, category: Category, message: &str) {
+        if self.is_enabled(category) {
+            self.sink.write(status, category, message);
         }
     }
-}
-
-/// The logger's message is a printf format: double every '%' and drop interior NULs.
-pub fn escape_printf(message: &str) -> String {
-    let mut out = String::with_capacity(message.len() + 8);
-    for ch in message.chars() {
-        match ch {
-            '%' => out.push_str("%%"),
-            '\0' => out.push_str("\\0"),
-            c => out.push(c),
-        }
-    }
-    out
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    #[test]
-    fn percent_is_doubled_and_nul_removed() {
-        assert_eq!(escape_printf("50% of %s\0x"), "50%% of %%s\\0x");
+    struct Nowhere;
+    impl LogSink for Nowhere {
+        fn write(&self, _: Status, _: Category, _: &str) {}
     }
 
     fn quiet() -> Logger {
-        let cb = fmi2CallbackFunctions {
-            logger: None,
-            allocateMemory: None,
-            freeMemory: None,
-            stepFinished: None,
-            componentEnvironment: std::ptr::null_mut(),
-        };
-        Logger::new(cb, c"i".into(), false)
+        Logger::new(Box::new(Nowhere), false)
     }
 
     #[test]

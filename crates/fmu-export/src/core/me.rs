@@ -1,10 +1,21 @@
 //! The Model Exchange functions of an instance: continuous states, derivatives, event
 //! indicators, time events.
 
-use super::ffi::{fmi2EventInfo, fmi2False, fmi2True};
-use super::fsm::State;
-use super::instance::{error, non_finite_of, FmiResult, Freshness, Instance};
-use super::model::FmuModel;
+use super::instance::{non_finite_of, Freshness, Instance};
+use super::state::State;
+use super::status::{error, FmiResult};
+use crate::model::FmuModel;
+
+/// What an event update reports (fmi2NewDiscreteStates' fmi2EventInfo, fmi3UpdateDiscreteStates'
+/// outputs): this layer never asks for another update, never terminates and never changes
+/// nominals, so only these two vary.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EventUpdate {
+    /// The update changed a continuous state (valuesOfContinuousStatesChanged).
+    pub states_changed: bool,
+    /// The next time event the model announced (nextEventTimeDefined, nextEventTime).
+    pub next_event: Option<f64>,
+}
 
 impl<M: FmuModel> Instance<M> {
     fn check_nx(&self, n: usize) -> FmiResult {
@@ -40,8 +51,8 @@ impl<M: FmuModel> Instance<M> {
         Ok(())
     }
 
-    /// fmi2NewDiscreteStates: one call of the model's event update.
-    pub fn new_discrete_states(&mut self, info: &mut fmi2EventInfo) -> FmiResult {
+    /// fmi2NewDiscreteStates / fmi3UpdateDiscreteStates: one call of the model's event update.
+    pub fn new_discrete_states(&mut self) -> FmiResult<EventUpdate> {
         let before: Vec<f64> = self
             .states
             .iter()
@@ -73,22 +84,17 @@ impl<M: FmuModel> Instance<M> {
             .iter()
             .zip(&before)
             .any(|(&(s, _), &b)| c.values[s].to_bits() != b.to_bits());
-        *info = fmi2EventInfo {
-            newDiscreteStatesNeeded: fmi2False,
-            terminateSimulation: fmi2False,
-            nominalsOfContinuousStatesChanged: fmi2False,
-            valuesOfContinuousStatesChanged: if changed { fmi2True } else { fmi2False },
-            nextEventTimeDefined: if next.is_some() { fmi2True } else { fmi2False },
-            nextEventTime: next.unwrap_or(0.0),
-        };
         self.log_event(&format!(
             "event update at t = {t}; next time event {}",
             next.map_or("none".to_string(), |te| format!("at t = {te}"))
         ));
-        Ok(())
+        Ok(EventUpdate {
+            states_changed: changed,
+            next_event: next,
+        })
     }
 
-    /// fmi2CompletedIntegratorStep: this layer has no step events, so never asks for event mode.
+    /// fmi2CompletedIntegratorStep / fmi3CompletedIntegratorStep: this layer has no step events, so never asks for event mode.
     pub fn completed_integrator_step(&mut self) -> FmiResult<(bool, bool)> {
         Ok((false, false))
     }

@@ -14,9 +14,10 @@
 //! | 4 | CRC-32 (IEEE) of all bytes before it |
 
 use super::access::{check_kind, check_value};
-use super::fsm::State;
-use super::instance::{error, FmiResult, Instance, InstanceData};
-use super::model::{Causality, FmuModel};
+use super::instance::{Instance, InstanceData};
+use super::state::State;
+use super::status::{error, FmiResult};
+use crate::model::{Causality, FmuModel};
 
 pub const MAGIC: &[u8; 8] = b"RSFMI2ST";
 /// 3: the model's evolving part only (2 held the whole model).

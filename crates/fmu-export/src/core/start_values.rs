@@ -5,9 +5,9 @@
 //! nothing themselves, such as FMPy's `simulate_ssp` (docs/FMI.md, "Start values in the resources").
 
 use super::access::{check_settable, check_value};
-use super::fsm::State;
-use super::model::{ModelInfo, VarType};
+use super::state::State;
 use super::version::Version;
+use crate::model::{ModelInfo, VarType};
 use quick_xml::events::Event;
 use std::io::Read;
 use std::path::Path;
@@ -189,8 +189,8 @@ fn checked(
 
 #[cfg(test)]
 mod tests {
-    use crate::entry::FMI2;
     use crate::example::INFO;
+    use crate::fmi2::FMI2;
 
     fn parse(info: &crate::ModelInfo, text: &str) -> Result<Vec<(usize, f64)>, String> {
         super::parse(info, text, &FMI2)

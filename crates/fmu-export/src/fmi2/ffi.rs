@@ -4,6 +4,7 @@
 //! so that an out-of-range value is an error we can report, not undefined behaviour.
 #![allow(non_camel_case_types, non_snake_case, non_upper_case_globals)]
 
+use crate::core::status::Status;
 use std::ffi::{c_char, c_int, c_uint, c_void};
 
 pub type fmi2Component = *mut c_void;
@@ -54,6 +55,20 @@ impl fmi2Status {
             fmi2Status::fmi2Error => "fmi2Error",
             fmi2Status::fmi2Fatal => "fmi2Fatal",
             fmi2Status::fmi2Pending => "fmi2Pending",
+        }
+    }
+}
+
+impl From<Status> for fmi2Status {
+    /// The core's status as FMI 2.0 says it.
+    #[inline]
+    fn from(s: Status) -> fmi2Status {
+        match s {
+            Status::Ok => fmi2Status::fmi2OK,
+            Status::Warning => fmi2Status::fmi2Warning,
+            Status::Discard => fmi2Status::fmi2Discard,
+            Status::Error => fmi2Status::fmi2Error,
+            Status::Fatal => fmi2Status::fmi2Fatal,
         }
     }
 }

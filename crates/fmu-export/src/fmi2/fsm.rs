@@ -1,65 +1,10 @@
 //! The calling-sequence state machines of FMI 2.0.4 (Model Exchange section 3.2.3, Co-Simulation
-//! section 4.2.4): the states, and the function enum with the states each function may be called
-//! in, generated from the one table of functions.rs.
+//! section 4.2.4): the function enum with the states (the core's, core/state.rs, whose names are
+//! FMI 2.0's) each function may be called in, generated from the one table of functions.rs.
 
-use serde::{Deserialize, Serialize};
-
-/// An instance's state in the FMI 2.0 state machine (ME and CS states in one enum).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
-pub enum State {
-    StartAndEnd,
-    Instantiated,
-    InitializationMode,
-    // Model Exchange
-    EventMode,
-    ContinuousTimeMode,
-    // Co-Simulation
-    StepComplete,
-    StepInProgress,
-    StepFailed,
-    StepCanceled,
-    // both
-    Terminated,
-    Error,
-    Fatal,
-}
-
-impl State {
-    const fn bit(self) -> u16 {
-        1 << self as u16
-    }
-
-    /// The name used in "illegal call sequence in state S" messages.
-    pub fn name(self) -> &'static str {
-        match self {
-            State::StartAndEnd => "StartAndEnd",
-            State::Instantiated => "Instantiated",
-            State::InitializationMode => "InitializationMode",
-            State::EventMode => "EventMode",
-            State::ContinuousTimeMode => "ContinuousTimeMode",
-            State::StepComplete => "StepComplete",
-            State::StepInProgress => "StepInProgress",
-            State::StepFailed => "StepFailed",
-            State::StepCanceled => "StepCanceled",
-            State::Terminated => "Terminated",
-            State::Error => "Error",
-            State::Fatal => "Fatal",
-        }
-    }
-
-    /// Whether this state can occur in an instance of the given kind (used to reject an FMU state
-    /// taken from a Model Exchange instance being set into a Co-Simulation instance).
-    pub fn belongs_to(self, co_simulation: bool) -> bool {
-        match self {
-            State::EventMode | State::ContinuousTimeMode => !co_simulation,
-            State::StepComplete
-            | State::StepInProgress
-            | State::StepFailed
-            | State::StepCanceled => co_simulation,
-            _ => true,
-        }
-    }
-}
+pub use crate::core::state::State;
+#[cfg(test)]
+use crate::core::state::{ALL_STATES, LIVE_STATES};
 
 /// A set of states.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -82,35 +27,6 @@ impl Mask {
 }
 
 use State::*;
-
-/// Every state an instance can be in after fmi2Instantiate, except Error and Fatal.
-pub const LIVE_STATES: &[State] = &[
-    Instantiated,
-    InitializationMode,
-    EventMode,
-    ContinuousTimeMode,
-    StepComplete,
-    StepInProgress,
-    StepFailed,
-    StepCanceled,
-    Terminated,
-];
-
-/// Every state, in declaration order.
-pub const ALL_STATES: [State; 12] = [
-    StartAndEnd,
-    Instantiated,
-    InitializationMode,
-    EventMode,
-    ContinuousTimeMode,
-    StepComplete,
-    StepInProgress,
-    StepFailed,
-    StepCanceled,
-    Terminated,
-    Error,
-    Fatal,
-];
 
 /// The interface a function belongs to (ME functions are illegal in a CS instance and vice
 /// versa).
@@ -251,12 +167,5 @@ mod tests {
             );
             assert_eq!(f.allowed().contains(Fatal), ok, "{f:?}");
         }
-    }
-
-    #[test]
-    fn me_and_cs_states_are_disjoint() {
-        assert!(EventMode.belongs_to(false) && !EventMode.belongs_to(true));
-        assert!(StepComplete.belongs_to(true) && !StepComplete.belongs_to(false));
-        assert!(Terminated.belongs_to(true) && Terminated.belongs_to(false));
     }
 }

@@ -9,7 +9,8 @@
 //! Deviation from the standard's tables: fmi2FreeInstance is also accepted in Fatal, so that an
 //! importer that frees a broken instance does not leak it.
 
-use crate::fsm::{Interface, ALL_FUNCS, ALL_STATES};
+use super::fsm::{Interface, ALL_FUNCS};
+use crate::core::state::ALL_STATES;
 
 /// Calls `$callback! { { $extra } rows... }` with every row of the table, one per function:
 /// `Variant = cName(arg: Type, ...) -> Return, Interface, [State, ...] => entry_body;`

@@ -2,13 +2,13 @@
 //! from it. Elements follow the order of the FMI 2.0 schema; empty lists are left out; there is
 //! no generationDateAndTime, so a build is reproducible.
 
-use super::access::{
+use crate::core::access::{
     causality_name, check_declaration, continuous_states, effective_initial, initial_name,
     variability_name,
 };
-use super::logging::{Category, LOG_ALL};
-use super::model::{Causality, Initial, ModelInfo, Var, VarType};
-use super::units;
+use crate::core::logging::{Category, LOG_ALL};
+use crate::core::units;
+use crate::model::{Causality, Initial, ModelInfo, Var, VarType};
 use serde::Serialize;
 
 /// The namespace of the name-based (v5) UUIDs of this layer's FMUs.
@@ -446,7 +446,7 @@ fn document(info: &ModelInfo, guid: String) -> Result<Md, String> {
         .iter()
         .map(|c| LogCategory {
             name: c.name().to_str().unwrap_or("?"),
-            description: c.description(&crate::entry::FMI2),
+            description: c.description(&super::FMI2),
         })
         .collect();
     categories.push(LogCategory {

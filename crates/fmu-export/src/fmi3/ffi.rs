@@ -6,6 +6,7 @@
 //! Unlike FMI 2.0, `fmi3Boolean` and `fmi3Clock` are C's `bool` (one byte, fmi3PlatformTypes.h).
 #![allow(non_camel_case_types, non_snake_case, non_upper_case_globals)]
 
+use crate::core::status::Status;
 use std::ffi::{c_char, c_uint, c_void};
 
 pub type fmi3Instance = *mut c_void;
@@ -54,6 +55,20 @@ impl fmi3Status {
             fmi3Status::fmi3Discard => "fmi3Discard",
             fmi3Status::fmi3Error => "fmi3Error",
             fmi3Status::fmi3Fatal => "fmi3Fatal",
+        }
+    }
+}
+
+impl From<Status> for fmi3Status {
+    /// The core's status as FMI 3.0 says it.
+    #[inline]
+    fn from(s: Status) -> fmi3Status {
+        match s {
+            Status::Ok => fmi3Status::fmi3OK,
+            Status::Warning => fmi3Status::fmi3Warning,
+            Status::Discard => fmi3Status::fmi3Discard,
+            Status::Error => fmi3Status::fmi3Error,
+            Status::Fatal => fmi3Status::fmi3Fatal,
         }
     }
 }

@@ -1,8 +1,11 @@
 //! The calling-sequence state machines of FMI 3.0 (common states section 2.3, Model Exchange 3.2,
-//! Co-Simulation 4.2, Scheduled Execution 5.2 of the standard): the states, and the function
-//! enum with the states each function may be called in, generated from the one table of
-//! functions.rs. The names differ from the FMI 2.0 ones of crate::fsm on purpose (`Fmi3State`,
-//! `Fmi3Func`, `Fmi3Interface`): both backends live in one crate.
+//! Co-Simulation 4.2, Scheduled Execution 5.2 of the standard): the states, the core's states
+//! read as FMI 3.0 ones ([`fmi3_state`]), and the function enum with the states each function
+//! may be called in, generated from the one table of functions.rs. The names differ from the
+//! FMI 2.0 ones of fmi2/fsm.rs on purpose (`Fmi3State`, `Fmi3Func`, `Fmi3Interface`): both
+//! backends live in one crate.
+
+use crate::core::state::State;
 
 /// An instance's state in the FMI 3.0 state machines (the three interfaces' states in one enum,
 /// plus the bookkeeping states StartAndEnd, Error and Fatal).
@@ -69,6 +72,24 @@ impl Fmi3State {
             }
             _ => true,
         }
+    }
+}
+
+/// The FMI 3.0 state a state of the core stands for. The core's step states other than Step
+/// Complete never occur (steps are synchronous) and are read as Step Mode.
+pub fn fmi3_state(s: State) -> Fmi3State {
+    match s {
+        State::StartAndEnd => Fmi3State::StartAndEnd,
+        State::Instantiated => Fmi3State::Instantiated,
+        State::InitializationMode => Fmi3State::InitializationMode,
+        State::EventMode => Fmi3State::EventMode,
+        State::ContinuousTimeMode => Fmi3State::ContinuousTimeMode,
+        State::StepComplete | State::StepInProgress | State::StepFailed | State::StepCanceled => {
+            Fmi3State::StepMode
+        }
+        State::Terminated => Fmi3State::Terminated,
+        State::Error => Fmi3State::Error,
+        State::Fatal => Fmi3State::Fatal,
     }
 }
 

@@ -1,9 +1,10 @@
-//! The FMI 3.0 backend, built beside the FMI 2.0 one from the same [`ModelInfo`] declarations
-//! (docs/FMI.md describes the FMI 2.0 layer). So far: the FMI 3.0 modelDescription.xml
-//! ([`xml`]; fmu-build checks it in as modelDescription/fmi3/<id>.xml), and the C types
-//! ([`ffi`]), the one table of the 75 FMI 3.0 functions with their allowed states
-//! ([`functions`]) and the state machine generated from it ([`fsm`]), every signature checked
-//! at compile time against fmi-sys's bindings of the standard's headers (tests).
+//! The FMI 3.0 backend, the mirror of the FMI 2.0 one (fmi2/) over the same core and the same
+//! [`ModelInfo`] declarations: the FMI 3.0 modelDescription.xml ([`xml`]; fmu-build checks it in
+//! as modelDescription/fmi3/<id>.xml), the C types ([`ffi`]), the one table of the 75 FMI 3.0
+//! functions with their allowed states ([`functions`]) and the state machine generated from it
+//! ([`fsm`]), every signature checked at compile time against fmi-sys's bindings of the
+//! standard's headers (tests), the importer's logger (logger.rs) and the C entry points
+//! ([`entry`]). Its words for the core's messages are [`FMI3`].
 //!
 //! How a declaration maps onto FMI 3.0 (what FMI 3.0 needs that FMI 2.0 declarations lack):
 //! - Value references: a declared variable keeps its FMI 2.0 one (its index in the declaration).
@@ -38,4 +39,51 @@ pub mod export;
 pub mod ffi;
 pub mod fsm;
 pub mod functions;
+mod logger;
 pub mod xml;
+
+use crate::core::state::State;
+use crate::core::status::Status;
+use crate::core::version::{Operation, Version};
+use crate::model::VarType;
+
+fn function(op: Operation) -> &'static str {
+    match op {
+        Operation::SetupExperiment => "fmi3EnterInitializationMode",
+        Operation::ExitInitializationMode => "fmi3ExitInitializationMode",
+        Operation::SetTime => "fmi3SetTime",
+    }
+}
+
+fn status_name(s: Status) -> &'static str {
+    ffi::fmi3Status::from(s).name()
+}
+
+fn state_name(s: State) -> &'static str {
+    fsm::fmi3_state(s).name()
+}
+
+fn type_name(t: VarType) -> &'static str {
+    match t {
+        VarType::Real => "Float64",
+        VarType::Integer => "Int32",
+        VarType::Boolean => "Boolean",
+    }
+}
+
+/// The words and rules of FMI 3.0 for the core (core/version.rs): its function, type, status
+/// and state names, and fmi3SetFloat64 of continuous states in Event Mode and Continuous-Time
+/// Mode.
+pub static FMI3: Version = Version {
+    name: "FMI 3.0",
+    function,
+    token_argument: "instantiationToken",
+    token_name: "instantiationToken",
+    false_literal: "fmi3False",
+    integer_type: "fmi3Int32",
+    directional_attribute: "providesDirectionalDerivatives",
+    type_name,
+    state_name,
+    status_name,
+    states_settable_after_initialization: true,
+};

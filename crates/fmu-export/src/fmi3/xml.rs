@@ -359,7 +359,7 @@ fn document(info: &ModelInfo, token: String) -> Result<Fmi3ModelDescription, Str
         .iter()
         .map(|c| Fmi3LogCategory {
             name: c.name().to_str().unwrap_or("?"),
-            description: c.description(&crate::fmi3::entry::FMI3),
+            description: c.description(&super::FMI3),
         })
         .collect();
     categories.push(Fmi3LogCategory {

@@ -1,11 +1,22 @@
-//! The Co-Simulation functions.
+//! The Co-Simulation functions, with FMI 2.0's status queries (FMI 3.0 has none: fmi3DoStep
+//! returns what they tell).
 
 use super::call;
-use super::pointers::*;
-use crate::ffi::*;
-use crate::fsm::Func;
-use crate::instance::error;
+use crate::c_abi::arrays::out_ref;
+use crate::core::status::{discard, error};
+use crate::fmi2::ffi::*;
+use crate::fmi2::fsm::Func;
 use crate::model::FmuModel;
+
+fn kind_name(kind: fmi2StatusKind) -> String {
+    match kind {
+        fmi2DoStepStatus => "fmi2DoStepStatus".into(),
+        fmi2PendingStatus => "fmi2PendingStatus".into(),
+        fmi2LastSuccessfulTime => "fmi2LastSuccessfulTime".into(),
+        fmi2Terminated => "fmi2Terminated".into(),
+        k => format!("unknown status kind {k}"),
+    }
+}
 
 pub unsafe fn set_real_input_derivatives<M: FmuModel>(
     c: fmi2Component,
@@ -56,10 +67,19 @@ pub unsafe fn get_status<M: FmuModel>(
     kind: fmi2StatusKind,
     value: *mut fmi2Status,
 ) -> fmi2Status {
-    call::<M>(c, Func::GetStatus, |inst| {
+    call::<M>(c, Func::GetStatus, |_| {
         // SAFETY: the importer passes a pointer to an fmi2Status.
         let out = unsafe { out_ref(value, "value") }?;
-        *out = inst.get_status(kind)?;
+        *out = match kind {
+            // Steps are synchronous: the last one, if it returned at all, returned fmi2OK.
+            fmi2DoStepStatus => fmi2Status::fmi2OK,
+            k => {
+                return Err(discard(format!(
+                    "fmi2GetStatus: {} has no fmi2Status value",
+                    kind_name(k)
+                )))
+            }
+        };
         Ok(())
     })
 }
@@ -72,7 +92,15 @@ pub unsafe fn get_real_status<M: FmuModel>(
     call::<M>(c, Func::GetRealStatus, |inst| {
         // SAFETY: the importer passes a pointer to an fmi2Real.
         let out = unsafe { out_ref(value, "value") }?;
-        *out = inst.get_real_status(kind)?;
+        *out = match kind {
+            fmi2LastSuccessfulTime => inst.last_successful_time(),
+            k => {
+                return Err(discard(format!(
+                    "fmi2GetRealStatus: {} has no Real value",
+                    kind_name(k)
+                )))
+            }
+        };
         Ok(())
     })
 }
@@ -82,11 +110,13 @@ pub unsafe fn get_integer_status<M: FmuModel>(
     kind: fmi2StatusKind,
     value: *mut fmi2Integer,
 ) -> fmi2Status {
-    call::<M>(c, Func::GetIntegerStatus, |inst| {
+    call::<M>(c, Func::GetIntegerStatus, |_| {
         // SAFETY: the importer passes a pointer to an fmi2Integer.
-        let out = unsafe { out_ref(value, "value") }?;
-        *out = inst.get_integer_status(kind)?;
-        Ok(())
+        let _out = unsafe { out_ref(value, "value") }?;
+        Err(discard(format!(
+            "fmi2GetIntegerStatus: {} has no Integer value",
+            kind_name(kind)
+        )))
     })
 }
 
@@ -95,10 +125,19 @@ pub unsafe fn get_boolean_status<M: FmuModel>(
     kind: fmi2StatusKind,
     value: *mut fmi2Boolean,
 ) -> fmi2Status {
-    call::<M>(c, Func::GetBooleanStatus, |inst| {
+    call::<M>(c, Func::GetBooleanStatus, |_| {
         // SAFETY: the importer passes a pointer to an fmi2Boolean.
         let out = unsafe { out_ref(value, "value") }?;
-        *out = inst.get_boolean_status(kind)? as fmi2Boolean;
+        *out = match kind {
+            // The model never asks to stop the simulation.
+            fmi2Terminated => fmi2False,
+            k => {
+                return Err(discard(format!(
+                    "fmi2GetBooleanStatus: {} has no Boolean value",
+                    kind_name(k)
+                )))
+            }
+        };
         Ok(())
     })
 }
@@ -112,7 +151,7 @@ pub unsafe fn get_string_status<M: FmuModel>(
         // SAFETY: the importer passes a pointer to an fmi2String.
         let out = unsafe { out_ref(value, "value") }?;
         *out = c"".as_ptr();
-        Err(crate::instance::discard(format!(
+        Err(discard(format!(
             "fmi2GetStringStatus: status kind {kind} has no String value (no asynchronous steps)"
         )))
     })

@@ -2,12 +2,18 @@
 //! queries.
 
 use super::call;
-use super::pointers::*;
-use crate::ffi::*;
-use crate::fsm::Func;
-use crate::instance::Instance;
-use crate::instance::{error, FmiResult};
-use crate::logging::{Category, Logger};
+use crate::c_abi::arrays::{c_str, input};
+use crate::c_abi::handle::{free, into_handle};
+use crate::core::instantiation::{
+    check_instance_name, check_interface, check_token, declaration_broken, instantiated,
+    start_values_in,
+};
+use crate::core::logging::{Category, LogSink, Logger};
+use crate::core::status::{error, FmiResult, Status};
+use crate::fmi2::ffi::*;
+use crate::fmi2::fsm::Func;
+use crate::fmi2::logger::Fmi2Logger;
+use crate::fmi2::FMI2;
 use crate::model::FmuModel;
 use std::ffi::{c_char, CString};
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -64,44 +70,27 @@ pub unsafe fn instantiate<M: FmuModel>(
     let built = catch_unwind(AssertUnwindSafe(|| {
         // SAFETY: instanceName is NULL or NUL-terminated.
         let name = unsafe { c_str(instance_name, "instanceName") }.unwrap_or("");
-        let logger = Logger::new(
+        let sink = Fmi2Logger {
             callbacks,
-            CString::new(if name.is_empty() { "?" } else { name }).unwrap_or_default(),
-            logging_on != fmi2False,
-        );
+            instance_name: CString::new(if name.is_empty() { "?" } else { name })
+                .unwrap_or_default(),
+        };
         // SAFETY: fmuGUID and fmuResourceLocation are NULL or NUL-terminated strings.
-        let result = unsafe { build::<M>(name, fmu_type, guid, resource_location) };
-        match result {
+        match unsafe { build::<M>(name, fmu_type, guid, resource_location) } {
             Ok((guid, cs, dir, start_values)) => {
-                let n = start_values.len();
-                let inst = Box::new(Instance::<M>::new(
-                    &super::FMI2,
+                let logger = Logger::new(Box::new(sink), logging_on != fmi2False);
+                into_handle(instantiated::<M>(
+                    &FMI2,
                     logger,
                     guid,
                     cs,
                     dir,
                     start_values,
-                ));
-                if n > 0 {
-                    inst.log_event(&format!(
-                        "{n} start values from resources/{}",
-                        crate::start_values::FILE
-                    ));
-                }
-                inst.log_event(&format!(
-                    "instantiated {} for {}",
-                    M::INFO.name,
-                    if cs {
-                        "Co-Simulation"
-                    } else {
-                        "Model Exchange"
-                    }
-                ));
-                Box::into_raw(inst) as fmi2Component
+                ))
             }
             Err(e) => {
-                logger.log(
-                    fmi2Status::fmi2Error,
+                sink.write(
+                    Status::Error,
                     Category::StatusError,
                     &format!("fmi2Instantiate: {}", e.message),
                 );
@@ -124,38 +113,17 @@ unsafe fn build<M: FmuModel>(
     guid: fmi2String,
     resource_location: fmi2String,
 ) -> FmiResult<Built> {
-    if name.trim().is_empty() {
-        return Err(error(
-            "instanceName is empty, blank or NULL (it needs a visible character)",
-        ));
-    }
-    let info = &M::INFO;
+    check_instance_name(name)?;
     let cs = match fmu_type {
-        fmi2ModelExchange if info.model_exchange => false,
-        fmi2CoSimulation if info.co_simulation => true,
-        fmi2ModelExchange | fmi2CoSimulation => {
-            return Err(error(format!(
-                "{} does not support {}",
-                info.name,
-                if fmu_type == fmi2CoSimulation {
-                    "Co-Simulation"
-                } else {
-                    "Model Exchange"
-                }
-            )))
-        }
+        fmi2ModelExchange => false,
+        fmi2CoSimulation => true,
         t => return Err(error(format!("unknown fmuType {t}"))),
     };
-    let ours = crate::metadata::guid::<M>()
-        .map_err(|e| error(format!("the model declaration is broken: {e}")))?;
+    check_interface::<M>(cs)?;
+    let ours = crate::core::metadata::guid::<M>().map_err(declaration_broken)?;
     // SAFETY: by this function's contract.
     let given = unsafe { c_str(guid, "fmuGUID") }?;
-    if given != ours {
-        return Err(error(format!(
-            "fmuGUID {given} does not match {}'s GUID {ours}",
-            info.name
-        )));
-    }
+    check_token::<M>(&FMI2, given, ours)?;
     let dir = if resource_location.is_null() {
         None
     } else {
@@ -165,33 +133,17 @@ unsafe fn build<M: FmuModel>(
             return Ok((ours.to_string(), cs, None, Vec::new()));
         }
         Some(
-            crate::uri::file_uri_to_path(loc)
+            crate::fmi2::uri::file_uri_to_path(loc)
                 .map_err(|e| error(format!("fmuResourceLocation: {e}")))?,
         )
     };
-    let start_values = match &dir {
-        Some(d) => crate::start_values::load(info, d, &super::FMI2).map_err(error)?,
-        None => Vec::new(),
-    };
+    let start_values = start_values_in::<M>(dir.as_deref(), &FMI2)?;
     Ok((ours.to_string(), cs, dir, start_values))
 }
 
 pub unsafe fn free_instance<M: FmuModel>(c: fmi2Component) {
-    if c.is_null() {
-        return;
-    }
-    let mut legal = false;
-    call::<M>(c, Func::FreeInstance, |_| {
-        legal = true;
-        Ok(())
-    });
-    if legal {
-        // SAFETY: c came from Box::into_raw in fmi2Instantiate and is freed exactly once: the
-        // importer must not use it afterwards.
-        let inst = unsafe { Box::from_raw(c as *mut Instance<M>) };
-        // Dropping only frees memory; a panic here would be a bug in a Drop impl of the model.
-        let _ = catch_unwind(AssertUnwindSafe(move || drop(inst)));
-    }
+    // SAFETY: the importer's handle, by the standard's contract.
+    unsafe { free::<Func, M>(c, Func::FreeInstance) }
 }
 
 pub unsafe fn setup_experiment<M: FmuModel>(

@@ -1,7 +1,8 @@
 //! The generic bodies of the FMI 2.0 C entry points (one per row of the table in functions.rs);
 //! `export_fmu!` wraps each in a `#[no_mangle]` function for one model type. Every call goes
-//! through [`call`]: the state-machine check, raw pointers made into slices (pointers.rs), the
-//! answer turned into a status and a log line, and no panic escaping (fmi2Fatal instead).
+//! through [`call`] (the shared guard of c_abi/call.rs with FMI 2.0's state machine and
+//! status): the state-machine check, raw pointers made into slices (c_abi/arrays.rs), the answer
+//! turned into a status and a log line, and no panic escaping (fmi2Fatal instead).
 #![allow(
     non_snake_case,
     non_upper_case_globals,
@@ -13,7 +14,6 @@ mod co_simulation;
 mod fmu_state;
 mod lifecycle;
 mod model_exchange;
-pub(crate) use crate::c_abi::arrays as pointers;
 mod values;
 
 pub use co_simulation::*;
@@ -22,74 +22,54 @@ pub use lifecycle::*;
 pub use model_exchange::*;
 pub use values::*;
 
-use crate::ffi::*;
-use crate::fsm::Func;
-use crate::fsm::State;
-use crate::instance::{FmiResult, Instance, Refusal};
-use crate::logging::Category;
+use super::ffi::*;
+use super::fsm::Func;
+use crate::c_abi::call::Function;
+use crate::core::instance::Instance;
+use crate::core::state::State;
+use crate::core::status::{error, FmiResult};
 use crate::model::FmuModel;
-use crate::version::Version;
-use std::any::Any;
-use std::panic::{catch_unwind, AssertUnwindSafe};
 
-/// The words and rules of FMI 2.0 for the shared implementation (version.rs).
-pub static FMI2: Version = Version {
-    name: "FMI 2.0",
-    setup_call: "fmi2SetupExperiment",
-    exit_initialization_call: "fmi2ExitInitializationMode",
-    set_time_call: "fmi2SetTime",
-    false_literal: "fmi2False",
-    integer_type: "fmi2Integer",
-    directional_attribute: "providesDirectionalDerivative",
-    type_name: crate::access::type_name,
-    state_name: State::name,
-    status_name: fmi2Status::name,
-    states_settable_after_initialization: false,
-};
+impl Function for Func {
+    type Status = fmi2Status;
 
-fn panic_text(p: &(dyn Any + Send)) -> String {
-    if let Some(s) = p.downcast_ref::<&str>() {
-        (*s).to_string()
-    } else if let Some(s) = p.downcast_ref::<String>() {
-        s.clone()
-    } else {
-        "unknown panic".to_string()
+    fn c_name(self) -> &'static str {
+        self.name()
+    }
+
+    #[inline]
+    fn check_call<M: FmuModel>(self, inst: &Instance<M>) -> FmiResult {
+        let cs = inst.is_co_simulation();
+        if self.allowed_for(cs).contains(inst.state()) {
+            return Ok(());
+        }
+        refuse_call(self, cs, inst.state())
     }
 }
 
-/// Run `body` on the instance behind `c` after the state-machine check, turning its answer
-/// into a status (with log line and state change) and a panic into fmi2Fatal.
+/// Why `f` may not be called now (only called when the masks found so).
+#[cold]
+#[inline(never)]
+fn refuse_call(f: Func, co_simulation: bool, s: State) -> FmiResult {
+    let message = if f.applies_to(co_simulation) {
+        format!("{}: illegal call sequence in state {}", f.name(), s.name())
+    } else {
+        format!(
+            "{}: not a function of {} (illegal call sequence in state {})",
+            f.name(),
+            crate::core::instantiation::interface_name(co_simulation),
+            s.name()
+        )
+    };
+    Err(error(message))
+}
+
+/// Run `body` on the instance behind `c` through the shared guard (c_abi/call.rs).
+#[inline]
 fn call<M: FmuModel>(
     c: fmi2Component,
     f: Func,
     body: impl FnOnce(&mut Instance<M>) -> FmiResult,
 ) -> fmi2Status {
-    if c.is_null() {
-        return fmi2Status::fmi2Error;
-    }
-    // SAFETY: a non-NULL fmi2Component is, by the standard, a pointer fmi2Instantiate of this
-    // library returned (a `Box<Instance<M>>`) and not yet freed; the importer calls one instance
-    // from one thread at a time, so this is the only reference.
-    let inst = unsafe { &mut *(c as *mut Instance<M>) };
-    if inst.logger.is_enabled(Category::Calls) {
-        inst.logger
-            .log(fmi2Status::fmi2OK, Category::Calls, f.name());
-    }
-    let outcome = catch_unwind(AssertUnwindSafe(|| {
-        inst.check_call(f)?;
-        body(inst)
-    }));
-    match outcome {
-        Ok(Ok(())) => fmi2Status::fmi2OK,
-        Ok(Err(reply)) => inst.finish(f, reply),
-        Err(p) => {
-            let reply = Refusal {
-                status: fmi2Status::fmi2Fatal,
-                message: format!("{}: internal error (panic): {}", f.name(), panic_text(&*p)),
-            };
-            // Logging itself must not unwind into C either.
-            catch_unwind(AssertUnwindSafe(|| inst.finish(f, reply)))
-                .unwrap_or(fmi2Status::fmi2Fatal)
-        }
-    }
+    crate::c_abi::call::call::<Func, M>(c, f, body)
 }

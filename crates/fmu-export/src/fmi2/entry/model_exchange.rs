@@ -1,9 +1,9 @@
 //! The Model Exchange functions.
 
 use super::call;
-use super::pointers::*;
-use crate::ffi::*;
-use crate::fsm::Func;
+use crate::c_abi::arrays::{input, out_ref, output};
+use crate::fmi2::ffi::*;
+use crate::fmi2::fsm::Func;
 use crate::model::FmuModel;
 
 pub unsafe fn enter_event_mode<M: FmuModel>(c: fmi2Component) -> fmi2Status {
@@ -17,7 +17,17 @@ pub unsafe fn new_discrete_states<M: FmuModel>(
     call::<M>(c, Func::NewDiscreteStates, |inst| {
         // SAFETY: the importer passes a pointer to an fmi2EventInfo.
         let info = unsafe { out_ref(info, "fmi2eventInfo") }?;
-        inst.new_discrete_states(info)
+        let update = inst.new_discrete_states()?;
+        let flag = |b: bool| if b { fmi2True } else { fmi2False };
+        *info = fmi2EventInfo {
+            newDiscreteStatesNeeded: fmi2False,
+            terminateSimulation: fmi2False,
+            nominalsOfContinuousStatesChanged: fmi2False,
+            valuesOfContinuousStatesChanged: flag(update.states_changed),
+            nextEventTimeDefined: flag(update.next_event.is_some()),
+            nextEventTime: update.next_event.unwrap_or(0.0),
+        };
+        Ok(())
     })
 }
 

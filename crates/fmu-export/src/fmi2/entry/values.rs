@@ -1,12 +1,11 @@
 //! fmi2Get*/fmi2Set* of Real, Integer, Boolean and String values, and directional derivatives.
 
 use super::call;
-use super::pointers::*;
-use crate::ffi::*;
-use crate::fsm::Func;
-use crate::instance::{error, FmiResult};
-use crate::model::FmuModel;
-use crate::model::VarType;
+use crate::c_abi::arrays::{input, output, CArray};
+use crate::core::status::{error, FmiResult};
+use crate::fmi2::ffi::*;
+use crate::fmi2::fsm::Func;
+use crate::model::{FmuModel, VarType};
 use std::ffi::c_int;
 
 /// Shared body of the three typed getters.

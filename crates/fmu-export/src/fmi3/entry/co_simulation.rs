@@ -2,8 +2,8 @@
 //! earlyReturnAllowed permits it, no events inside a step)
 //! and fmi3EnterStepMode (unreachable without Event Mode, refused by the state machine).
 
-use super::args::*;
 use super::call;
+use crate::c_abi::arrays::*;
 use crate::fmi3::ffi::*;
 use crate::fmi3::fsm::Fmi3Func;
 use crate::model::FmuModel;
@@ -37,9 +37,9 @@ pub unsafe fn do_step<M: FmuModel>(
         *e = false;
         *s = false;
         *r = false;
-        let result = inst.inner.do_step(t, h);
+        let result = inst.do_step(t, h);
         // Also after a refused step: where the instance's time stands.
-        *l = inst.inner.data.last_successful_time;
+        *l = inst.last_successful_time();
         result
     })
 }

@@ -1,15 +1,21 @@
 //! Instantiation (Model Exchange, Co-Simulation; Scheduled Execution refused), debug logging,
 //! initialization, event mode, termination, reset, freeing and the version query.
 
-use super::args::*;
-use super::{call, log_to, Fmi3Instance};
-use crate::ffi::fmi2CallbackFunctions;
+use super::call;
+use crate::c_abi::arrays::{c_str, input};
+use crate::c_abi::handle::{free, into_handle};
+use crate::core::instantiation::{
+    check_instance_name, check_interface, check_token, declaration_broken, instantiated,
+    start_values_in,
+};
+use crate::core::logging::{Category, LogSink, Logger};
+use crate::core::status::{error, FmiResult, Status};
 use crate::fmi3::ffi::*;
-use crate::fmi3::fsm::{Fmi3Func, Fmi3Interface};
-use crate::instance::{error, FmiResult, Instance};
-use crate::logging::{Category, Logger};
+use crate::fmi3::fsm::Fmi3Func;
+use crate::fmi3::logger::Fmi3Logger;
+use crate::fmi3::FMI3;
 use crate::model::FmuModel;
-use std::ffi::{c_char, CString};
+use std::ffi::c_char;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
 pub fn get_version<M: FmuModel>() -> *const c_char {
@@ -31,8 +37,7 @@ pub unsafe fn set_debug_logging<M: FmuModel>(
             // SAFETY: each entry is a NUL-terminated category name.
             .map(|(i, &p)| unsafe { c_str(p, &format!("categories[{i}]")) })
             .collect::<FmiResult<Vec<&str>>>()?;
-        inst.inner
-            .logger_mut()
+        inst.logger
             .set_debug_logging(logging_on, &names)
             .map_err(error)
     })
@@ -40,65 +45,40 @@ pub unsafe fn set_debug_logging<M: FmuModel>(
 
 /// The checks and construction shared by the instantiate functions: the instance name, the
 /// interface, the instantiationToken, the resource path and the start values shipped there.
-/// Errors are logged (as fmi3Instantiate*) and give NULL.
+/// Errors (and `refusal`, a reason given by the caller) are logged as `f` and give NULL.
 unsafe fn instantiate<M: FmuModel>(
     f: Fmi3Func,
-    interface: Fmi3Interface,
+    co_simulation: bool,
     name: fmi3String,
     token: fmi3String,
     resources: fmi3String,
     logging_on: bool,
-    env: fmi3InstanceEnvironment,
-    log: Option<fmi3LogMessageCallback>,
+    sink: Fmi3Logger,
     refusal: Option<String>,
 ) -> fmi3Instance {
     let built = catch_unwind(AssertUnwindSafe(|| {
         // SAFETY: instanceName is NULL or NUL-terminated.
-        let name_str = unsafe { c_str(name, "instanceName") }.unwrap_or("");
+        let name = unsafe { c_str(name, "instanceName") }.unwrap_or("");
         let result = match refusal {
             Some(why) => Err(error(why)),
             // SAFETY: the token and the resource path are NULL or NUL-terminated strings.
-            None => unsafe { build::<M>(name_str, interface, token, resources) },
+            None => unsafe { build::<M>(name, co_simulation, token, resources) },
         };
         match result {
             Ok((guid, dir, start_values)) => {
-                // The FMI 2.0 instance logs nowhere: this layer logs through the FMI 3.0 callback.
-                let silent = fmi2CallbackFunctions {
-                    logger: None,
-                    allocateMemory: None,
-                    freeMemory: None,
-                    stepFinished: None,
-                    componentEnvironment: std::ptr::null_mut(),
-                };
-                let cname = CString::new(name_str).unwrap_or_default();
-                let logger = Logger::new(silent, cname, logging_on);
-                let cs = interface == Fmi3Interface::CoSimulation;
-                let n = start_values.len();
-                let inner = Instance::<M>::new(&super::FMI3, logger, guid, cs, dir, start_values);
-                let inst = Box::new(Fmi3Instance::new(inner, interface, log, env));
-                if n > 0 {
-                    inst.log_event(&format!(
-                        "{n} start values from resources/{}",
-                        crate::start_values::FILE
-                    ));
-                }
-                inst.log_event(&format!(
-                    "instantiated {} for {}",
-                    M::INFO.name,
-                    if cs {
-                        "Co-Simulation"
-                    } else {
-                        "Model Exchange"
-                    }
-                ));
-                Box::into_raw(inst) as fmi3Instance
+                let logger = Logger::new(Box::new(sink), logging_on);
+                into_handle(instantiated::<M>(
+                    &FMI3,
+                    logger,
+                    guid,
+                    co_simulation,
+                    dir,
+                    start_values,
+                ))
             }
             Err(e) => {
-                log_to(
-                    log,
-                    env,
-                    true,
-                    fmi3Status::fmi3Error,
+                sink.write(
+                    Status::Error,
                     Category::StatusError,
                     &format!("{}: {}", f.name(), e.message),
                 );
@@ -115,44 +95,17 @@ type Built = (String, Option<std::path::PathBuf>, Vec<(usize, f64)>);
 
 unsafe fn build<M: FmuModel>(
     name: &str,
-    interface: Fmi3Interface,
+    co_simulation: bool,
     token: fmi3String,
     resources: fmi3String,
 ) -> FmiResult<Built> {
-    if name.trim().is_empty() {
-        return Err(error(
-            "instanceName is empty, blank or NULL (it needs a visible character)",
-        ));
-    }
-    let info = &M::INFO;
-    let supported = match interface {
-        Fmi3Interface::ModelExchange => info.model_exchange,
-        Fmi3Interface::CoSimulation => info.co_simulation,
-        _ => false,
-    };
-    if !supported {
-        return Err(error(format!(
-            "{} does not support {}",
-            info.name,
-            match interface {
-                Fmi3Interface::ModelExchange => "Model Exchange",
-                Fmi3Interface::CoSimulation => "Co-Simulation",
-                _ => "Scheduled Execution",
-            }
-        )));
-    }
-    let ours = crate::metadata::instantiation_token::<M>()
-        .map_err(|e| error(format!("the model declaration is broken: {e}")))?;
+    check_instance_name(name)?;
+    check_interface::<M>(co_simulation)?;
+    let ours = crate::core::metadata::instantiation_token::<M>().map_err(declaration_broken)?;
     // SAFETY: by this function's contract.
     let given = unsafe { c_str(token, "instantiationToken") }?;
-    if given != ours {
-        return Err(error(format!(
-            "instantiationToken {given} does not match {}'s instantiationToken {ours}",
-            info.name
-        )));
-    }
-    let guid = crate::metadata::guid::<M>()
-        .map_err(|e| error(format!("the model declaration is broken: {e}")))?;
+    check_token::<M>(&FMI3, given, ours)?;
+    let guid = crate::core::metadata::guid::<M>().map_err(declaration_broken)?;
     // FMI 3.0 passes the resources folder as a native path (not a URI), NULL if there is none.
     let dir = if resources.is_null() {
         None
@@ -161,10 +114,7 @@ unsafe fn build<M: FmuModel>(
         let loc = unsafe { c_str(resources, "resourcePath") }?;
         (!loc.is_empty()).then(|| std::path::PathBuf::from(loc))
     };
-    let start_values = match &dir {
-        Some(d) if d.is_dir() => crate::start_values::load(info, d, &super::FMI3).map_err(error)?,
-        _ => Vec::new(),
-    };
+    let start_values = start_values_in::<M>(dir.as_deref().filter(|d| d.is_dir()), &FMI3)?;
     Ok((guid.to_string(), dir, start_values))
 }
 
@@ -181,13 +131,12 @@ pub unsafe fn instantiate_model_exchange<M: FmuModel>(
     unsafe {
         instantiate::<M>(
             Fmi3Func::InstantiateModelExchange,
-            Fmi3Interface::ModelExchange,
+            false,
             name,
             token,
             resources,
             logging_on,
-            env,
-            log,
+            Fmi3Logger { log, env },
             None,
         )
     }
@@ -220,13 +169,12 @@ pub unsafe fn instantiate_co_simulation<M: FmuModel>(
     unsafe {
         instantiate::<M>(
             Fmi3Func::InstantiateCoSimulation,
-            Fmi3Interface::CoSimulation,
+            true,
             name,
             token,
             resources,
             logging_on,
-            env,
-            log,
+            Fmi3Logger { log, env },
             refusal,
         )
     }
@@ -252,34 +200,20 @@ pub unsafe fn instantiate_scheduled_execution<M: FmuModel>(
     unsafe {
         instantiate::<M>(
             Fmi3Func::InstantiateScheduledExecution,
-            Fmi3Interface::ScheduledExecution,
+            false,
             name,
             token,
             resources,
             logging_on,
-            env,
-            log,
+            Fmi3Logger { log, env },
             Some(why),
         )
     }
 }
 
 pub unsafe fn free_instance<M: FmuModel>(c: fmi3Instance) {
-    if c.is_null() {
-        return;
-    }
-    let mut legal = false;
-    call::<M>(c, Fmi3Func::FreeInstance, |_| {
-        legal = true;
-        Ok(())
-    });
-    if legal {
-        // SAFETY: c came from Box::into_raw in fmi3Instantiate* and is freed exactly once: the
-        // importer must not use it afterwards.
-        let inst = unsafe { Box::from_raw(c as *mut Fmi3Instance<M>) };
-        // Dropping only frees memory; a panic here would be a bug in a Drop impl of the model.
-        let _ = catch_unwind(AssertUnwindSafe(move || drop(inst)));
-    }
+    // SAFETY: the importer's handle, by the standard's contract.
+    unsafe { free::<Fmi3Func, M>(c, Fmi3Func::FreeInstance) }
 }
 
 /// FMI 3.0 folds FMI 2.0's fmi2SetupExperiment into this call.
@@ -292,19 +226,14 @@ pub unsafe fn enter_initialization_mode<M: FmuModel>(
     t1: fmi3Float64,
 ) -> fmi3Status {
     call::<M>(c, Fmi3Func::EnterInitializationMode, |i| {
-        i.inner
-            .setup_experiment(tol_def.then_some(tol), t0, t1_def.then_some(t1))?;
-        i.inner.enter_initialization_mode()?;
-        i.log_event(&format!("enter initialization mode at t = {t0}"));
-        Ok(())
+        i.setup_experiment(tol_def.then_some(tol), t0, t1_def.then_some(t1))?;
+        i.enter_initialization_mode()
     })
 }
 
 pub unsafe fn exit_initialization_mode<M: FmuModel>(c: fmi3Instance) -> fmi3Status {
     call::<M>(c, Fmi3Func::ExitInitializationMode, |i| {
-        i.inner.exit_initialization_mode()?;
-        i.log_event(&format!("initialized at t = {}", i.inner.time()));
-        Ok(())
+        i.exit_initialization_mode()
     })
 }
 
@@ -312,29 +241,19 @@ pub unsafe fn exit_initialization_mode<M: FmuModel>(c: fmi3Instance) -> fmi3Stat
 /// allows the call in Step Mode only for instances with eventModeUsed, which are refused).
 pub unsafe fn enter_event_mode<M: FmuModel>(c: fmi3Instance) -> fmi3Status {
     call::<M>(c, Fmi3Func::EnterEventMode, |i| {
-        if i.interface == Fmi3Interface::CoSimulation {
+        if i.is_co_simulation() {
             return Err(error(
                 "this Co-Simulation instance has no Event Mode (eventModeUsed = false)",
             ));
         }
-        i.inner.enter_event_mode()?;
-        i.log_event(&format!("enter event mode at t = {}", i.inner.time()));
-        Ok(())
+        i.enter_event_mode()
     })
 }
 
 pub unsafe fn terminate<M: FmuModel>(c: fmi3Instance) -> fmi3Status {
-    call::<M>(c, Fmi3Func::Terminate, |i| {
-        i.inner.terminate()?;
-        i.log_event(&format!("terminated at t = {}", i.inner.time()));
-        Ok(())
-    })
+    call::<M>(c, Fmi3Func::Terminate, |i| i.terminate())
 }
 
 pub unsafe fn reset<M: FmuModel>(c: fmi3Instance) -> fmi3Status {
-    call::<M>(c, Fmi3Func::Reset, |i| {
-        i.inner.reset()?;
-        i.log_event("reset");
-        Ok(())
-    })
+    call::<M>(c, Fmi3Func::Reset, |i| i.reset())
 }

@@ -1,9 +1,8 @@
 //! The Model Exchange functions (and fmi3UpdateDiscreteStates, common in the header but only
 //! reachable in Model Exchange here: Co-Simulation has no Event Mode).
 
-use super::args::*;
 use super::call;
-use crate::ffi::{fmi2EventInfo, fmi2False};
+use crate::c_abi::arrays::{input, out_ref, output};
 use crate::fmi3::ffi::*;
 use crate::fmi3::fsm::Fmi3Func;
 use crate::model::FmuModel;
@@ -14,7 +13,7 @@ pub unsafe fn get_number_of_continuous_states<M: FmuModel>(
 ) -> fmi3Status {
     call::<M>(c, Fmi3Func::GetNumberOfContinuousStates, |inst| {
         // SAFETY: the importer passes a pointer to a size_t.
-        *unsafe { out_ref(n, "nContinuousStates") }? = inst.inner.states.len();
+        *unsafe { out_ref(n, "nContinuousStates") }? = inst.continuous_state_count();
         Ok(())
     })
 }
@@ -32,7 +31,7 @@ pub unsafe fn get_number_of_event_indicators<M: FmuModel>(
 
 pub unsafe fn enter_continuous_time_mode<M: FmuModel>(c: fmi3Instance) -> fmi3Status {
     call::<M>(c, Fmi3Func::EnterContinuousTimeMode, |i| {
-        i.inner.enter_continuous_time_mode()
+        i.enter_continuous_time_mode()
     })
 }
 
@@ -57,21 +56,13 @@ pub unsafe fn update_discrete_states<M: FmuModel>(
                 out_ref(next_event_time, "nextEventTime")?,
             )
         };
-        let mut info = fmi2EventInfo {
-            newDiscreteStatesNeeded: fmi2False,
-            terminateSimulation: fmi2False,
-            nominalsOfContinuousStatesChanged: fmi2False,
-            valuesOfContinuousStatesChanged: fmi2False,
-            nextEventTimeDefined: fmi2False,
-            nextEventTime: 0.0,
-        };
-        inst.inner.new_discrete_states(&mut info)?;
-        *a = info.newDiscreteStatesNeeded != fmi2False;
-        *b = info.terminateSimulation != fmi2False;
-        *d = info.nominalsOfContinuousStatesChanged != fmi2False;
-        *e = info.valuesOfContinuousStatesChanged != fmi2False;
-        *f = info.nextEventTimeDefined != fmi2False;
-        *g = info.nextEventTime;
+        let update = inst.new_discrete_states()?;
+        *a = false;
+        *b = false;
+        *d = false;
+        *e = update.states_changed;
+        *f = update.next_event.is_some();
+        *g = update.next_event.unwrap_or(0.0);
         Ok(())
     })
 }
@@ -90,7 +81,7 @@ pub unsafe fn completed_integrator_step<M: FmuModel>(
                 out_ref(terminate, "terminateSimulation")?,
             )
         };
-        let (enter, stop) = inst.inner.completed_integrator_step()?;
+        let (enter, stop) = inst.completed_integrator_step()?;
         *e = enter;
         *t = stop;
         Ok(())
@@ -98,7 +89,7 @@ pub unsafe fn completed_integrator_step<M: FmuModel>(
 }
 
 pub unsafe fn set_time<M: FmuModel>(c: fmi3Instance, time: fmi3Float64) -> fmi3Status {
-    call::<M>(c, Fmi3Func::SetTime, |i| i.inner.set_time(time))
+    call::<M>(c, Fmi3Func::SetTime, |i| i.set_time(time))
 }
 
 pub unsafe fn set_continuous_states<M: FmuModel>(
@@ -109,7 +100,7 @@ pub unsafe fn set_continuous_states<M: FmuModel>(
     call::<M>(c, Fmi3Func::SetContinuousStates, |inst| {
         // SAFETY: the importer passes nContinuousStates values.
         let x = unsafe { input(x, n, "continuousStates") }?;
-        inst.inner.set_continuous_states(x)
+        inst.set_continuous_states(x)
     })
 }
 
@@ -121,7 +112,7 @@ pub unsafe fn get_continuous_state_derivatives<M: FmuModel>(
     call::<M>(c, Fmi3Func::GetContinuousStateDerivatives, |inst| {
         // SAFETY: the importer passes room for nContinuousStates values.
         let dx = unsafe { output(dx, n, "derivatives") }?;
-        inst.inner.get_derivatives(dx)
+        inst.get_derivatives(dx)
     })
 }
 
@@ -133,7 +124,7 @@ pub unsafe fn get_event_indicators<M: FmuModel>(
     call::<M>(c, Fmi3Func::GetEventIndicators, |inst| {
         // SAFETY: the importer passes room for nEventIndicators values.
         let z = unsafe { output(z, n, "eventIndicators") }?;
-        inst.inner.get_event_indicators(z)
+        inst.get_event_indicators(z)
     })
 }
 
@@ -145,7 +136,7 @@ pub unsafe fn get_continuous_states<M: FmuModel>(
     call::<M>(c, Fmi3Func::GetContinuousStates, |inst| {
         // SAFETY: the importer passes room for nContinuousStates values.
         let x = unsafe { output(x, n, "continuousStates") }?;
-        inst.inner.get_continuous_states(x)
+        inst.get_continuous_states(x)
     })
 }
 
@@ -157,6 +148,6 @@ pub unsafe fn get_nominals_of_continuous_states<M: FmuModel>(
     call::<M>(c, Fmi3Func::GetNominalsOfContinuousStates, |inst| {
         // SAFETY: the importer passes room for nContinuousStates values.
         let x = unsafe { output(nominals, n, "nominals") }?;
-        inst.inner.get_nominals(x)
+        inst.get_nominals(x)
     })
 }

@@ -2,13 +2,12 @@
 //! ../mod.rs), with the variables FMI 3.0 adds: `time` at [`TIME_VR`] and the event indicators
 //! from [`EVENT_INDICATOR_VR`], both read-only; and directional derivatives.
 
-use super::args::*;
-use super::{call, Fmi3Instance};
-use crate::entry::pointers::CArray;
+use super::call;
+use crate::c_abi::arrays::*;
+use crate::core::status::{error, FmiResult};
 use crate::fmi3::ffi::*;
 use crate::fmi3::fsm::Fmi3Func;
 use crate::fmi3::xml::{EVENT_INDICATOR_VR, TIME_VR};
-use crate::instance::{error, FmiResult};
 use crate::model::{FmuModel, VarType};
 
 /// What a value reference of the FMI 3.0 modelDescription names.
@@ -92,7 +91,7 @@ unsafe fn get_typed<M: FmuModel, T: Copy>(
             .map(|(k, _)| *k)
             .collect();
         // The declared variables first: a bad reference is refused before anything is written.
-        inst.inner.get(
+        inst.get(
             ty,
             declared.len(),
             |j| vrs.at(declared[j]),
@@ -103,7 +102,7 @@ unsafe fn get_typed<M: FmuModel, T: Copy>(
             .any(|(_, t)| matches!(t, Target::EventIndicator(_)))
         {
             let mut z = vec![0.0; M::INFO.event_indicators];
-            inst.inner.get_event_indicators(&mut z)?;
+            inst.get_event_indicators(&mut z)?;
             for (k, t) in &kinds {
                 if let Target::EventIndicator(i) = t {
                     out.put(*k, conv(z[*i]));
@@ -112,7 +111,7 @@ unsafe fn get_typed<M: FmuModel, T: Copy>(
         }
         for (k, t) in &kinds {
             if *t == Target::Time {
-                out.put(*k, conv(inst.inner.time()));
+                out.put(*k, conv(inst.time()));
             }
         }
         Ok(())
@@ -130,7 +129,7 @@ unsafe fn set_typed<M: FmuModel, T: Copy>(
     n_values: usize,
     conv: impl Fn(T) -> f64,
 ) -> fmi3Status {
-    call::<M>(c, f, |inst: &mut Fmi3Instance<M>| {
+    call::<M>(c, f, |inst| {
         check_scalars(f, n_vr, n_values)?;
         // SAFETY: the importer passes nValueReferences references and nValues values.
         let (vrs, vals) = unsafe {
@@ -160,8 +159,7 @@ unsafe fn set_typed<M: FmuModel, T: Copy>(
         }
         // The instance checks every reference and value in order, stopping at the first it
         // refuses, before it stores any.
-        inst.inner
-            .set(ty, n_vr, |k| vrs.at(k), |k| conv(vals.at(k)))
+        inst.set(ty, n_vr, |k| vrs.at(k), |k| conv(vals.at(k)))
     })
 }
 
@@ -357,7 +355,7 @@ pub unsafe fn get_directional_derivative<M: FmuModel>(
                 (sensitivity, n_sensitivity),
             )
         }?;
-        inst.inner.directional_derivative(u, k, s, out)
+        inst.directional_derivative(u, k, s, out)
     })
 }
 
@@ -389,10 +387,8 @@ pub unsafe fn get_adjoint_derivative<M: FmuModel>(
                 (sensitivity, n_sensitivity),
             )
         }?;
-        let (u, k) = inst
-            .inner
-            .derivative_variables(u, k, "providesAdjointDerivatives")?;
-        crate::check_work(n_knowns as f64 * n_unknowns as f64, || {
+        let (u, k) = inst.derivative_variables(u, k, "providesAdjointDerivatives")?;
+        crate::model::check_work(n_knowns as f64 * n_unknowns as f64, || {
             (
                 "Jacobian entries".into(),
                 "ask for fewer knowns or unknowns per call".into(),
@@ -409,8 +405,7 @@ pub unsafe fn get_adjoint_derivative<M: FmuModel>(
         let mut column = vec![0.0; u.len()];
         let mut sums = vec![0.0; k.len()];
         for (j, &known) in k.iter().enumerate() {
-            inst.inner
-                .derivatives_of(&u, &[known], &[1.0], &mut column)?;
+            inst.derivatives_of(&u, &[known], &[1.0], &mut column)?;
             for (i, (&d, &w)) in column.iter().zip(s).enumerate() {
                 sums[j] += d * w;
                 if !sums[j].is_finite() {
