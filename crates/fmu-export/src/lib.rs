@@ -9,6 +9,7 @@ pub mod fmi2;
 pub mod fmi3;
 pub mod model;
 
+pub use crate::core::errors::{DeclarationError, XmlError};
 pub use crate::core::{
     access, cs, finite, guid, instance, logging, me, metadata, snapshot, start_values, units,
     version,

@@ -5,5 +5,6 @@
 
 pub(crate) mod arrays;
 pub(crate) mod call;
+mod export;
 pub(crate) mod fmu_state;
 pub(crate) mod handle;

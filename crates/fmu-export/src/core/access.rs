@@ -2,6 +2,7 @@
 //! FMI 3.0.2's "Allowed Function Calls" for continuous states), the standard's default `initial`,
 //! and the checks on the declaration itself.
 
+use super::errors::DeclarationError;
 use super::state::{State, ALL_STATES};
 use super::version::Version;
 use crate::model::{Causality, Initial, ModelInfo, Var, VarType, Variability};
@@ -206,128 +207,42 @@ pub fn continuous_states(info: &ModelInfo) -> Vec<(usize, usize)> {
 }
 
 /// Check a declaration for mistakes the XML schema or the layer would trip over. The message
-/// names the variable.
-pub fn check_declaration(info: &ModelInfo) -> Result<(), String> {
+/// names the model or the variable.
+pub fn check_declaration(info: &ModelInfo) -> Result<(), DeclarationError> {
     let vars = info.variables;
+    let model = DeclarationError::of_model;
     if info.name.is_empty()
         || !info
             .name
             .chars()
             .all(|c| c.is_ascii_alphanumeric() || c == '_')
     {
-        return Err(format!(
+        return Err(model(format!(
             "model name \"{}\" must be a non-empty C identifier",
             info.name
-        ));
+        )));
     }
     if !info.model_exchange && !info.co_simulation {
-        return Err(format!(
+        return Err(model(format!(
             "{} supports neither Model Exchange nor Co-Simulation",
             info.name
-        ));
+        )));
     }
     if vars.len() > u32::MAX as usize {
-        return Err("too many variables".into());
+        return Err(model("too many variables".into()));
     }
     let mut names = std::collections::HashSet::new();
     for (vr, v) in vars.iter().enumerate() {
-        let who = format!("variable \"{}\" (value reference {vr})", v.name);
-        if v.name.is_empty() || v.name.trim() != v.name {
-            return Err(format!("{who}: empty name or surrounding blanks"));
-        }
         if !names.insert(v.name) {
-            return Err(format!("{who}: name declared twice"));
-        }
-        if !v.start.is_finite() {
-            return Err(format!("{who}: start value {} is not finite", v.start));
-        }
-        if v.ty != VarType::Real && v.start.fract() != 0.0 {
-            return Err(format!(
-                "{who}: {} start {} is not an integer",
-                type_name(v.ty),
-                v.start
+            return Err(DeclarationError::of_variable(
+                vr,
+                format!(
+                    "variable \"{}\" (value reference {vr}): name declared twice",
+                    v.name
+                ),
             ));
         }
-        if v.ty == VarType::Boolean && v.start != 0.0 && v.start != 1.0 {
-            return Err(format!("{who}: Boolean start must be 0 or 1"));
-        }
-        if v.ty != VarType::Real
-            && (v.unit.is_some() || v.display_unit.is_some() || v.nominal.is_some())
-        {
-            return Err(format!(
-                "{who}: unit, displayUnit and nominal are for Real variables only"
-            ));
-        }
-        if v.display_unit.is_some() && v.unit.is_none() {
-            return Err(format!("{who}: a displayUnit needs a unit"));
-        }
-        if let (Some(lo), Some(hi)) = (v.min, v.max) {
-            if lo > hi {
-                return Err(format!("{who}: min {lo} > max {hi}"));
-            }
-        }
-        let below = v.min.is_some_and(|m| v.start < m);
-        let above = v.max.is_some_and(|m| v.start > m);
-        if effective_initial(v) != Some(Initial::Calculated) && (below || above) {
-            return Err(format!("{who}: start {} outside [min, max]", v.start));
-        }
-        if v.nominal.is_some_and(|n| !(n.is_finite() && n > 0.0)) {
-            return Err(format!("{who}: nominal must be finite and > 0"));
-        }
-        check_combination(v).map_err(|e| format!("{who}: {e}"))?;
-        if let Some(s) = v.derivative_of {
-            let Some(state) = vars.get(s) else {
-                return Err(format!(
-                    "{who}: derivative_of refers to unknown value reference {s}"
-                ));
-            };
-            if v.ty != VarType::Real
-                || state.ty != VarType::Real
-                || state.variability != Variability::Continuous
-            {
-                return Err(format!(
-                    "{who}: a derivative and its state must be continuous Reals"
-                ));
-            }
-            if vars.iter().filter(|w| w.derivative_of == Some(s)).count() > 1 {
-                return Err(format!(
-                    "{who}: state \"{}\" has more than one derivative",
-                    state.name
-                ));
-            }
-        }
-        let is_state = vars.iter().any(|w| w.derivative_of == Some(vr));
-        let needs_dependencies =
-            (v.causality == Causality::Output && !is_state) || v.derivative_of.is_some();
-        if is_state && v.depends_on.is_some() {
-            return Err(format!(
-                "{who}: a continuous state depends on itself only; drop its .depends(..)"
-            ));
-        }
-        if needs_dependencies && v.depends_on.is_none() {
-            return Err(format!(
-                "{who}: an output or derivative must declare its dependencies with .depends(&[..]) \
-                 (an empty list if it depends on no input or state), or importers assume it \
-                 depends on everything"
-            ));
-        }
-        if let Some(deps) = v.depends_on {
-            for &d in deps {
-                let Some(dv) = vars.get(d) else {
-                    return Err(format!(
-                        "{who}: depends_on refers to unknown value reference {d}"
-                    ));
-                };
-                let known = dv.causality == Causality::Input
-                    || vars.iter().any(|w| w.derivative_of == Some(d));
-                if !known {
-                    return Err(format!(
-                        "{who}: depends_on lists \"{}\", which is neither an input nor a continuous state",
-                        dv.name
-                    ));
-                }
-            }
-        }
+        check_variable(vars, vr, v).map_err(|m| DeclarationError::of_variable(vr, m))?;
     }
     let e = info.default_experiment;
     if !(e.start.is_finite()
@@ -336,10 +251,109 @@ pub fn check_declaration(info: &ModelInfo) -> Result<(), String> {
         && e.tolerance > 0.0
         && e.step > 0.0)
     {
-        return Err(format!(
+        return Err(model(format!(
             "{}: default experiment {:?} is not sensible",
             info.name, info.default_experiment
+        )));
+    }
+    Ok(())
+}
+
+/// The checks of one variable of a declaration; the message names it.
+fn check_variable(vars: &[Var], vr: usize, v: &Var) -> Result<(), String> {
+    let who = format!("variable \"{}\" (value reference {vr})", v.name);
+    if v.name.is_empty() || v.name.trim() != v.name {
+        return Err(format!("{who}: empty name or surrounding blanks"));
+    }
+    if !v.start.is_finite() {
+        return Err(format!("{who}: start value {} is not finite", v.start));
+    }
+    if v.ty != VarType::Real && v.start.fract() != 0.0 {
+        return Err(format!(
+            "{who}: {} start {} is not an integer",
+            type_name(v.ty),
+            v.start
         ));
+    }
+    if v.ty == VarType::Boolean && v.start != 0.0 && v.start != 1.0 {
+        return Err(format!("{who}: Boolean start must be 0 or 1"));
+    }
+    if v.ty != VarType::Real
+        && (v.unit.is_some() || v.display_unit.is_some() || v.nominal.is_some())
+    {
+        return Err(format!(
+            "{who}: unit, displayUnit and nominal are for Real variables only"
+        ));
+    }
+    if v.display_unit.is_some() && v.unit.is_none() {
+        return Err(format!("{who}: a displayUnit needs a unit"));
+    }
+    if let (Some(lo), Some(hi)) = (v.min, v.max) {
+        if lo > hi {
+            return Err(format!("{who}: min {lo} > max {hi}"));
+        }
+    }
+    let below = v.min.is_some_and(|m| v.start < m);
+    let above = v.max.is_some_and(|m| v.start > m);
+    if effective_initial(v) != Some(Initial::Calculated) && (below || above) {
+        return Err(format!("{who}: start {} outside [min, max]", v.start));
+    }
+    if v.nominal.is_some_and(|n| !(n.is_finite() && n > 0.0)) {
+        return Err(format!("{who}: nominal must be finite and > 0"));
+    }
+    check_combination(v).map_err(|e| format!("{who}: {e}"))?;
+    if let Some(s) = v.derivative_of {
+        let Some(state) = vars.get(s) else {
+            return Err(format!(
+                "{who}: derivative_of refers to unknown value reference {s}"
+            ));
+        };
+        if v.ty != VarType::Real
+            || state.ty != VarType::Real
+            || state.variability != Variability::Continuous
+        {
+            return Err(format!(
+                "{who}: a derivative and its state must be continuous Reals"
+            ));
+        }
+        if vars.iter().filter(|w| w.derivative_of == Some(s)).count() > 1 {
+            return Err(format!(
+                "{who}: state \"{}\" has more than one derivative",
+                state.name
+            ));
+        }
+    }
+    let is_state = vars.iter().any(|w| w.derivative_of == Some(vr));
+    let needs_dependencies =
+        (v.causality == Causality::Output && !is_state) || v.derivative_of.is_some();
+    if is_state && v.depends_on.is_some() {
+        return Err(format!(
+            "{who}: a continuous state depends on itself only; drop its .depends(..)"
+        ));
+    }
+    if needs_dependencies && v.depends_on.is_none() {
+        return Err(format!(
+            "{who}: an output or derivative must declare its dependencies with .depends(&[..]) \
+             (an empty list if it depends on no input or state), or importers assume it \
+             depends on everything"
+        ));
+    }
+    if let Some(deps) = v.depends_on {
+        for &d in deps {
+            let Some(dv) = vars.get(d) else {
+                return Err(format!(
+                    "{who}: depends_on refers to unknown value reference {d}"
+                ));
+            };
+            let known =
+                dv.causality == Causality::Input || vars.iter().any(|w| w.derivative_of == Some(d));
+            if !known {
+                return Err(format!(
+                    "{who}: depends_on lists \"{}\", which is neither an input nor a continuous state",
+                    dv.name
+                ));
+            }
+        }
     }
     Ok(())
 }

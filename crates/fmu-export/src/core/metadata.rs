@@ -1,21 +1,14 @@
 //! A model's metadata as an exported FMU needs it: the GUID and the instantiationToken, hashes of
 //! the declaration worked out when the FMU is compiled (guid.rs), handed out after the
-//! declaration's checks, which run once per process. `check_model` is what `export_fmu!`'s
-//! generated test runs, so a broken declaration fails `cargo test` instead of an importer's
-//! fmi2Instantiate.
+//! declaration's checks, which run once per process.
 
-use crate::access::check_declaration;
-use crate::guid::{declaration_hash, uuid_text, Standard};
+use super::access::check_declaration;
+use super::errors::DeclarationError;
+use super::guid::{declaration_hash, uuid_text, Standard};
 use crate::model::FmuModel;
 use std::any::TypeId;
 use std::marker::PhantomData;
 use std::sync::Mutex;
-
-/// The declaration checks and the XML rendering of `M`, as fmi2Instantiate and fmu-build need them.
-pub fn check_model<M: FmuModel>() -> Result<(), String> {
-    check_declaration(&M::INFO)?;
-    crate::xml::model_description(&M::INFO).map(|_| ())
-}
 
 /// `M`'s declaration hashes, evaluated by the compiler.
 struct Hashes<M>(PhantomData<M>);
@@ -27,10 +20,13 @@ impl<M: FmuModel> Hashes<M> {
 
 /// One entry per model type seen by this process (in an FMU binary: one): its GUID and
 /// instantiationToken, or why its declaration is broken.
-type TokenCache = Vec<(TypeId, Result<(&'static str, &'static str), String>)>;
+type TokenCache = Vec<(
+    TypeId,
+    Result<(&'static str, &'static str), DeclarationError>,
+)>;
 static TOKENS: Mutex<TokenCache> = Mutex::new(Vec::new());
 
-fn tokens<M: FmuModel>() -> Result<(&'static str, &'static str), String> {
+fn tokens<M: FmuModel>() -> Result<(&'static str, &'static str), DeclarationError> {
     let key = TypeId::of::<M>();
     // A poisoned lock only means a panic elsewhere while holding it; the cache stays consistent
     // because entries are pushed whole.
@@ -47,19 +43,19 @@ fn tokens<M: FmuModel>() -> Result<(&'static str, &'static str), String> {
 }
 
 /// `M`'s GUID (or why its declaration is broken).
-pub fn guid<M: FmuModel>() -> Result<&'static str, String> {
+pub fn guid<M: FmuModel>() -> Result<&'static str, DeclarationError> {
     tokens::<M>().map(|t| t.0)
 }
 
 /// `M`'s FMI 3.0 instantiationToken (or why its declaration is broken).
-pub fn instantiation_token<M: FmuModel>() -> Result<&'static str, String> {
+pub fn instantiation_token<M: FmuModel>() -> Result<&'static str, DeclarationError> {
     tokens::<M>().map(|t| t.1)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::example::Oscillator;
+    use crate::model::example::Oscillator;
 
     #[test]
     fn tokens_are_computed_once_and_equal_those_of_the_xml() {
@@ -69,13 +65,12 @@ mod tests {
             std::ptr::eq(a, b),
             "the second call must return the cached string"
         );
-        assert_eq!(a, crate::xml::guid(&Oscillator::INFO).unwrap());
+        assert_eq!(a, crate::fmi2::xml::guid(&Oscillator::INFO).unwrap());
         assert_eq!(
             instantiation_token::<Oscillator>().unwrap(),
             crate::fmi3::xml::instantiation_token(&Oscillator::INFO).unwrap()
         );
-        let xml = crate::xml::model_description(&Oscillator::INFO).unwrap();
+        let xml = crate::fmi2::xml::model_description(&Oscillator::INFO).unwrap();
         assert!(xml.contains(&format!("guid=\"{a}\"")), "{xml}");
-        check_model::<Oscillator>().unwrap();
     }
 }

@@ -1,5 +1,7 @@
 pub mod access;
 pub mod cs;
+pub mod description;
+pub mod errors;
 pub mod finite;
 pub mod guid;
 pub mod instance;

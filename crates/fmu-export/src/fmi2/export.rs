@@ -1,6 +1,10 @@
 //! `export_fmu!(Type)`: the `#[no_mangle]` C functions of FMI 2.0 for one model type, generated
-//! from the table of functions.rs. Each wrapper only forwards to its generic body in
-//! [`crate::entry`].
+//! from the table of functions.rs (the wrappers: c_abi/export.rs), and [`check_model`], the test
+//! it adds to the crate that uses it.
+
+use crate::core::access::check_declaration;
+use crate::core::errors::XmlError;
+use crate::model::FmuModel;
 
 /// Export `$model` (an [`FmuModel`](crate::FmuModel)) as an FMI 2.0 FMU. Use it once, in the
 /// model's `cdylib` crate: `fmu_export::export_fmu!(my_crate::MyModel);`
@@ -11,13 +15,16 @@
 #[macro_export]
 macro_rules! export_fmu {
     ($model:ty) => {
-        $crate::fmi2_function_table!($crate::__export_wrappers, { $model });
+        $crate::fmi2_function_table!($crate::__export_wrappers, {
+            $model;
+            fmi2
+        });
 
         #[cfg(test)]
         mod fmu_export_declaration {
             #[test]
             fn declaration_is_valid() {
-                if let Err(e) = $crate::metadata::check_model::<$model>() {
+                if let Err(e) = $crate::fmi2::export::check_model::<$model>() {
                     panic!("{e}");
                 }
             }
@@ -25,30 +32,9 @@ macro_rules! export_fmu {
     };
 }
 
-/// The wrappers, from the rows of `fmi2_function_table!`.
-#[doc(hidden)]
-#[macro_export]
-macro_rules! __export_wrappers {
-    ({ $model:ty } $(
-        $variant:ident = $cname:ident($($arg:ident: $ty:ty),* $(,)?) -> $ret:ty,
-        $interface:ident, [$($state:ident),* $(,)?] => $body:ident;
-    )*) => {
-        #[allow(
-            non_snake_case,
-            clippy::missing_safety_doc,
-            clippy::too_many_arguments,
-            clippy::unused_unit
-        )]
-        const _: () = {
-            use $crate::ffi::*;
-            $(
-                #[no_mangle]
-                pub unsafe extern "C" fn $cname($($arg: $ty),*) -> $ret {
-                    // SAFETY: the importer's arguments go unchanged to the body, which has the
-                    // same contract as this C function (the FMI standard's).
-                    unsafe { $crate::entry::$body::<$model>($($arg),*) }
-                }
-            )*
-        };
-    };
+/// The declaration checks and the XML rendering of `M`, as fmi2Instantiate and fmu-build need
+/// them: what `export_fmu!`'s generated test runs.
+pub fn check_model<M: FmuModel>() -> Result<(), XmlError> {
+    check_declaration(&M::INFO)?;
+    super::xml::model_description(&M::INFO).map(|_| ())
 }

@@ -1,18 +1,19 @@
-//! modelDescription.xml from a [`ModelInfo`], with quick-xml and serde, and the GUID derived
-//! from it. Elements follow the order of the FMI 2.0 schema; empty lists are left out; there is
-//! no generationDateAndTime, so a build is reproducible.
+//! The FMI 2.0 modelDescription.xml of a [`ModelInfo`], with quick-xml and serde, and the GUID
+//! derived from the declaration. Elements follow the order of the FMI 2.0 schema; empty lists are
+//! left out; there is no generationDateAndTime, so a build is reproducible. What both versions'
+//! XML share is core/description.rs.
 
+use super::FMI2;
 use crate::core::access::{
-    causality_name, check_declaration, continuous_states, effective_initial, initial_name,
-    variability_name,
+    causality_name, check_declaration, effective_initial, initial_name, variability_name,
 };
-use crate::core::logging::{Category, LOG_ALL};
-use crate::core::units;
+use crate::core::description::{
+    default_experiment, finite, log_categories, num, render_document, structure, unit_definitions,
+    DefaultExperimentElement, Dependent, LogCategories, UnitDefinitions, GENERATION_TOOL,
+};
+use crate::core::errors::{DeclarationError, XmlError};
 use crate::model::{Causality, Initial, ModelInfo, Var, VarType};
 use serde::Serialize;
-
-/// The namespace of the name-based (v5) UUIDs of this layer's FMUs.
-pub const GENERATION_TOOL: &str = concat!("fmu-export ", env!("CARGO_PKG_VERSION"));
 
 #[derive(Serialize)]
 #[serde(rename = "fmiModelDescription")]
@@ -72,82 +73,6 @@ struct InterfaceElement {
     serialize_state: bool,
     #[serde(rename = "@providesDirectionalDerivative")]
     directional_derivative: bool,
-}
-
-#[derive(Serialize)]
-pub(crate) struct UnitDefinitions {
-    #[serde(rename = "Unit")]
-    units: Vec<Unit>,
-}
-
-#[derive(Serialize)]
-struct Unit {
-    #[serde(rename = "@name")]
-    name: String,
-    #[serde(rename = "BaseUnit", skip_serializing_if = "Option::is_none")]
-    base: Option<BaseUnitXml>,
-    #[serde(rename = "DisplayUnit", skip_serializing_if = "Vec::is_empty")]
-    display: Vec<DisplayUnit>,
-}
-
-#[derive(Serialize)]
-struct BaseUnitXml {
-    #[serde(rename = "@kg", skip_serializing_if = "is_zero")]
-    kg: i32,
-    #[serde(rename = "@m", skip_serializing_if = "is_zero")]
-    m: i32,
-    #[serde(rename = "@s", skip_serializing_if = "is_zero")]
-    s: i32,
-    #[serde(rename = "@A", skip_serializing_if = "is_zero")]
-    a: i32,
-    #[serde(rename = "@K", skip_serializing_if = "is_zero")]
-    k: i32,
-    #[serde(rename = "@mol", skip_serializing_if = "is_zero")]
-    mol: i32,
-    #[serde(rename = "@cd", skip_serializing_if = "is_zero")]
-    cd: i32,
-    #[serde(rename = "@rad", skip_serializing_if = "is_zero")]
-    rad: i32,
-    #[serde(rename = "@factor", skip_serializing_if = "Option::is_none")]
-    factor: Option<String>,
-}
-
-fn is_zero(x: &i32) -> bool {
-    *x == 0
-}
-
-#[derive(Serialize)]
-struct DisplayUnit {
-    #[serde(rename = "@name")]
-    name: String,
-    #[serde(rename = "@factor")]
-    factor: String,
-}
-
-#[derive(Serialize)]
-struct LogCategories {
-    #[serde(rename = "Category")]
-    categories: Vec<LogCategory>,
-}
-
-#[derive(Serialize)]
-struct LogCategory {
-    #[serde(rename = "@name")]
-    name: &'static str,
-    #[serde(rename = "@description")]
-    description: String,
-}
-
-#[derive(Serialize)]
-struct DefaultExperimentElement {
-    #[serde(rename = "@startTime")]
-    start: String,
-    #[serde(rename = "@stopTime")]
-    stop: String,
-    #[serde(rename = "@tolerance")]
-    tolerance: String,
-    #[serde(rename = "@stepSize")]
-    step: String,
 }
 
 #[derive(Serialize)]
@@ -216,37 +141,28 @@ struct BooleanAttrs {
 }
 
 #[derive(Serialize)]
-pub(crate) struct ModelStructure {
+struct ModelStructure {
     #[serde(rename = "Outputs", skip_serializing_if = "Option::is_none")]
-    pub(crate) outputs: Option<Unknowns>,
+    outputs: Option<Unknowns>,
     #[serde(rename = "Derivatives", skip_serializing_if = "Option::is_none")]
-    pub(crate) derivatives: Option<Unknowns>,
+    derivatives: Option<Unknowns>,
     #[serde(rename = "InitialUnknowns", skip_serializing_if = "Option::is_none")]
-    pub(crate) initial_unknowns: Option<Unknowns>,
+    initial_unknowns: Option<Unknowns>,
 }
 
 #[derive(Serialize)]
-pub(crate) struct Unknowns {
+struct Unknowns {
     #[serde(rename = "Unknown")]
-    pub(crate) unknowns: Vec<Unknown>,
+    unknowns: Vec<Unknown>,
 }
 
 #[derive(Serialize)]
-pub(crate) struct Unknown {
+struct Unknown {
     #[serde(rename = "@index")]
-    pub(crate) index: usize,
+    index: usize,
     /// Always written: a missing attribute would mean "depends on all knowns" to an importer.
     #[serde(rename = "@dependencies")]
-    pub(crate) dependencies: String,
-}
-
-/// A number as xs:double text: Rust's shortest round-trip form.
-pub(crate) fn num(x: f64) -> String {
-    format!("{x}")
-}
-
-pub(crate) fn finite(x: Option<f64>) -> Option<String> {
-    x.filter(|v| v.is_finite()).map(num)
+    dependencies: String,
 }
 
 /// 1-based ModelVariables indices, ascending, without repeats.
@@ -258,49 +174,6 @@ fn index_list(vrs: &[usize]) -> String {
         .map(|vr| (vr + 1).to_string())
         .collect::<Vec<_>>()
         .join(" ")
-}
-
-pub(crate) fn unit_definitions(info: &ModelInfo) -> Result<Option<UnitDefinitions>, String> {
-    let mut names: Vec<&str> = info.variables.iter().filter_map(|v| v.unit).collect();
-    names.sort_unstable();
-    names.dedup();
-    let mut out = Vec::new();
-    for name in names {
-        let mut display: Vec<&str> = info
-            .variables
-            .iter()
-            .filter(|v| v.unit == Some(name))
-            .filter_map(|v| v.display_unit)
-            .collect();
-        display.sort_unstable();
-        display.dedup();
-        let display = display
-            .into_iter()
-            .map(|d| {
-                units::display_factor(name, d).map(|f| DisplayUnit {
-                    name: d.to_string(),
-                    factor: num(f),
-                })
-            })
-            .collect::<Result<Vec<_>, _>>()?;
-        let base = units::parse(name).map(|b| BaseUnitXml {
-            kg: b.exp[0],
-            m: b.exp[1],
-            s: b.exp[2],
-            a: b.exp[3],
-            k: b.exp[4],
-            mol: b.exp[5],
-            cd: b.exp[6],
-            rad: b.exp[7],
-            factor: (b.factor != 1.0).then(|| num(b.factor)),
-        });
-        out.push(Unit {
-            name: name.to_string(),
-            base,
-            display,
-        });
-    }
-    Ok((!out.is_empty()).then_some(UnitDefinitions { units: out }))
 }
 
 fn scalar_variable(vr: usize, v: &Var) -> ScalarVariable {
@@ -336,101 +209,27 @@ fn scalar_variable(vr: usize, v: &Var) -> ScalarVariable {
     }
 }
 
-/// What an output or derivative depends on at run time: a continuous state output on itself,
-/// anything else on what it declares (check_declaration makes sure it declares something).
-fn runtime_dependencies(info: &ModelInfo, i: usize) -> Vec<usize> {
-    let vars = info.variables;
-    if vars.iter().any(|w| w.derivative_of == Some(i)) {
-        return vec![i];
-    }
-    vars[i].depends_on.unwrap_or(&[]).to_vec()
-}
-
-pub(crate) fn structure(info: &ModelInfo) -> ModelStructure {
-    let vars = info.variables;
-    let outputs: Vec<Unknown> = vars
-        .iter()
-        .enumerate()
-        .filter(|(_, v)| v.causality == Causality::Output)
-        .map(|(i, _)| Unknown {
-            index: i + 1,
-            dependencies: index_list(&runtime_dependencies(info, i)),
-        })
-        .collect();
-    let states = continuous_states(info);
-    let derivatives: Vec<Unknown> = states
-        .iter()
-        .map(|&(_, d)| Unknown {
-            index: d + 1,
-            dependencies: index_list(&runtime_dependencies(info, d)),
-        })
-        .collect();
-    // The set FMI 2.0.4 (and FMPy's validation) expects: outputs, calculated parameters, and the
-    // states and derivatives whose initial is approx or calculated.
-    let unknown_at_init = |v: &Var| {
-        matches!(
-            effective_initial(v),
-            Some(Initial::Approx | Initial::Calculated)
-        )
+/// The model structure in FMI 2.0's references: 1-based indices into ModelVariables.
+fn model_structure(info: &ModelInfo) -> ModelStructure {
+    let s = structure(info);
+    let list = |d: Vec<Dependent>| {
+        let unknowns: Vec<Unknown> = d
+            .into_iter()
+            .map(|d| Unknown {
+                index: d.vr + 1,
+                dependencies: index_list(&d.on),
+            })
+            .collect();
+        (!unknowns.is_empty()).then_some(Unknowns { unknowns })
     };
-    let mut init: Vec<usize> = vars
-        .iter()
-        .enumerate()
-        .filter(|(_, v)| {
-            (v.causality == Causality::Output && unknown_at_init(v))
-                || v.causality == Causality::CalculatedParameter
-        })
-        .map(|(i, _)| i)
-        .collect();
-    for &(s, d) in &states {
-        for i in [s, d] {
-            if unknown_at_init(&vars[i]) {
-                init.push(i);
-            }
-        }
-    }
-    init.sort_unstable();
-    init.dedup();
-    // Knowns at initialization: inputs and everything with an exact start (parameters, exact states).
-    let known_at_init = |i: usize| {
-        vars[i].causality == Causality::Input || effective_initial(&vars[i]) == Some(Initial::Exact)
-    };
-    let parameters: Vec<usize> = (0..vars.len())
-        .filter(|&i| vars[i].causality == Causality::Parameter && known_at_init(i))
-        .collect();
-    // At initialization an unknown depends on the knowns it depends on at run time, on the knowns
-    // behind any unknown among those (followed through), and on every parameter.
-    let initial_unknowns: Vec<Unknown> = init
-        .into_iter()
-        .map(|i| {
-            let mut deps = parameters.clone();
-            let mut todo = runtime_dependencies(info, i);
-            let mut seen = vec![false; vars.len()];
-            while let Some(d) = todo.pop() {
-                if std::mem::replace(&mut seen[d], true) {
-                    continue;
-                }
-                if known_at_init(d) {
-                    deps.push(d);
-                } else {
-                    todo.extend(runtime_dependencies(info, d));
-                }
-            }
-            Unknown {
-                index: i + 1,
-                dependencies: index_list(&deps),
-            }
-        })
-        .collect();
-    let list = |u: Vec<Unknown>| (!u.is_empty()).then_some(Unknowns { unknowns: u });
     ModelStructure {
-        outputs: list(outputs),
-        derivatives: list(derivatives),
-        initial_unknowns: list(initial_unknowns),
+        outputs: list(s.outputs),
+        derivatives: list(s.derivatives),
+        initial_unknowns: list(s.initial_unknowns),
     }
 }
 
-fn document(info: &ModelInfo, guid: String) -> Result<Md, String> {
+fn document(info: &ModelInfo, guid: String) -> Result<Md, XmlError> {
     check_declaration(info)?;
     let iface = |cs: bool| InterfaceElement {
         model_identifier: info.name,
@@ -441,18 +240,6 @@ fn document(info: &ModelInfo, guid: String) -> Result<Md, String> {
         serialize_state: true,
         directional_derivative: info.directional_derivatives,
     };
-    let e = info.default_experiment;
-    let mut categories: Vec<LogCategory> = Category::ALL
-        .iter()
-        .map(|c| LogCategory {
-            name: c.name().to_str().unwrap_or("?"),
-            description: c.description(&super::FMI2),
-        })
-        .collect();
-    categories.push(LogCategory {
-        name: LOG_ALL,
-        description: "All of the categories above".into(),
-    });
     Ok(Md {
         fmi_version: "2.0",
         model_name: info.name,
@@ -465,13 +252,8 @@ fn document(info: &ModelInfo, guid: String) -> Result<Md, String> {
         me: info.model_exchange.then(|| iface(false)),
         cs: info.co_simulation.then(|| iface(true)),
         units: unit_definitions(info)?,
-        log_categories: LogCategories { categories },
-        default_experiment: DefaultExperimentElement {
-            start: num(e.start),
-            stop: num(e.stop),
-            tolerance: num(e.tolerance),
-            step: num(e.step),
-        },
+        log_categories: log_categories(&FMI2),
+        default_experiment: default_experiment(info),
         variables: ModelVariables {
             variables: info
                 .variables
@@ -480,42 +262,33 @@ fn document(info: &ModelInfo, guid: String) -> Result<Md, String> {
                 .map(|(i, v)| scalar_variable(i, v))
                 .collect(),
         },
-        structure: structure(info),
+        structure: model_structure(info),
     })
 }
 
-fn render(md: &Md) -> Result<String, String> {
+fn render(md: &Md) -> Result<String, XmlError> {
     render_document(md, "modelDescription.xml")
 }
 
-/// A modelDescription document (FMI 2.0 or 3.0) as text: XML declaration, two-space indent.
-pub(crate) fn render_document(md: &impl Serialize, what: &str) -> Result<String, String> {
-    let mut body = String::new();
-    let mut ser = quick_xml::se::Serializer::new(&mut body);
-    ser.indent(' ', 2);
-    md.serialize(ser)
-        .map_err(|e| format!("cannot write {what}: {e}"))?;
-    Ok(format!(
-        "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n{body}\n"
-    ))
-}
-
-/// The GUID: the hash of the declaration (guid.rs), after the checks the XML needs.
-pub fn guid(info: &ModelInfo) -> Result<String, String> {
+/// The GUID: the hash of the declaration (core/guid.rs), after the checks the XML needs.
+pub fn guid(info: &ModelInfo) -> Result<String, DeclarationError> {
     check_declaration(info)?;
-    Ok(crate::guid::token(info, crate::guid::Standard::Fmi2))
+    Ok(crate::core::guid::token(
+        info,
+        crate::core::guid::Standard::Fmi2,
+    ))
 }
 
 /// The XML without its guid and generationTool: what the GUID has to change with (guid.rs).
 #[cfg(test)]
-pub(crate) fn canonical(info: &ModelInfo) -> Result<String, String> {
+pub(crate) fn canonical(info: &ModelInfo) -> Result<String, XmlError> {
     let mut doc = document(info, String::new())?;
     doc.generation_tool = "";
     render(&doc)
 }
 
 /// The complete modelDescription.xml.
-pub fn model_description(info: &ModelInfo) -> Result<String, String> {
+pub fn model_description(info: &ModelInfo) -> Result<String, XmlError> {
     let g = guid(info)?;
     render(&document(info, g)?)
 }

@@ -1,14 +1,19 @@
 //! The FMI 3.0 modelDescription.xml of a [`ModelInfo`], from the same declaration the FMI 2.0
-//! XML (crate::xml) is written from, in the elements and order of the FMI 3.0 schema. The module
-//! doc of crate::fmi3 lists what FMI 3.0 needs that the declaration lacks and how it is mapped.
-//! No generationDateAndTime, so a build is reproducible.
+//! XML (fmi2/xml.rs) is written from, in the elements and order of the FMI 3.0 schema. The
+//! module doc of fmi3/mod.rs lists what FMI 3.0 needs that the declaration lacks and how it is
+//! mapped. What both versions' XML share is core/description.rs. No generationDateAndTime, so a
+//! build is reproducible.
 
-use crate::access::{
+use super::FMI3;
+use crate::core::access::{
     causality_name, check_declaration, effective_initial, initial_name, variability_name,
 };
-use crate::logging::{Category, LOG_ALL};
+use crate::core::description::{
+    default_experiment, finite, log_categories, num, render_document, structure, unit_definitions,
+    DefaultExperimentElement, Dependent, LogCategories, UnitDefinitions, GENERATION_TOOL,
+};
+use crate::core::errors::{DeclarationError, XmlError};
 use crate::model::{Causality, Initial, ModelInfo, Var, VarType};
-use crate::xml::{finite, num, structure, unit_definitions, UnitDefinitions, Unknowns};
 use serde::Serialize;
 
 /// The value reference of the added `time` variable: far above any declared one (declared value
@@ -42,9 +47,9 @@ struct Fmi3ModelDescription {
     #[serde(rename = "UnitDefinitions", skip_serializing_if = "Option::is_none")]
     units: Option<UnitDefinitions>,
     #[serde(rename = "LogCategories")]
-    log_categories: Fmi3LogCategories,
+    log_categories: LogCategories,
     #[serde(rename = "DefaultExperiment")]
-    default_experiment: Fmi3DefaultExperiment,
+    default_experiment: DefaultExperimentElement,
     #[serde(rename = "ModelVariables")]
     variables: Fmi3ModelVariables,
     #[serde(rename = "ModelStructure")]
@@ -79,32 +84,6 @@ struct Fmi3Interface {
     /// CS only: the FMI 2.0 layer has no event mode in Co-Simulation.
     #[serde(rename = "@hasEventMode", skip_serializing_if = "Option::is_none")]
     event_mode: Option<bool>,
-}
-
-#[derive(Serialize)]
-struct Fmi3LogCategories {
-    #[serde(rename = "Category")]
-    categories: Vec<Fmi3LogCategory>,
-}
-
-#[derive(Serialize)]
-struct Fmi3LogCategory {
-    #[serde(rename = "@name")]
-    name: &'static str,
-    #[serde(rename = "@description")]
-    description: String,
-}
-
-#[derive(Serialize)]
-struct Fmi3DefaultExperiment {
-    #[serde(rename = "@startTime")]
-    start: String,
-    #[serde(rename = "@stopTime")]
-    stop: String,
-    #[serde(rename = "@tolerance")]
-    tolerance: String,
-    #[serde(rename = "@stepSize")]
-    step: String,
 }
 
 #[derive(Serialize)]
@@ -179,22 +158,28 @@ struct Fmi3Unknown {
 }
 
 /// A declared variable's value reference (its index), as FMI 3.0's unsigned 32-bit number.
-fn vr(index: usize) -> Result<u32, String> {
+fn vr(index: usize) -> Result<u32, XmlError> {
     u32::try_from(index)
         .ok()
         .filter(|&v| v < TIME_VR)
-        .ok_or_else(|| format!("value reference {index} collides with the FMI 3.0 time variable"))
+        .ok_or_else(|| {
+            XmlError::Unrepresentable(format!(
+                "value reference {index} collides with the FMI 3.0 time variable"
+            ))
+        })
 }
 
 /// An Int32 attribute from the f64 the declaration stores it in, refused if out of range.
-fn int32(who: &str, what: &str, x: f64) -> Result<String, String> {
+fn int32(who: &str, what: &str, x: f64) -> Result<String, XmlError> {
     if x.fract() != 0.0 || x < i32::MIN as f64 || x > i32::MAX as f64 {
-        return Err(format!("{who}: {what} {x} is not an Int32"));
+        return Err(XmlError::Unrepresentable(format!(
+            "{who}: {what} {x} is not an Int32"
+        )));
     }
     Ok((x as i32).to_string())
 }
 
-fn declared_variable(index: usize, v: &Var) -> Result<Fmi3Variable, String> {
+fn declared_variable(index: usize, v: &Var) -> Result<Fmi3Variable, XmlError> {
     let who = format!("variable \"{}\" (value reference {index})", v.name);
     let has_start =
         effective_initial(v) != Some(Initial::Calculated) && v.causality != Causality::Independent;
@@ -241,7 +226,7 @@ fn declared_variable(index: usize, v: &Var) -> Result<Fmi3Variable, String> {
 
 /// The added variables of FMI 3.0: `time` (unless the model declares an independent variable)
 /// and one per event indicator.
-fn added_variables(info: &ModelInfo) -> Result<(Vec<Fmi3Variable>, Vec<u32>), String> {
+fn added_variables(info: &ModelInfo) -> Result<(Vec<Fmi3Variable>, Vec<u32>), XmlError> {
     let plain =
         |name: String, value_reference, description, causality, variability| Fmi3VariableAttrs {
             name,
@@ -266,11 +251,11 @@ fn added_variables(info: &ModelInfo) -> Result<(Vec<Fmi3Variable>, Vec<u32>), St
         .any(|v| v.causality == Causality::Independent)
     {
         if taken("time") {
-            return Err(
+            return Err(XmlError::Unrepresentable(
                 "a declared variable is named \"time\" but is not independent: FMI 3.0 needs an \
                  independent variable and this layer adds it under that name"
                     .into(),
-            );
+            ));
         }
         let mut t = plain(
             "time".to_string(),
@@ -289,15 +274,20 @@ fn added_variables(info: &ModelInfo) -> Result<(Vec<Fmi3Variable>, Vec<u32>), St
     let n = u32::try_from(info.event_indicators)
         .ok()
         .filter(|n| n.checked_add(EVENT_INDICATOR_VR).is_some())
-        .ok_or_else(|| format!("{} event indicators are too many", info.event_indicators))?;
+        .ok_or_else(|| {
+            XmlError::Unrepresentable(format!(
+                "{} event indicators are too many",
+                info.event_indicators
+            ))
+        })?;
     let mut indicators = Vec::new();
     for k in 0..n {
         let name = format!("eventIndicator{}", k + 1);
         if taken(&name) {
-            return Err(format!(
+            return Err(XmlError::Unrepresentable(format!(
                 "a declared variable is named \"{name}\", the name of FMI 3.0 event indicator {}",
                 k + 1
-            ));
+            )));
         }
         let value_reference = EVENT_INDICATOR_VR + k;
         out.push(Fmi3Variable::Float64(plain(
@@ -312,37 +302,24 @@ fn added_variables(info: &ModelInfo) -> Result<(Vec<Fmi3Variable>, Vec<u32>), St
     Ok((out, indicators))
 }
 
-/// FMI 2.0 ModelStructure entries turned into FMI 3.0 ones: the index i of a declared variable
-/// is value reference i - 1, in the element and in its dependencies.
-fn unknowns(list: Option<Unknowns>) -> Result<Vec<Fmi3Unknown>, String> {
-    let to_vr = |i: usize| {
-        i.checked_sub(1)
-            .ok_or_else(|| "ModelStructure index 0".to_string())
-            .and_then(vr)
-    };
-    list.map(|u| u.unknowns)
-        .unwrap_or_default()
-        .into_iter()
-        .map(|u| {
-            let deps = u
-                .dependencies
-                .split_ascii_whitespace()
-                .map(|d| {
-                    d.parse::<usize>()
-                        .map_err(|e| format!("dependency \"{d}\": {e}"))
-                        .and_then(to_vr)
-                        .map(|v| v.to_string())
-                })
-                .collect::<Result<Vec<_>, _>>()?;
+/// Model-structure entries in FMI 3.0's references: value references, in the element and in
+/// its dependencies.
+fn unknowns(list: Vec<Dependent>) -> Result<Vec<Fmi3Unknown>, XmlError> {
+    list.into_iter()
+        .map(|d| {
+            let deps =
+                d.on.iter()
+                    .map(|&i| vr(i).map(|v| v.to_string()))
+                    .collect::<Result<Vec<_>, _>>()?;
             Ok(Fmi3Unknown {
-                value_reference: to_vr(u.index)?,
+                value_reference: vr(d.vr)?,
                 dependencies: Some(deps.join(" ")),
             })
         })
         .collect()
 }
 
-fn document(info: &ModelInfo, token: String) -> Result<Fmi3ModelDescription, String> {
+fn document(info: &ModelInfo, token: String) -> Result<Fmi3ModelDescription, XmlError> {
     check_declaration(info)?;
     let iface = |cs: bool| Fmi3Interface {
         model_identifier: info.name,
@@ -354,18 +331,6 @@ fn document(info: &ModelInfo, token: String) -> Result<Fmi3ModelDescription, Str
         variable_step: cs.then_some(info.variable_step),
         event_mode: cs.then_some(false),
     };
-    let e = info.default_experiment;
-    let mut categories: Vec<Fmi3LogCategory> = Category::ALL
-        .iter()
-        .map(|c| Fmi3LogCategory {
-            name: c.name().to_str().unwrap_or("?"),
-            description: c.description(&super::FMI3),
-        })
-        .collect();
-    categories.push(Fmi3LogCategory {
-        name: LOG_ALL,
-        description: "All of the categories above".into(),
-    });
     let (added, indicators) = added_variables(info)?;
     let mut variables = Vec::with_capacity(info.variables.len() + added.len());
     // The independent variable first, as importers list it; event indicators last.
@@ -384,18 +349,13 @@ fn document(info: &ModelInfo, token: String) -> Result<Fmi3ModelDescription, Str
         token,
         description: info.description,
         version: info.version,
-        generation_tool: crate::xml::GENERATION_TOOL,
+        generation_tool: GENERATION_TOOL,
         naming: "flat",
         me: info.model_exchange.then(|| iface(false)),
         cs: info.co_simulation.then(|| iface(true)),
         units: unit_definitions(info)?,
-        log_categories: Fmi3LogCategories { categories },
-        default_experiment: Fmi3DefaultExperiment {
-            start: num(e.start),
-            stop: num(e.stop),
-            tolerance: num(e.tolerance),
-            step: num(e.step),
-        },
+        log_categories: log_categories(&FMI3),
+        default_experiment: default_experiment(info),
         variables: Fmi3ModelVariables { variables },
         structure: Fmi3ModelStructure {
             outputs: unknowns(s.outputs)?,
@@ -412,27 +372,30 @@ fn document(info: &ModelInfo, token: String) -> Result<Fmi3ModelDescription, Str
     })
 }
 
-fn render(md: &Fmi3ModelDescription) -> Result<String, String> {
-    crate::xml::render_document(md, "the FMI 3.0 modelDescription.xml")
+fn render(md: &Fmi3ModelDescription) -> Result<String, XmlError> {
+    render_document(md, "the FMI 3.0 modelDescription.xml")
 }
 
 /// The instantiationToken: the hash of the declaration for FMI 3.0 (guid.rs), after the checks
 /// the XML needs.
-pub fn instantiation_token(info: &ModelInfo) -> Result<String, String> {
+pub fn instantiation_token(info: &ModelInfo) -> Result<String, DeclarationError> {
     check_declaration(info)?;
-    Ok(crate::guid::token(info, crate::guid::Standard::Fmi3))
+    Ok(crate::core::guid::token(
+        info,
+        crate::core::guid::Standard::Fmi3,
+    ))
 }
 
 /// The FMI 3.0 XML without its token and generationTool (guid.rs).
 #[cfg(test)]
-pub(crate) fn canonical(info: &ModelInfo) -> Result<String, String> {
+pub(crate) fn canonical(info: &ModelInfo) -> Result<String, XmlError> {
     let mut doc = document(info, String::new())?;
     doc.generation_tool = "";
     render(&doc)
 }
 
 /// The complete FMI 3.0 modelDescription.xml.
-pub fn model_description(info: &ModelInfo) -> Result<String, String> {
+pub fn model_description(info: &ModelInfo) -> Result<String, XmlError> {
     let token = instantiation_token(info)?;
     render(&document(info, token)?)
 }
@@ -531,7 +494,7 @@ mod tests {
         assert_ne!(a, instantiation_token(&info(&CHANGED, 0)).unwrap());
         assert_ne!(a, instantiation_token(&info(&VARS, 1)).unwrap());
         // Not the FMI 2.0 GUID: the texts differ.
-        assert_ne!(a, crate::xml::guid(&info(&VARS, 0)).unwrap());
+        assert_ne!(a, crate::fmi2::xml::guid(&info(&VARS, 0)).unwrap());
         assert!(model_description(&info(&VARS, 0))
             .unwrap()
             .contains(&format!("instantiationToken=\"{a}\"")));
@@ -540,13 +503,13 @@ mod tests {
     #[test]
     fn bad_declarations_are_refused_by_name() {
         static TIME: [Var; 1] = [Var::input("time", "s", "not independent")];
-        let e = model_description(&info(&TIME, 0)).unwrap_err();
+        let e = model_description(&info(&TIME, 0)).unwrap_err().to_string();
         assert!(e.contains("\"time\""), "{e}");
         static CLASH: [Var; 1] = [Var::input("eventIndicator1", "1", "clash")];
-        let e = model_description(&info(&CLASH, 1)).unwrap_err();
+        let e = model_description(&info(&CLASH, 1)).unwrap_err().to_string();
         assert!(e.contains("eventIndicator1"), "{e}");
         static BIG: [Var; 1] = [Var::int_parameter("n", 0, "n").max(1e10)];
-        let e = model_description(&info(&BIG, 0)).unwrap_err();
+        let e = model_description(&info(&BIG, 0)).unwrap_err().to_string();
         assert!(e.contains("\"n\"") && e.contains("Int32"), "{e}");
     }
 
@@ -569,13 +532,15 @@ mod tests {
 
     #[test]
     fn example_capabilities() {
-        let xml = model_description(&crate::example::INFO).unwrap();
+        let xml = model_description(&crate::model::example::INFO).unwrap();
         assert!(xml.contains("needsCompletedIntegratorStep=\"false\""));
         assert!(xml.contains("hasEventMode=\"false\""));
         assert!(xml.contains("canGetAndSetFMUState=\"true\" canSerializeFMUState=\"true\""));
         assert_eq!(
             variable_tags(&xml).len(),
-            crate::example::INFO.variables.len() + 1 + crate::example::INFO.event_indicators
+            crate::model::example::INFO.variables.len()
+                + 1
+                + crate::model::example::INFO.event_indicators
         );
     }
 }

@@ -7,7 +7,8 @@ use crate::harness::{instantiate_raw, LogSink};
 use fmu_export::access::{causality_name, type_name, variability_name};
 use fmu_export::example::{self as osc, Oscillator};
 use fmu_export::ffi::*;
-use fmu_export::metadata::{check_model, guid};
+use fmu_export::fmi2::export::check_model;
+use fmu_export::metadata::guid;
 use fmu_export::{Causality, FmuModel, ModelInfo, ModelResult, Values, Var};
 use quick_xml::events::{BytesStart, Event};
 
@@ -254,12 +255,17 @@ broken_model!(
 /// `check_model` refuses `M` with a message containing every part, the XML is not rendered, and
 /// fmi2Instantiate answers NULL with a message saying the declaration is broken.
 fn assert_broken<M: FmuModel>(parts: &[&str]) {
-    let e = check_model::<M>().unwrap_err();
+    let e = check_model::<M>().unwrap_err().to_string();
     for p in parts {
         assert!(e.contains(p), "{e:?} lacks {p:?}");
     }
-    assert_eq!(fmu_export::xml::model_description(&M::INFO).unwrap_err(), e);
-    assert_eq!(guid::<M>().unwrap_err(), e);
+    assert_eq!(
+        fmu_export::xml::model_description(&M::INFO)
+            .unwrap_err()
+            .to_string(),
+        e
+    );
+    assert_eq!(guid::<M>().unwrap_err().to_string(), e);
     let sink = LogSink::default();
     let c = instantiate_raw::<M>(&sink, Some(c"b"), fmi2CoSimulation, Some(c"{whatever}"));
     assert!(c.is_null());
