@@ -12,8 +12,8 @@ mod common3;
 use common::per_fmu;
 use common3::{token, Api3, Raw3, Reply, Sink3};
 use fmu_build::registry::Fmu;
-use fmu_export::fmi3::ffi::*;
-use fmu_export::fmi3::fsm::{Fmi3Func, Fmi3Interface, Fmi3State, ALL_FMI3_FUNCS};
+use fmu_export::tooling::fmi3::ffi::*;
+use fmu_export::tooling::fmi3::fsm::{Fmi3Func, Fmi3Interface, Fmi3State, ALL_FMI3_FUNCS};
 use fmu_export::{Causality, VarType};
 use std::ptr::{null, null_mut};
 

@@ -10,7 +10,7 @@ mod common3;
 use common::per_fmu;
 use common3::{token, Api3, Logged3, Sink3};
 use fmu_build::registry::Fmu;
-use fmu_export::fmi3::ffi::*;
+use fmu_export::tooling::fmi3::ffi::*;
 use fmu_export::VarType;
 use std::ffi::{c_void, CString};
 use std::ptr::null;

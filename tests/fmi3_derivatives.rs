@@ -11,7 +11,7 @@ mod common3;
 use common::per_fmu;
 use common3::{Api3, Logged3, Raw3};
 use fmu_build::registry::Fmu;
-use fmu_export::fmi3::ffi::*;
+use fmu_export::tooling::fmi3::ffi::*;
 use fmu_export::{Causality, VarType, Variability};
 
 const OK: fmi3Status = fmi3Status::fmi3OK;

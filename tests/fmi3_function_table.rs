@@ -2,8 +2,10 @@
 //! standard's fmi3Functions.h, a few state masks of the standard's state machines, the names, and
 //! the Markdown rendering docs/FMI.md will show.
 
-use fmu_export::fmi3::fsm::{Fmi3Func, Fmi3Interface, Fmi3State, ALL_FMI3_FUNCS, ALL_FMI3_STATES};
-use fmu_export::fmi3::functions::markdown_table;
+use fmu_export::tooling::fmi3::fsm::{
+    Fmi3Func, Fmi3Interface, Fmi3State, ALL_FMI3_FUNCS, ALL_FMI3_STATES,
+};
+use fmu_export::tooling::fmi3::functions::markdown_table;
 
 fn states_of(f: Fmi3Func) -> Vec<Fmi3State> {
     ALL_FMI3_STATES

@@ -13,8 +13,8 @@ mod common3;
 use common::raw::{Api, Raw};
 use common3::{Api3, Raw3};
 use fmu_build::registry::Fmu;
-use fmu_export::ffi::fmi2Status;
-use fmu_export::fmi3::ffi::*;
+use fmu_export::tooling::fmi2::ffi::fmi2Status;
+use fmu_export::tooling::fmi3::ffi::*;
 
 const OK: fmi3Status = fmi3Status::fmi3OK;
 const ERR: fmi3Status = fmi3Status::fmi3Error;

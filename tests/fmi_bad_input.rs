@@ -5,8 +5,9 @@ mod common;
 
 use common::raw::{instantiate, Api, Raw, Sink};
 use common::{library, oscillator, per_fmu};
-use fmu_export::ffi::*;
-use fmu_export::{xml, Causality, VarType};
+use fmu_export::tooling::fmi2::ffi::*;
+use fmu_export::tooling::fmi2::xml;
+use fmu_export::{Causality, VarType};
 use std::ffi::CString;
 use std::ptr::{null, null_mut};
 

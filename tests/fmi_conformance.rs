@@ -12,7 +12,7 @@ use common::md::{ModelDescription, Variable};
 use common::raw::{Api, Raw};
 use common::{fmu_path, library, per_fmu};
 use fmu_build::registry::Fmu;
-use fmu_export::ffi::*;
+use fmu_export::tooling::fmi2::ffi::*;
 
 fn load(f: &Fmu) -> Result<(Api, ModelDescription), String> {
     let md = ModelDescription::from_fmu(&fmu_path(f)?)?;
@@ -281,7 +281,7 @@ per_fmu!(
 fn start_values_shipped_in_the_resources_are_applied() {
     let f = common::named("BallbotPlant");
     let api = Api::load(&library(f).unwrap()).unwrap();
-    let guid = fmu_export::xml::guid(f.info).unwrap();
+    let guid = fmu_export::tooling::fmi2::xml::guid(f.info).unwrap();
     let dir = tempfile::tempdir().unwrap();
     let ssv = |body: &str| {
         let text = format!(

@@ -1,8 +1,8 @@
 //! The table of FMI functions (fmu-export's functions.rs) is what docs/FMI.md shows and what the
 //! FMU binaries export.
 
-use fmu_export::fsm::{Func, Interface, State, ALL_FUNCS};
-use fmu_export::functions::markdown_table;
+use fmu_export::tooling::fmi2::fsm::{Func, Interface, State, ALL_FUNCS};
+use fmu_export::tooling::fmi2::functions::markdown_table;
 
 #[test]
 fn docs_show_the_table_of_the_code() {

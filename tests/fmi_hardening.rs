@@ -8,7 +8,7 @@ mod common;
 use common::raw::{instantiate, Api, Raw, Sink};
 use common::{library, per_fmu};
 use fmu_build::registry::Fmu;
-use fmu_export::ffi::*;
+use fmu_export::tooling::fmi2::ffi::*;
 use fmu_export::VarType;
 use std::ptr::null_mut;
 use std::sync::mpsc;
@@ -538,7 +538,7 @@ fn the_plant_provides_the_energy_derivative() {
 
 per_fmu!(blank_instance_names_are_refused, |f| {
     let api = api(f)?;
-    let guid = fmu_export::xml::guid(f.info)?;
+    let guid = fmu_export::tooling::fmi2::xml::guid(f.info)?;
     for name in ["   ", "\t\n", " \u{a0} "] {
         let sink = Sink::default();
         let c = instantiate(api, name, fmi2CoSimulation, &guid, None, &sink);

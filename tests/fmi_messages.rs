@@ -15,8 +15,8 @@ use common::raw::{Api, Raw};
 use common::state_bytes::{layout, recompute_checksum};
 use common3::{token, Api3, Raw3};
 use fmu_build::registry::Fmu;
-use fmu_export::ffi::*;
-use fmu_export::fmi3::fsm::{Fmi3Func, ALL_FMI3_FUNCS};
+use fmu_export::tooling::fmi2::ffi::*;
+use fmu_export::tooling::fmi3::fsm::{Fmi3Func, ALL_FMI3_FUNCS};
 use fmu_export::{Causality, VarType, Variability};
 use std::io::Read;
 
@@ -319,7 +319,7 @@ fn fmi2_messages(f: &Fmu) -> Result<Vec<String>, String> {
             keep(&r);
         }
     }
-    log.push(fmu_export::xml::model_description(f.info)?);
+    log.push(fmu_export::tooling::fmi2::xml::model_description(f.info)?);
     Ok(log)
 }
 

@@ -5,9 +5,10 @@ mod common;
 
 use common::raw::{instantiate, Api, Sink};
 use common::{fmu_path, library, per_fmu};
-use fmu_export::fmi3::fsm::ALL_FMI3_FUNCS;
-use fmu_export::fsm::ALL_FUNCS;
-use fmu_export::{xml, Causality};
+use fmu_export::tooling::fmi2::fsm::ALL_FUNCS;
+use fmu_export::tooling::fmi2::xml;
+use fmu_export::tooling::fmi3::fsm::ALL_FMI3_FUNCS;
+use fmu_export::Causality;
 use std::collections::BTreeSet;
 use std::io::Read;
 use std::str::FromStr;
@@ -17,7 +18,7 @@ per_fmu!(checked_in_model_descriptions_are_current, |f| {
 });
 
 per_fmu!(declarations_pass_the_layer_checks, |f| {
-    fmu_export::access::check_declaration(f.info)
+    Ok(fmu_export::tooling::check_declaration(f.info)?)
 });
 
 per_fmu!(names_and_value_references_are_unique, |f| {

@@ -18,8 +18,8 @@ use common::raw::{Api, Raw};
 use common::state_bytes::{find_f64, layout, recompute_checksum};
 use common3::{Api3, Raw3};
 use fmu_build::registry::Fmu;
-use fmu_export::ffi::{fmi2Integer, fmi2Status};
-use fmu_export::fmi3::ffi::fmi3Status;
+use fmu_export::tooling::fmi2::ffi::{fmi2Integer, fmi2Status};
+use fmu_export::tooling::fmi3::ffi::fmi3Status;
 use fmu_export::{Causality, VarType};
 
 /// What the test does with an instance, in either FMI version.

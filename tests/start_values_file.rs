@@ -15,7 +15,7 @@ use common::per_fmu;
 use common::raw::{instantiate, Api, Sink};
 use common3::{token, Api3, Raw3};
 use fmu_build::registry::Fmu;
-use fmu_export::ffi::*;
+use fmu_export::tooling::fmi2::ffi::*;
 use std::io::Read;
 use std::path::{Path, PathBuf};
 use std::sync::mpsc;
@@ -130,7 +130,7 @@ fn instantiate_both(f: &Fmu, what: Special) -> Result<Vec<Answer>, String> {
     let api3: &'static Api3 = Box::leak(Box::new(Api3::load(f)?));
     limit_memory();
     let uri = format!("file://{}/resources/", dir2.path().display());
-    let guid = fmu_export::xml::guid(f.info)?;
+    let guid = fmu_export::tooling::fmi2::xml::guid(f.info)?;
     let cs = f.info.co_simulation;
     let ty = if cs {
         fmi2CoSimulation

@@ -1,10 +1,11 @@
 //! documentation/index.html of an FMU: its description and the table of its variables,
 //! generated from the same declaration as the XML.
 
-use fmu_export::access::{
+use fmu_export::tooling::fmi2::xml;
+use fmu_export::tooling::{
     causality_name, effective_initial, initial_name, type_name, variability_name,
 };
-use fmu_export::{xml, Initial, ModelInfo};
+use fmu_export::{Initial, ModelInfo};
 
 fn esc(s: &str) -> String {
     s.replace('&', "&amp;")

@@ -10,7 +10,7 @@ pub mod fmus;
 pub mod platform;
 pub mod registry;
 
-use fmu_export::xml;
+use fmu_export::tooling::fmi2::xml;
 use registry::Fmu;
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -160,7 +160,7 @@ pub fn sync_checked_in_xml(fmu: &Fmu, check: bool) -> Result<(), String> {
         &dir.join(&name),
         check,
     )?;
-    let fmi3 = fmu_export::fmi3::xml::model_description(fmu.info)?;
+    let fmi3 = fmu_export::tooling::fmi3::xml::model_description(fmu.info)?;
     sync_file(fmu, &fmi3, &dir.join("fmi3").join(&name), check)
 }
 
@@ -208,7 +208,7 @@ pub fn package(
             out_dir.to_path_buf(),
         ),
         FmiVersion::Fmi3 => (
-            fmu_export::fmi3::xml::model_description(fmu.info)?,
+            fmu_export::tooling::fmi3::xml::model_description(fmu.info)?,
             platform.fmi3_folder,
             out_dir.join("fmi3"),
         ),

@@ -5,7 +5,7 @@
 #![allow(dead_code, non_snake_case)]
 
 use fmu_build::registry::Fmu;
-use fmu_export::fmi3::ffi::*;
+use fmu_export::tooling::fmi3::ffi::*;
 use std::collections::HashMap;
 use std::ffi::{c_char, c_void, CStr, CString};
 use std::io::Read;
@@ -227,7 +227,7 @@ macro_rules! api3 {
         }
     };
 }
-fmu_export::fmi3_function_table!(api3, {});
+fmu_export::tooling::fmi3::function_table!(api3, {});
 
 impl Api3 {
     /// Unzip the library of `f`'s FMI 3.0 archive and load it.
@@ -259,7 +259,7 @@ impl Api3 {
 
 /// The instantiation token of `f`'s FMI 3.0 modelDescription.xml.
 pub fn token(f: &Fmu) -> String {
-    fmu_export::fmi3::xml::instantiation_token(f.info).unwrap()
+    fmu_export::tooling::fmi3::xml::instantiation_token(f.info).unwrap()
 }
 
 /// An FMI 3.0 instance made through [`Api3`] (possibly NULL: instantiation refused), freed on

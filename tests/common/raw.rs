@@ -3,7 +3,7 @@
 #![allow(dead_code, non_snake_case)]
 
 use fmu_build::registry::Fmu;
-use fmu_export::ffi::*;
+use fmu_export::tooling::fmi2::ffi::*;
 use std::ffi::{c_char, CStr, CString};
 use std::path::Path;
 use std::sync::Mutex;
@@ -167,7 +167,7 @@ impl<'a> Raw<'a> {
     /// Instantiate with the FMU's own GUID; panics with the log if that fails.
     pub fn new(api: &'a Api, fmu: &'a Fmu, cs: bool) -> Raw<'a> {
         let sink = Box::new(Sink::default());
-        let guid = fmu_export::xml::guid(fmu.info).unwrap();
+        let guid = fmu_export::tooling::fmi2::xml::guid(fmu.info).unwrap();
         let c = instantiate(
             api,
             "test",

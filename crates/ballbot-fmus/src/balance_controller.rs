@@ -20,8 +20,8 @@ use ballbot_model::control::Plane;
 use ballbot_model::model::kinematics::{wheel_jacobian, wheel_jacobian_inv};
 use ballbot_model::model::params::{Params, ALPHA_MAX, ALPHA_MIN, BETA_MAX, BETA_MIN};
 use fmu_export::declare_variables;
-use fmu_export::sampled::{Sampled, SampledModel};
 use fmu_export::{DefaultExperiment, ModelInfo, ModelResult, Values, Var};
+use fmu_export::{Sampled, SampledModel};
 
 const RAD: &str = "rad";
 const ACC: &str = "rad/s2";

@@ -6,8 +6,8 @@ use serde::{Deserialize, Serialize};
 
 use ballbot_model::control::speed_loop::{SpeedLoop, SpeedLoopMemory};
 use fmu_export::declare_variables;
-use fmu_export::sampled::{Sampled, SampledModel};
 use fmu_export::{DefaultExperiment, ModelInfo, ModelResult, Values, Var};
+use fmu_export::{Sampled, SampledModel};
 
 declare_variables! {
     pub static VARIABLES;

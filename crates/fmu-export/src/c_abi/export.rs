@@ -18,13 +18,13 @@ macro_rules! __export_wrappers {
             clippy::unused_unit
         )]
         const _: () = {
-            use $crate::$version::ffi::*;
+            use $crate::__private::$version::ffi::*;
             $(
                 #[no_mangle]
                 pub unsafe extern "C" fn $cname($($arg: $ty),*) -> $ret {
                     // SAFETY: the importer's arguments go unchanged to the body, which has the
                     // same contract as this C function (the FMI standard's).
-                    unsafe { $crate::$version::entry::$body::<$model>($($arg),*) }
+                    unsafe { $crate::__private::$version::entry::$body::<$model>($($arg),*) }
                 }
             )*
         };

@@ -161,7 +161,7 @@ pub fn token(info: &ModelInfo, standard: Standard) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::example::Oscillator;
+    use crate::model::example::Oscillator;
     use crate::model::FmuModel;
 
     /// FNV-1a, 64 bits, of a text (only to notice that it changed).
@@ -179,7 +179,7 @@ mod tests {
     fn the_guid_changes_when_the_xml_does() {
         let info = &Oscillator::INFO;
         let got = (
-            fingerprint(&crate::xml::canonical(info).unwrap()),
+            fingerprint(&crate::fmi2::xml::canonical(info).unwrap()),
             token(info, Standard::Fmi2),
             fingerprint(&crate::fmi3::xml::canonical(info).unwrap()),
             token(info, Standard::Fmi3),

@@ -10,7 +10,6 @@ use super::version::{Operation, Version};
 use crate::model::{Causality, FmuModel, VarType};
 use serde::{Deserialize, Serialize};
 use std::ops::Range;
-use std::path::PathBuf;
 
 /// How much of what [`FmuModel::evaluate`] computes is up to date with the states, inputs,
 /// parameters and time. Derived values are computed when they are read, not when their inputs
@@ -99,8 +98,6 @@ pub struct Instance<M: FmuModel> {
     pub(crate) version: &'static Version,
     pub(crate) guid: String,
     pub(crate) co_simulation: bool,
-    /// The decoded fmuResourceLocation, if one was given.
-    resource_dir: Option<PathBuf>,
     /// (state vr, derivative vr) of the continuous states.
     pub(crate) states: Vec<(usize, usize)>,
     /// Per value reference, what getting and setting it checks.
@@ -193,7 +190,6 @@ impl<M: FmuModel> Instance<M> {
         logger: Logger,
         guid: String,
         co_simulation: bool,
-        resource_dir: Option<PathBuf>,
         start_values: Vec<(usize, f64)>,
     ) -> Instance<M> {
         let states = continuous_states(&M::INFO);
@@ -206,7 +202,6 @@ impl<M: FmuModel> Instance<M> {
             version,
             guid,
             co_simulation,
-            resource_dir,
             states,
             rules,
             computed: runs(
@@ -222,18 +217,6 @@ impl<M: FmuModel> Instance<M> {
         }
     }
 
-    pub fn logger(&self) -> &Logger {
-        &self.logger
-    }
-
-    pub fn logger_mut(&mut self) -> &mut Logger {
-        &mut self.logger
-    }
-
-    pub fn guid(&self) -> &str {
-        &self.guid
-    }
-
     /// The number of continuous states (Model Exchange).
     pub fn continuous_state_count(&self) -> usize {
         self.states.len()
@@ -241,11 +224,6 @@ impl<M: FmuModel> Instance<M> {
 
     pub fn is_co_simulation(&self) -> bool {
         self.co_simulation
-    }
-
-    /// The decoded fmuResourceLocation, if one was given.
-    pub fn resource_dir(&self) -> Option<&std::path::Path> {
-        self.resource_dir.as_deref()
     }
 
     /// The state machine's state.

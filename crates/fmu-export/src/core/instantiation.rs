@@ -11,7 +11,6 @@ use super::status::{error, FmiResult, Refusal};
 use super::version::Version;
 use crate::model::FmuModel;
 use std::fmt::Display;
-use std::path::PathBuf;
 
 /// The instance name needs a visible character.
 pub fn check_instance_name(name: &str) -> FmiResult {
@@ -86,7 +85,6 @@ pub fn instantiated<M: FmuModel>(
     logger: Logger,
     guid: String,
     co_simulation: bool,
-    resource_dir: Option<PathBuf>,
     start_values: Vec<(usize, f64)>,
 ) -> Box<Instance<M>> {
     let n = start_values.len();
@@ -95,7 +93,6 @@ pub fn instantiated<M: FmuModel>(
         logger,
         guid,
         co_simulation,
-        resource_dir,
         start_values,
     ));
     if n > 0 {

@@ -189,8 +189,8 @@ fn checked(
 
 #[cfg(test)]
 mod tests {
-    use crate::example::INFO;
     use crate::fmi2::FMI2;
+    use crate::model::example::INFO;
 
     fn parse(info: &crate::ModelInfo, text: &str) -> Result<Vec<(usize, f64)>, String> {
         super::parse(info, text, &FMI2)

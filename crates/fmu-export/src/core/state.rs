@@ -31,9 +31,7 @@ impl State {
         1 << self as u16
     }
 
-    /// The state's name (FMI 2.0's; each version's own is [`Version::state_name`]).
-    ///
-    /// [`Version::state_name`]: super::version::Version::state_name
+    /// The state's name (FMI 2.0's; each version gives its own to messages, core/version.rs).
     pub fn name(self) -> &'static str {
         match self {
             State::StartAndEnd => "StartAndEnd",
@@ -68,6 +66,7 @@ impl State {
 use State::*;
 
 /// Every state an instance can be in after instantiation, except Error and Fatal.
+#[cfg(test)]
 pub const LIVE_STATES: &[State] = &[
     Instantiated,
     InitializationMode,

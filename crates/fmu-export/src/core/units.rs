@@ -8,8 +8,6 @@ pub struct BaseUnit {
     pub factor: f64,
 }
 
-pub const BASE_NAMES: [&str; 8] = ["kg", "m", "s", "A", "K", "mol", "cd", "rad"];
-
 /// 180/pi: how many degrees make one radian.
 pub const DEG_PER_RAD: f64 = 57.29577951308232;
 

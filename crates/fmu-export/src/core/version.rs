@@ -25,6 +25,7 @@ pub enum Operation {
     SetTime,
 }
 
+#[cfg(test)]
 impl Operation {
     /// Every operation.
     pub const ALL: [Operation; 3] = [
@@ -37,8 +38,6 @@ impl Operation {
 /// One FMI version's words and rules (see the module documentation).
 #[derive(Debug)]
 pub struct Version {
-    /// "FMI 2.0" or "FMI 3.0".
-    pub name: &'static str,
     /// The function of this version that does an operation.
     pub function: fn(Operation) -> &'static str,
     /// The instantiation argument that carries the model's token, and the token's name
@@ -74,6 +73,7 @@ mod tests {
     #[test]
     fn each_version_speaks_its_own_words() {
         for (v, own, other) in [(&FMI2, "fmi2", "fmi3"), (&FMI3, "fmi3", "fmi2")] {
+            let name = own;
             let mut words = vec![v.false_literal.to_string(), v.integer_type.to_string()];
             words.extend(Operation::ALL.map(|op| (v.function)(op).to_string()));
             for s in [
@@ -86,13 +86,13 @@ mod tests {
                 words.push((v.status_name)(s).to_string());
             }
             for w in &words {
-                assert!(w.starts_with(own) && !w.contains(other), "{}: {w}", v.name);
+                assert!(w.starts_with(own) && !w.contains(other), "{name}: {w}");
             }
             for w in [v.token_argument, v.token_name, v.directional_attribute] {
-                assert!(!w.contains(other), "{}: {w}", v.name);
+                assert!(!w.contains(other), "{name}: {w}");
             }
             for s in ALL_STATES {
-                assert!(!(v.state_name)(s).contains(other), "{}: {s:?}", v.name);
+                assert!(!(v.state_name)(s).contains(other), "{name}: {s:?}");
             }
             for t in [VarType::Real, VarType::Integer, VarType::Boolean] {
                 assert!(!(v.type_name)(t).is_empty());

@@ -6,7 +6,7 @@
 
 #![allow(non_snake_case)]
 
-use crate::ffi;
+use super::ffi;
 use fmi_sys::fmi2 as sys;
 use std::ffi::{c_char, c_int, c_uint, c_void};
 use std::mem::{align_of, size_of};
@@ -106,7 +106,7 @@ macro_rules! check_rows {
     )*) => {
         #[allow(dead_code)]
         fn signatures(b: &sys::Fmi2Binding) {
-            use crate::ffi::*;
+            use super::ffi::*;
             $(function::<unsafe extern "C" fn($($ty),*) -> $ret, _, _>(&b.$cname);)*
         }
     };

@@ -24,7 +24,7 @@ macro_rules! export_fmu {
         mod fmu_export_declaration {
             #[test]
             fn declaration_is_valid() {
-                if let Err(e) = $crate::fmi2::export::check_model::<$model>() {
+                if let Err(e) = $crate::__private::fmi2::check_model::<$model>() {
                     panic!("{e}");
                 }
             }

@@ -1,7 +1,7 @@
 //! The FMI 2.0 functions, listed once. Every row names the function, its C signature (as in
 //! the standard's fmi2FunctionTypes.h), the interface it belongs to, the states it may be called
 //! in (FMI 2.0.4 sections 3.2.3 and 4.2.4, ME and CS merged: ME-only states never occur in a CS
-//! instance and vice versa) and its body in [`crate::entry`]. From this table come the function
+//! instance and vice versa) and its body in the backend's `entry`. From this table come the function
 //! enum with its names and state masks (fsm.rs), the `#[no_mangle]` wrappers of `export_fmu!`,
 //! the check of every signature against the standard's headers (this crate's tests) and the
 //! table in docs/FMI.md ([`markdown_table`]).

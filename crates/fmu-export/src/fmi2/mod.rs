@@ -7,7 +7,7 @@
 #[cfg(test)]
 mod abi_check;
 pub mod entry;
-pub mod export;
+pub(crate) mod export;
 pub mod ffi;
 pub mod fsm;
 pub mod functions;
@@ -33,7 +33,6 @@ fn status_name(s: Status) -> &'static str {
 
 /// The words and rules of FMI 2.0 for the core (core/version.rs).
 pub static FMI2: Version = Version {
-    name: "FMI 2.0",
     function,
     token_argument: "fmuGUID",
     token_name: "GUID",

@@ -1,6 +1,6 @@
 //! The FMI 3.0 backend, the mirror of the FMI 2.0 one (fmi2/) over the same core and the same
 //! [`ModelInfo`] declarations: the FMI 3.0 modelDescription.xml ([`xml`]; fmu-build checks it in
-//! as modelDescription/fmi3/<id>.xml), the C types ([`ffi`]), the one table of the 75 FMI 3.0
+//! as `modelDescription/fmi3/<id>.xml`), the C types ([`ffi`]), the one table of the 75 FMI 3.0
 //! functions with their allowed states ([`functions`]) and the state machine generated from it
 //! ([`fsm`]), every signature checked at compile time against fmi-sys's bindings of the
 //! standard's headers (tests), the importer's logger (logger.rs) and the C entry points
@@ -35,7 +35,7 @@
 #[cfg(test)]
 mod abi_check;
 pub mod entry;
-pub mod export;
+mod export;
 pub mod ffi;
 pub mod fsm;
 pub mod functions;
@@ -75,7 +75,6 @@ fn type_name(t: VarType) -> &'static str {
 /// and state names, and fmi3SetFloat64 of continuous states in Event Mode and Continuous-Time
 /// Mode.
 pub static FMI3: Version = Version {
-    name: "FMI 3.0",
     function,
     token_argument: "instantiationToken",
     token_name: "instantiationToken",

@@ -3,7 +3,7 @@
 //! inputs held over the communication step, at `n = ceil(h / max_step)` equal sub-steps so that
 //! sub-step times are `t + k h / n` without accumulated drift (docs/FMI.md).
 
-use crate::access::continuous_states;
+use crate::core::access::continuous_states;
 use crate::{check_work, FmuModel, ModelResult, Values, MAX_WORK_PER_CALL};
 
 /// The default [`FmuModel::do_step`]: RK4 from `t` to `t + h` at sub-steps of at most the

@@ -1,4 +1,4 @@
-//! The sample clock of a sampled model ([`Sampled`](crate::sampled::Sampled)): sample k happens at exactly
+//! The sample clock of a sampled model ([`Sampled`](crate::Sampled)): sample k happens at exactly
 //! `t0 + k * period` (integer counting, no accumulated drift), in Co-Simulation for every sample in
 //! `[t, t + h)` of a communication step (inputs held at their values at `t`) and in Model
 //! Exchange as a time event.

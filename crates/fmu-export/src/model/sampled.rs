@@ -3,7 +3,7 @@
 //! communication step, inputs held) and Model Exchange (each sample a time event), on the drift-free
 //! [`SampleClock`] (sample_clock.rs).
 
-use crate::sample_clock::{ClockPosition, SampleClock};
+use super::sample_clock::{ClockPosition, SampleClock};
 use crate::{FmuModel, ModelInfo, ModelResult, Values};
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};

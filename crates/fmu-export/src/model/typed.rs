@@ -14,7 +14,7 @@ use serde::de::DeserializeOwned;
 /// An Integer variable.
 ///
 /// ```
-/// use fmu_export::{typed::Int, Var};
+/// use fmu_export::{Int, Var};
 /// const VARS: &[Var] = &[Var::int_parameter("n", 3, "")];
 /// const N: Int = Int::declared(VARS, 0);
 /// assert_eq!(N.get(&[3.0]), 3);
@@ -23,7 +23,7 @@ use serde::de::DeserializeOwned;
 /// A handle of the wrong type does not compile:
 ///
 /// ```compile_fail
-/// use fmu_export::{typed::Int, Var};
+/// use fmu_export::{Int, Var};
 /// const VARS: &[Var] = &[Var::parameter("x", 1.0, "m", "")];
 /// const X: Int = Int::declared(VARS, 0);
 /// ```

@@ -4,10 +4,10 @@
 
 use crate::harness::CInstance;
 use fmu_export::example::{self as osc, Oscillator};
-use fmu_export::ffi::*;
-use fmu_export::fsm::State;
-use fmu_export::instance::InstanceData;
-use fmu_export::snapshot::{FORMAT_VERSION, MAGIC};
+use fmu_export::tooling::fmi2::ffi::*;
+use fmu_export::tooling::InstanceData;
+use fmu_export::tooling::State;
+use fmu_export::tooling::{FORMAT_VERSION, MAGIC};
 use fmu_export::VarType;
 use serde::{Deserialize, Serialize};
 use std::ptr::null_mut;
@@ -258,7 +258,7 @@ fn payload(guid: &str, bytes: &[u8]) -> InstanceData<ForgedModel> {
 #[test]
 fn forged_states_with_a_valid_checksum_are_refused_naming_the_culprit() {
     let inst = stepped_cs();
-    let guid = fmu_export::metadata::guid::<Oscillator>().unwrap();
+    let guid = fmu_export::tooling::guid::<Oscillator>().unwrap();
     let mut s: fmi2FMUstate = null_mut();
     assert_eq!(inst.get_state(&mut s), OK);
     let (_, bytes) = inst.serialize(s);
@@ -358,7 +358,7 @@ fn serializing_into_a_short_buffer_is_refused_naming_the_size() {
     let mut buf = vec![0u8; 10];
     // SAFETY: a buffer of 10 bytes, as passed.
     let st = unsafe {
-        fmu_export::entry::serialize_fmu_state::<Oscillator>(
+        fmu_export::tooling::fmi2::entry::serialize_fmu_state::<Oscillator>(
             inst.raw(),
             s,
             buf.as_mut_ptr() as *mut fmi2Byte,
@@ -394,7 +394,7 @@ fn forged_bytes(
     inst: &CInstance<Oscillator>,
     forge: impl FnOnce(&mut InstanceData<ForgedModel>),
 ) -> Vec<u8> {
-    let guid = fmu_export::metadata::guid::<Oscillator>().unwrap();
+    let guid = fmu_export::tooling::guid::<Oscillator>().unwrap();
     let mut s: fmi2FMUstate = null_mut();
     assert_eq!(inst.get_state(&mut s), OK);
     let (_, bytes) = inst.serialize(s);

@@ -1,10 +1,10 @@
-//! An instance driven through the generic C bodies of `fmu_export::entry`, in-process, with a
+//! An instance driven through the generic C bodies of `fmu_export::tooling::fmi2::entry`, in-process, with a
 //! logger that records every message (docs/FMI.md). Each method is one FMI call; it returns the
 //! status (and what the call wrote) so a test can assert on both.
 #![allow(dead_code)]
 
-use fmu_export::entry;
-use fmu_export::ffi::*;
+use fmu_export::tooling::fmi2::entry;
+use fmu_export::tooling::fmi2::ffi::*;
 use fmu_export::FmuModel;
 use std::ffi::{c_char, CStr, CString};
 use std::marker::PhantomData;
@@ -88,7 +88,7 @@ pub fn callbacks(sink: &LogSink) -> fmi2CallbackFunctions {
 
 /// `M`'s GUID as a C string.
 pub fn guid_of<M: FmuModel>() -> CString {
-    CString::new(fmu_export::metadata::guid::<M>().expect("the declaration is valid"))
+    CString::new(fmu_export::tooling::guid::<M>().expect("the declaration is valid"))
         .expect("a GUID has no NUL")
 }
 

@@ -3,7 +3,7 @@
 
 use crate::harness::CInstance;
 use fmu_export::example::{self as osc, Oscillator};
-use fmu_export::ffi::*;
+use fmu_export::tooling::fmi2::ffi::*;
 use fmu_export::{FmuModel, VarType};
 
 const OK: fmi2Status = fmi2Status::fmi2OK;
@@ -206,10 +206,10 @@ fn directional_derivatives_equal_the_model_called_directly() {
 
 #[test]
 fn version_queries_answer_the_standard_strings() {
-    let p = fmu_export::entry::get_version::<Oscillator>();
+    let p = fmu_export::tooling::fmi2::entry::get_version::<Oscillator>();
     // SAFETY: the layer returns a static NUL-terminated string.
     assert_eq!(unsafe { std::ffi::CStr::from_ptr(p) }, c"2.0");
-    let p = fmu_export::entry::get_types_platform::<Oscillator>();
+    let p = fmu_export::tooling::fmi2::entry::get_types_platform::<Oscillator>();
     // SAFETY: as above.
     assert_eq!(unsafe { std::ffi::CStr::from_ptr(p) }, c"default");
 }
@@ -221,7 +221,7 @@ fn logging_on_at_instantiation_logs_events_under_the_instance_name() {
     let guid = crate::harness::guid_of::<Oscillator>();
     // SAFETY: valid strings and callbacks; the sink outlives the instance, freed below.
     let c = unsafe {
-        fmu_export::entry::instantiate::<Oscillator>(
+        fmu_export::tooling::fmi2::entry::instantiate::<Oscillator>(
             c"logged".as_ptr(),
             fmi2ModelExchange,
             guid.as_ptr(),
@@ -233,11 +233,11 @@ fn logging_on_at_instantiation_logs_events_under_the_instance_name() {
     };
     assert!(!c.is_null(), "{:?}", sink.take());
     // SAFETY: the live instance just made.
-    let refused = unsafe { fmu_export::entry::terminate::<Oscillator>(c) };
+    let refused = unsafe { fmu_export::tooling::fmi2::entry::terminate::<Oscillator>(c) };
     assert_eq!(refused, fmi2Status::fmi2Error);
     let logs = sink.take();
     // SAFETY: freed once; not used afterwards.
-    unsafe { fmu_export::entry::free_instance::<Oscillator>(c) };
+    unsafe { fmu_export::tooling::fmi2::entry::free_instance::<Oscillator>(c) };
     assert!(logs.iter().all(|l| l.instance == "logged"), "{logs:?}");
     let event = logs
         .iter()

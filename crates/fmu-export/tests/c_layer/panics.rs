@@ -4,8 +4,8 @@
 
 use crate::boom::{Boom, DER_X, U, X};
 use crate::harness::CInstance;
-use fmu_export::entry;
-use fmu_export::ffi::*;
+use fmu_export::tooling::fmi2::entry;
+use fmu_export::tooling::fmi2::ffi::*;
 use std::ptr::null_mut;
 
 const OK: fmi2Status = fmi2Status::fmi2OK;

@@ -4,9 +4,9 @@
 //! fmi2SetFMUstate after an error; getters still answer).
 
 use crate::harness::{guid_of, instantiate_raw, CInstance, LogSink};
-use fmu_export::entry;
 use fmu_export::example::{self as osc, Oscillator};
-use fmu_export::ffi::*;
+use fmu_export::tooling::fmi2::entry;
+use fmu_export::tooling::fmi2::ffi::*;
 use std::ffi::CStr;
 use std::ptr::{null, null_mut};
 

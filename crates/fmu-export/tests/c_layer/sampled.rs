@@ -5,9 +5,9 @@
 
 use crate::boom::Boom;
 use crate::harness::CInstance;
-use fmu_export::ffi::*;
-use fmu_export::sampled::{Sampled, SampledModel};
+use fmu_export::tooling::fmi2::ffi::*;
 use fmu_export::{declare_variables, FmuModel, ModelInfo, ModelResult, Values, Var};
+use fmu_export::{Sampled, SampledModel};
 
 declare_variables! {
     static VARS;

@@ -4,11 +4,11 @@
 //! too (docs/FMI.md).
 
 use crate::harness::{instantiate_raw, LogSink};
-use fmu_export::access::{causality_name, type_name, variability_name};
 use fmu_export::example::{self as osc, Oscillator};
-use fmu_export::ffi::*;
-use fmu_export::fmi2::export::check_model;
-use fmu_export::metadata::guid;
+use fmu_export::tooling::check_model;
+use fmu_export::tooling::fmi2::ffi::*;
+use fmu_export::tooling::guid;
+use fmu_export::tooling::{causality_name, type_name, variability_name};
 use fmu_export::{Causality, FmuModel, ModelInfo, ModelResult, Values, Var};
 use quick_xml::events::{BytesStart, Event};
 
@@ -79,10 +79,10 @@ fn indices(vrs: impl IntoIterator<Item = usize>) -> Vec<String> {
 
 #[test]
 fn the_model_description_lists_every_variable_and_carries_the_instantiate_guid() {
-    let xml = fmu_export::xml::model_description(&Oscillator::INFO).unwrap();
+    let xml = fmu_export::tooling::fmi2::xml::model_description(&Oscillator::INFO).unwrap();
     assert_eq!(
         xml,
-        fmu_export::xml::model_description(&Oscillator::INFO).unwrap(),
+        fmu_export::tooling::fmi2::xml::model_description(&Oscillator::INFO).unwrap(),
         "rendering is deterministic"
     );
     let doc = parse(&xml);
@@ -260,7 +260,7 @@ fn assert_broken<M: FmuModel>(parts: &[&str]) {
         assert!(e.contains(p), "{e:?} lacks {p:?}");
     }
     assert_eq!(
-        fmu_export::xml::model_description(&M::INFO)
+        fmu_export::tooling::fmi2::xml::model_description(&M::INFO)
             .unwrap_err()
             .to_string(),
         e

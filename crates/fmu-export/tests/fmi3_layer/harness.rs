@@ -1,14 +1,14 @@
 //! One FMI 3.0 instance of the example Oscillator driven through the generic bodies of
-//! `fmu_export::fmi3::entry`, with a logger that records every message; and one FMI 2.0 instance
-//! through `fmu_export::entry`, to compare with. Each method is one call and returns its status
+//! `fmu_export::tooling::fmi3::entry`, with a logger that records every message; and one FMI 2.0 instance
+//! through `fmu_export::tooling::fmi2::entry`, to compare with. Each method is one call and returns its status
 //! (and what it wrote).
 #![allow(dead_code)]
 
 use fmu_export::example::Oscillator;
-use fmu_export::ffi::*;
-use fmu_export::fmi3::entry as e3;
-use fmu_export::fmi3::ffi::*;
-use fmu_export::{entry as e2, FmuModel};
+use fmu_export::tooling::fmi2::ffi::*;
+use fmu_export::tooling::fmi3::entry as e3;
+use fmu_export::tooling::fmi3::ffi::*;
+use fmu_export::{tooling::fmi2::entry as e2, FmuModel};
 use std::ffi::{c_char, CStr, CString};
 use std::sync::Mutex;
 
@@ -76,7 +76,7 @@ pub fn token() -> CString {
 
 /// The instantiationToken of any model's FMI 3.0 modelDescription.
 pub fn token_of<T: FmuModel>() -> CString {
-    CString::new(fmu_export::fmi3::xml::instantiation_token(&T::INFO).unwrap()).unwrap()
+    CString::new(fmu_export::tooling::fmi3::xml::instantiation_token(&T::INFO).unwrap()).unwrap()
 }
 
 /// An FMI 3.0 instance (possibly NULL if instantiation was refused) and its log.
@@ -413,7 +413,7 @@ impl Fmi2 {
             stepFinished: None,
             componentEnvironment: std::ptr::null_mut(),
         };
-        let guid = CString::new(fmu_export::metadata::guid::<M>().unwrap()).unwrap();
+        let guid = CString::new(fmu_export::tooling::guid::<M>().unwrap()).unwrap();
         // SAFETY: valid strings and callbacks (copied by the layer).
         let c = unsafe {
             e2::instantiate::<M>(

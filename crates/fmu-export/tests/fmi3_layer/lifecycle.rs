@@ -2,8 +2,8 @@
 //! the FMI 2.0 bodies: the same model code behind both, so the results are bit-identical.
 
 use crate::harness::*;
-use fmu_export::fmi3::ffi::fmi3Status::*;
-use fmu_export::fmi3::xml::{EVENT_INDICATOR_VR, TIME_VR};
+use fmu_export::tooling::fmi3::ffi::fmi3Status::*;
+use fmu_export::tooling::fmi3::xml::{EVENT_INDICATOR_VR, TIME_VR};
 
 fn bits(x: &[f64]) -> Vec<u64> {
     x.iter().map(|v| v.to_bits()).collect()
@@ -133,7 +133,7 @@ fn directional_derivatives_equal_the_fmi2_bodies() {
     // SAFETY: arrays of the lengths passed, live instances.
     let (s3, s2) = unsafe {
         (
-            fmu_export::fmi3::entry::get_directional_derivative::<M>(
+            fmu_export::tooling::fmi3::entry::get_directional_derivative::<M>(
                 f3.inst,
                 unknowns.as_ptr(),
                 2,
@@ -154,7 +154,7 @@ fn directional_derivatives_equal_the_fmi2_bodies() {
     // Seed and sensitivity lengths must match the knowns and unknowns.
     // SAFETY: arrays at least as long as the lengths passed.
     let s = unsafe {
-        fmu_export::fmi3::entry::get_directional_derivative::<M>(
+        fmu_export::tooling::fmi3::entry::get_directional_derivative::<M>(
             f3.inst,
             unknowns.as_ptr(),
             2,
@@ -177,8 +177,9 @@ fn debug_logging_switches_categories_on() {
     assert!(f3.log().is_empty(), "only errors are logged by default");
     let cats = [c"logCalls".as_ptr()];
     // SAFETY: one NUL-terminated category name.
-    let s =
-        unsafe { fmu_export::fmi3::entry::set_debug_logging::<M>(f3.inst, true, 1, cats.as_ptr()) };
+    let s = unsafe {
+        fmu_export::tooling::fmi3::entry::set_debug_logging::<M>(f3.inst, true, 1, cats.as_ptr())
+    };
     assert_eq!(s, fmi3OK);
     assert_eq!(f3.do_step(0.0, 0.1).0, fmi3OK);
     let lines = f3.sink.take();
@@ -190,8 +191,9 @@ fn debug_logging_switches_categories_on() {
     );
     let bad = [c"noSuchCategory".as_ptr()];
     // SAFETY: one NUL-terminated category name.
-    let s =
-        unsafe { fmu_export::fmi3::entry::set_debug_logging::<M>(f3.inst, true, 1, bad.as_ptr()) };
+    let s = unsafe {
+        fmu_export::tooling::fmi3::entry::set_debug_logging::<M>(f3.inst, true, 1, bad.as_ptr())
+    };
     assert_eq!(s, fmi3Error);
     assert!(f3.log().iter().any(|m| m.contains("\"noSuchCategory\"")));
 }
@@ -208,7 +210,7 @@ fn adjoint_derivatives_are_the_transposed_directional_derivatives() {
         let mut col = [f64::NAN; 3];
         // SAFETY: arrays of the lengths passed, live instance.
         let s = unsafe {
-            fmu_export::fmi3::entry::get_directional_derivative::<M>(
+            fmu_export::tooling::fmi3::entry::get_directional_derivative::<M>(
                 f3.inst,
                 unknowns.as_ptr(),
                 3,
@@ -229,7 +231,7 @@ fn adjoint_derivatives_are_the_transposed_directional_derivatives() {
     let mut adjoint = [f64::NAN; 3];
     // SAFETY: arrays of the lengths passed, live instance.
     let s = unsafe {
-        fmu_export::fmi3::entry::get_adjoint_derivative::<M>(
+        fmu_export::tooling::fmi3::entry::get_adjoint_derivative::<M>(
             f3.inst,
             unknowns.as_ptr(),
             3,
@@ -251,7 +253,7 @@ fn adjoint_derivatives_are_the_transposed_directional_derivatives() {
     let bad = [0.0, f64::NAN, 0.0];
     // SAFETY: as above.
     let s = unsafe {
-        fmu_export::fmi3::entry::get_adjoint_derivative::<M>(
+        fmu_export::tooling::fmi3::entry::get_adjoint_derivative::<M>(
             f3.inst,
             unknowns.as_ptr(),
             3,

@@ -2,8 +2,8 @@
 //! text, and the instance then refuses everything but fmi3FreeInstance.
 
 use crate::harness::{record, token_of, Sink};
-use fmu_export::fmi3::entry as e3;
-use fmu_export::fmi3::ffi::fmi3Status::*;
+use fmu_export::tooling::fmi3::entry as e3;
+use fmu_export::tooling::fmi3::ffi::fmi3Status::*;
 use fmu_export::{declare_variables, DefaultExperiment, FmuModel, ModelInfo, ModelResult};
 use fmu_export::{Values, Var};
 

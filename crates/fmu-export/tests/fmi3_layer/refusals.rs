@@ -3,9 +3,9 @@
 //! calls in the wrong state or of the other interface, and the functions it does not serve.
 
 use crate::harness::*;
-use fmu_export::fmi3::entry as e3;
-use fmu_export::fmi3::ffi::fmi3Status::*;
-use fmu_export::fmi3::xml::TIME_VR;
+use fmu_export::tooling::fmi3::entry as e3;
+use fmu_export::tooling::fmi3::ffi::fmi3Status::*;
+use fmu_export::tooling::fmi3::xml::TIME_VR;
 
 fn any_contains(log: &[String], parts: &[&str]) -> bool {
     log.iter().any(|m| parts.iter().all(|p| m.contains(p)))

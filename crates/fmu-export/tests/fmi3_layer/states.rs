@@ -2,8 +2,8 @@
 //! trip; a pointer that is not one of this FMU's states is refused.
 
 use crate::harness::*;
-use fmu_export::fmi3::ffi::fmi3FMUState;
-use fmu_export::fmi3::ffi::fmi3Status::*;
+use fmu_export::tooling::fmi3::ffi::fmi3FMUState;
+use fmu_export::tooling::fmi3::ffi::fmi3Status::*;
 
 #[test]
 fn a_state_taken_mid_run_replays_the_same_steps() {
@@ -26,7 +26,7 @@ fn a_state_taken_mid_run_replays_the_same_steps() {
     let first = run(&f);
     assert_eq!(f.set_state(s), fmi3OK);
     assert_eq!(
-        f.get_f64(&[fmu_export::fmi3::xml::TIME_VR]).1,
+        f.get_f64(&[fmu_export::tooling::fmi3::xml::TIME_VR]).1,
         vec![10.0 * h]
     );
     assert_eq!(run(&f), first, "replay from the state");

@@ -77,16 +77,9 @@ pub unsafe fn instantiate<M: FmuModel>(
         };
         // SAFETY: fmuGUID and fmuResourceLocation are NULL or NUL-terminated strings.
         match unsafe { build::<M>(name, fmu_type, guid, resource_location) } {
-            Ok((guid, cs, dir, start_values)) => {
+            Ok((guid, cs, start_values)) => {
                 let logger = Logger::new(Box::new(sink), logging_on != fmi2False);
-                into_handle(instantiated::<M>(
-                    &FMI2,
-                    logger,
-                    guid,
-                    cs,
-                    dir,
-                    start_values,
-                ))
+                into_handle(instantiated::<M>(&FMI2, logger, guid, cs, start_values))
             }
             Err(e) => {
                 sink.write(
@@ -101,9 +94,9 @@ pub unsafe fn instantiate<M: FmuModel>(
     built.unwrap_or(std::ptr::null_mut())
 }
 
-/// What fmi2Instantiate found: the GUID, Co-Simulation or not, the resource folder and the
-/// start values shipped in it.
-type Built = (String, bool, Option<std::path::PathBuf>, Vec<(usize, f64)>);
+/// What fmi2Instantiate found: the GUID, Co-Simulation or not, and the start values shipped in
+/// the resources.
+type Built = (String, bool, Vec<(usize, f64)>);
 
 /// The checks of fmi2Instantiate: the GUID, the interface type, the resource location and the
 /// start values in the resources.
@@ -130,7 +123,7 @@ unsafe fn build<M: FmuModel>(
         // SAFETY: by this function's contract.
         let loc = unsafe { c_str(resource_location, "fmuResourceLocation") }?;
         if loc.is_empty() {
-            return Ok((ours.to_string(), cs, None, Vec::new()));
+            return Ok((ours.to_string(), cs, Vec::new()));
         }
         Some(
             crate::fmi2::uri::file_uri_to_path(loc)
@@ -138,7 +131,7 @@ unsafe fn build<M: FmuModel>(
         )
     };
     let start_values = start_values_in::<M>(dir.as_deref(), &FMI2)?;
-    Ok((ours.to_string(), cs, dir, start_values))
+    Ok((ours.to_string(), cs, start_values))
 }
 
 pub unsafe fn free_instance<M: FmuModel>(c: fmi2Component) {

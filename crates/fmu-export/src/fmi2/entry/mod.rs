@@ -1,6 +1,6 @@
 //! The generic bodies of the FMI 2.0 C entry points (one per row of the table in functions.rs);
 //! `export_fmu!` wraps each in a `#[no_mangle]` function for one model type. Every call goes
-//! through [`call`] (the shared guard of c_abi/call.rs with FMI 2.0's state machine and
+//! through `call` (the shared guard of c_abi/call.rs with FMI 2.0's state machine and
 //! status): the state-machine check, raw pointers made into slices (c_abi/arrays.rs), the answer
 //! turned into a status and a log line, and no panic escaping (fmi2Fatal instead).
 #![allow(

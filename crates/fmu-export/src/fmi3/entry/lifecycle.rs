@@ -65,14 +65,13 @@ unsafe fn instantiate<M: FmuModel>(
             None => unsafe { build::<M>(name, co_simulation, token, resources) },
         };
         match result {
-            Ok((guid, dir, start_values)) => {
+            Ok((guid, start_values)) => {
                 let logger = Logger::new(Box::new(sink), logging_on);
                 into_handle(instantiated::<M>(
                     &FMI3,
                     logger,
                     guid,
                     co_simulation,
-                    dir,
                     start_values,
                 ))
             }
@@ -90,8 +89,8 @@ unsafe fn instantiate<M: FmuModel>(
 }
 
 /// What instantiation found: the FMI 2.0 GUID (it tags FMU states, so both versions' states of
-/// one FMU are alike), the resource folder and the start values in it.
-type Built = (String, Option<std::path::PathBuf>, Vec<(usize, f64)>);
+/// one FMU are alike) and the start values in the resources.
+type Built = (String, Vec<(usize, f64)>);
 
 unsafe fn build<M: FmuModel>(
     name: &str,
@@ -115,7 +114,7 @@ unsafe fn build<M: FmuModel>(
         (!loc.is_empty()).then(|| std::path::PathBuf::from(loc))
     };
     let start_values = start_values_in::<M>(dir.as_deref().filter(|d| d.is_dir()), &FMI3)?;
-    Ok((guid.to_string(), dir, start_values))
+    Ok((guid.to_string(), start_values))
 }
 
 pub unsafe fn instantiate_model_exchange<M: FmuModel>(

@@ -3,9 +3,9 @@
 //!
 //! An `fmi3Instance` is the core's instance, as an `fmi2Component` is (c_abi/handle.rs): Model
 //! Exchange and Co-Simulation mean the same for both versions, so values, modes, steps and FMU
-//! states are the core's, spoken in FMI 3.0's words ([`FMI3`](super::FMI3)). The core's state is
-//! read as an FMI 3.0 one ([`fmi3_state`](super::fsm::fmi3_state): Step Complete is Step Mode).
-//! Every call goes through [`call`] (the shared guard of c_abi/call.rs with FMI 3.0's state
+//! states are the core's, spoken in FMI 3.0's words (`fmi3::FMI3`). The core's state is
+//! read as an FMI 3.0 one (`fsm::fmi3_state`: Step Complete is Step Mode).
+//! Every call goes through `call` (the shared guard of c_abi/call.rs with FMI 3.0's state
 //! machine and status): NULL check, the FMI 3.0 state machine (the masks of ../fsm.rs), the
 //! answer turned into a status and a log line through the FMI 3.0 logger, and no panic escaping
 //! (fmi3Fatal instead). Functions this layer does not serve answer fmi3Error naming themselves
