@@ -1,4 +1,4 @@
-//! The table of FMI functions (fmu-export's functions.rs) is what docs/FMI.md shows and what the
+//! The table of FMI functions (fmu-export's fmi2/functions.rs) is what docs/FMI.md shows and what the
 //! FMU binaries export.
 
 use fmu_export::tooling::fmi2::fsm::{Func, Interface, State, ALL_FUNCS};
@@ -11,7 +11,7 @@ fn docs_show_the_table_of_the_code() {
     let table = markdown_table();
     assert!(
         docs.contains(&table),
-        "docs/FMI.md must contain the table of fmu-export's functions.rs; paste:\n{table}"
+        "docs/FMI.md must contain the table of fmu-export's fmi2/functions.rs; paste:\n{table}"
     );
 }
 

@@ -1,7 +1,7 @@
 //! BallbotPlant: the 10-state planar ballbot of eq. 2-7 as an FMU (Model Exchange and Co-Simulation).
 //!
 //! Only the variable declaration and the glue from FMI values to `model::*` live here; the equations
-//! are in `model::dynamics`. Co-Simulation is the layer's (fmu-export continuous.rs): classic RK4 of
+//! are in `model::dynamics`. Co-Simulation is the layer's (fmu-export's model/continuous.rs): classic RK4 of
 //! these equations at sub-steps no longer than `cs_max_step` (default 1 ms) with the inputs held
 //! over the communication step.
 

@@ -1,6 +1,6 @@
 //! FMU states through the C bodies: get/set and serialize/de-serialize restore an instance bit
 //! for bit; bytes that are not an intact state of this FMU, and pointers that are not its states,
-//! are refused with a message and never a panic (snapshot.rs has the byte format).
+//! are refused with a message and never a panic (core/snapshot.rs has the byte format).
 
 use crate::harness::CInstance;
 use fmu_export::example::{self as osc, Oscillator};
@@ -406,7 +406,7 @@ fn forged_bytes(
 
 /// Steps here are synchronous, so no instance of this layer is ever in StepInProgress; a state
 /// that claims it would leave the instance where fmi2FreeInstance, fmi2Reset and
-/// fmi2SetFMUstate are all illegal (functions.rs), so the importer could not even free it.
+/// fmi2SetFMUstate are all illegal (fmi2/functions.rs), so the importer could not even free it.
 #[test]
 fn a_forged_state_in_step_in_progress_is_refused() {
     let inst = stepped_cs();

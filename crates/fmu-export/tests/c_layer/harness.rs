@@ -1,6 +1,6 @@
-//! An instance driven through the generic C bodies of `fmu_export::tooling::fmi2::entry`, in-process, with a
-//! logger that records every message (docs/FMI.md). Each method is one FMI call; it returns the
-//! status (and what the call wrote) so a test can assert on both.
+//! An instance driven through the generic C bodies of `fmu_export::tooling::fmi2::entry`,
+//! in-process, with a logger that records every message (docs/FMI.md). Each method is one FMI call;
+//! it returns the status (and what the call wrote) so a test can assert on both.
 #![allow(dead_code)]
 
 use fmu_export::tooling::fmi2::entry;

@@ -488,10 +488,9 @@ fn an_unknown_log_category_is_refused_and_log_all_logs_events() {
     assert!(logs.iter().all(|l| l.instance == "inst"));
 }
 
-/// The layer prefixes a refusal's message with the function's name unless the message already
-/// starts with "fmi2" (instance.rs, `Instance::finish`). fmi2NewDiscreteStates's argument is
-/// called `fmi2eventInfo` in the standard's header, so its NULL message passes that test and is
-/// logged without the function's name.
+/// The layer prefixes a refusal's message with the function's name unless the message starts
+/// with it already (c_abi/call.rs, `finish`): a NULL fmi2NewDiscreteStates argument, which the
+/// standard's header calls `fmi2eventInfo`, is refused naming the function.
 #[test]
 fn a_null_event_info_is_refused_naming_the_function() {
     let inst = initialized_me();

@@ -1,7 +1,7 @@
 //! One FMI 3.0 instance of the example Oscillator driven through the generic bodies of
-//! `fmu_export::tooling::fmi3::entry`, with a logger that records every message; and one FMI 2.0 instance
-//! through `fmu_export::tooling::fmi2::entry`, to compare with. Each method is one call and returns its status
-//! (and what it wrote).
+//! `fmu_export::tooling::fmi3::entry`, with a logger that records every message; and one FMI 2.0
+//! instance through `fmu_export::tooling::fmi2::entry`, to compare with. Each method is one call
+//! and returns its status (and what it wrote).
 #![allow(dead_code)]
 
 use fmu_export::example::Oscillator;
