@@ -17,8 +17,8 @@ use common::raw::{Api, Raw};
 use common::{fmu_path, named};
 use common3::{Api3, Raw3};
 use fmu_build::registry::Fmu;
-use fmu_export::ffi::*;
-use fmu_export::fmi3::ffi::*;
+use fmu_export::tooling::fmi2::ffi::*;
+use fmu_export::tooling::fmi3::ffi::*;
 
 const PLANT: &str = "BallbotPlant3D";
 const DEG: f64 = std::f64::consts::PI / 180.0;

@@ -4,10 +4,11 @@
 //! too (docs/FMI.md).
 
 use crate::harness::{instantiate_raw, LogSink};
-use fmu_export::access::{causality_name, type_name, variability_name};
 use fmu_export::example::{self as osc, Oscillator};
-use fmu_export::ffi::*;
-use fmu_export::metadata::{check_model, guid};
+use fmu_export::tooling::check_model;
+use fmu_export::tooling::fmi2::ffi::*;
+use fmu_export::tooling::guid;
+use fmu_export::tooling::{causality_name, type_name, variability_name};
 use fmu_export::{Causality, FmuModel, Initial, ModelInfo, ModelResult, Values, Var};
 use quick_xml::events::{BytesStart, Event};
 
@@ -78,10 +79,10 @@ fn indices(vrs: impl IntoIterator<Item = usize>) -> Vec<String> {
 
 #[test]
 fn the_model_description_lists_every_variable_and_carries_the_instantiate_guid() {
-    let xml = fmu_export::xml::model_description(&Oscillator::INFO).unwrap();
+    let xml = fmu_export::tooling::fmi2::xml::model_description(&Oscillator::INFO).unwrap();
     assert_eq!(
         xml,
-        fmu_export::xml::model_description(&Oscillator::INFO).unwrap(),
+        fmu_export::tooling::fmi2::xml::model_description(&Oscillator::INFO).unwrap(),
         "rendering is deterministic"
     );
     let doc = parse(&xml);
@@ -307,7 +308,7 @@ broken_model!(
 #[test]
 fn a_state_calculated_at_initialization_lists_what_it_is_calculated_from() {
     check_model::<CalculatedState>().unwrap();
-    let xml = fmu_export::xml::model_description(&CalculatedState::INFO).unwrap();
+    let xml = fmu_export::tooling::fmi2::xml::model_description(&CalculatedState::INFO).unwrap();
     let elements = parse(&xml);
     let unknowns = |list: &str| -> Vec<(String, String)> {
         elements
@@ -348,12 +349,17 @@ fn a_state_calculated_at_initialization_lists_what_it_is_calculated_from() {
 /// `check_model` refuses `M` with a message containing every part, the XML is not rendered, and
 /// fmi2Instantiate answers NULL with a message saying the declaration is broken.
 fn assert_broken<M: FmuModel>(parts: &[&str]) {
-    let e = check_model::<M>().unwrap_err();
+    let e = check_model::<M>().unwrap_err().to_string();
     for p in parts {
         assert!(e.contains(p), "{e:?} lacks {p:?}");
     }
-    assert_eq!(fmu_export::xml::model_description(&M::INFO).unwrap_err(), e);
-    assert_eq!(guid::<M>().unwrap_err(), e);
+    assert_eq!(
+        fmu_export::tooling::fmi2::xml::model_description(&M::INFO)
+            .unwrap_err()
+            .to_string(),
+        e
+    );
+    assert_eq!(guid::<M>().unwrap_err().to_string(), e);
     let sink = LogSink::default();
     let c = instantiate_raw::<M>(&sink, Some(c"b"), fmi2CoSimulation, Some(c"{whatever}"));
     assert!(c.is_null());
