@@ -10,6 +10,7 @@ pub use ballbot_model::{control, model, sim};
 pub use ballbot_view as view;
 pub use fmu_export;
 
+pub mod cli;
 pub mod fmu_dir;
 pub mod identify;
 pub mod sweep;

@@ -458,6 +458,7 @@ fn check_library(
             rel.display()
         ));
     }
+    let _probe = super::python_host::prepare(fmu, &lib_path)?;
     // SAFETY: loading a library runs its initializers. This one comes from inside the FMU (its
     // name is a checked C identifier under binaries/<platform>/), which is the code the user asked
     // to run; the `fmi` crate loads the same file right after.

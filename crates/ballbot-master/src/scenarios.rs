@@ -75,6 +75,16 @@ pub struct RunOptions {
     pub controllers_me: bool,
     pub base_step: f64,
     pub record_every: usize,
+    /// Run SpeedLoops between the controller and the plant (false: the controller's outputs
+    /// psi_ddot_1..3 drive the plant directly; [`drives_plant_directly`] tells which a
+    /// controller needs).
+    pub speed_loops: bool,
+    /// Refuse a controller input that nothing sets (no output of that name, no signal, not a
+    /// reference of [`REFERENCES`]), naming the closest name that exists: on for a controller FMU
+    /// of the user's, whose input names may be misspelt.
+    pub check_controller_inputs: bool,
+    /// Controller inputs meant to stay at their start value (exempt from that check).
+    pub allow_unconnected: Vec<String>,
 }
 
 impl Default for RunOptions {
@@ -84,8 +94,30 @@ impl Default for RunOptions {
             controllers_me: false,
             base_step: 1e-3,
             record_every: 8,
+            speed_loops: true,
+            check_controller_inputs: false,
+            allow_unconnected: Vec::new(),
         }
     }
+}
+
+/// The references a scenario may drive; a scenario that does not leaves them at their start
+/// value (0), so a controller input of one of these names is set even then.
+pub const REFERENCES: [&str; 3] = ["x_ref", "y_ref", "theta_z_ref"];
+
+/// The plant's wheel acceleration inputs, which SpeedLoops drives, or a controller that outputs
+/// them itself.
+const WHEEL_ACCELERATIONS: [&str; 3] = ["psi_ddot_1", "psi_ddot_2", "psi_ddot_3"];
+
+/// Whether the controller FMU at `path` outputs psi_ddot_1..3 itself, so that it drives the plant
+/// without SpeedLoops (docs/INTEROP.md, "Your own controller"). Reads the model description only.
+pub fn drives_plant_directly(path: &Path) -> Result<bool, String> {
+    let (_, _, md) = super::fmu::read_description(path)?;
+    let vars = md.variables();
+    Ok(WHEEL_ACCELERATIONS.iter().all(|n| {
+        vars.get(*n)
+            .is_some_and(|v| v.causality == fmi::schema::fmi2::Causality::Output)
+    }))
 }
 
 /// Mass added on top of the body in section VI-C, and where it sits (assumed: 0.40 m above the
@@ -234,8 +266,8 @@ pub fn all() -> Vec<Scenario> {
 /// The FMU of the loop that must drive an input.
 type Source = fn(&FmuSet) -> &PathBuf;
 
-/// The inputs that carry the command from the controller to the plant, and the FMU that drives
-/// each.
+/// The inputs that carry the command from the controller to the plant through SpeedLoops, and
+/// the FMU that drives each.
 const LOOP_PATH: [(&str, &str, Source); 6] = [
     ("speed_loops", "psi_dot_ref_1", |f| &f.controller),
     ("speed_loops", "psi_dot_ref_2", |f| &f.controller),
@@ -243,6 +275,13 @@ const LOOP_PATH: [(&str, &str, Source); 6] = [
     ("plant", "psi_ddot_1", |f| &f.speed_loops),
     ("plant", "psi_ddot_2", |f| &f.speed_loops),
     ("plant", "psi_ddot_3", |f| &f.speed_loops),
+];
+
+/// The same without SpeedLoops: the controller drives the plant's wheel accelerations.
+const DIRECT_PATH: [(&str, &str, Source); 3] = [
+    ("plant", "psi_ddot_1", |f| &f.controller),
+    ("plant", "psi_ddot_2", |f| &f.controller),
+    ("plant", "psi_ddot_3", |f| &f.controller),
 ];
 
 /// Looks a scenario up by name.
@@ -268,9 +307,14 @@ pub fn system_spec(s: &Scenario, fmus: &FmuSet, opts: &RunOptions) -> SystemSpec
     controller.model_exchange = opts.controllers_me;
     let mut speed_loops = ComponentSpec::new("speed_loops", fmus.speed_loops.clone());
     speed_loops.model_exchange = opts.controllers_me;
+    // Controllers first: they sample the plant's outputs at t, then the plant steps.
+    let components = if opts.speed_loops {
+        vec![controller, speed_loops, plant]
+    } else {
+        vec![controller, plant]
+    };
     SystemSpec {
-        // Controllers first: they sample the plant's outputs at t, then the plant steps.
-        components: vec![controller, speed_loops, plant],
+        components,
         connections: None,
         signals: s
             .signals
@@ -301,14 +345,75 @@ pub fn prepare(s: &Scenario, fmus: &FmuSet, opts: &RunOptions) -> Result<System,
         System::new(system_spec(s, fmus, opts)).map_err(|e| format!("scenario {}: {e}", s.name))?;
     // The loop's command path must be wired: a controller FMU of the user's that does not output
     // psi_dot_ref_1..3 would otherwise leave the speed loops at 0 and the robot falling, silently.
-    for (comp, input, from) in LOOP_PATH {
+    let path: &[(&str, &str, Source)] = if opts.speed_loops {
+        &LOOP_PATH
+    } else {
+        &DIRECT_PATH
+    };
+    for (comp, input, from) in path {
         if sys.input_source(comp, input).is_none() {
+            let hint = if opts.speed_loops {
+                " (or outputs psi_ddot_1..3, which drive the plant without SpeedLoops)"
+            } else {
+                ""
+            };
             return Err(format!(
-                "scenario {}: {comp}.{input} is not connected; it needs an output {input} of {}",
+                "scenario {}: {comp}.{input} is not connected; it needs an output {input} of \
+                 {}{hint}",
                 s.name,
                 from(fmus).display()
             ));
         }
     }
+    if opts.check_controller_inputs {
+        check_controller_inputs(s, fmus, opts, &sys)?;
+    }
     Ok(sys)
+}
+
+/// Refuses an input of the controller that no output feeds, no signal of the scenario sets and
+/// that is not a reference, unless `--allow-unconnected` names it: the message names the closest
+/// existing name, since a misspelt input (`thetaX`) would otherwise stay at its start value and
+/// the robot fall.
+fn check_controller_inputs(
+    s: &Scenario,
+    fmus: &FmuSet,
+    opts: &RunOptions,
+    sys: &System,
+) -> Result<(), String> {
+    for name in &opts.allow_unconnected {
+        if !sys.inputs("controller").iter().any(|i| i == name) {
+            return Err(format!(
+                "--allow-unconnected {name}: {} has no input {name:?}",
+                fmus.controller.display()
+            ));
+        }
+    }
+    let known: Vec<String> = sys
+        .outputs_except("controller")
+        .into_iter()
+        .chain(s.signals.iter().map(|(k, _)| k.to_string()))
+        .chain(REFERENCES.iter().map(|r| r.to_string()))
+        .collect();
+    let open = sys.unset_inputs("controller");
+    let refused = open.iter().find(|i| {
+        !REFERENCES.contains(&i.as_str()) && !opts.allow_unconnected.iter().any(|a| a == *i)
+    });
+    match refused {
+        None => Ok(()),
+        Some(input) => {
+            let (closest, fix) =
+                match super::names::closest(input, known.iter().map(String::as_str)) {
+                    Some(c) => (format!("; the closest is {c}"), format!("rename it {c}")),
+                    None => (String::new(), "rename it after an output".to_string()),
+                };
+            Err(format!(
+                "scenario {}: input {input} of {} is connected to nothing (no output or signal \
+                 of that name{closest}) and would stay at its start value: {fix}, or give \
+                 --allow-unconnected {input} if that is meant",
+                s.name,
+                fmus.controller.display()
+            ))
+        }
+    }
 }

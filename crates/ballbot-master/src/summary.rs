@@ -8,6 +8,9 @@ const DEG: f64 = 180.0 / std::f64::consts::PI;
 pub const TILT_BAND_DEG: f64 = 0.5;
 pub const POSITION_BAND_M: f64 = 0.02;
 pub const HEADING_BAND_DEG: f64 = 0.5;
+/// A tilt beyond this [deg] is a fall: the robot is on the floor, whatever the run does after
+/// (the sweeps' default `criteria.fall_tilt_deg`, docs/SWEEPS.md).
+pub const FALL_TILT_DEG: f64 = 20.0;
 
 /// The numbers printed for each scenario.
 #[derive(Clone, Debug, PartialEq)]
@@ -24,6 +27,21 @@ pub struct Summary {
     pub final_heading_error_deg: f64,
     /// max |psi_dot_i| [rad/s].
     pub peak_wheel_speed: f64,
+    /// The first recorded time the tilt was beyond [`FALL_TILT_DEG`], if it ever was.
+    pub fell_at_s: Option<f64>,
+}
+
+impl Summary {
+    /// The settling time as the scenario line and the table give it: `1.46 s`, `not settled`,
+    /// or `fell at t = 0.52 s`.
+    pub fn settling_text(&self, unit: bool) -> String {
+        let s = if unit { " s" } else { "" };
+        match (self.fell_at_s, self.settling_time_s) {
+            (Some(t), _) => format!("fell at t = {t:.2} s"),
+            (None, Some(v)) => format!("{v:.2}{s}"),
+            (None, None) => "not settled".into(),
+        }
+    }
 }
 
 fn col_or_zero(rec: &Recording, name: &str) -> Vec<f64> {
@@ -58,6 +76,9 @@ pub fn summarize(scenario: &str, rec: &Recording) -> Result<Summary, String> {
             || ((x[k] - xt).hypot(y[k] - yt)) > POSITION_BAND_M
             || (th_z[k] - zt).abs() * DEG > HEADING_BAND_DEG
     };
+    let fell_at_s = (0..n)
+        .find(|&k| th_x[k].abs().max(th_y[k].abs()) * DEG > FALL_TILT_DEG)
+        .map(|k| t[k]);
     let settling_time_s = match (0..n).rev().find(|&k| outside(k)) {
         None => Some(0.0),
         Some(k) if k == n - 1 => None,
@@ -74,6 +95,7 @@ pub fn summarize(scenario: &str, rec: &Recording) -> Result<Summary, String> {
         final_position_error_m: (x[n - 1] - xt).hypot(y[n - 1] - yt),
         final_heading_error_deg: (th_z[n - 1] - zt).abs() * DEG,
         peak_wheel_speed,
+        fell_at_s,
     })
 }
 
@@ -83,9 +105,7 @@ pub fn markdown_table(rows: &[Summary]) -> String {
         "| scenario | peak tilt [deg] | settling time [s] | final position error [m] | final heading error [deg] | peak wheel speed [rad/s] |\n|---|---|---|---|---|---|\n",
     );
     for r in rows {
-        let settle = r
-            .settling_time_s
-            .map_or("not settled".to_string(), |v| format!("{v:.2}"));
+        let settle = r.settling_text(false);
         s.push_str(&format!(
             "| {} | {:.3} | {} | {:.4} | {:.3} | {:.2} |\n",
             r.scenario,

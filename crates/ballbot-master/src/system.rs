@@ -369,6 +369,44 @@ impl System {
         Some(self.comps[l.from].name.as_str())
     }
 
+    /// The inputs of `component` (empty for an unknown component).
+    pub fn inputs(&self, component: &str) -> Vec<String> {
+        self.comps
+            .iter()
+            .find(|c| c.name == component)
+            .map_or_else(Vec::new, |c| c.fmu.names_with(Causality::Input))
+    }
+
+    /// The inputs of `component` that neither a connection nor a signal sets: they keep their
+    /// start value through the run.
+    pub fn unset_inputs(&self, component: &str) -> Vec<String> {
+        let Some(c) = self.comps.iter().find(|c| c.name == component) else {
+            return Vec::new();
+        };
+        let set: Vec<u32> = c
+            .links
+            .iter()
+            .chain(c.discrete_links.iter().map(|d| &d.link))
+            .map(|l| l.to_vr)
+            .chain(c.externals.iter().map(|e| e.0))
+            .collect();
+        c.fmu
+            .variables
+            .values()
+            .filter(|v| v.causality == Causality::Input && !set.contains(&v.vr))
+            .map(|v| v.name.clone())
+            .collect()
+    }
+
+    /// The output names of every component but `component`.
+    pub fn outputs_except(&self, component: &str) -> Vec<String> {
+        self.comps
+            .iter()
+            .filter(|c| c.name != component)
+            .flat_map(|c| c.fmu.names_with(Causality::Output))
+            .collect()
+    }
+
     fn find(&self, name: &str) -> Result<usize, String> {
         self.comps
             .iter()

@@ -49,7 +49,7 @@ pub struct Criteria {
 impl Default for Criteria {
     fn default() -> Self {
         Criteria {
-            fall_tilt_deg: 20.0,
+            fall_tilt_deg: ballbot_master::summary::FALL_TILT_DEG,
             max_final_position_error_m: 0.05,
             max_final_heading_error_deg: 2.0,
             require_settled: false,
