@@ -31,6 +31,10 @@ pub struct SweepArgs {
     /// $FMU_DIR, else $CARGO_TARGET_DIR/fmu, else target/fmu).
     #[arg(long)]
     pub fmu_dir: Option<PathBuf>,
+    /// A controller FMU of yours in place of BalanceController (instead of the file's
+    /// `controller =`); its parameters can then be swept by name.
+    #[arg(long, value_name = "FILE")]
+    pub controller: Option<PathBuf>,
     /// Only check the file against the FMUs and print the number of runs; run nothing.
     #[arg(long, conflicts_with_all = ["merge", "resume", "chunk"])]
     pub check: bool,

@@ -22,7 +22,13 @@ fn fmu_dir(args: &SweepArgs) -> PathBuf {
 
 /// Runs the command and returns what it prints: the summary and where the files are.
 pub fn run(args: &SweepArgs) -> Result<String, String> {
-    let spec = SweepSpec::load(&args.file)?;
+    let mut spec = SweepSpec::load(&args.file)?;
+    if let Some(c) = &args.controller {
+        if !c.is_file() {
+            return Err(format!("--controller {}: no such file", c.display()));
+        }
+        spec.controller = Some(c.clone());
+    }
     let fmus = FmuSet::in_dir(&fmu_dir(args));
     crate::fmu_dir::require(&fmus, "--fmu-dir", None)?;
     let plan = Plan::new(&spec, &fmus).map_err(|e| format!("{}: {e}", args.file.display()))?;

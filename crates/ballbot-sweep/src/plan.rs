@@ -43,6 +43,22 @@ impl Plan {
     pub fn new(spec: &SweepSpec, fmus: &FmuSet) -> Result<Plan, String> {
         let mut scenario =
             scenarios::by_name(&spec.scenario).map_err(|e| format!("scenario: {e}"))?;
+        let mut fmus = fmus.clone();
+        let mut opts = RunOptions::default();
+        if let Some(c) = &spec.controller {
+            if !c.is_file() {
+                return Err(format!("controller {}: no such file", c.display()));
+            }
+            fmus.controller = c.clone();
+            // The scenario's controller settings (mode, gains) are BalanceController's.
+            scenario.controller.clear();
+            opts.speed_loops = !scenarios::drives_plant_directly(c)?;
+            opts.check_controller_inputs = true;
+            opts.allow_unconnected = spec.allow_unconnected.clone();
+        } else if !spec.allow_unconnected.is_empty() {
+            return Err("allow_unconnected applies to the inputs of a controller = FMU".into());
+        }
+        let fmus = &fmus;
         let known = FmuParameters::read(fmus)?;
         let design = match &spec.design {
             DesignSpec::Grid(axes) => Design::grid(axes.clone()),
@@ -105,13 +121,40 @@ impl Plan {
             scenario.controller.retain(|(k, _)| *k != "mode");
             scenario.controller.push(("mode", m));
         }
+        // Every controller setting must be a parameter of the controller FMU: a mode for a
+        // controller without one would make every run an error.
+        for (k, _) in &scenario.controller {
+            if known.controller.contains(*k) {
+                continue;
+            }
+            return Err(if *k == "mode" && spec.mode.is_some() {
+                format!(
+                    "mode: the controller {} has no parameter \"mode\"; mode = sets \
+                     BalanceController's controller law: leave it out for a controller of your own",
+                    fmus.controller.display()
+                )
+            } else {
+                format!(
+                    "scenario {} sets the controller parameter {k:?}, which {} does not have: \
+                     give your FMU as controller = \"FILE\" (or --controller FILE), so that \
+                     the scenario's BalanceController settings are not set",
+                    scenario.name,
+                    fmus.controller.display()
+                )
+            });
+        }
         if let Some(t) = spec.stop_time {
             scenario.stop_time = t;
+        }
+        if spec.controller.is_some() {
+            // The loop as every run builds it, once: a controller input that nothing sets, or a
+            // start value the FMUs refuse, stops the sweep here rather than erring in every run.
+            scenarios::prepare(&scenario, fmus, &opts)?;
         }
         Ok(Plan {
             scenario,
             fmus: fmus.clone(),
-            opts: RunOptions::default(),
+            opts,
             design,
             criteria: spec.criteria.clone(),
             heat_map_metric: spec.heat_map_metric,

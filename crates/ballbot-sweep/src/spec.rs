@@ -11,6 +11,13 @@ use serde::Deserialize;
 pub struct SweepFile {
     /// A scenario of `ballbot list`.
     pub scenario: String,
+    /// A controller FMU of the user's in place of BalanceController (relative to the file); the
+    /// scenario's controller settings are then not set, and its own parameters can be swept.
+    pub controller: Option<PathBuf>,
+    /// Inputs of that controller meant to stay at their start value (any other input that no
+    /// output or signal sets is refused).
+    #[serde(default)]
+    pub allow_unconnected: Vec<String>,
     /// The controller's `mode`: "pd", "lqr", "two_loop" or "double_loop" (default: the scenario's).
     pub mode: Option<String>,
     /// Stop time [s] (default: the scenario's).
@@ -148,6 +155,9 @@ pub enum DesignSpec {
 #[derive(Clone, Debug)]
 pub struct SweepSpec {
     pub scenario: String,
+    /// The user's controller FMU (`controller =`, or `ballbot sweep --controller`).
+    pub controller: Option<PathBuf>,
+    pub allow_unconnected: Vec<String>,
     pub mode: Option<f64>,
     pub stop_time: Option<f64>,
     pub seed: u64,
@@ -515,6 +525,8 @@ impl SweepSpec {
         };
         Ok(SweepSpec {
             scenario: f.scenario,
+            controller: f.controller.map(|c| dir.join(c)),
+            allow_unconnected: f.allow_unconnected,
             mode,
             stop_time: f.stop_time,
             seed: f.seed.unwrap_or(1),

@@ -114,9 +114,16 @@ impl FmuParameters {
             (true, true) => Err(format!(
                 "{at}: {name:?} is a parameter of both the plant and the controller; write plant.{name} or controller.{name}"
             )),
-            (false, false) => Err(format!(
-                "{at}: unknown parameter {name:?}: neither the plant nor the controller FMU has it (nor is it {ADDED_MASS:?})"
-            )),
+            (false, false) => {
+                let closest = ballbot_master::names::closest(
+                    name,
+                    self.plant.iter().chain(&self.controller).map(String::as_str),
+                )
+                .map_or(String::new(), |c| format!("; the closest is {c}"));
+                Err(format!(
+                    "{at}: unknown parameter {name:?}: neither the plant nor the controller FMU has it (nor is it {ADDED_MASS:?}){closest}"
+                ))
+            }
         }
     }
 }
