@@ -40,7 +40,8 @@ struct Cli {
 #[derive(clap::Args, Clone)]
 struct LoopArgs {
     /// Directory holding BallbotPlant.fmu, SpeedLoops.fmu and BalanceController.fmu (default:
-    /// $FMU_DIR, else $CARGO_TARGET_DIR/fmu, else target/fmu: where fmu-build writes them).
+    /// $FMU_DIR, else the Python package's FMUs under `python -m ballbot_fmu`, else
+    /// $CARGO_TARGET_DIR/fmu, else target/fmu: where fmu-build writes them).
     #[arg(long)]
     fmu_dir: Option<PathBuf>,
     /// Override the stop time [s] (the scenario's, or the SSP file's DefaultExperiment, else 10 s).

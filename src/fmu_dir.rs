@@ -2,21 +2,34 @@
 //! to build them and how to point at another directory.
 
 use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
 
 use ballbot_master::scenarios::FmuSet;
 
-/// Where fmu-build puts the FMUs: `$FMU_DIR`, else `$CARGO_TARGET_DIR/fmu`, else `target/fmu`.
+/// The FMUs a package installed with this program carries (the Python wheel's), if any.
+static INSTALLED: OnceLock<PathBuf> = OnceLock::new();
+
+/// Makes `dir` the default FMU directory after `$FMU_DIR`: the Python package sets its own.
+pub fn set_installed(dir: PathBuf) {
+    let _ = INSTALLED.set(dir);
+}
+
+/// Where the FMUs are when no option names them: `$FMU_DIR`, else those of the installed
+/// package (the Python wheel's), else where fmu-build puts them: `$CARGO_TARGET_DIR/fmu`, else
+/// `target/fmu`.
 pub fn default_dir() -> PathBuf {
     let var = |k: &str| {
         std::env::var_os(k)
             .filter(|v| !v.is_empty())
             .map(PathBuf::from)
     };
-    var("FMU_DIR").unwrap_or_else(|| {
-        var("CARGO_TARGET_DIR")
-            .unwrap_or_else(|| PathBuf::from("target"))
-            .join("fmu")
-    })
+    var("FMU_DIR")
+        .or_else(|| INSTALLED.get().cloned())
+        .unwrap_or_else(|| {
+            var("CARGO_TARGET_DIR")
+                .unwrap_or_else(|| PathBuf::from("target"))
+                .join("fmu")
+        })
 }
 
 /// Errors unless every FMU of `set` is a file. `option` is how the user names the directory

@@ -28,7 +28,8 @@ pub struct SweepArgs {
     #[arg(long, num_args = 1.., value_name = "DIR", conflicts_with = "chunk")]
     pub merge: Vec<PathBuf>,
     /// Directory holding BallbotPlant.fmu, SpeedLoops.fmu and BalanceController.fmu (default:
-    /// $FMU_DIR, else $CARGO_TARGET_DIR/fmu, else target/fmu).
+    /// $FMU_DIR, else the Python package's FMUs under `python -m ballbot_fmu`, else
+    /// $CARGO_TARGET_DIR/fmu, else target/fmu).
     #[arg(long)]
     pub fmu_dir: Option<PathBuf>,
     /// A controller FMU of yours in place of BalanceController (instead of the file's

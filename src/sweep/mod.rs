@@ -11,4 +11,4 @@ pub mod progress;
 pub mod steps;
 
 pub use args::SweepArgs;
-pub use steps::run;
+pub use steps::{run, run_spec};

@@ -22,7 +22,12 @@ fn fmu_dir(args: &SweepArgs) -> PathBuf {
 
 /// Runs the command and returns what it prints: the summary and where the files are.
 pub fn run(args: &SweepArgs) -> Result<String, String> {
-    let mut spec = SweepSpec::load(&args.file)?;
+    run_spec(args, SweepSpec::load(&args.file)?)
+}
+
+/// [`run`] of a sweep already read (`args.file` names it in messages and gives the default
+/// output directory): the Python package's `sweep()` of a dict.
+pub fn run_spec(args: &SweepArgs, mut spec: SweepSpec) -> Result<String, String> {
     if let Some(c) = &args.controller {
         if !c.is_file() {
             return Err(format!("--controller {}: no such file", c.display()));

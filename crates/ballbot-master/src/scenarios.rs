@@ -341,8 +341,18 @@ pub fn run(s: &Scenario, fmus: &FmuSet, opts: &RunOptions) -> Result<(Recording,
 /// The loaded, wired and initialized system of a scenario, ready to run (what [`run`] runs; for
 /// a caller that wants the rows as they are made, [`System::run_also`]).
 pub fn prepare(s: &Scenario, fmus: &FmuSet, opts: &RunOptions) -> Result<System, String> {
-    let sys =
-        System::new(system_spec(s, fmus, opts)).map_err(|e| format!("scenario {}: {e}", s.name))?;
+    prepare_spec(s, fmus, opts, system_spec(s, fmus, opts))
+}
+
+/// [`prepare`] of the scenario's system `spec` as [`system_spec`] made it and the caller then
+/// changed (start values by name that a [`Scenario`]'s static names cannot hold).
+pub fn prepare_spec(
+    s: &Scenario,
+    fmus: &FmuSet,
+    opts: &RunOptions,
+    spec: SystemSpec,
+) -> Result<System, String> {
+    let sys = System::new(spec).map_err(|e| format!("scenario {}: {e}", s.name))?;
     // The loop's command path must be wired: a controller FMU of the user's that does not output
     // psi_dot_ref_1..3 would otherwise leave the speed loops at 0 and the robot falling, silently.
     let path: &[(&str, &str, Source)] = if opts.speed_loops {
