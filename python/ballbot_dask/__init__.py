@@ -10,8 +10,11 @@ them and writes the same runs.csv, summary.md and figures as a local run of the 
     run_sweep("examples/sweep_lqr_identified.toml", chunks=16, out="out/lqr_dask",
               scheduler="tcp://scheduler:8786")
 
-Every worker needs the `ballbot` binary and the three FMUs at the paths given (or on PATH and in
-$FMU_DIR), and the sweep file with the files it names at the same path as the client sees them.
+Where the workers have the `ballbot-fmu` wheel installed (`pip install ballbot_fmu-*.whl`), each
+task runs its chunk in-process through `ballbot_fmu.sweep` on the wheel's FMUs: nothing else to
+copy. Otherwise (or with `ballbot=PATH`) every worker needs the `ballbot` binary and the three
+FMUs at the paths given (or on PATH and in $FMU_DIR). Either way the sweep file, with the files
+it names, must be at the same path as the client sees it.
 """
 
 from __future__ import annotations
@@ -40,6 +43,25 @@ class ChunkResult:
     worker_host: str
 
 
+def _package():
+    """The installed ballbot_fmu package, or None."""
+    try:
+        import ballbot_fmu
+    except ImportError:
+        return None
+    return ballbot_fmu
+
+
+def _sweep_in_process(what: str, file: str, **kw):
+    """ballbot_fmu.sweep(file, **kw), its error as SweepFailed."""
+    import ballbot_fmu
+
+    try:
+        return ballbot_fmu.sweep(file, **kw)
+    except ballbot_fmu.BallbotError as e:
+        raise SweepFailed(f"{what}: {e}") from None
+
+
 def _ballbot(ballbot: str | os.PathLike | None) -> str:
     b = str(ballbot) if ballbot else (shutil.which("ballbot") or "ballbot")
     return b
@@ -63,12 +85,17 @@ def run_chunk(sweep_file: str, k: int, n: int, ballbot: str | None = None, fmu_d
     import socket
 
     start = time.perf_counter()
+    what = f"chunk {k}/{n} on {socket.gethostname()}"
     with tempfile.TemporaryDirectory(prefix="ballbot-dask-") as tmp:
-        cmd = [_ballbot(ballbot), "sweep", str(sweep_file), "--chunk", f"{k}/{n}", "--out", tmp,
-               "--jobs", str(jobs), "--quiet"]
-        if fmu_dir:
-            cmd += ["--fmu-dir", str(fmu_dir)]
-        _call(cmd, f"chunk {k}/{n} on {socket.gethostname()}")
+        if ballbot is None and _package() is not None:
+            # The wheel on this worker: the chunk runs in this process on the wheel's FMUs.
+            _sweep_in_process(what, str(sweep_file), chunk=(k, n), out=tmp, jobs=jobs, fmu_dir=fmu_dir)
+        else:
+            cmd = [_ballbot(ballbot), "sweep", str(sweep_file), "--chunk", f"{k}/{n}", "--out", tmp,
+                   "--jobs", str(jobs), "--quiet"]
+            if fmu_dir:
+                cmd += ["--fmu-dir", str(fmu_dir)]
+            _call(cmd, what)
         table = pathlib.Path(tmp, "runs.csv").read_bytes()
     return {"k": k, "n": n, "table": table, "seconds": time.perf_counter() - start,
             "worker_host": socket.gethostname()}
@@ -79,24 +106,31 @@ def run_sweep(sweep_file, chunks: int, out, client=None, scheduler: str | None =
     """Runs the sweep as `chunks` Dask tasks and writes out/runs.csv, out/summary.md and the figures.
 
     The cluster is `client` (a distributed.Client), else a client of `scheduler` (an address such as
-    "tcp://host:8786"). `ballbot` and `fmu_dir` are the paths on the workers (default: `ballbot` on
-    their PATH and their $FMU_DIR); `merge_ballbot` the binary here (default: `ballbot`). Returns the
-    chunks' results (with the time each task took on its worker) in chunk order.
+    "tcp://host:8786"). `ballbot` and `fmu_dir` are the paths on the workers (default: the installed
+    ballbot_fmu package where there is one, else `ballbot` on their PATH and their $FMU_DIR);
+    `merge_ballbot` the binary here (default: the package here, else `ballbot`). Returns the chunks'
+    results (with the time each task took on its worker) in chunk order.
     """
     import sys
 
     import cloudpickle
     from distributed import Client
 
-    # The task function travels by value: workers need the binary and the FMUs, not this package.
+    # The task function travels by value: workers need the wheel (or the binary and the FMUs), not
+    # this package.
     cloudpickle.register_pickle_by_value(sys.modules[__name__])
     if chunks < 1:
         raise ValueError(f"chunks = {chunks}: must be at least 1")
     sweep_file = str(pathlib.Path(sweep_file).resolve())
     out = pathlib.Path(out)
+    # Check and merge here: through the package when it is installed and no binary is named.
+    here_in_process = merge_ballbot is None and ballbot is None and _package() is not None
     # A bad file is refused here, naming the field, before any task starts.
-    check = [_ballbot(merge_ballbot or ballbot), "sweep", sweep_file, "--check"]
-    _call(check + (["--fmu-dir", str(fmu_dir)] if fmu_dir else []), "check")
+    if here_in_process:
+        _sweep_in_process("check", sweep_file, check=True, fmu_dir=fmu_dir)
+    else:
+        check = [_ballbot(merge_ballbot or ballbot), "sweep", sweep_file, "--check"]
+        _call(check + (["--fmu-dir", str(fmu_dir)] if fmu_dir else []), "check")
     own = None
     if client is None:
         if scheduler is None:
@@ -120,8 +154,11 @@ def run_sweep(sweep_file, chunks: int, out, client=None, scheduler: str | None =
         d.mkdir(parents=True, exist_ok=True)
         (d / "runs.csv").write_bytes(r.table)
         chunk_dirs.append(str(d))
-    cmd = [_ballbot(merge_ballbot or ballbot), "sweep", sweep_file, "--out", str(out), "--merge", *chunk_dirs]
-    if fmu_dir:
-        cmd += ["--fmu-dir", str(fmu_dir)]
-    _call(cmd, "merge")
+    if here_in_process:
+        _sweep_in_process("merge", sweep_file, out=str(out), merge=chunk_dirs, fmu_dir=fmu_dir)
+    else:
+        cmd = [_ballbot(merge_ballbot or ballbot), "sweep", sweep_file, "--out", str(out), "--merge", *chunk_dirs]
+        if fmu_dir:
+            cmd += ["--fmu-dir", str(fmu_dir)]
+        _call(cmd, "merge")
     return results
