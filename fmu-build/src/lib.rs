@@ -5,6 +5,7 @@
 //! validation.
 
 pub mod artifacts;
+pub mod cross_check;
 mod docpage;
 pub mod fmus;
 pub mod platform;

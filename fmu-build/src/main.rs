@@ -27,6 +27,11 @@ struct BuildArgs {
     /// Build the libraries in the dev profile instead of fmu-release (the workspace Cargo.toml).
     #[arg(long)]
     debug: bool,
+    /// Also write the FMUs in the FMI Cross-Check layout under DIR:
+    /// DIR/fmus/{2.0,3.0}/{cs,me}/<platform>/ballbot-fmu/<version>/<Model>/ with the FMU, its
+    /// reference result, inputs, options and ReadMe.txt (docs/FMI.md, "FMI Cross-Check").
+    #[arg(long, value_name = "DIR")]
+    cross_check: Option<PathBuf>,
     /// Output directory (default: $FMU_DIR, else <target>/fmu).
     #[arg(long)]
     out: Option<PathBuf>,
@@ -69,6 +74,26 @@ fn main() -> ExitCode {
     };
     for p in &paths {
         println!("{}", p.display());
+    }
+    if let Some(dir) = &args.cross_check {
+        let platform = match opts.build_target() {
+            Ok(t) => t.platform(),
+            Err(e) => {
+                eprintln!("fmu-build: {e}");
+                return ExitCode::FAILURE;
+            }
+        };
+        match fmu_build::cross_check::write(&fmus, &opts.out_dir, platform.folder, dir) {
+            Ok(models) => println!(
+                "{} cross-check model directories in {}",
+                models.len(),
+                dir.join("fmus").display()
+            ),
+            Err(e) => {
+                eprintln!("fmu-build: --cross-check {}: {e}", dir.display());
+                return ExitCode::FAILURE;
+            }
+        }
     }
     if args.validate {
         if let Err(e) = fmu_build::validate(&paths) {
