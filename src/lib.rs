@@ -1,7 +1,7 @@
-//! ballbot-fmu: the `ballbot` command line and the project's integration tests and benches.
-//! The work is done by the crates under `crates/` (docs/ARCHITECTURE.md shows how they depend on
-//! each other); this library re-exports them so that tests and benches name one dependency, and
-//! holds the `ballbot identify` command.
+//! ballbot-fmu: the `ballbot` command line ([`cli`], which the binary and the Python wheel's
+//! `python -m ballbot_fmu` run) and the project's integration tests and benches. The work is done
+//! by the crates under `crates/` (docs/ARCHITECTURE.md shows how they depend on each other); this
+//! library re-exports them so that tests and benches name one dependency.
 
 pub use ballbot_fmus as fmus;
 pub use ballbot_ident as ident;

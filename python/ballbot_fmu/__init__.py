@@ -7,8 +7,9 @@
     ballbot_fmu.sweep("SWEEP.toml")                      # the runs table of a sweep
 
 `python -m ballbot_fmu ...` (and the `ballbot` script) is the `ballbot` command line. The
-package's FMUs are the default FMU directory of every call (after $FMU_DIR). Errors raise
-BallbotError with the message the command line prints. docs/PYTHON.md describes the API.
+functions run the package's FMUs unless `fmu_dir=` names others; the command line's default is
+$FMU_DIR, else the package's. Errors raise BallbotError with the message the command line
+prints. docs/PYTHON.md describes the API.
 """
 
 import pathlib

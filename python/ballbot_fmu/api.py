@@ -163,7 +163,7 @@ def sweep(file_or_dict, jobs=None, *, out=None, controller=None, fmu_dir=None, c
     kw = dict(text=text, base_dir=base, jobs=None if jobs is None else int(jobs), chunk=chunk,
               resume=bool(resume), merge=[os.fspath(m) for m in merge or []],
               controller=os.fspath(controller) if controller is not None else None,
-              fmu_dir=os.fspath(fmu_dir) if fmu_dir is not None else None, check=bool(check))
+              fmu_dir=os.fspath(fmu_dir) if fmu_dir is not None else str(FMUS), check=bool(check))
     if check:
         return _native.sweep(file, out=None, **kw)
     if out is not None:

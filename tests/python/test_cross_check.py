@@ -100,7 +100,8 @@ def test_fmpys_simulation_of_every_fmu_matches_the_reference(runs):
 
 def test_the_tolerance_check_can_fail(runs):
     """The same check refuses a reference that is off: its band is not so wide that anything fits."""
-    d, opts, ref, res = runs["2.0/cs/linux64/ballbot-fmu/" + next(iter(runs)).split("/")[4] + "/BallbotPlant"]
+    key = next(k for k in runs if k.startswith("2.0/cs/") and k.endswith("/BallbotPlant"))
+    d, opts, ref, res = runs[key]
     off = ref.copy()
     name = "theta_x"
     span = float(np.ptp(ref[name]))

@@ -118,3 +118,29 @@ pub fn markdown_table(rows: &[Summary]) -> String {
     }
     s
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn recording(tilt_deg: &[f64]) -> Recording {
+        let cols = ["theta_x", "theta_y", "theta_z", "x_k", "y_k"];
+        let mut rec = Recording::new(cols.iter().map(|c| c.to_string()).collect());
+        for (k, th) in tilt_deg.iter().enumerate() {
+            rec.push(vec![k as f64 * 0.5, th / DEG, 0.0, 0.0, 0.0, 0.0]);
+        }
+        rec
+    }
+
+    #[test]
+    fn a_fall_is_the_first_time_beyond_the_fall_tilt() {
+        let s = summarize("x", &recording(&[2.0, 5.0, 19.9, 25.0, 91.6, 10.0])).unwrap();
+        assert_eq!(s.fell_at_s, Some(1.5));
+        assert_eq!(s.settling_text(true), "fell at t = 1.50 s");
+        assert!(markdown_table(&[s]).contains("| fell at t = 1.50 s |"));
+        let s = summarize("x", &recording(&[2.0, 1.0, 0.1, 0.0])).unwrap();
+        assert_eq!(s.fell_at_s, None);
+        assert_eq!(s.settling_text(true), "1.00 s");
+        assert_eq!(s.settling_text(false), "1.00");
+    }
+}
