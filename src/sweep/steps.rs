@@ -26,7 +26,18 @@ fn fmu_dir(args: &SweepArgs) -> PathBuf {
 /// on both plants runs (or merges) once per plant into `<out>/planar` and `<out>/3d` and then
 /// compares them in `<out>`.
 pub fn run(args: &SweepArgs) -> Result<String, String> {
-    let spec = SweepSpec::load(&args.file)?;
+    run_spec(args, SweepSpec::load(&args.file)?)
+}
+
+/// [`run`] of a sweep already read (`args.file` names it in messages and gives the default
+/// output directory): the Python package's `sweep()` of a dict.
+pub fn run_spec(args: &SweepArgs, mut spec: SweepSpec) -> Result<String, String> {
+    if let Some(c) = &args.controller {
+        if !c.is_file() {
+            return Err(format!("--controller {}: no such file", c.display()));
+        }
+        spec.controller = Some(c.clone());
+    }
     let dir = fmu_dir(args);
     let plans = spec
         .plant

@@ -15,6 +15,13 @@ pub struct SweepFile {
     /// The plant model: "planar" (default), "3d", or "both" (the sweep once per plant, and a
     /// figure of where they disagree).
     pub plant: Option<String>,
+    /// A controller FMU of the user's in place of BalanceController (relative to the file); the
+    /// scenario's controller settings are then not set, and its own parameters can be swept.
+    pub controller: Option<PathBuf>,
+    /// Inputs of that controller meant to stay at their start value (any other input that no
+    /// output or signal sets is refused).
+    #[serde(default)]
+    pub allow_unconnected: Vec<String>,
     /// The controller's `mode`: "pd", "lqr", "two_loop" or "double_loop" (default: the scenario's).
     pub mode: Option<String>,
     /// Stop time [s] (default: the scenario's).
@@ -53,7 +60,7 @@ pub struct Criteria {
 impl Default for Criteria {
     fn default() -> Self {
         Criteria {
-            fall_tilt_deg: 20.0,
+            fall_tilt_deg: ballbot_master::summary::FALL_TILT_DEG,
             max_final_position_error_m: 0.05,
             max_final_heading_error_deg: 2.0,
             require_settled: false,
@@ -171,6 +178,9 @@ impl PlantChoice {
 pub struct SweepSpec {
     pub scenario: String,
     pub plant: PlantChoice,
+    /// The user's controller FMU (`controller =`, or `ballbot sweep --controller`).
+    pub controller: Option<PathBuf>,
+    pub allow_unconnected: Vec<String>,
     pub mode: Option<f64>,
     pub stop_time: Option<f64>,
     pub seed: u64,
@@ -547,6 +557,8 @@ impl SweepSpec {
         Ok(SweepSpec {
             scenario: f.scenario,
             plant,
+            controller: f.controller.map(|c| dir.join(c)),
+            allow_unconnected: f.allow_unconnected,
             mode,
             stop_time: f.stop_time,
             seed: f.seed.unwrap_or(1),
