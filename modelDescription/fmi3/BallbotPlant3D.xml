@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="BallbotPlant3D" instantiationToken="{72a0b47b-d7f2-8adc-9c91-b7c30b09fe45}" description="Fully coupled 3-D ballbot: a rigid body on a ball that rolls without slipping, three omni-wheels, quaternion orientation, Kane's equations (docs/MODEL3D.md); the inputs and outputs of BallbotPlant" version="0.1.0" generationTool="fmu-export 0.1.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="BallbotPlant3D" instantiationToken="{bd2e087c-150b-84b7-878e-d546cfff082f}" description="Fully coupled 3-D ballbot: a rigid body on a ball that rolls without slipping, three omni-wheels, quaternion orientation, Kane's equations (docs/MODEL3D.md); the inputs and outputs of BallbotPlant" version="0.1.0" generationTool="fmu-export 0.1.0" variableNamingConvention="flat">
   <ModelExchange modelIdentifier="BallbotPlant3D" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" providesAdjointDerivatives="true" needsCompletedIntegratorStep="false"/>
   <CoSimulation modelIdentifier="BallbotPlant3D" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" providesAdjointDerivatives="true" canHandleVariableCommunicationStepSize="true" hasEventMode="false"/>
   <UnitDefinitions>
@@ -55,10 +55,10 @@
   </UnitDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Mode changes, time events and discrete-state updates"/>
-    <Category name="logStatusWarning" description="Messages of calls that return fmi2Warning"/>
-    <Category name="logStatusDiscard" description="Messages of calls that return fmi2Discard"/>
-    <Category name="logStatusError" description="Messages of calls that return fmi2Error"/>
-    <Category name="logStatusFatal" description="Messages of calls that return fmi2Fatal"/>
+    <Category name="logStatusWarning" description="Messages of calls that return fmi3Warning"/>
+    <Category name="logStatusDiscard" description="Messages of calls that return fmi3Discard"/>
+    <Category name="logStatusError" description="Messages of calls that return fmi3Error"/>
+    <Category name="logStatusFatal" description="Messages of calls that return fmi3Fatal"/>
     <Category name="logCalls" description="Every call of an FMI function with its arguments"/>
     <Category name="logAll" description="All of the categories above"/>
   </LogCategories>
