@@ -205,12 +205,16 @@ per_fmu!(
     every_value_reference_is_checked_when_the_other_list_is_empty,
     |f| {
         let api = Api3::load(f)?;
+        // A Float64 output as the unknown and a state or Float64 input as the known (an output
+        // that is no state, as the 3-D plant's angles, is not a known).
         let real = f
             .info
             .variables
             .iter()
             .position(|v| v.ty == VarType::Real && v.causality == Causality::Output)
             .ok_or("no Float64 output")? as u32;
+        let (_, knowns) = unknowns_and_knowns(f);
+        let known = *knowns.first().ok_or("no state or Float64 input")?;
         for cs in kinds(f) {
             for kind in [Kind::Adjoint, Kind::Directional] {
                 let provided = f.info.directional_derivatives;
@@ -250,7 +254,7 @@ per_fmu!(
                 }
                 // Known value references: answered only where the FMU declares the capability.
                 let r = fresh(&api, f, cs)?;
-                let (s, out) = derivative(&r, kind, &[real], &[real], &[1.0]);
+                let (s, out) = derivative(&r, kind, &[real], &[known], &[1.0]);
                 match (provided, s) {
                     (true, OK) if out.iter().all(|x| x.is_finite()) => {}
                     (false, ERR) => {
