@@ -180,6 +180,11 @@ impl Default for RunOptions {
 /// value (0), so a controller input of one of these names is set even then.
 pub const REFERENCES: [&str; 3] = ["x_ref", "y_ref", "theta_z_ref"];
 
+/// BalanceController's identification excitations (docs/INTERFACE.md): inputs of the loop that
+/// stay at 0 unless an identification drives them, so a controller of the user's that keeps them
+/// (a copy of BalanceController, say) is not refused for leaving them open.
+pub const EXCITATIONS: [&str; 3] = ["excitation_x", "excitation_y", "excitation_z"];
+
 /// The plant's wheel acceleration inputs, which SpeedLoops drives, or a controller that outputs
 /// them itself.
 const WHEEL_ACCELERATIONS: [&str; 3] = ["psi_ddot_1", "psi_ddot_2", "psi_ddot_3"];
@@ -615,7 +620,9 @@ fn check_controller_inputs(
         .collect();
     let open = sys.unset_inputs("controller");
     let refused = open.iter().find(|i| {
-        !REFERENCES.contains(&i.as_str()) && !opts.allow_unconnected.iter().any(|a| a == *i)
+        !REFERENCES.contains(&i.as_str())
+            && !EXCITATIONS.contains(&i.as_str())
+            && !opts.allow_unconnected.iter().any(|a| a == *i)
     });
     match refused {
         None => Ok(()),
