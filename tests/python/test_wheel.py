@@ -144,9 +144,12 @@ def test_run_on_the_3d_plant_equals_the_cli_csv_bit_for_bit(venv, tmp_path):
     columns, data, _ = run_in_wheel(venv, tmp_path / "wheel", scenario="diagonal_turn", plant="3d", stop_time=STOP)
     assert columns == header
     assert data.tobytes() == cli.tobytes()
-    # And it is not the planar run: the coupled plant turns the path.
-    _, planar, _ = run_in_wheel(venv, tmp_path / "planar", scenario="diagonal_turn", stop_time=STOP)
-    assert planar.shape == data.shape and planar.tobytes() != data.tobytes()
+    # And it is not the planar run: the coupled plant records more (the quaternion, body rates)
+    # and rolls elsewhere.
+    planar_columns, planar, _ = run_in_wheel(venv, tmp_path / "planar", scenario="diagonal_turn", stop_time=STOP)
+    assert set(planar_columns) < set(columns) and "q_w" in columns
+    x_planar, x_3d = planar[:, planar_columns.index("x_k")], data[:, columns.index("x_k")]
+    assert x_planar.shape == x_3d.shape and not np.array_equal(x_planar, x_3d)
     p = py(venv, """
         import ballbot_fmu
         try:
