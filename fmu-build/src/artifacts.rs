@@ -14,7 +14,7 @@ use std::time::UNIX_EPOCH;
 #[derive(Clone, Debug)]
 pub struct Libraries {
     pub target: BuildTarget,
-    /// Cargo's profile: "fmu-release" or "dev".
+    /// Cargo's profile: "release" or "dev".
     pub profile: &'static str,
     files: BTreeMap<String, PathBuf>,
 }

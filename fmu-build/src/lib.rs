@@ -60,8 +60,12 @@ pub struct Options {
     /// Compile the cdylibs (off: package the libraries the last build of this target and
     /// profile recorded).
     pub compile: bool,
-    /// Optimized (Cargo profile `fmu-release`, see the workspace Cargo.toml) or `dev`.
+    /// Optimized (Cargo profile `release`, the one the command line and the tests build in, so
+    /// that the libraries' dependencies are compiled once for all) or `dev`.
     pub release: bool,
+    /// Strip the optimized libraries' symbol tables (the exported fmi2*/fmi3* functions stay):
+    /// smaller files for every run to read and unpack. Off: function names for profilers.
+    pub strip: bool,
     /// `cargo build --target` triple; None: the host.
     pub target: Option<String>,
     pub out_dir: PathBuf,
@@ -73,6 +77,7 @@ impl Default for Options {
             check: false,
             compile: true,
             release: true,
+            strip: true,
             target: None,
             out_dir: fmu_dir(),
         }
@@ -83,7 +88,7 @@ impl Options {
     /// Cargo's name of the profile.
     pub fn profile(&self) -> &'static str {
         if self.release {
-            "fmu-release"
+            "release"
         } else {
             "dev"
         }
@@ -114,6 +119,13 @@ pub fn compile(fmus: &[Fmu], opts: &Options) -> Result<Libraries, String> {
     let packages: Vec<&str> = fmus.iter().map(|f| f.package).collect();
     for p in &packages {
         cmd.args(["-p", p]);
+        // Per package, so that the dependencies stay the artifacts the other builds share.
+        if opts.release && opts.strip {
+            cmd.args([
+                "--config",
+                &format!("profile.release.package.{p}.strip=\"symbols\""),
+            ]);
+        }
     }
     let out = cmd.output().map_err(|e| format!("cannot run cargo: {e}"))?;
     let record = record_path(opts)?;

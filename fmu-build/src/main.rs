@@ -24,9 +24,13 @@ struct BuildArgs {
     /// platform folder is linux64, linux32, win64, win32 or darwin64. Default: the host.
     #[arg(long, value_name = "TRIPLE")]
     target: Option<String>,
-    /// Build the libraries in the dev profile instead of fmu-release (the workspace Cargo.toml).
+    /// Build the libraries in the dev profile instead of release.
     #[arg(long)]
     debug: bool,
+    /// Keep the libraries' symbol tables (function names for profilers); by default the
+    /// release libraries are stripped to their exported fmi2*/fmi3* functions.
+    #[arg(long)]
+    no_strip: bool,
     /// Also write the FMUs in the FMI Cross-Check layout under DIR:
     /// DIR/fmus/{2.0,3.0}/{cs,me}/<platform>/ballbot-fmu/<version>/<Model>/ with the FMU, its
     /// reference result, inputs, options and ReadMe.txt (docs/FMI.md, "FMI Cross-Check").
@@ -62,6 +66,7 @@ fn main() -> ExitCode {
         check: args.check,
         compile: !args.no_compile,
         release: !args.debug,
+        strip: !args.no_strip,
         target: args.target,
         out_dir: args.out.unwrap_or_else(fmu_build::fmu_dir),
     };
