@@ -9,7 +9,10 @@ pub mod cross_check;
 mod docpage;
 pub mod fmus;
 pub mod platform;
-pub mod registry;
+
+/// The registry types, declared beside the FMUs (ballbot-fmus) so that its list of every FMU can
+/// use them.
+pub use ballbot_fmus::registry;
 
 use fmu_export::tooling::fmi2::xml;
 use registry::Fmu;
@@ -160,6 +163,50 @@ pub fn record_path(opts: &Options) -> Result<PathBuf, String> {
         &opts.build_target()?,
         opts.profile(),
     ))
+}
+
+/// Refuses a registry that disagrees with the folders under `fmus/`: every folder there is the
+/// cdylib package of one entry of `ballbot_fmus::every_fmu!`, named after its modelIdentifier,
+/// and every entry has its folder (docs/FMI.md, "Adding an FMU").
+pub fn check_fmu_folders(all: &[Fmu]) -> Result<(), String> {
+    let dir = workspace_root().join("fmus");
+    let entries =
+        std::fs::read_dir(&dir).map_err(|e| format!("cannot read {}: {e}", dir.display()))?;
+    let mut folders = Vec::new();
+    for entry in entries {
+        let entry = entry.map_err(|e| format!("cannot read {}: {e}", dir.display()))?;
+        if entry.path().join("Cargo.toml").is_file() {
+            folders.push(entry.file_name().to_string_lossy().into_owned());
+        }
+    }
+    let mut errors = Vec::new();
+    for f in all {
+        if f.info.name != f.package {
+            errors.push(format!(
+                "{}: the model's modelIdentifier is {} (the type, the package and its folder \
+                 under fmus/ are named after it)",
+                f.package, f.info.name
+            ));
+        }
+        if !folders.iter().any(|d| d == f.package) {
+            errors.push(format!(
+                "{} is declared in ballbot-fmus (every_fmu!) but has no folder fmus/{}",
+                f.package, f.package
+            ));
+        }
+    }
+    for d in &folders {
+        if !all.iter().any(|f| f.package == d) {
+            errors.push(format!(
+                "fmus/{d} is not declared: add its module to ballbot-fmus' every_fmu! list"
+            ));
+        }
+    }
+    if errors.is_empty() {
+        Ok(())
+    } else {
+        Err(errors.join("\n"))
+    }
 }
 
 /// Check (or write) the checked-in modelDescription/<id>.xml and its FMI 3.0 counterpart
@@ -392,4 +439,25 @@ pub fn validate(paths: &[PathBuf]) -> Result<(), String> {
         return Err("FMPy validation reported problems (see above)".into());
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_registry_and_the_folders_under_fmus_agree() {
+        check_fmu_folders(fmus::all()).unwrap();
+        let all = fmus::all();
+        let mut more = all.to_vec();
+        more.push(Fmu {
+            package: "NoSuchFmu",
+            ..all[0]
+        });
+        let e = check_fmu_folders(&more).unwrap_err();
+        assert!(e.contains("no folder fmus/NoSuchFmu"), "{e}");
+        assert!(e.contains("modelIdentifier is Oscillator"), "{e}");
+        let e = check_fmu_folders(&all[1..]).unwrap_err();
+        assert!(e.contains("fmus/Oscillator is not declared"), "{e}");
+    }
 }

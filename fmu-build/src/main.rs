@@ -46,6 +46,10 @@ struct BuildArgs {
 fn main() -> ExitCode {
     let args = BuildArgs::parse();
     let all = fmu_build::fmus::all();
+    if let Err(e) = fmu_build::check_fmu_folders(all) {
+        eprintln!("fmu-build: {e}");
+        return ExitCode::FAILURE;
+    }
     let fmus: Vec<_> = if args.names.is_empty() {
         all.to_vec()
     } else {

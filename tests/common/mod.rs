@@ -91,7 +91,7 @@ pub fn check_fmu(name: &str, covered: &[&str], check: impl FnOnce(&Fmu) -> Resul
         .collect();
     assert!(
         missing.is_empty(),
-        "per_fmu! (tests/common/mod.rs) has no test case for {}: add it to the list there",
+        "per_fmu! (tests/common/mod.rs) has no test case for {}: it takes its cases from ballbot_fmus::every_fmu!",
         missing.join(", ")
     );
     let f = named(name);
@@ -105,18 +105,18 @@ pub fn check_fmu(name: &str, covered: &[&str], check: impl FnOnce(&Fmu) -> Resul
 }
 
 /// `per_fmu!(test_name, |f| -> Result<(), String>)`: one test case per FMU of the registry,
-/// `test_name::<modelIdentifier>`, so a failure names its FMU. The FMUs are listed here by name
-/// because a macro cannot iterate the registry; [`check_fmu`] fails while the two differ.
+/// `test_name::<modelIdentifier>`, so a failure names its FMU. The cases come from the list the
+/// registry is built from (`ballbot_fmus::every_fmu!`); [`check_fmu`] still fails if the two
+/// ever differ.
 // Allowed unused: not every test binary that shares this module has per-FMU tests.
 #[allow(unused_macros)]
 macro_rules! per_fmu {
     ($(#[$meta:meta])* $test:ident, $check:expr $(,)?) => {
-        $crate::common::per_fmu!(
-            @cases [Oscillator BallbotPlant BallbotPlant3D SpeedLoops BalanceController]
-            $(#[$meta])* $test, $check
+        ballbot_fmu::fmus::every_fmu!(
+            $crate::common::per_fmu! [@cases $(#[$meta])* $test, $check]
         );
     };
-    (@cases [$($fmu:ident)*] $(#[$meta:meta])* $test:ident, $check:expr) => {
+    ([@cases $(#[$meta:meta])* $test:ident, $check:expr] $krate:tt; $($module:ident :: $fmu:ident),*) => {
         $(#[$meta])*
         mod $test {
             #[allow(unused_imports)]

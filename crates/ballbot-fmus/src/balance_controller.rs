@@ -22,6 +22,8 @@ use ballbot_model::model::params::{Params, ALPHA_MAX, ALPHA_MIN, BETA_MAX, BETA_
 use fmu_export::declare_variables;
 use fmu_export::{DefaultExperiment, ModelInfo, ModelResult, Values, Var};
 use fmu_export::{Sampled, SampledModel};
+use fmu_export::FmuModel;
+use crate::registry::{TestSignal, TestSpec};
 
 const RAD: &str = "rad";
 const ACC: &str = "rad/s2";
@@ -429,3 +431,28 @@ impl SampledModel for BalanceLaw {
         Ok(law)
     }
 }
+
+/// The experiment fmu-build writes the Rust reference of and the validation tests run on this
+/// FMU (docs/FMI.md, "Adding an FMU").
+pub const TEST: TestSpec = TestSpec {
+    inputs: &[
+        (
+            "theta_x",
+            TestSignal::Sine {
+                offset: 0.0,
+                amplitude: 0.03,
+                freq_hz: 1.0,
+            },
+        ),
+        (
+            "y_ref",
+            TestSignal::Step {
+                time: 0.2,
+                before: 0.0,
+                after: 0.5,
+            },
+        ),
+    ],
+    stop_time: 1.0,
+    ..TestSpec::default_for(&<BalanceController as FmuModel>::INFO)
+};

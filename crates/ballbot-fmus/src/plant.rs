@@ -15,6 +15,7 @@ use ballbot_model::model::params::Params;
 use ballbot_model::model::state::{idx, Inputs, StateVector, N_INPUTS, N_STATES};
 use fmu_export::declare_variables;
 use fmu_export::{DefaultExperiment, FmuModel, ModelInfo, ModelResult, Values, Var};
+use crate::registry::{TestSignal, TestSpec};
 
 const RAD: &str = "rad";
 const RATE: &str = "rad/s";
@@ -385,3 +386,29 @@ impl FmuModel for BallbotPlant {
         Ok(())
     }
 }
+
+/// The experiment fmu-build writes the Rust reference of and the validation tests run on this
+/// FMU (docs/FMI.md, "Adding an FMU").
+pub const TEST: TestSpec = TestSpec {
+    inputs: &[
+        (
+            "psi_ddot_1",
+            TestSignal::Sine {
+                offset: 0.0,
+                amplitude: 0.5,
+                freq_hz: 1.0,
+            },
+        ),
+        (
+            "F_y",
+            TestSignal::Step {
+                time: 0.5,
+                before: 0.0,
+                after: 0.2,
+            },
+        ),
+    ],
+    start_values: &[("theta_x", 0.01), ("theta_z", 0.2)],
+    stop_time: 1.0,
+    ..TestSpec::default_for(&<BallbotPlant as FmuModel>::INFO)
+};

@@ -19,6 +19,7 @@ use ballbot_model::model3d::jacobian::InputVector;
 use ballbot_model::model3d::{state_from_angles, Params3d, Plant3d, State3d, N_STATES};
 use fmu_export::declare_variables;
 use fmu_export::{DefaultExperiment, FmuModel, Initial, ModelInfo, ModelResult, Values, Var};
+use crate::registry::{TestSignal, TestSpec};
 
 const RAD: &str = "rad";
 const RATE: &str = "rad/s";
@@ -474,3 +475,36 @@ impl FmuModel for BallbotPlant3D {
 
 // The state vector of the declaration is the model's.
 const _: () = assert!(W_Z - X_K + 1 == N_STATES && DER_W_Z - DER_X_K + 1 == N_STATES);
+
+/// The experiment fmu-build writes the Rust reference of and the validation tests run on this
+/// FMU (docs/FMI.md, "Adding an FMU").
+/// The experiment of BallbotPlant, and the ball rolling while the body turns: coupled motion.
+pub const TEST: TestSpec = TestSpec {
+    inputs: &[
+        (
+            "psi_ddot_1",
+            TestSignal::Sine {
+                offset: 0.0,
+                amplitude: 0.5,
+                freq_hz: 1.0,
+            },
+        ),
+        (
+            "F_y",
+            TestSignal::Step {
+                time: 0.5,
+                before: 0.0,
+                after: 0.2,
+            },
+        ),
+    ],
+    start_values: &[
+        ("theta_x", 0.01),
+        ("theta_y", -0.02),
+        ("theta_z", 0.2),
+        ("omega_z", 1.0),
+        ("v_x", 0.1),
+    ],
+    stop_time: 1.0,
+    ..TestSpec::default_for(&<BallbotPlant3D as FmuModel>::INFO)
+};

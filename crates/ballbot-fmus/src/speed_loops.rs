@@ -8,6 +8,8 @@ use ballbot_model::control::speed_loop::{SpeedLoop, SpeedLoopMemory};
 use fmu_export::declare_variables;
 use fmu_export::{DefaultExperiment, ModelInfo, ModelResult, Values, Var};
 use fmu_export::{Sampled, SampledModel};
+use fmu_export::FmuModel;
+use crate::registry::{TestSignal, TestSpec};
 
 declare_variables! {
     pub static VARIABLES;
@@ -123,3 +125,28 @@ impl SampledModel for SpeedLoopBank {
         Ok(SpeedLoopBank { loops })
     }
 }
+
+/// The experiment fmu-build writes the Rust reference of and the validation tests run on this
+/// FMU (docs/FMI.md, "Adding an FMU").
+pub const TEST: TestSpec = TestSpec {
+    inputs: &[
+        (
+            "psi_dot_ref_1",
+            TestSignal::Step {
+                time: 0.1,
+                before: 0.0,
+                after: 10.0,
+            },
+        ),
+        (
+            "psi_dot_ref_2",
+            TestSignal::Sine {
+                offset: 0.0,
+                amplitude: 3.0,
+                freq_hz: 2.0,
+            },
+        ),
+    ],
+    stop_time: 0.5,
+    ..TestSpec::default_for(&<SpeedLoops as FmuModel>::INFO)
+};

@@ -1,6 +1,6 @@
 //! What fmu-build and the validation tests know about one FMU of the project: its declaration,
 //! its cdylib package, a test experiment, and a way to simulate it directly in Rust (no FMI) to
-//! compare the FMU's results against.
+//! compare the FMU's results against. The list of every FMU is [`every_fmu!`](crate::every_fmu).
 
 use fmu_export::{Causality, FmuModel, ModelInfo};
 
