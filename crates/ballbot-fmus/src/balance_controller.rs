@@ -9,6 +9,7 @@
 use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 
+use crate::registry::{TestSignal, TestSpec};
 use ballbot_model::control::double_loop::{design, DoubleLoop, DoubleLoopMemory, DoubleLoopParams};
 use ballbot_model::control::estimator::{plane_state, Estimator, EstimatorMemory, Measurements};
 use ballbot_model::control::heading::HeadingController;
@@ -20,10 +21,9 @@ use ballbot_model::control::Plane;
 use ballbot_model::model::kinematics::{wheel_jacobian, wheel_jacobian_inv};
 use ballbot_model::model::params::{Params, ALPHA_MAX, ALPHA_MIN, BETA_MAX, BETA_MIN};
 use fmu_export::declare_variables;
+use fmu_export::FmuModel;
 use fmu_export::{DefaultExperiment, ModelInfo, ModelResult, Values, Var};
 use fmu_export::{Sampled, SampledModel};
-use fmu_export::FmuModel;
-use crate::registry::{TestSignal, TestSpec};
 
 const RAD: &str = "rad";
 const ACC: &str = "rad/s2";

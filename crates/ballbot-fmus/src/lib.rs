@@ -39,4 +39,4 @@ macro_rules! registry_of {
         ),*];
     };
 }
-every_fmu!(registry_of! []);
+every_fmu!(registry_of![]);

@@ -8,6 +8,7 @@
 use nalgebra::{SVector, Vector3};
 use serde::{Deserialize, Serialize};
 
+use crate::registry::{TestSignal, TestSpec};
 use ballbot_model::model::dynamics::Plant;
 use ballbot_model::model::jacobian::jacobians;
 use ballbot_model::model::kinematics::wheel_jacobian_inv;
@@ -15,7 +16,6 @@ use ballbot_model::model::params::Params;
 use ballbot_model::model::state::{idx, Inputs, StateVector, N_INPUTS, N_STATES};
 use fmu_export::declare_variables;
 use fmu_export::{DefaultExperiment, FmuModel, ModelInfo, ModelResult, Values, Var};
-use crate::registry::{TestSignal, TestSpec};
 
 const RAD: &str = "rad";
 const RATE: &str = "rad/s";

@@ -13,13 +13,13 @@
 use nalgebra::SVector;
 use serde::{Deserialize, Serialize};
 
+use crate::registry::{TestSignal, TestSpec};
 use ballbot_model::model::params::Params;
 use ballbot_model::model::state::{Inputs, N_INPUTS};
 use ballbot_model::model3d::jacobian::InputVector;
 use ballbot_model::model3d::{state_from_angles, Params3d, Plant3d, State3d, N_STATES};
 use fmu_export::declare_variables;
 use fmu_export::{DefaultExperiment, FmuModel, Initial, ModelInfo, ModelResult, Values, Var};
-use crate::registry::{TestSignal, TestSpec};
 
 const RAD: &str = "rad";
 const RATE: &str = "rad/s";

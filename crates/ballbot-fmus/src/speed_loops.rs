@@ -4,12 +4,12 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::registry::{TestSignal, TestSpec};
 use ballbot_model::control::speed_loop::{SpeedLoop, SpeedLoopMemory};
 use fmu_export::declare_variables;
+use fmu_export::FmuModel;
 use fmu_export::{DefaultExperiment, ModelInfo, ModelResult, Values, Var};
 use fmu_export::{Sampled, SampledModel};
-use fmu_export::FmuModel;
-use crate::registry::{TestSignal, TestSpec};
 
 declare_variables! {
     pub static VARIABLES;
