@@ -2,7 +2,8 @@
 //! features in `cargo run -p fmu-build`, in fmu-build's build of the FMU libraries and in
 //! `cargo build --bin ballbot` (cargo compiles a crate once per set of features). When a
 //! dependency update breaks this, the message names the crate and the features to add to
-//! `crates/workspace-hack/Cargo.toml` (BENCHMARKS.md, "Build time").
+//! `crates/workspace-hack/Cargo.toml` (BENCHMARKS.md, "Build time"). fmu-build's own
+//! dependencies are held to the same, so that the demo's two builds share them too.
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::Path;
@@ -61,15 +62,9 @@ fn the_fmu_closure_has_the_command_lines_features_in_every_build() {
         );
     }
     let mut differ = Vec::new();
-    for (krate, feats) in &fmus {
-        let Some(theirs) = cli.get(krate) else {
-            continue;
-        };
-        for (who, ours) in [
-            ("the FMU libraries", Some(feats)),
-            ("fmu-build", fmu_build.get(krate)),
-        ] {
-            let Some(ours) = ours else {
+    for (who, closure) in [("the FMU libraries", &fmus), ("fmu-build", &fmu_build)] {
+        for (krate, ours) in closure {
+            let Some(theirs) = cli.get(krate) else {
                 continue;
             };
             if !ours.is_subset(theirs) {
@@ -81,8 +76,9 @@ fn the_fmu_closure_has_the_command_lines_features_in_every_build() {
     }
     assert!(
         differ.is_empty(),
-        "crates of the FMUs' closure would be compiled twice; give them the command line's \
-         features in crates/workspace-hack/Cargo.toml:\n{}",
+        "crates would be compiled twice; give them the command line's features in \
+         crates/workspace-hack/Cargo.toml (the FMUs' closure) or fmu-build/Cargo.toml (its \
+         own):\n{}",
         differ.join("\n")
     );
 }
