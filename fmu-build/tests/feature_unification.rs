@@ -9,13 +9,14 @@ use std::collections::{BTreeMap, BTreeSet};
 use std::path::Path;
 use std::process::Command;
 
-/// Per third-party crate (`name vX.Y.Z`) of `cargo tree -e normal,build` of `packages`, the
-/// feature lists it is built with (two when the build scripts' and proc-macros' side differs).
-fn features(packages: &[&str]) -> BTreeMap<String, BTreeSet<String>> {
+/// Per third-party crate (`name vX.Y.Z`) of `cargo tree -e <edges>` of `packages`, the feature
+/// lists it is built with (with build and proc-macro edges, two when the build scripts' and
+/// proc-macros' side differs from the libraries' side).
+fn features(packages: &[&str], edges: &str) -> BTreeMap<String, BTreeSet<String>> {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
     let mut cmd = Command::new(&cargo);
-    cmd.args(["tree", "-e", "normal,build", "--prefix", "none"])
+    cmd.args(["tree", "-e", edges, "--prefix", "none"])
         .args(["--format", "{p}|{f}"])
         .current_dir(&root);
     for p in packages {
@@ -50,9 +51,17 @@ fn features(packages: &[&str]) -> BTreeMap<String, BTreeSet<String>> {
 #[test]
 fn the_fmu_closure_has_the_command_lines_features_in_every_build() {
     let packages: Vec<&str> = fmu_build::fmus::all().iter().map(|f| f.package).collect();
-    let fmus = features(&packages);
-    let cli = features(&["ballbot-fmu"]);
-    let fmu_build = features(&["fmu-build"]);
+    // Both sides (the libraries' and the build scripts' and proc-macros'), where a crate may
+    // appear twice, and the libraries' side alone, where each crate appears once.
+    for edges in ["normal,build", "normal,no-proc-macro"] {
+        check(&packages, edges);
+    }
+}
+
+fn check(packages: &[&str], edges: &str) {
+    let fmus = features(packages, edges);
+    let cli = features(&["ballbot-fmu"], edges);
+    let fmu_build = features(&["fmu-build"], edges);
     // A misread tree would pass everything below.
     for krate in ["nalgebra", "serde", "num-traits"] {
         assert!(
@@ -76,9 +85,9 @@ fn the_fmu_closure_has_the_command_lines_features_in_every_build() {
     }
     assert!(
         differ.is_empty(),
-        "crates would be compiled twice; give them the command line's features in \
-         crates/workspace-hack/Cargo.toml (the FMUs' closure) or fmu-build/Cargo.toml (its \
-         own):\n{}",
+        "crates would be compiled twice (cargo tree -e {edges}); give them the command line's \
+         features in crates/workspace-hack/Cargo.toml (the FMUs' closure) or \
+         fmu-build/Cargo.toml (its own):\n{}",
         differ.join("\n")
     );
 }
