@@ -24,9 +24,13 @@ struct BuildArgs {
     /// platform folder is linux64, linux32, win64, win32 or darwin64. Default: the host.
     #[arg(long, value_name = "TRIPLE")]
     target: Option<String>,
-    /// Build the libraries in the dev profile instead of fmu-release (the workspace Cargo.toml).
+    /// Build the libraries in the dev profile instead of release.
     #[arg(long)]
     debug: bool,
+    /// Keep the libraries' symbol tables (function names for profilers); by default the
+    /// release libraries are stripped to their exported fmi2*/fmi3* functions.
+    #[arg(long)]
+    no_strip: bool,
     /// Also write the FMUs in the FMI Cross-Check layout under DIR:
     /// DIR/fmus/{2.0,3.0}/{cs,me}/<platform>/ballbot-fmu/<version>/<Model>/ with the FMU, its
     /// reference result, inputs, options and ReadMe.txt (docs/FMI.md, "FMI Cross-Check").
@@ -42,6 +46,10 @@ struct BuildArgs {
 fn main() -> ExitCode {
     let args = BuildArgs::parse();
     let all = fmu_build::fmus::all();
+    if let Err(e) = fmu_build::check_fmu_folders(all) {
+        eprintln!("fmu-build: {e}");
+        return ExitCode::FAILURE;
+    }
     let fmus: Vec<_> = if args.names.is_empty() {
         all.to_vec()
     } else {
@@ -62,6 +70,7 @@ fn main() -> ExitCode {
         check: args.check,
         compile: !args.no_compile,
         release: !args.debug,
+        strip: !args.no_strip,
         target: args.target,
         out_dir: args.out.unwrap_or_else(fmu_build::fmu_dir),
     };

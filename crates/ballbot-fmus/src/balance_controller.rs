@@ -9,6 +9,7 @@
 use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 
+use crate::registry::{TestSignal, TestSpec};
 use ballbot_model::control::double_loop::{design, DoubleLoop, DoubleLoopMemory, DoubleLoopParams};
 use ballbot_model::control::estimator::{plane_state, Estimator, EstimatorMemory, Measurements};
 use ballbot_model::control::heading::HeadingController;
@@ -20,6 +21,7 @@ use ballbot_model::control::Plane;
 use ballbot_model::model::kinematics::{wheel_jacobian, wheel_jacobian_inv};
 use ballbot_model::model::params::{Params, ALPHA_MAX, ALPHA_MIN, BETA_MAX, BETA_MIN};
 use fmu_export::declare_variables;
+use fmu_export::FmuModel;
 use fmu_export::{DefaultExperiment, ModelInfo, ModelResult, Values, Var};
 use fmu_export::{Sampled, SampledModel};
 
@@ -429,3 +431,28 @@ impl SampledModel for BalanceLaw {
         Ok(law)
     }
 }
+
+/// The experiment fmu-build writes the Rust reference of and the validation tests run on this
+/// FMU (docs/FMI.md, "Adding an FMU").
+pub const TEST: TestSpec = TestSpec {
+    inputs: &[
+        (
+            "theta_x",
+            TestSignal::Sine {
+                offset: 0.0,
+                amplitude: 0.03,
+                freq_hz: 1.0,
+            },
+        ),
+        (
+            "y_ref",
+            TestSignal::Step {
+                time: 0.2,
+                before: 0.0,
+                after: 0.5,
+            },
+        ),
+    ],
+    stop_time: 1.0,
+    ..TestSpec::default_for(&<BalanceController as FmuModel>::INFO)
+};

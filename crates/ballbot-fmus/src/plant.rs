@@ -8,6 +8,7 @@
 use nalgebra::{SVector, Vector3};
 use serde::{Deserialize, Serialize};
 
+use crate::registry::{TestSignal, TestSpec};
 use ballbot_model::model::dynamics::Plant;
 use ballbot_model::model::jacobian::jacobians;
 use ballbot_model::model::kinematics::wheel_jacobian_inv;
@@ -385,3 +386,29 @@ impl FmuModel for BallbotPlant {
         Ok(())
     }
 }
+
+/// The experiment fmu-build writes the Rust reference of and the validation tests run on this
+/// FMU (docs/FMI.md, "Adding an FMU").
+pub const TEST: TestSpec = TestSpec {
+    inputs: &[
+        (
+            "psi_ddot_1",
+            TestSignal::Sine {
+                offset: 0.0,
+                amplitude: 0.5,
+                freq_hz: 1.0,
+            },
+        ),
+        (
+            "F_y",
+            TestSignal::Step {
+                time: 0.5,
+                before: 0.0,
+                after: 0.2,
+            },
+        ),
+    ],
+    start_values: &[("theta_x", 0.01), ("theta_z", 0.2)],
+    stop_time: 1.0,
+    ..TestSpec::default_for(&<BallbotPlant as FmuModel>::INFO)
+};
