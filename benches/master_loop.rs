@@ -22,11 +22,11 @@ use std::sync::Arc;
 use std::time::Instant;
 use support::{median, rounds};
 
-use ballbot_fmu::master::fmu::{FmuImport, Kind, LoadedFmu};
 use ballbot_fmu::master::fmu_cache;
 use ballbot_fmu::master::read_plan::{self, Feed};
 use ballbot_fmu::master::scenarios::{self, FmuSet, RunOptions};
-use ballbot_fmu::master::system::{Connection, System, SystemSpec};
+use ballbot_fmu::master::{Connection, System, SystemSpec};
+use ballbot_fmu::master::{FmuImport, Kind, LoadedFmu};
 use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
 use fmi::schema::fmi2::Causality;
 use fmi::traits::FmiInstance;

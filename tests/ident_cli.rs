@@ -6,7 +6,7 @@ use ballbot_fmu::ident::experiment::{record_columns, synthetic_data, RustClosedL
 use ballbot_fmu::ident::input::InputChoice;
 use ballbot_fmu::ident::validation::ValidationKind;
 use ballbot_fmu::identify::{run, IdentifyArgs};
-use ballbot_fmu::master::record::Recording;
+use ballbot_fmu::master::Recording;
 use ballbot_fmu::model::Params;
 use std::path::PathBuf;
 

@@ -7,10 +7,10 @@ mod common;
 use std::path::PathBuf;
 use std::sync::OnceLock;
 
-use ballbot_fmu::master::fmu::LoadedFmu;
-use ballbot_fmu::master::record::Recording;
 use ballbot_fmu::master::scenarios::{self, FmuSet, RunOptions};
-use ballbot_fmu::master::summary::Summary;
+use ballbot_fmu::master::LoadedFmu;
+use ballbot_fmu::master::Recording;
+use ballbot_fmu::master::Summary;
 
 /// The FMI 3.0 zip of `name`, packaged from the library the tests built (out_dir/fmi3/).
 fn fmi3(name: &str) -> PathBuf {

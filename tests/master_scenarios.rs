@@ -6,15 +6,13 @@ mod common;
 use std::collections::BTreeMap;
 use std::sync::OnceLock;
 
-use ballbot_fmu::master::fmu::LoadedFmu;
-use ballbot_fmu::master::record::Recording;
 use ballbot_fmu::master::scenarios::{self, FmuSet, RunOptions};
-use ballbot_fmu::master::signal::Signal;
 use ballbot_fmu::master::ssp;
-use ballbot_fmu::master::summary::Summary;
-use ballbot_fmu::master::system::{
-    ComponentSpec, Connection, JacobiStart, Ordering, System, SystemSpec,
-};
+use ballbot_fmu::master::LoadedFmu;
+use ballbot_fmu::master::Recording;
+use ballbot_fmu::master::Signal;
+use ballbot_fmu::master::Summary;
+use ballbot_fmu::master::{ComponentSpec, Connection, JacobiStart, Ordering, System, SystemSpec};
 
 const DEG: f64 = std::f64::consts::PI / 180.0;
 

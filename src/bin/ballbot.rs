@@ -8,19 +8,13 @@ use clap::parser::ValueSource;
 use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 
 use ballbot_fmu::fmu_dir;
-use ballbot_fmu::master::archive;
-use ballbot_fmu::master::csv_thread::CsvWriterThread;
-use ballbot_fmu::master::fmu::{read_description, Description};
-use ballbot_fmu::master::output_guard::{check_writable, parent_exists, refuse_overwrite};
-use ballbot_fmu::master::plot::plot_scenario;
-use ballbot_fmu::master::record::CsvStream;
-use ballbot_fmu::master::replace::write_in_place;
-use ballbot_fmu::master::run_size;
 use ballbot_fmu::master::scenarios::{self, FmuSet, RunOptions, Scenario};
-use ballbot_fmu::master::signal::Signal;
-use ballbot_fmu::master::ssp;
-use ballbot_fmu::master::summary::{markdown_table, summarize, Summary};
-use ballbot_fmu::master::system::{JacobiStart, Ordering, System};
+use ballbot_fmu::master::{
+    check_writable, install_interrupt_cleanup, markdown_table, parent_exists, plot_scenario,
+    read_description, refuse_overwrite, run_size, set_interrupt_note, ssp, summarize,
+    write_in_place, CsvStream, CsvWriterThread, Description, JacobiStart, Ordering, Signal,
+    Summary, System,
+};
 use ballbot_fmu::model::Params;
 use ballbot_fmu::view::{self, Geometry, PageInfo, ViewError};
 
@@ -308,7 +302,7 @@ fn run_many(
                     args.out.display()
                 ),
             };
-            archive::set_interrupt_note(format!(
+            set_interrupt_note(format!(
                 "{} and {} keep what they held before (a scenario's files are put in place \
                  only when its run succeeds){before}",
                 args.out.join(format!("{}.csv", s.name)).display(),
@@ -492,7 +486,7 @@ fn run_ssp(
     let mut system =
         System::new(sys.spec.clone()).map_err(|e| format!("{}: {e}", file.display()))?;
     let mut out = CsvStream::create(&csv, &system.columns())?;
-    archive::set_interrupt_note(format!(
+    set_interrupt_note(format!(
         "{} holds the rows up to the interrupt (the last one may be cut off)",
         csv.display()
     ));
@@ -540,11 +534,11 @@ fn run_view(file: &Path, output: Option<&Path>, params: Option<&Path>) -> Result
 
 fn main() -> ExitCode {
     // First, before any thread starts: an interrupted run removes the FMUs it unpacked.
-    if let Err(e) = archive::install_interrupt_cleanup() {
+    if let Err(e) = install_interrupt_cleanup() {
         eprintln!("ballbot: {e}");
         return ExitCode::FAILURE;
     }
-    archive::set_interrupt_note("nothing was written");
+    set_interrupt_note("nothing was written");
     let matches = Cli::command().get_matches();
     let cli = Cli::from_arg_matches(&matches).unwrap_or_else(|e| e.exit());
     // Whether an option of a subcommand was given on the command line (not its default).

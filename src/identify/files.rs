@@ -9,9 +9,7 @@ use ballbot_ident::experiment::SyntheticData;
 use ballbot_ident::validation::to_recording;
 use ballbot_ident::validation_plot::validation_svg;
 use ballbot_ident::Report;
-use ballbot_master::output_guard::{
-    check_writable, check_writable_dir, parent_exists, refuse_overwrite,
-};
+use ballbot_master::{check_writable, check_writable_dir, parent_exists, refuse_overwrite};
 use ballbot_sweep::uncertainty::{beside, ParamUncertainty};
 use std::path::Path;
 

@@ -7,8 +7,8 @@ use super::setup::input_model;
 use ballbot_ident::experiment::{synthetic_data, ExperimentSource, RustClosedLoop, SensorNoise};
 use ballbot_ident::fmu_experiment::FmuClosedLoop;
 use ballbot_ident::plane::{PlaneData, PlaneModel};
-use ballbot_master::record::{short_number, Recording};
 use ballbot_master::scenarios::FmuSet;
+use ballbot_master::{short_number, Recording};
 use ballbot_model::model::Params;
 use std::path::{Path, PathBuf};
 

@@ -7,7 +7,7 @@ use ballbot_ident::fit::{FitOptions, Weighting};
 use ballbot_ident::input::InputModel;
 use ballbot_ident::param::Param;
 use ballbot_ident::procedure::{perturbed, IdentifyConfig};
-use ballbot_master::record::{short_number, Recording};
+use ballbot_master::{short_number, Recording};
 use ballbot_model::control::pd::PdController;
 use ballbot_model::control::speed_loop::SpeedLoop;
 use ballbot_model::model::Params;

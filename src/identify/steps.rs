@@ -10,7 +10,7 @@ use ballbot_ident::plane::PlaneModel;
 use ballbot_ident::procedure::{identify, Identification};
 use ballbot_ident::report::Report;
 use ballbot_ident::validation::{free_run_validation, segment_validation, PlaneValidation};
-use ballbot_master::archive::set_interrupt_note;
+use ballbot_master::set_interrupt_note;
 use std::time::Instant;
 
 /// Checks the arguments, loads or simulates the records, fits, validates, writes the files and

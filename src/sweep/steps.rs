@@ -3,9 +3,9 @@
 use std::path::PathBuf;
 use std::time::Instant;
 
-use ballbot_master::archive::set_interrupt_note;
-use ballbot_master::output_guard::{check_writable, check_writable_dir};
 use ballbot_master::scenarios::FmuSet;
+use ballbot_master::set_interrupt_note;
+use ballbot_master::{check_writable, check_writable_dir};
 use ballbot_sweep::outputs::{HEAT_MAP_FILE, HISTOGRAMS_FILE, SCATTER_FILE, SUMMARY_FILE};
 use ballbot_sweep::table::TABLE_FILE;
 use ballbot_sweep::{execute, merge, Plan, SweepSpec};

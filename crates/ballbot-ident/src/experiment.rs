@@ -19,7 +19,7 @@
 
 use crate::multisine::{Multisine, Phases};
 use crate::plane::PlaneModel;
-use ballbot_master::record::Recording;
+use ballbot_master::Recording;
 use ballbot_model::control::estimator::Measurements;
 use ballbot_model::control::heading::HeadingController;
 use ballbot_model::control::pd::PdController;

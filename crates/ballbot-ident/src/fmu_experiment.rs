@@ -20,10 +20,10 @@ use nalgebra::Vector3;
 
 use super::experiment::{record_columns, ExperimentConfig, ExperimentSource, HeadingMode};
 use super::input::SPEED_REF_PREFIX;
-use ballbot_master::record::Recording;
 use ballbot_master::scenarios::FmuSet;
-use ballbot_master::signal::Signal;
-use ballbot_master::system::{ComponentSpec, System, SystemSpec};
+use ballbot_master::Recording;
+use ballbot_master::Signal;
+use ballbot_master::{ComponentSpec, System, SystemSpec};
 use ballbot_model::control::estimator::Measurements;
 use ballbot_model::control::sensors::{SensorConfig, SensorModel};
 use ballbot_model::model::Params;

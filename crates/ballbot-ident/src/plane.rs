@@ -18,7 +18,7 @@
 use crate::input::InputModel;
 use crate::param::Param;
 use crate::plane_simulation::InputSteps;
-use ballbot_master::record::Recording;
+use ballbot_master::Recording;
 use ballbot_model::model::kinematics::wheel_jacobian;
 use ballbot_model::model::Params;
 

@@ -19,7 +19,7 @@ use crate::input::{CommandPath, InputModel};
 use crate::metrics::{fits, ChannelFit};
 use crate::plane::{PlaneData, PlaneModel, CHANNELS};
 use crate::plane_simulation::{outputs, step};
-use ballbot_master::record::Recording;
+use ballbot_master::Recording;
 use ballbot_model::control::pd::PdController;
 use ballbot_model::model::dynamics::Plant;
 use ballbot_model::model::Params;

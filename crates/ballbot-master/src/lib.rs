@@ -1,21 +1,26 @@
 //! The co-simulation master: loads FMU zips through the `fmi` crate, wires them by name or from
 //! an SSP file, runs the papers' scenarios and writes CSV, plots and summaries.
+//!
+//! - `import/`: an FMU archive checked and loaded ([`LoadedFmu`]), its variables and instances.
+//! - `run/`: a system of FMUs ([`SystemSpec`], [`System`]) and what its loop needs: signals,
+//!   the read plan, run sizes, the FMU cache.
+//! - `output/`: the recording's CSV, plots, summaries and the checks on output paths.
+//! - [`ssp`]: SSP 1.0 files of the loop, written and read.
+//! - [`scenarios`]: the papers' experiments as named scenarios of the three-FMU loop.
 
-pub mod archive;
-pub mod csv_thread;
-pub mod fmu;
-pub mod fmu_cache;
-pub mod fmu_log;
-pub mod output_guard;
-pub mod plot;
-pub mod plot_style;
-pub mod read_plan;
-pub mod record;
-pub mod replace;
-pub mod run_size;
+mod import;
+mod output;
+mod run;
 pub mod scenarios;
-pub mod settable;
-pub mod signal;
 pub mod ssp;
-pub mod summary;
-pub mod system;
+
+pub use import::archive::{install_interrupt_cleanup, set_interrupt_note};
+pub use import::{read_description, Booleans, Description, FmuImport, Kind, LoadedFmu, VarInfo};
+pub use output::plot_style;
+pub use output::{
+    check_writable, check_writable_dir, markdown_table, parent_exists, plot_scenario,
+    refuse_overwrite, short_number, summarize, write_in_place, CsvStream, CsvWriterThread,
+    Recording, Summary,
+};
+pub use run::{fmu_cache, read_plan, run_size};
+pub use run::{ComponentSpec, Connection, JacobiStart, Ordering, Signal, System, SystemSpec};

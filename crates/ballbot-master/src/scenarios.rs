@@ -4,10 +4,10 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-use super::record::Recording;
-use super::signal::Signal;
-use super::summary::{summarize, Summary};
-use super::system::{ComponentSpec, System, SystemSpec};
+use crate::output::Recording;
+use crate::output::{summarize, Summary};
+use crate::run::Signal;
+use crate::run::{ComponentSpec, System, SystemSpec};
 use ballbot_model::model::Params;
 
 const DEG: f64 = std::f64::consts::PI / 180.0;

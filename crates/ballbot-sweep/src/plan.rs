@@ -3,10 +3,10 @@
 
 use std::collections::BTreeMap;
 
-use ballbot_master::record::Recording;
 use ballbot_master::scenarios::{self, FmuSet, RunOptions, Scenario};
-use ballbot_master::summary::summarize;
-use ballbot_master::system::System;
+use ballbot_master::summarize;
+use ballbot_master::Recording;
+use ballbot_master::System;
 use ballbot_model::model::Params;
 
 use crate::design::Design;

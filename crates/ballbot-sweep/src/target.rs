@@ -3,9 +3,9 @@
 
 use std::collections::{BTreeMap, BTreeSet};
 
-use ballbot_master::fmu::LoadedFmu;
 use ballbot_master::scenarios::FmuSet;
-use ballbot_master::signal::Signal;
+use ballbot_master::LoadedFmu;
+use ballbot_master::Signal;
 use ballbot_model::model::Params;
 use fmi::schema::fmi2::Causality;
 

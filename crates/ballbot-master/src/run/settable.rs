@@ -12,7 +12,7 @@ use std::collections::BTreeMap;
 
 use fmi::schema::fmi2::Causality;
 
-use super::fmu::{Kind, VarInfo};
+use crate::import::{Kind, VarInfo};
 
 /// Errors unless `name = value` may be set on component `component` (an instance of `model`,
 /// whose variables are `vars`); `what` says where the value comes from ("parameter binding",

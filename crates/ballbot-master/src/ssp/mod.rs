@@ -29,8 +29,8 @@ use std::path::{Component, Path, PathBuf};
 use quick_xml::events::Event;
 use quick_xml::Reader;
 
-use super::fmu::{Kind, LoadedFmu};
-use super::system::{ComponentSpec, Connection, SystemSpec};
+use crate::import::{Kind, LoadedFmu};
+use crate::run::{ComponentSpec, Connection, SystemSpec};
 use fmi::schema::fmi2::Causality;
 
 const SSD_NS: &str = "http://ssp-standard.org/SSP1/SystemStructureDescription";
@@ -238,8 +238,11 @@ const START_VALUES_ENTRY: &str = "resources/start_values.ssv";
 fn fmu_copy(src: &Path, comp: &str, values: &[TypedValue]) -> Result<Option<Vec<u8>>, String> {
     let who = src.display();
     // The limits and name checks of every archive we open.
-    let mut checked = super::archive::Archive::open(src)?;
-    let md = checked.read_text("modelDescription.xml", super::archive::MAX_ENTRY_BYTES)?;
+    let mut checked = crate::import::archive::Archive::open(src)?;
+    let md = checked.read_text(
+        "modelDescription.xml",
+        crate::import::archive::MAX_ENTRY_BYTES,
+    )?;
     let (md, done) = patch_starts(&md, values).map_err(|e| format!("{who}: {e}"))?;
     if done.is_empty() {
         return Ok(None);
@@ -390,7 +393,7 @@ pub fn write_ssp(spec: &SystemSpec, system_inputs: &[&str], path: &Path) -> Resu
     let (conns, open) = name_wiring(&fmus)?;
     let mut typed = Vec::new();
     for (c, (_, f)) in spec.components.iter().zip(&fmus) {
-        super::settable::check_starts(
+        crate::run::settable::check_starts(
             "start value",
             &c.name,
             &f.model_name,
@@ -683,9 +686,12 @@ pub struct Recorded {
 /// is no multiple of the step). [`SspSystem::recorded`] says which of these the file gave.
 pub fn read_ssp(path: &Path) -> Result<SspSystem, String> {
     // Size limits, unique names, paths inside the archive; removed on SIGINT/SIGTERM.
-    let mut zip = super::archive::Archive::open(path)?;
+    let mut zip = crate::import::archive::Archive::open(path)?;
     let dir = zip.extract("ballbot-ssp")?;
-    let xml = zip.read_text("SystemStructure.ssd", super::archive::MAX_ENTRY_BYTES)?;
+    let xml = zip.read_text(
+        "SystemStructure.ssd",
+        crate::import::archive::MAX_ENTRY_BYTES,
+    )?;
     let ssd = parse_ssd(&xml)?;
     let components = ssd
         .components
@@ -714,8 +720,8 @@ pub fn read_ssp(path: &Path) -> Result<SspSystem, String> {
             }
             // Every binding names a variable it may set, checked from the description before
             // any of the FMU's code is loaded.
-            let (_, _, md) = super::fmu::read_description(&fmu)?;
-            super::settable::check_starts(
+            let (_, _, md) = crate::import::read_description(&fmu)?;
+            crate::run::settable::check_starts(
                 "parameter binding",
                 name,
                 md.model_name(),
@@ -734,8 +740,8 @@ pub fn read_ssp(path: &Path) -> Result<SspSystem, String> {
     let base_step = ssd.step_size.unwrap_or(1e-3);
     let interval = ssd
         .output_interval
-        .unwrap_or(super::run_size::DEFAULT_OUTPUT_INTERVAL);
-    let record_every = match super::run_size::record_every(interval, base_step) {
+        .unwrap_or(crate::run::run_size::DEFAULT_OUTPUT_INTERVAL);
+    let record_every = match crate::run::run_size::record_every(interval, base_step) {
         Ok(k) => k,
         Err(e) if ssd.output_interval.is_some() => {
             return Err(format!(

@@ -7,8 +7,8 @@
 //! half a file, and releasing a previous file's blocks (several milliseconds for a long run's
 //! CSV) happens on the writer thread, not before the run.
 
-use crate::record::CsvStream;
-use crate::replace::{partial_path, put_in_place};
+use super::record::CsvStream;
+use super::replace::{partial_path, put_in_place};
 use std::path::Path;
 use std::sync::mpsc::{sync_channel, SyncSender};
 use std::thread::JoinHandle;
@@ -144,7 +144,7 @@ impl Drop for CsvWriterThread {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::record::Recording;
+    use crate::output::record::Recording;
 
     #[test]
     fn writes_what_write_csv_writes() {

@@ -20,7 +20,7 @@ use std::time::SystemTime;
 use fmi::schema::traits::FmiInterfaceType;
 use fmi::traits::FmiImport;
 
-use super::fmu::{FmuImport, LoadedFmu};
+use crate::import::{FmuImport, LoadedFmu};
 
 /// What identifies a file's content for the cache: its canonical path, length and mtime.
 type FileStamp = (PathBuf, u64, Option<SystemTime>);

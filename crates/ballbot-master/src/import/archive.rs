@@ -8,7 +8,7 @@
 //! no symbolic links. The sizes are enforced again while unpacking, so an entry whose header
 //! understates its size is cut off with an error, not written in full.
 //!
-//! [`temp_dir`] creates the directories the master unpacks into and remembers them, so that
+//! [`temp_dir_in`] creates the directories the master unpacks into and remembers them, so that
 //! [`install_interrupt_cleanup`] can remove them when the program is stopped by SIGINT, SIGTERM or
 //! SIGHUP (a normal exit removes them as their [`tempfile::TempDir`] values are dropped).
 
@@ -129,7 +129,7 @@ impl Archive {
         String::from_utf8(bytes).map_err(|e| err(&format!("not UTF-8 text: {e}")))
     }
 
-    /// Unpacks every entry into a new temporary directory (see [`temp_dir`]) whose name starts
+    /// Unpacks every entry into a new temporary directory (see [`temp_dir_in`]) whose name starts
     /// with `prefix`.
     pub fn extract(&mut self, prefix: &str) -> Result<tempfile::TempDir, String> {
         let ram = memory_dir();
@@ -231,20 +231,16 @@ fn duplicate_name(path: &Path, start: u64) -> Option<String> {
     None
 }
 
-/// The temporary directories created by [`temp_dir`] (entries of removed ones are pruned on the
+/// The temporary directories created by [`temp_dir_in`] (entries of removed ones are pruned on the
 /// next call).
 fn live() -> MutexGuard<'static, Vec<PathBuf>> {
     static LIVE: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
     LIVE.lock().unwrap_or_else(|e| e.into_inner())
 }
 
-/// A new temporary directory (in `$TMPDIR`, name starting with `prefix`), removed when the value
-/// is dropped, and by the handler of [`install_interrupt_cleanup`] if the program is stopped.
-pub fn temp_dir(prefix: &str) -> std::io::Result<tempfile::TempDir> {
-    temp_dir_in(prefix, None)
-}
-
-/// [`temp_dir`] in `root` (`None`: `$TMPDIR`).
+/// A new temporary directory in `root` (`None`: `$TMPDIR`), name starting with `prefix`, removed
+/// when the value is dropped, and by the handler of [`install_interrupt_cleanup`] if the program
+/// is stopped.
 fn temp_dir_in(prefix: &str, root: Option<&Path>) -> std::io::Result<tempfile::TempDir> {
     // Created while the list is locked: the interrupt handler, which takes the same lock, sees
     // either no directory or a listed one.
@@ -330,7 +326,7 @@ fn interrupt_line(signal: libc::c_int) -> Option<String> {
     Some(format!("{program}: interrupted by {name}: {note}"))
 }
 
-/// Makes SIGINT, SIGTERM and SIGHUP remove the temporary directories of [`temp_dir`], print the
+/// Makes SIGINT, SIGTERM and SIGHUP remove the temporary directories of [`temp_dir_in`], print the
 /// note of [`set_interrupt_note`] and end the process with status 128 + the signal number (130 for
 /// SIGINT, 143 for SIGTERM).
 ///

@@ -9,9 +9,9 @@
 //! into base steps. It reads only the model descriptions, so it
 //! answers in milliseconds, before any FMU is instantiated.
 
-use super::fmu::read_description;
-use super::record::short_number;
 use super::system::SystemSpec;
+use crate::import::read_description;
+use crate::output::short_number;
 
 /// Most base steps in one run: 10^8 (a day of simulated time at the default 1 ms step).
 pub const MAX_BASE_STEPS: f64 = 1e8;

@@ -48,7 +48,7 @@ impl CsvStream {
         if let Some(dir) = path.parent() {
             std::fs::create_dir_all(dir).map_err(err)?;
         }
-        crate::replace::remove_earlier(path)?;
+        super::replace::remove_earlier(path)?;
         let mut w = std::io::BufWriter::new(std::fs::File::create(path).map_err(err)?);
         let header: Vec<String> = std::iter::once("time")
             .chain(columns.iter().map(String::as_str))

@@ -16,12 +16,12 @@ use std::sync::Arc;
 
 use fmi::schema::fmi2::Causality;
 
-use super::fmu::{self, Booleans, ImportedInstance, Kind, LoadedFmu};
 use super::fmu_cache;
 use super::read_plan::{self, Feed};
-use super::record::Recording;
 use super::settable;
 use super::signal::Signal;
+use crate::import::{self as fmu, Booleans, ImportedInstance, Kind, LoadedFmu};
+use crate::output::Recording;
 
 /// How one component of the system is set up.
 #[derive(Clone, Debug)]
