@@ -15,7 +15,10 @@ pub mod scenarios;
 pub mod ssp;
 
 pub use import::archive::{install_interrupt_cleanup, set_interrupt_note};
-pub use import::{read_description, Booleans, Description, FmuImport, Kind, LoadedFmu, VarInfo};
+pub use import::{
+    read_description, Booleans, Description, FmuImport, ImportedInstance, Kind, LoadedFmu, MeCalls,
+    VarInfo,
+};
 pub use output::plot_style;
 pub use output::{
     check_writable, check_writable_dir, markdown_table, parent_exists, plot_scenario,

@@ -20,7 +20,7 @@ use super::fmu_cache;
 use super::read_plan::{self, Feed};
 use super::settable;
 use super::signal::Signal;
-use crate::import::{self as fmu, Booleans, ImportedInstance, Kind, LoadedFmu};
+use crate::import::{Booleans, ImportedInstance, Kind, LoadedFmu};
 use crate::output::Recording;
 
 /// How one component of the system is set up.
@@ -630,8 +630,9 @@ impl System {
             self.apply_inputs(i, 0.0)?;
             let c = &mut self.comps[i];
             let me = c.inst.me().expect("checked");
-            c.next_event = fmu::me_settle_events(me).map_err(|e| format!("{}: {e}", c.name))?;
-            fmu::me_get_states(me, &mut c.states).map_err(|e| format!("{}: {e}", c.name))?;
+            c.next_event = me.settle_events().map_err(|e| format!("{}: {e}", c.name))?;
+            me.get_states(&mut c.states)
+                .map_err(|e| format!("{}: {e}", c.name))?;
             Self::read_outputs(c, None)?;
         }
         Ok(())
@@ -734,11 +735,11 @@ impl System {
         let n = c.states.len();
         let me = c.inst.me().expect("ME component");
         if c.next_event.is_some_and(|te| te <= t + 1e-9 * h) {
-            fmu::me_set_time(me, t)?;
-            fmu::me_enter_event_mode(me)?;
-            c.next_event = fmu::me_settle_events(me)?;
+            me.set_time(t)?;
+            me.enter_event_mode()?;
+            c.next_event = me.settle_events()?;
             if n > 0 {
-                fmu::me_get_states(me, &mut c.states)?;
+                me.get_states(&mut c.states)?;
             }
             if let Some(te) = c.next_event.filter(|&te| te <= t + 1e-9 * h) {
                 return Err(format!("time event at {te} did not advance past t = {t}"));
@@ -748,8 +749,8 @@ impl System {
             return Err(format!("time event at {te} falls inside the communication step [{t}, {}]: use a base step that divides the sample period", t + h));
         }
         if n == 0 {
-            fmu::me_set_time(me, t + h)?;
-            fmu::me_completed_step(me)?;
+            me.set_time(t + h)?;
+            me.step_completed()?;
             return Ok(());
         }
         let dt = h / substeps as f64;
@@ -762,9 +763,9 @@ impl System {
             vec![0.0; n],
         );
         let mut f = |tt: f64, x: &[f64], dx: &mut [f64]| -> Result<(), String> {
-            fmu::me_set_time(me, tt)?;
-            fmu::me_set_states(me, x)?;
-            fmu::me_derivatives(me, dx)
+            me.set_time(tt)?;
+            me.set_states(x)?;
+            me.derivatives(dx)
         };
         for k in 0..substeps {
             let t0 = t + k as f64 * dt;
@@ -785,9 +786,9 @@ impl System {
                 x[j] += dt / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
             }
         }
-        fmu::me_set_time(me, t + h)?;
-        fmu::me_set_states(me, &x)?;
-        fmu::me_completed_step(me)?;
+        me.set_time(t + h)?;
+        me.set_states(&x)?;
+        me.step_completed()?;
         c.states = x;
         Ok(())
     }
