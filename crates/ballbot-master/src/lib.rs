@@ -7,7 +7,9 @@
 //! - `output/`: the recording's CSV, plots, summaries and the checks on output paths.
 //! - [`ssp`]: SSP 1.0 files of the loop, written and read.
 //! - [`scenarios`]: the papers' experiments as named scenarios of the three-FMU loop.
+//! - [`compare`]: a scenario on the planar and on the 3-D plant, their summaries, table and plot.
 
+pub mod compare;
 mod import;
 mod output;
 mod run;
@@ -15,6 +17,7 @@ pub mod scenarios;
 pub mod ssp;
 
 pub use import::archive::{install_interrupt_cleanup, set_interrupt_note};
+pub use import::names;
 pub use import::{
     read_description, Booleans, Description, FmuImport, ImportedInstance, Kind, LoadedFmu, MeCalls,
     VarInfo,
@@ -23,7 +26,7 @@ pub use output::plot_style;
 pub use output::{
     check_writable, check_writable_dir, markdown_table, parent_exists, plot_scenario,
     refuse_overwrite, short_number, summarize, write_in_place, CsvStream, CsvWriterThread,
-    Recording, Summary,
+    Recording, Summary, FALL_TILT_DEG,
 };
 pub use run::{fmu_cache, read_plan, run_size};
 pub use run::{ComponentSpec, Connection, JacobiStart, Ordering, Signal, System, SystemSpec};

@@ -11,6 +11,8 @@
 //! - `variables.rs`: the variable table; `loaded.rs`: the loaded FMU; `instance.rs` and
 //!   `model_exchange.rs`: its instances and their calls; `fmu_log.rs`: what the FMUs logged, for
 //!   the messages of failed calls.
+//! - `python_host.rs`: the host's libpython, loaded before a PythonFMU library that needs it.
+//! - [`names`]: the closest of known names to a misspelt one, for messages that give the fix.
 
 pub(crate) mod archive;
 mod description;
@@ -19,6 +21,8 @@ mod fmu_log;
 mod instance;
 mod loaded;
 mod model_exchange;
+pub mod names;
+mod python_host;
 mod symbols;
 mod variables;
 mod version;

@@ -14,4 +14,4 @@ pub use output_guard::{check_writable, check_writable_dir, parent_exists, refuse
 pub use plot::plot_scenario;
 pub use record::{short_number, CsvStream, Recording};
 pub use replace::write_in_place;
-pub use summary::{markdown_table, summarize, Summary};
+pub use summary::{markdown_table, summarize, Summary, FALL_TILT_DEG};
