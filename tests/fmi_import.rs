@@ -3,6 +3,7 @@
 
 mod common;
 
+use ballbot_fmu::sim::Rk4;
 use common::{fmu_path, oscillator, per_fmu};
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common, ModelExchange};
@@ -143,8 +144,7 @@ per_fmu!(co_simulation_through_the_fmi_crate_matches_rust, |f| {
 
 /// Classic RK4 on the FMU's continuous states over [t, t + dt] (time and states set per stage).
 fn rk4<I: ModelExchange>(i: &mut I, t: f64, dt: f64, x: &mut [f64]) -> Result<(), String> {
-    let n = x.len();
-    let mut eval = |tt: f64, xx: &[f64], out: &mut [f64]| -> Result<(), String> {
+    let eval = |tt: f64, xx: &[f64], out: &mut [f64]| -> Result<(), String> {
         i.set_time(tt).map_err(err("setTime"))?;
         i.set_continuous_states(xx)
             .map_err(err("setContinuousStates"))?;
@@ -152,29 +152,7 @@ fn rk4<I: ModelExchange>(i: &mut I, t: f64, dt: f64, x: &mut [f64]) -> Result<()
             .map_err(err("getDerivatives"))
             .map(|_| ())
     };
-    let (mut k1, mut k2, mut k3, mut k4, mut tmp) = (
-        vec![0.0; n],
-        vec![0.0; n],
-        vec![0.0; n],
-        vec![0.0; n],
-        vec![0.0; n],
-    );
-    eval(t, x, &mut k1)?;
-    for j in 0..n {
-        tmp[j] = x[j] + 0.5 * dt * k1[j];
-    }
-    eval(t + 0.5 * dt, &tmp, &mut k2)?;
-    for j in 0..n {
-        tmp[j] = x[j] + 0.5 * dt * k2[j];
-    }
-    eval(t + 0.5 * dt, &tmp, &mut k3)?;
-    for j in 0..n {
-        tmp[j] = x[j] + dt * k3[j];
-    }
-    eval(t + dt, &tmp, &mut k4)?;
-    for j in 0..n {
-        x[j] += dt / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
-    }
+    Rk4::new(x.len()).step(eval, t, x, dt)?;
     i.set_time(t + dt).map_err(err("setTime"))?;
     i.set_continuous_states(x)
         .map_err(err("setContinuousStates"))

@@ -17,6 +17,8 @@
 //!
 //! [`ExperimentSource`] is the seam where the FMU co-simulation master can replace this simulation.
 
+use std::convert::Infallible;
+
 use crate::multisine::{Multisine, Phases};
 use crate::plane::PlaneModel;
 use ballbot_master::Recording;
@@ -27,7 +29,8 @@ use ballbot_model::control::sensors::{SensorConfig, SensorModel};
 use ballbot_model::model::dynamics::Plant;
 use ballbot_model::model::kinematics::{wheel_angles, wheel_jacobian_inv, wheel_speeds};
 use ballbot_model::model::state::idx;
-use ballbot_model::model::{Inputs, Params, StateVector};
+use ballbot_model::model::{Inputs, Params, StateVector, N_STATES};
+use ballbot_model::sim::Rk4;
 use nalgebra::Vector3;
 
 /// Sensor imperfections of a simulated experiment.
@@ -280,12 +283,16 @@ pub fn closed_loop_experiment(truth: &Params, cfg: &ExperimentConfig) -> Result<
     Ok(rec)
 }
 
+/// One RK4 step of the full plant with the input held.
 fn rk4_full(plant: &Plant, x: &StateVector, u: &Inputs, h: f64) -> StateVector {
-    let k1 = plant.derivatives(x, u);
-    let k2 = plant.derivatives(&(x + 0.5 * h * k1), u);
-    let k3 = plant.derivatives(&(x + 0.5 * h * k2), u);
-    let k4 = plant.derivatives(&(x + h * k3), u);
-    x + h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+    let mut next = *x;
+    let f = |_: f64, x: &[f64], dx: &mut [f64]| {
+        let d = plant.derivatives(&StateVector::from_column_slice(x), u);
+        dx.copy_from_slice(d.as_slice());
+        Ok::<(), Infallible>(())
+    };
+    let Ok(()) = Rk4::<[f64; N_STATES]>::on_stack().step(f, 0.0, next.as_mut_slice(), h);
+    next
 }
 
 /// The six data sets of a synthetic identification: for each plane an identification record and a

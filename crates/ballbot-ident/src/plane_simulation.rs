@@ -1,9 +1,12 @@
 //! Re-simulation of a planar sub-model from recorded inputs: RK4 for a vertical plane (eq. 5),
 //! exact double integration for the heading (eq. 7), and the measured outputs of a state.
 
+use std::convert::Infallible;
+
 use crate::plane::{PlaneModel, CHANNELS};
 use ballbot_model::model::dynamics::Plant;
 use ballbot_model::model::Params;
+use ballbot_model::sim::Rk4;
 
 /// Advances a plane's state `x` (first `plane.n_states()` entries used) over one sample interval
 /// `dt` whose input steps are `u` (each held over dt / u.len()), by `substeps` RK4 steps per
@@ -35,6 +38,7 @@ fn step_with_shifted_position(
 ) {
     let p = &plant.p;
     let h_in = dt / u.len().max(1) as f64;
+    let mut rk = Rk4::<[f64; 4]>::on_stack();
     match plane {
         PlaneModel::Yz | PlaneModel::Xz => {
             let g = if plane == PlaneModel::Yz {
@@ -47,12 +51,14 @@ fn step_with_shifted_position(
             for &uj in u {
                 let tau = g * uj;
                 // [theta, omega, pos, vel]' = [omega, theta'', vel, pos''].
-                let f = |x: &[f64; 4]| {
+                let f = |_: f64, x: &[f64], dx: &mut [f64]| {
                     let a = plant.plane_accel(x[0], x[1], x[3], tau, 0.0);
-                    [x[1], a[1], x[3], a[0]]
+                    dx.copy_from_slice(&[x[1], a[1], x[3], a[0]]);
+                    Ok::<(), Infallible>(())
                 };
                 for _ in 0..n {
-                    let d = rk4_increment(&f, x, h);
+                    let mut d = [0.0; 4];
+                    let Ok(()) = rk.increment(f, 0.0, &x[..], h, &mut d);
                     for i in 0..4 {
                         x[i] += d[i];
                     }
@@ -179,28 +185,6 @@ pub fn simulate_shifted_position(
         }
     }
     (true, shifted_ok)
-}
-
-/// The RK4 increment of `x` over one step `h`.
-#[inline]
-fn rk4_increment<F: Fn(&[f64; 4]) -> [f64; 4]>(f: &F, x: &[f64; 4], h: f64) -> [f64; 4] {
-    let add = |a: &[f64; 4], k: &[f64; 4], s: f64| {
-        [
-            a[0] + s * k[0],
-            a[1] + s * k[1],
-            a[2] + s * k[2],
-            a[3] + s * k[3],
-        ]
-    };
-    let k1 = f(x);
-    let k2 = f(&add(x, &k1, 0.5 * h));
-    let k3 = f(&add(x, &k2, 0.5 * h));
-    let k4 = f(&add(x, &k3, h));
-    let mut d = [0.0; 4];
-    for i in 0..4 {
-        d[i] = h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-    }
-    d
 }
 
 #[cfg(test)]

@@ -14,6 +14,7 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
+use ballbot_model::sim::Rk4;
 use fmi::schema::fmi2::Causality;
 
 use super::fmu_cache;
@@ -793,36 +794,14 @@ impl System {
         }
         let dt = h / substeps as f64;
         let mut x = c.states.clone();
-        let (mut k1, mut k2, mut k3, mut k4, mut xs) = (
-            vec![0.0; n],
-            vec![0.0; n],
-            vec![0.0; n],
-            vec![0.0; n],
-            vec![0.0; n],
-        );
+        let mut rk = Rk4::new(n);
         let mut f = |tt: f64, x: &[f64], dx: &mut [f64]| -> Result<(), String> {
             me.set_time(tt)?;
             me.set_states(x)?;
             me.derivatives(dx)
         };
         for k in 0..substeps {
-            let t0 = t + k as f64 * dt;
-            f(t0, &x, &mut k1)?;
-            for j in 0..n {
-                xs[j] = x[j] + 0.5 * dt * k1[j];
-            }
-            f(t0 + 0.5 * dt, &xs, &mut k2)?;
-            for j in 0..n {
-                xs[j] = x[j] + 0.5 * dt * k2[j];
-            }
-            f(t0 + 0.5 * dt, &xs, &mut k3)?;
-            for j in 0..n {
-                xs[j] = x[j] + dt * k3[j];
-            }
-            f(t0 + dt, &xs, &mut k4)?;
-            for j in 0..n {
-                x[j] += dt / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
-            }
+            rk.step(&mut f, t + k as f64 * dt, &mut x, dt)?;
         }
         me.set_time(t + h)?;
         me.set_states(&x)?;

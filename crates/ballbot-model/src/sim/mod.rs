@@ -6,7 +6,7 @@ pub mod rk4;
 pub mod sampled;
 
 pub use dopri5::{Dopri5, Dopri5Stats};
-pub use rk4::rk4_step;
+pub use rk4::{rk4_step, Rk4};
 pub use sampled::{simulate_sampled, SampledConfig, Trajectory};
 
 use std::fmt;
