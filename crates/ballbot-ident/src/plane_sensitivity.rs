@@ -11,10 +11,13 @@
 //! and in Q_z G_z, and is differentiated the same way. The state itself follows the very operations
 //! of `simulate`, so the outputs agree with it bit for bit.
 
+use std::convert::Infallible;
+
 use crate::param::Param;
 use crate::plane::{PlaneModel, CHANNELS};
 use crate::plane_simulation::{outputs, InputSteps};
-use ballbot_model::model::dynamics::{smooth_sign, smooth_sign_slope, Plant};
+use ballbot_model::model::dynamics::{coulomb, coulomb_slope, Plant};
+use ballbot_model::sim::Rk4;
 use nalgebra::Vector2;
 
 /// What a sensitivity column differentiates by.
@@ -177,25 +180,6 @@ fn stage_derivatives(
     }
 }
 
-/// The model's regularized Coulomb force d sgn(s), zero without computing the tanh when d is.
-#[inline]
-fn coulomb(d: f64, s: f64, scale: f64) -> f64 {
-    if d == 0.0 {
-        0.0
-    } else {
-        d * smooth_sign(s, scale)
-    }
-}
-
-#[inline]
-fn coulomb_slope(d: f64, s: f64, scale: f64) -> f64 {
-    if d == 0.0 {
-        0.0
-    } else {
-        d * smooth_sign_slope(s, scale)
-    }
-}
-
 /// d [pos'', theta''] / d q at one state of a vertical plane, by d(M^-1 r)/dq = M^-1 (dr/dq -
 /// dM/dq qdd) with M, r of eq. 2-5 (no push force in the identification experiments).
 #[allow(clippy::too_many_arguments)]
@@ -270,12 +254,12 @@ pub fn simulate_with_sensitivities(
         // initial-state columns, those plus a vertical plane's six parameters, or all.
         ok &= match cols {
             0..=4 => {
-                simulate_columns::<4>(plant, plane, x0, input, substeps, dirs, first, out, sens)
+                simulate_columns::<4, 20>(plant, plane, x0, input, substeps, dirs, first, out, sens)
             }
-            5..=10 => {
-                simulate_columns::<10>(plant, plane, x0, input, substeps, dirs, first, out, sens)
-            }
-            _ => simulate_columns::<MAX_COLUMNS>(
+            5..=10 => simulate_columns::<10, 44>(
+                plant, plane, x0, input, substeps, dirs, first, out, sens,
+            ),
+            _ => simulate_columns::<MAX_COLUMNS, { 4 * (MAX_COLUMNS + 1) }>(
                 plant, plane, x0, input, substeps, dirs, first, out, sens,
             ),
         };
@@ -287,9 +271,10 @@ pub fn simulate_with_sensitivities(
 }
 
 /// [`simulate_with_sensitivities`] for at most N directions, written to the columns from `first`
-/// on (the columns beyond the directions are integrated as zeros and not written).
+/// on (the columns beyond the directions are integrated as zeros and not written). M is the length
+/// of the state with its N sensitivity columns, 4 (N + 1).
 #[allow(clippy::too_many_arguments)]
-fn simulate_columns<const N: usize>(
+fn simulate_columns<const N: usize, const M: usize>(
     plant: &Plant,
     plane: PlaneModel,
     x0: &[f64],
@@ -325,6 +310,7 @@ fn simulate_columns<const N: usize>(
     }
     let mc = MassConstants::new(plant);
     let gain = plane.gain();
+    let mut rk = Rk4::<[f64; M]>::on_stack();
     let h_in = dt / steps as f64;
     for (k, uk) in u.chunks_exact(steps).enumerate() {
         let y = outputs(p, plane, &x);
@@ -349,7 +335,7 @@ fn simulate_columns<const N: usize>(
                     let tau = g * uj;
                     for _ in 0..n {
                         rk4_with_sensitivities(
-                            plant, &mc, gain, tau, uj, h, &params, &mut x, &mut s,
+                            plant, &mc, gain, tau, uj, h, &params, &mut x, &mut s, &mut rk,
                         );
                     }
                 }
@@ -378,11 +364,12 @@ fn simulate_columns<const N: usize>(
     true
 }
 
-/// One RK4 step of a vertical plane's state and N sensitivity columns. The state's arithmetic is
-/// that of `plane_simulation::rk4`, operation for operation.
+/// One RK4 step of a vertical plane's state and N sensitivity columns: the state and the columns
+/// as one state of M = 4 (N + 1) components through the model's RK4, so the state's arithmetic is
+/// that of `plane_simulation::simulate`, operation for operation.
 #[allow(clippy::too_many_arguments)]
 #[inline]
-fn rk4_with_sensitivities<const N: usize>(
+fn rk4_with_sensitivities<const N: usize, const M: usize>(
     plant: &Plant,
     mc: &MassConstants,
     gain: Param,
@@ -392,54 +379,39 @@ fn rk4_with_sensitivities<const N: usize>(
     params: &[Option<Param>; N],
     x: &mut [f64; 4],
     s: &mut [[f64; 4]; N],
+    rk: &mut Rk4<[f64; M]>,
 ) {
-    let add = |a: &[f64; 4], k: &[f64; 4], c: f64| {
-        [
-            a[0] + c * k[0],
-            a[1] + c * k[1],
-            a[2] + c * k[2],
-            a[3] + c * k[3],
-        ]
-    };
-    let mut kx = [[0.0; 4]; 4];
-    let mut ks = [[[0.0; 4]; N]; 4];
-    let mut stage_s = *s;
-    let mut xs = *x;
-    for stage in 0..4 {
-        let pp = stage_derivatives(plant, mc, xs[0], xs[1], xs[3], tau);
+    const { assert!(M == 4 * (N + 1)) };
+    let mut z = [0.0; M];
+    z[..4].copy_from_slice(x);
+    for (zj, sj) in z[4..].chunks_exact_mut(4).zip(s.iter()) {
+        zj.copy_from_slice(sj);
+    }
+    let f = |_: f64, z: &[f64], dz: &mut [f64]| {
+        let pp = stage_derivatives(plant, mc, z[0], z[1], z[3], tau);
         let a = pp.qdd;
-        kx[stage] = [xs[1], a[1], xs[3], a[0]];
-        for j in 0..N {
-            let sj = &stage_s[j];
+        dz[..4].copy_from_slice(&[z[1], a[1], z[3], a[0]]);
+        let columns = z[4..].chunks_exact(4).zip(dz[4..].chunks_exact_mut(4));
+        for ((sj, dsj), q) in columns.zip(params) {
             let mut f = [
                 sj[1],
                 pp.d_theta[1] * sj[0] + pp.d_omega[1] * sj[1] + pp.d_vel[1] * sj[3],
                 sj[3],
                 pp.d_theta[0] * sj[0] + pp.d_omega[0] * sj[1] + pp.d_vel[0] * sj[3],
             ];
-            if let Some(q) = params[j] {
-                let d = parameter_partial(plant, mc, &pp.geo, q, gain, xs[1], xs[3], u, &a);
+            if let Some(q) = *q {
+                let d = parameter_partial(plant, mc, &pp.geo, q, gain, z[1], z[3], u, &a);
                 f[1] += d[1];
                 f[3] += d[0];
             }
-            ks[stage][j] = f;
+            dsj.copy_from_slice(&f);
         }
-        if stage < 3 {
-            let c = if stage < 2 { 0.5 * h } else { h };
-            xs = add(x, &kx[stage], c);
-            for j in 0..N {
-                stage_s[j] = add(&s[j], &ks[stage][j], c);
-            }
-        }
-    }
-    for i in 0..4 {
-        x[i] += h / 6.0 * (kx[0][i] + 2.0 * kx[1][i] + 2.0 * kx[2][i] + kx[3][i]);
-    }
-    let h6 = h / 6.0;
-    for j in 0..N {
-        for i in 0..4 {
-            s[j][i] += h6 * (ks[0][j][i] + 2.0 * ks[1][j][i] + 2.0 * ks[2][j][i] + ks[3][j][i]);
-        }
+        Ok::<(), Infallible>(())
+    };
+    let Ok(()) = rk.step(f, 0.0, &mut z, h);
+    x.copy_from_slice(&z[..4]);
+    for (sj, zj) in s.iter_mut().zip(z[4..].chunks_exact(4)) {
+        sj.copy_from_slice(zj);
     }
 }
 

@@ -40,7 +40,7 @@ pub fn smooth_sign_slope(s: f64, scale: f64) -> f64 {
 
 /// Coulomb force d sgn(s), regularized; skips the tanh when the coefficient is zero (the default).
 #[inline]
-fn coulomb(d: f64, s: f64, scale: f64) -> f64 {
+pub fn coulomb(d: f64, s: f64, scale: f64) -> f64 {
     if d == 0.0 {
         0.0
     } else {
@@ -50,7 +50,7 @@ fn coulomb(d: f64, s: f64, scale: f64) -> f64 {
 
 /// d/ds of [`coulomb`].
 #[inline]
-fn coulomb_slope(d: f64, s: f64, scale: f64) -> f64 {
+pub fn coulomb_slope(d: f64, s: f64, scale: f64) -> f64 {
     if d == 0.0 {
         0.0
     } else {
