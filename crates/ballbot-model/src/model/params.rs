@@ -99,31 +99,38 @@ parameter_set! {
     }
 }
 
+impl Params {
+    /// The model's parameter values (Abdelrahim et al. Tables 3 and 4, no Pham friction): what
+    /// [`Params::default`] gives and what the plant FMUs declare as their parameters' start
+    /// values, written once.
+    pub const DEFAULT: Params = Params {
+        alpha: std::f64::consts::FRAC_PI_4,
+        // 120 deg, correctly rounded (2 * FRAC_PI_3 is one ulp above), as in the interface.
+        beta: 2.0943951023931953,
+        g: 9.82,
+        r_k: 0.115,
+        r_w: 0.050,
+        m_k: 0.426,
+        m_b: 2.160,
+        j_k: 0.01,
+        j_b: 0.07,
+        j_w: 0.43,
+        g_x: 8.44,
+        g_y: 8.44,
+        g_z: 2.12,
+        q_z: 1.0009433962264151,
+        b_vk: 6.85,
+        l: 0.19,
+        b_r: 0.0,
+        d_k: 0.0,
+        d_r: 0.0,
+        coulomb_speed: 0.01,
+    };
+}
+
 impl Default for Params {
     fn default() -> Self {
-        Params {
-            alpha: std::f64::consts::FRAC_PI_4,
-            // 120 deg, correctly rounded (2 * FRAC_PI_3 is one ulp above), as in the interface.
-            beta: 2.0943951023931953,
-            g: 9.82,
-            r_k: 0.115,
-            r_w: 0.050,
-            m_k: 0.426,
-            m_b: 2.160,
-            j_k: 0.01,
-            j_b: 0.07,
-            j_w: 0.43,
-            g_x: 8.44,
-            g_y: 8.44,
-            g_z: 2.12,
-            q_z: 1.0009433962264151,
-            b_vk: 6.85,
-            l: 0.19,
-            b_r: 0.0,
-            d_k: 0.0,
-            d_r: 0.0,
-            coulomb_speed: 0.01,
-        }
+        Params::DEFAULT
     }
 }
 
