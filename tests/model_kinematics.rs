@@ -2,6 +2,7 @@
 
 use ballbot_fmu::model::kinematics::*;
 use ballbot_fmu::model::{derivatives, idx, Inputs, Params, StateVector};
+use ballbot_fmu::sim::rk4_step;
 use nalgebra::{Matrix3, Vector3};
 
 #[test]
@@ -66,11 +67,7 @@ fn wheel_angles_are_the_integral_of_wheel_speeds() {
     for _ in 0..2000 {
         // trapezoidal rule on the speeds is exact for the linear speed map when x is integrated by RK4
         let s0 = wheel_speeds(&p, &x);
-        let k1 = derivatives(&p, &x, &u);
-        let k2 = derivatives(&p, &(x + k1 * (h / 2.0)), &u);
-        let k3 = derivatives(&p, &(x + k2 * (h / 2.0)), &u);
-        let k4 = derivatives(&p, &(x + k3 * h), &u);
-        x += (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (h / 6.0);
+        x = rk4_step(|_, x| derivatives(&p, x, &u), 0.0, &x, h);
         integral += (s0 + wheel_speeds(&p, &x)) * (h / 2.0);
     }
     let angles = wheel_angles(&p, &x, &x0);
