@@ -10,21 +10,13 @@ use clap::parser::ValueSource;
 use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 
 use crate::fmu_dir;
-use crate::master::archive;
-use crate::master::compare;
-use crate::master::compare_plot::plot_comparison;
-use crate::master::csv_thread::CsvWriterThread;
-use crate::master::fmu::{read_description, Description};
-use crate::master::output_guard::{check_writable, parent_exists, refuse_overwrite};
-use crate::master::plot::plot_scenario;
-use crate::master::record::CsvStream;
-use crate::master::replace::write_in_place;
-use crate::master::run_size;
+use crate::master::compare::{self, plot_comparison};
 use crate::master::scenarios::{self, FmuSet, Plant, RunOptions, Scenario};
-use crate::master::signal::Signal;
-use crate::master::ssp;
-use crate::master::summary::{markdown_table, summarize, Summary};
-use crate::master::system::{JacobiStart, Ordering, System};
+use crate::master::{
+    check_writable, markdown_table, parent_exists, plot_scenario, read_description,
+    refuse_overwrite, run_size, set_interrupt_note, ssp, summarize, write_in_place, CsvStream,
+    CsvWriterThread, Description, JacobiStart, Ordering, Signal, Summary, System,
+};
 use crate::model::Params;
 use crate::view::{self, Geometry, PageInfo, ViewError};
 
@@ -356,7 +348,7 @@ fn run_many(
                     args.out.display()
                 ),
             };
-            archive::set_interrupt_note(format!(
+            set_interrupt_note(format!(
                 "{} and {} keep what they held before (a scenario's files are put in place \
                  only when its run succeeds){before}",
                 args.out.join(format!("{}.csv", s.name)).display(),
@@ -611,7 +603,7 @@ fn run_ssp(
     let mut system =
         System::new(sys.spec.clone()).map_err(|e| format!("{}: {e}", file.display()))?;
     let mut out = CsvStream::create(&csv, &system.columns())?;
-    archive::set_interrupt_note(format!(
+    set_interrupt_note(format!(
         "{} holds the rows up to the interrupt (the last one may be cut off)",
         csv.display()
     ));
@@ -666,13 +658,13 @@ fn run_view(file: &Path, output: Option<&Path>, params: Option<&Path>) -> Result
 /// Runs the command line `args` (the program name first) and returns the exit status: 0, 1 with
 /// the error on stderr as `ballbot: <message>`, or clap's status for a usage error, `--help` or
 /// `--version`. The caller installs the interrupt handling it wants first (the binary:
-/// [`archive::install_interrupt_cleanup`]; a Python host keeps its own).
+/// [`crate::master::install_interrupt_cleanup`]; a Python host keeps its own).
 pub fn run<I, T>(args: I) -> u8
 where
     I: IntoIterator<Item = T>,
     T: Into<OsString> + Clone,
 {
-    archive::set_interrupt_note("nothing was written");
+    set_interrupt_note("nothing was written");
     let matches = match Cli::command().try_get_matches_from(args) {
         Ok(m) => m,
         Err(e) => {

@@ -12,7 +12,7 @@ use std::process::Command;
 use ballbot_fmu::master::compare::{self, Comparison};
 use ballbot_fmu::master::scenarios::{self, FmuSet, Plant, RunOptions};
 use ballbot_fmu::master::ssp;
-use ballbot_fmu::master::system::System;
+use ballbot_fmu::master::System;
 use ballbot_fmu::model::Params;
 use ballbot_sweep::compare::{write_comparison, COMPARISON_FIGURE, COMPARISON_FILE};
 use ballbot_sweep::row::Status;
@@ -28,7 +28,7 @@ fn fmus(plant: Plant) -> FmuSet {
     }
 }
 
-fn largest(rec: &ballbot_fmu::master::record::Recording, col: &str, from: f64) -> f64 {
+fn largest(rec: &ballbot_fmu::master::Recording, col: &str, from: f64) -> f64 {
     let t = rec.time();
     rec.column(col)
         .unwrap()

@@ -3,11 +3,11 @@
 
 use std::process::ExitCode;
 
-use ballbot_fmu::master::archive;
+use ballbot_fmu::master::install_interrupt_cleanup;
 
 fn main() -> ExitCode {
     // First, before any thread starts.
-    if let Err(e) = archive::install_interrupt_cleanup() {
+    if let Err(e) = install_interrupt_cleanup() {
         eprintln!("ballbot: {e}");
         return ExitCode::FAILURE;
     }

@@ -4,10 +4,10 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-use super::record::Recording;
-use super::signal::Signal;
-use super::summary::{summarize, Summary};
-use super::system::{ComponentSpec, System, SystemSpec};
+use crate::output::Recording;
+use crate::output::{summarize, Summary};
+use crate::run::Signal;
+use crate::run::{ComponentSpec, System, SystemSpec};
 use ballbot_model::model::Params;
 
 const DEG: f64 = std::f64::consts::PI / 180.0;
@@ -192,7 +192,7 @@ const WHEEL_ACCELERATIONS: [&str; 3] = ["psi_ddot_1", "psi_ddot_2", "psi_ddot_3"
 /// Whether the controller FMU at `path` outputs psi_ddot_1..3 itself, so that it drives the plant
 /// without SpeedLoops (docs/INTEROP.md, "Your own controller"). Reads the model description only.
 pub fn drives_plant_directly(path: &Path) -> Result<bool, String> {
-    let (_, _, md) = super::fmu::read_description(path)?;
+    let (_, _, md) = crate::import::read_description(path)?;
     let vars = md.variables();
     Ok(WHEEL_ACCELERATIONS.iter().all(|n| {
         vars.get(*n)
@@ -628,7 +628,7 @@ fn check_controller_inputs(
         None => Ok(()),
         Some(input) => {
             let (closest, fix) =
-                match super::names::closest(input, known.iter().map(String::as_str)) {
+                match crate::import::names::closest(input, known.iter().map(String::as_str)) {
                     Some(c) => (format!("; the closest is {c}"), format!("rename it {c}")),
                     None => (String::new(), "rename it after an output".to_string()),
                 };

@@ -8,11 +8,11 @@ use pyo3::prelude::*;
 use pyo3::types::PyBytes;
 
 use ballbot_fmu::fmu_dir;
-use ballbot_fmu::master::fmu::read_description;
 use ballbot_fmu::master::names::closest;
+use ballbot_fmu::master::read_description;
 use ballbot_fmu::master::run_size;
 use ballbot_fmu::master::scenarios::{self, FmuSet, Plant, RunOptions};
-use ballbot_fmu::master::system::SystemSpec;
+use ballbot_fmu::master::SystemSpec;
 use ballbot_fmu::model::Params;
 
 use crate::error;
@@ -258,7 +258,7 @@ fn set_start_values(spec: &mut SystemSpec, values: &BTreeMap<String, f64>) -> Re
 
 fn unknown(
     key: &str,
-    vars: &BTreeMap<String, BTreeMap<String, ballbot_fmu::master::fmu::VarInfo>>,
+    vars: &BTreeMap<String, BTreeMap<String, ballbot_fmu::master::VarInfo>>,
 ) -> String {
     let names: Vec<String> = vars
         .iter()

@@ -5,8 +5,8 @@ use std::collections::BTreeMap;
 
 use pyo3::prelude::*;
 
-use ballbot_fmu::master::record::Recording;
-use ballbot_fmu::master::summary::summarize as master_summary;
+use ballbot_fmu::master::summarize as master_summary;
+use ballbot_fmu::master::Recording;
 
 use crate::error;
 

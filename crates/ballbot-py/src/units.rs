@@ -11,7 +11,7 @@ const MAX_XML_BYTES: u64 = 64 << 20;
 
 /// Variable name -> unit, for the variables that declare one.
 pub fn of_fmu(path: &Path) -> Result<BTreeMap<String, String>, String> {
-    let (mut zip, _, _) = ballbot_fmu::master::fmu::read_description(path)?;
+    let (mut zip, _, _) = ballbot_fmu::master::read_description(path)?;
     let xml = zip.read_text("modelDescription.xml", MAX_XML_BYTES)?;
     of_xml(&xml).map_err(|e| format!("{}: modelDescription.xml: {e}", path.display()))
 }

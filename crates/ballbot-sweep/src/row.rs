@@ -35,7 +35,7 @@ impl Status {
     }
 }
 
-/// The per-run numbers (ballbot_master::summary's, plus the fall).
+/// The per-run numbers (ballbot_master::summarize's, plus the fall).
 #[derive(Clone, Debug, PartialEq)]
 pub struct RunMetrics {
     pub peak_tilt_deg: f64,

@@ -4,9 +4,12 @@
 
 use std::path::Path;
 
-use super::record::Recording;
-use super::scenarios::{self, FmuSet, Plant, RunOptions, Scenario};
-use super::summary::{summarize, Summary};
+use crate::output::{summarize, write_in_place, Recording, Summary};
+use crate::scenarios::{self, FmuSet, Plant, RunOptions, Scenario};
+
+mod plot;
+
+pub use plot::plot_comparison;
 
 /// A run whose tilt passes this [deg] has fallen over; it stops there.
 pub const FALL_TILT_DEG: f64 = 60.0;
@@ -131,5 +134,5 @@ pub fn write_table(rows: &[Comparison], path: &Path) -> Result<(), String> {
         std::fs::create_dir_all(dir)
             .map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
     }
-    super::replace::write_in_place(path, markdown_table(rows).as_bytes())
+    write_in_place(path, markdown_table(rows).as_bytes())
 }

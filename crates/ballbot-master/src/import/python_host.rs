@@ -91,7 +91,7 @@ pub fn prepare(
     fmu: &Path,
     library: &Path,
 ) -> Result<Option<libloading::os::unix::Library>, String> {
-    // SAFETY: as the master's own load of the same file right after (fmu.rs, check_library): the
+    // SAFETY: as the master's own load of the same file right after (symbols.rs, check_library): the
     // library comes from inside the FMU the user asked to run. Binding every symbol now (RTLD_NOW)
     // finds an undefined CPython symbol here rather than at the first call; a failed open leaves
     // nothing loaded.

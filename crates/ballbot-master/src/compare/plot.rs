@@ -5,9 +5,8 @@ use std::path::Path;
 
 use plotters::prelude::*;
 
-use super::compare::Comparison;
-use super::record::Recording;
-use super::replace;
+use super::Comparison;
+use crate::output::{write_in_place, Recording};
 
 const DEG: f64 = 180.0 / std::f64::consts::PI;
 const SIZE: (u32, u32) = (1000, 760);
@@ -133,7 +132,7 @@ pub fn plot_comparison(c: &Comparison, path: &Path) -> Result<(), String> {
         }
         root.present().map_err(|e| err(&e))?;
     }
-    replace::write_in_place(path, doc.as_bytes())
+    write_in_place(path, doc.as_bytes())
 }
 
 fn draw_panel(

@@ -1,49 +1,16 @@
-//! SSP 1.0 (System Structure and Parameterization) files of the loop: written for FMPy's
-//! `simulate_ssp`, libcosim, fmucontainer, OMSimulator and other SSP tools, and read back by our
-//! master.
-//!
-//! The `.ssd` lists the components (`resources/<model>.fmu`), their connectors, the connections and,
-//! per component, inline parameter values (`ssd:ParameterBindings/ssd:ParameterValues/ssv:ParameterSet`).
-//! What keeps the file portable:
-//! - A start value on a state output (`theta_x`) is bound to the FMU's initial-state parameter
-//!   of that name (`theta_x_0`) where the FMU has one: SSP tools apply parameter values to
-//!   parameters and inputs only (libcosim warns about and drops any other binding).
-//! - A component with start values runs a copy of its FMU that carries them
-//!   (`resources/start_values.ssv`, applied by fmi2Instantiate, and as `start` in its
-//!   modelDescription.xml, GUID unchanged) for tools that apply no parameter binding, such as
-//!   FMPy's `simulate_ssp` (see [`write_ssp`]).
-//! - Every connection names its start and end element. Loop inputs that no FMU drives
-//!   (references) stay at their start values unless asked for as system connectors
-//!   ([`write_ssp`]'s `system_inputs`): a connection from a system connector has no
-//!   `startElement`, which SSP 1.0 allows and FMPy, OMSimulator and fmucontainer read, but
-//!   libcosim refuses the whole file.
-//! - How the loop was run: a component integrated by the master is
-//!   `implementation="ModelExchange"` (SSP 1.0's attribute for it), and the base step and the
-//!   recording interval are an annotation of the DefaultExperiment ([`MASTER_ANNOTATION`]), since
-//!   SSP 1.0 has no attribute for a step size.
+//! Writing an `.ssp` of a system (see the module documentation of [`super`]).
 
 use std::collections::BTreeMap;
 use std::io::Write;
-use std::path::{Component, Path, PathBuf};
+use std::path::Path;
 
 use quick_xml::events::Event;
 use quick_xml::Reader;
 
-use super::fmu::{Kind, LoadedFmu};
-use super::system::{ComponentSpec, Connection, SystemSpec};
+use super::{attr, MASTER_ANNOTATION, MASTER_ELEMENT, SSC_NS, SSD_NS, SSV_NS};
+use crate::import::{Kind, LoadedFmu};
+use crate::run::{Connection, SystemSpec};
 use fmi::schema::fmi2::Causality;
-
-const SSD_NS: &str = "http://ssp-standard.org/SSP1/SystemStructureDescription";
-const SSC_NS: &str = "http://ssp-standard.org/SSP1/SystemStructureCommon";
-const SSV_NS: &str = "http://ssp-standard.org/SSP1/SystemStructureParameterValues";
-
-/// The annotation of the DefaultExperiment that records the master's settings: SSP 1.0 keeps step
-/// sizes out of DefaultExperiment (they belong to a master algorithm) and leaves them to
-/// annotations (SSP 1.0, section 5.1 "Default Experiment"). `ballbot ssp` reads it back; other
-/// tools ignore it.
-const MASTER_ANNOTATION: &str = "ballbot-fmu.master";
-/// Its one element: `stepSize` (the base step, s) and `outputInterval` (s between recorded rows).
-const MASTER_ELEMENT: &str = "MasterAlgorithm";
 
 fn esc(s: &str) -> String {
     quick_xml::escape::escape(s).into_owned()
@@ -168,7 +135,10 @@ fn parameter_set(name: &str, values: &[TypedValue], indent: &str, xmlns: &str) -
 /// byte for byte (the `guid` attribute in particular: the FMU's library checks the GUID that
 /// importers read from it). A variable declared without `start` is left alone (it cannot be
 /// given a start value, FMI 2.0 section 2.2.7).
-fn patch_starts(xml: &str, values: &[TypedValue]) -> Result<(String, Vec<String>), String> {
+pub(super) fn patch_starts(
+    xml: &str,
+    values: &[TypedValue],
+) -> Result<(String, Vec<String>), String> {
     use quick_xml::events::attributes::Attribute;
     use quick_xml::events::BytesStart;
     let bad = |e: &dyn std::fmt::Display| format!("modelDescription.xml: {e}");
@@ -238,8 +208,11 @@ const START_VALUES_ENTRY: &str = "resources/start_values.ssv";
 fn fmu_copy(src: &Path, comp: &str, values: &[TypedValue]) -> Result<Option<Vec<u8>>, String> {
     let who = src.display();
     // The limits and name checks of every archive we open.
-    let mut checked = super::archive::Archive::open(src)?;
-    let md = checked.read_text("modelDescription.xml", super::archive::MAX_ENTRY_BYTES)?;
+    let mut checked = crate::import::archive::Archive::open(src)?;
+    let md = checked.read_text(
+        "modelDescription.xml",
+        crate::import::archive::MAX_ENTRY_BYTES,
+    )?;
     let (md, done) = patch_starts(&md, values).map_err(|e| format!("{who}: {e}"))?;
     if done.is_empty() {
         return Ok(None);
@@ -390,7 +363,7 @@ pub fn write_ssp(spec: &SystemSpec, system_inputs: &[&str], path: &Path) -> Resu
     let (conns, open) = name_wiring(&fmus)?;
     let mut typed = Vec::new();
     for (c, (_, f)) in spec.components.iter().zip(&fmus) {
-        super::settable::check_starts(
+        crate::run::settable::check_starts(
             "start value",
             &c.name,
             &f.model_name,
@@ -520,347 +493,4 @@ pub fn write_ssp(spec: &SystemSpec, system_inputs: &[&str], path: &Path) -> Resu
     }
     zip.finish().map_err(|e| err(&e))?;
     Ok(())
-}
-
-/// The parts of an `.ssd` our master uses.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct Ssd {
-    /// (name, source, start values)
-    pub components: Vec<(String, String, BTreeMap<String, f64>)>,
-    /// Connections between components (system connectors are dropped: those inputs are signals).
-    pub connections: Vec<Connection>,
-    pub stop_time: Option<f64>,
-    /// The components whose `implementation` is `ModelExchange`.
-    pub model_exchange: Vec<String>,
-    /// The base step and recording interval of the master annotation ([`MASTER_ANNOTATION`]).
-    pub step_size: Option<f64>,
-    pub output_interval: Option<f64>,
-}
-
-fn attr(e: &quick_xml::events::BytesStart, key: &str) -> Result<Option<String>, String> {
-    for a in e.attributes() {
-        let a = a.map_err(|e| format!("bad XML attribute: {e}"))?;
-        if a.key.local_name().as_ref() == key.as_bytes() {
-            return Ok(Some(
-                a.unescape_value()
-                    .map_err(|e| format!("bad XML attribute: {e}"))?
-                    .into_owned(),
-            ));
-        }
-    }
-    Ok(None)
-}
-
-/// Parses the text of a SystemStructure.ssd.
-pub fn parse_ssd(xml: &str) -> Result<Ssd, String> {
-    let mut r = Reader::from_str(xml);
-    let mut ssd = Ssd::default();
-    let mut param: Option<String> = None;
-    // Inside an ssc:Annotation of type MASTER_ANNOTATION.
-    let mut in_master = false;
-    loop {
-        let ev = r
-            .read_event()
-            .map_err(|e| format!("SystemStructure.ssd: {e}"))?;
-        let (e, _empty) = match &ev {
-            Event::Start(e) => (e.clone(), false),
-            Event::Empty(e) => (e.clone(), true),
-            Event::End(e) if e.local_name().as_ref() == b"Annotation" => {
-                in_master = false;
-                continue;
-            }
-            Event::Eof => break,
-            _ => continue,
-        };
-        let local = String::from_utf8_lossy(e.local_name().as_ref()).into_owned();
-        match local.as_str() {
-            "Component" => {
-                let name = attr(&e, "name")?.ok_or("ssd:Component without name")?;
-                let source = attr(&e, "source")?
-                    .ok_or_else(|| format!("ssd:Component {name} without source"))?;
-                match attr(&e, "implementation")?.as_deref() {
-                    None | Some("any") | Some("CoSimulation") => {}
-                    Some("ModelExchange") => ssd.model_exchange.push(name.clone()),
-                    Some(other) => {
-                        return Err(format!(
-                            "ssd:Component {name}: implementation {other:?} is none of any, \
-                             ModelExchange, CoSimulation"
-                        ))
-                    }
-                }
-                ssd.components.push((name, source, BTreeMap::new()));
-            }
-            "Parameter" => param = attr(&e, "name")?,
-            "Real" | "Integer" | "Boolean" if param.is_some() => {
-                let name = param.take().expect("checked");
-                let raw =
-                    attr(&e, "value")?.ok_or_else(|| format!("parameter {name} without value"))?;
-                let value = match raw.as_str() {
-                    "true" => 1.0,
-                    "false" => 0.0,
-                    s => s
-                        .parse::<f64>()
-                        .map_err(|e| format!("parameter {name} = {s:?}: {e}"))?,
-                };
-                let comp = ssd
-                    .components
-                    .last_mut()
-                    .ok_or_else(|| format!("parameter {name} outside a component"))?;
-                comp.2.insert(name, value);
-            }
-            "Connection" => {
-                let start = attr(&e, "startElement")?;
-                let end = attr(&e, "endElement")?;
-                let sc =
-                    attr(&e, "startConnector")?.ok_or("ssd:Connection without startConnector")?;
-                let ec = attr(&e, "endConnector")?.ok_or("ssd:Connection without endConnector")?;
-                if let (Some(s), Some(d)) = (start, end) {
-                    ssd.connections.push(Connection {
-                        from: (s, sc),
-                        to: (d, ec),
-                    });
-                }
-            }
-            "Annotation" => {
-                in_master = attr(&e, "type")?.as_deref() == Some(MASTER_ANNOTATION);
-            }
-            name if in_master && name == MASTER_ELEMENT => {
-                let number = |key: &str| -> Result<Option<f64>, String> {
-                    attr(&e, key)?
-                        .map(|s| {
-                            s.parse::<f64>()
-                                .ok()
-                                .filter(|v| v.is_finite() && *v > 0.0)
-                                .ok_or_else(|| {
-                                    format!(
-                                        "{MASTER_ELEMENT} {key}={s:?}: not a positive number of seconds"
-                                    )
-                                })
-                        })
-                        .transpose()
-                };
-                ssd.step_size = number("stepSize")?;
-                ssd.output_interval = number("outputInterval")?;
-            }
-            "DefaultExperiment" => {
-                if let Some(s) = attr(&e, "stopTime")? {
-                    ssd.stop_time = Some(s.parse().map_err(|e| format!("stopTime {s:?}: {e}"))?);
-                }
-            }
-            _ => {}
-        }
-    }
-    if ssd.components.is_empty() {
-        return Err("SystemStructure.ssd has no components".into());
-    }
-    Ok(ssd)
-}
-
-/// An unpacked .ssp: the system spec (components in file order, explicit connections) and the
-/// directory that holds its FMUs (kept alive as long as this value).
-pub struct SspSystem {
-    pub spec: SystemSpec,
-    /// What of the run's settings the file gave.
-    pub recorded: Recorded,
-    _dir: tempfile::TempDir,
-}
-
-/// Which settings of a run an `.ssp` file gave (the others are defaults).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct Recorded {
-    /// A DefaultExperiment stopTime.
-    pub stop_time: bool,
-    /// A master annotation stepSize.
-    pub step_size: bool,
-    /// A master annotation outputInterval [s].
-    pub output_interval: Option<f64>,
-}
-
-/// Reads an `.ssp` into a system spec for our master: components in file order (Model Exchange
-/// where `implementation="ModelExchange"`), explicit connections, the stop time of its
-/// DefaultExperiment (else 10 s), and the base step and recording interval of its master
-/// annotation (else 1 ms and [`run_size::DEFAULT_OUTPUT_INTERVAL`], or every step where that
-/// is no multiple of the step). [`SspSystem::recorded`] says which of these the file gave.
-pub fn read_ssp(path: &Path) -> Result<SspSystem, String> {
-    // Size limits, unique names, paths inside the archive; removed on SIGINT/SIGTERM.
-    let mut zip = super::archive::Archive::open(path)?;
-    let dir = zip.extract("ballbot-ssp")?;
-    let xml = zip.read_text("SystemStructure.ssd", super::archive::MAX_ENTRY_BYTES)?;
-    let ssd = parse_ssd(&xml)?;
-    let components = ssd
-        .components
-        .iter()
-        .map(|(name, source, start)| {
-            // Only FMUs inside the archive: a source elsewhere would load (and run) a library
-            // that the .ssp file does not carry.
-            let rel = Path::new(source);
-            if rel.is_absolute()
-                || rel
-                    .components()
-                    .any(|c| !matches!(c, Component::Normal(_) | Component::CurDir))
-            {
-                return Err(format!(
-                    "{}: component {name} refers to {source}, outside the archive; only FMUs \
-                     inside the .ssp are supported",
-                    path.display()
-                ));
-            }
-            let fmu: PathBuf = dir.path().join(source);
-            if !fmu.is_file() {
-                return Err(format!(
-                    "{}: component {name} refers to missing {source}",
-                    path.display()
-                ));
-            }
-            // Every binding names a variable it may set, checked from the description before
-            // any of the FMU's code is loaded.
-            let (_, _, md) = super::fmu::read_description(&fmu)?;
-            super::settable::check_starts(
-                "parameter binding",
-                name,
-                md.model_name(),
-                &md.variables(),
-                start,
-            )
-            .map_err(|e| format!("{}: {e}", path.display()))?;
-            Ok(ComponentSpec {
-                name: name.clone(),
-                fmu,
-                model_exchange: ssd.model_exchange.contains(name),
-                start: start.clone(),
-            })
-        })
-        .collect::<Result<Vec<_>, String>>()?;
-    let base_step = ssd.step_size.unwrap_or(1e-3);
-    let interval = ssd
-        .output_interval
-        .unwrap_or(super::run_size::DEFAULT_OUTPUT_INTERVAL);
-    let record_every = match super::run_size::record_every(interval, base_step) {
-        Ok(k) => k,
-        Err(e) if ssd.output_interval.is_some() => {
-            return Err(format!(
-                "{}: the outputInterval of its {MASTER_ELEMENT} annotation: {e}",
-                path.display()
-            ))
-        }
-        Err(_) => 1,
-    };
-    let spec = SystemSpec {
-        components,
-        connections: Some(ssd.connections),
-        signals: BTreeMap::new(),
-        base_step,
-        stop_time: ssd.stop_time.unwrap_or(10.0),
-        record_every,
-        me_substeps: 1,
-        ordering: Default::default(),
-    };
-    Ok(SspSystem {
-        spec,
-        recorded: Recorded {
-            stop_time: ssd.stop_time.is_some(),
-            step_size: ssd.step_size.is_some(),
-            output_interval: ssd.output_interval,
-        },
-        _dir: dir,
-    })
-}
-
-#[cfg(test)]
-mod tests {
-    use super::{parse_ssd, patch_starts, read_ssp};
-    use std::io::Write;
-
-    #[test]
-    fn components_outside_the_archive_are_refused() {
-        let dir = tempfile::tempdir().unwrap();
-        for source in ["../../lib/evil.fmu", "/tmp/evil.fmu"] {
-            let path = dir.path().join("s.ssp");
-            let mut zip = zip::ZipWriter::new(std::fs::File::create(&path).unwrap());
-            zip.start_file(
-                "SystemStructure.ssd",
-                zip::write::SimpleFileOptions::default(),
-            )
-            .unwrap();
-            write!(
-                zip,
-                r#"<ssd:SystemStructureDescription xmlns:ssd="x"><ssd:System name="S"><ssd:Elements><ssd:Component name="c" source="{source}"/></ssd:Elements></ssd:System></ssd:SystemStructureDescription>"#
-            )
-            .unwrap();
-            zip.finish().unwrap();
-            let e = read_ssp(&path).err().expect("refused");
-            assert!(
-                e.contains("outside the archive") && e.contains(source),
-                "{e}"
-            );
-        }
-    }
-
-    #[test]
-    fn parses_components_parameters_and_connections() {
-        let xml = r#"<?xml version="1.0"?>
-<ssd:SystemStructureDescription xmlns:ssd="x" xmlns:ssv="y" xmlns:ssc="z" version="1.0" name="S">
- <ssd:System name="S"><ssd:Elements>
-  <ssd:Component name="a" source="resources/A.fmu"><ssd:ParameterBindings><ssd:ParameterBinding><ssd:ParameterValues>
-   <ssv:ParameterSet version="1.0" name="a"><ssv:Parameters>
-    <ssv:Parameter name="k"><ssv:Real value="2.5"/></ssv:Parameter>
-    <ssv:Parameter name="on"><ssv:Boolean value="true"/></ssv:Parameter>
-   </ssv:Parameters></ssv:ParameterSet></ssd:ParameterValues></ssd:ParameterBinding></ssd:ParameterBindings></ssd:Component>
-  <ssd:Component name="b" source="resources/B.fmu" implementation="ModelExchange"/>
- </ssd:Elements><ssd:Connections>
-  <ssd:Connection startElement="a" startConnector="y" endElement="b" endConnector="u"/>
-  <ssd:Connection startConnector="r" endElement="a" endConnector="r"/>
- </ssd:Connections></ssd:System>
- <ssd:DefaultExperiment startTime="0" stopTime="3.5"><ssd:Annotations>
-  <ssc:Annotation type="other.tool"><MasterAlgorithm stepSize="9"/></ssc:Annotation>
-  <ssc:Annotation type="ballbot-fmu.master"><MasterAlgorithm stepSize="0.0005" outputInterval="0.02"/></ssc:Annotation>
- </ssd:Annotations></ssd:DefaultExperiment>
-</ssd:SystemStructureDescription>"#;
-        let s = parse_ssd(xml).unwrap();
-        assert_eq!(s.components.len(), 2);
-        assert_eq!(s.components[0].2["k"], 2.5);
-        assert_eq!(s.components[0].2["on"], 1.0);
-        assert_eq!(s.connections.len(), 1);
-        assert_eq!(s.connections[0].from, ("a".to_string(), "y".to_string()));
-        assert_eq!(s.stop_time, Some(3.5));
-        assert_eq!(s.model_exchange, ["b"]);
-        assert_eq!((s.step_size, s.output_interval), (Some(0.0005), Some(0.02)));
-        let bad = xml.replace(
-            "implementation=\"ModelExchange\"",
-            "implementation=\"Both\"",
-        );
-        assert!(parse_ssd(&bad).unwrap_err().contains("\"Both\""));
-    }
-
-    #[test]
-    fn rejects_a_parameter_without_value() {
-        let xml = r#"<a:SystemStructureDescription xmlns:a="x"><a:Component name="c" source="s"/><a:Parameter name="k"><a:Real/></a:Parameter></a:SystemStructureDescription>"#;
-        assert!(parse_ssd(xml)
-            .unwrap_err()
-            .contains("parameter k without value"));
-    }
-
-    #[test]
-    fn patches_only_the_named_starts_and_keeps_the_rest() {
-        let xml = r#"<?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="M" guid="{abc}">
-  <!-- kept -->
-  <ModelVariables>
-    <ScalarVariable name="k" valueReference="0" causality="parameter"><Real unit="N" start="4"/></ScalarVariable>
-    <ScalarVariable name="n" valueReference="1" causality="parameter"><Integer start="1"/></ScalarVariable>
-    <ScalarVariable name="y" valueReference="2" causality="output"><Real/></ScalarVariable>
-  </ModelVariables>
-</fmiModelDescription>"#;
-        let values = [
-            ("k".to_string(), "Real", "2.5".to_string()),
-            ("y".to_string(), "Real", "1.0".to_string()),
-        ];
-        let (out, done) = patch_starts(xml, &values).unwrap();
-        assert_eq!(done, ["k"], "y has no start to patch");
-        assert_eq!(
-            out,
-            xml.replace(r#"unit="N" start="4""#, r#"unit="N" start="2.5""#)
-        );
-        assert!(patch_starts("<a><b></a>", &values).is_err());
-    }
 }

@@ -14,14 +14,15 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
+use ballbot_model::sim::Rk4;
 use fmi::schema::fmi2::Causality;
 
-use super::fmu::{self, Booleans, ImportedInstance, Kind, LoadedFmu};
 use super::fmu_cache;
 use super::read_plan::{self, Feed};
-use super::record::Recording;
 use super::settable;
 use super::signal::Signal;
+use crate::import::{Booleans, ImportedInstance, Kind, LoadedFmu};
+use crate::output::Recording;
 
 /// How one component of the system is set up.
 #[derive(Clone, Debug)]
@@ -668,8 +669,9 @@ impl System {
             self.apply_inputs(i, 0.0)?;
             let c = &mut self.comps[i];
             let me = c.inst.me().expect("checked");
-            c.next_event = fmu::me_settle_events(me).map_err(|e| format!("{}: {e}", c.name))?;
-            fmu::me_get_states(me, &mut c.states).map_err(|e| format!("{}: {e}", c.name))?;
+            c.next_event = me.settle_events().map_err(|e| format!("{}: {e}", c.name))?;
+            me.get_states(&mut c.states)
+                .map_err(|e| format!("{}: {e}", c.name))?;
             Self::read_outputs(c, None)?;
         }
         Ok(())
@@ -772,11 +774,11 @@ impl System {
         let n = c.states.len();
         let me = c.inst.me().expect("ME component");
         if c.next_event.is_some_and(|te| te <= t + 1e-9 * h) {
-            fmu::me_set_time(me, t)?;
-            fmu::me_enter_event_mode(me)?;
-            c.next_event = fmu::me_settle_events(me)?;
+            me.set_time(t)?;
+            me.enter_event_mode()?;
+            c.next_event = me.settle_events()?;
             if n > 0 {
-                fmu::me_get_states(me, &mut c.states)?;
+                me.get_states(&mut c.states)?;
             }
             if let Some(te) = c.next_event.filter(|&te| te <= t + 1e-9 * h) {
                 return Err(format!("time event at {te} did not advance past t = {t}"));
@@ -786,46 +788,24 @@ impl System {
             return Err(format!("time event at {te} falls inside the communication step [{t}, {}]: use a base step that divides the sample period", t + h));
         }
         if n == 0 {
-            fmu::me_set_time(me, t + h)?;
-            fmu::me_completed_step(me)?;
+            me.set_time(t + h)?;
+            me.step_completed()?;
             return Ok(());
         }
         let dt = h / substeps as f64;
         let mut x = c.states.clone();
-        let (mut k1, mut k2, mut k3, mut k4, mut xs) = (
-            vec![0.0; n],
-            vec![0.0; n],
-            vec![0.0; n],
-            vec![0.0; n],
-            vec![0.0; n],
-        );
+        let mut rk = Rk4::new(n);
         let mut f = |tt: f64, x: &[f64], dx: &mut [f64]| -> Result<(), String> {
-            fmu::me_set_time(me, tt)?;
-            fmu::me_set_states(me, x)?;
-            fmu::me_derivatives(me, dx)
+            me.set_time(tt)?;
+            me.set_states(x)?;
+            me.derivatives(dx)
         };
         for k in 0..substeps {
-            let t0 = t + k as f64 * dt;
-            f(t0, &x, &mut k1)?;
-            for j in 0..n {
-                xs[j] = x[j] + 0.5 * dt * k1[j];
-            }
-            f(t0 + 0.5 * dt, &xs, &mut k2)?;
-            for j in 0..n {
-                xs[j] = x[j] + 0.5 * dt * k2[j];
-            }
-            f(t0 + 0.5 * dt, &xs, &mut k3)?;
-            for j in 0..n {
-                xs[j] = x[j] + dt * k3[j];
-            }
-            f(t0 + dt, &xs, &mut k4)?;
-            for j in 0..n {
-                x[j] += dt / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
-            }
+            rk.step(&mut f, t + k as f64 * dt, &mut x, dt)?;
         }
-        fmu::me_set_time(me, t + h)?;
-        fmu::me_set_states(me, &x)?;
-        fmu::me_completed_step(me)?;
+        me.set_time(t + h)?;
+        me.set_states(&x)?;
+        me.step_completed()?;
         c.states = x;
         Ok(())
     }
