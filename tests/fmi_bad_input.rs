@@ -1,4 +1,4 @@
-//! Bad input through the C symbols of every FMU of the registry (issue 3, item 5): each is
+//! Bad input through the C symbols of every FMU of the registry: each is
 //! answered with an error and a log line, never a crash.
 
 mod common;
