@@ -13,7 +13,7 @@
 use nalgebra::SVector;
 use serde::{Deserialize, Serialize};
 
-use crate::registry::{TestSignal, TestSpec};
+use crate::registry::TestSpec;
 use ballbot_model::model::params::Params;
 use ballbot_model::model::state::{Inputs, N_INPUTS};
 use ballbot_model::model3d::jacobian::InputVector;
@@ -477,27 +477,10 @@ impl FmuModel for BallbotPlant3D {
 const _: () = assert!(W_Z - X_K + 1 == N_STATES && DER_W_Z - DER_X_K + 1 == N_STATES);
 
 /// The experiment fmu-build writes the Rust reference of and the validation tests run on this
-/// FMU (docs/FMI.md, "Adding an FMU").
-/// The experiment of BallbotPlant, and the ball rolling while the body turns: coupled motion.
+/// FMU (docs/FMI.md, "Adding an FMU"): BallbotPlant's inputs, and the ball rolling while the body
+/// turns, a coupled motion.
 pub const TEST: TestSpec = TestSpec {
-    inputs: &[
-        (
-            "psi_ddot_1",
-            TestSignal::Sine {
-                offset: 0.0,
-                amplitude: 0.5,
-                freq_hz: 1.0,
-            },
-        ),
-        (
-            "F_y",
-            TestSignal::Step {
-                time: 0.5,
-                before: 0.0,
-                after: 0.2,
-            },
-        ),
-    ],
+    inputs: crate::plant::TEST.inputs,
     start_values: &[
         ("theta_x", 0.01),
         ("theta_y", -0.02),
