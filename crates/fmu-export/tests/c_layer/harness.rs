@@ -6,85 +6,10 @@
 use fmu_export::tooling::fmi2::entry;
 use fmu_export::tooling::fmi2::ffi::*;
 use fmu_export::FmuModel;
-use std::ffi::{c_char, CStr, CString};
+use std::ffi::{CStr, CString};
 use std::marker::PhantomData;
-use std::sync::Mutex;
 
-/// One message the layer logged.
-#[derive(Clone, Debug)]
-pub struct LogLine {
-    pub instance: String,
-    pub status: fmi2Status,
-    pub category: String,
-    pub message: String,
-}
-
-/// Where one instance's logger writes; passed as componentEnvironment.
-#[derive(Default)]
-pub struct LogSink(Mutex<Vec<LogLine>>);
-
-impl LogSink {
-    /// Every message logged since the last `take`.
-    pub fn take(&self) -> Vec<LogLine> {
-        std::mem::take(&mut *self.0.lock().unwrap_or_else(|p| p.into_inner()))
-    }
-}
-
-fn text(p: *const c_char) -> String {
-    if p.is_null() {
-        return "<NULL>".into();
-    }
-    // SAFETY: the layer passes NUL-terminated strings that live for the call.
-    unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
-}
-
-/// The logger, written with the fixed parameters of fmi2CallbackLogger only: stable Rust cannot
-/// define a variadic function. The layer escapes every '%' of a message and passes no variadic
-/// argument, so the message is the text itself; on the C ABIs of x86_64 and aarch64 a variadic
-/// call with no variadic arguments reaches a function with the same fixed parameters unchanged.
-/// It must not panic (it is called from C-ABI code), so a poisoned lock is taken over.
-unsafe extern "C" fn record(
-    env: fmi2ComponentEnvironment,
-    instance: fmi2String,
-    status: fmi2Status,
-    category: fmi2String,
-    message: fmi2String,
-) {
-    if env.is_null() {
-        return;
-    }
-    // SAFETY: env is the `LogSink` the test passed as componentEnvironment; it outlives the
-    // instance (see `CInstance`, which owns both and frees the instance first).
-    let sink = unsafe { &*(env as *const LogSink) };
-    let entry = LogLine {
-        instance: text(instance),
-        status,
-        category: text(category),
-        message: text(message),
-    };
-    sink.0.lock().unwrap_or_else(|p| p.into_inner()).push(entry);
-}
-
-/// The callbacks of an instance whose messages go to `sink`.
-pub fn callbacks(sink: &LogSink) -> fmi2CallbackFunctions {
-    type Fixed = unsafe extern "C" fn(
-        fmi2ComponentEnvironment,
-        fmi2String,
-        fmi2Status,
-        fmi2String,
-        fmi2String,
-    );
-    // SAFETY: same fixed parameters and return type; the variadic part is always empty (see
-    // `record`).
-    let logger = unsafe { std::mem::transmute::<Fixed, fmi2CallbackLogger>(record) };
-    fmi2CallbackFunctions {
-        logger: Some(logger),
-        allocateMemory: None,
-        freeMemory: None,
-        stepFinished: None,
-        componentEnvironment: sink as *const LogSink as *mut _,
-    }
-}
+pub use fmi_test_harness::{callbacks2, LogLine2, LogSink2};
 
 /// `M`'s GUID as a C string.
 pub fn guid_of<M: FmuModel>() -> CString {
@@ -94,12 +19,12 @@ pub fn guid_of<M: FmuModel>() -> CString {
 
 /// fmi2Instantiate (no resources, logging off) logging to `sink`; the component, maybe NULL.
 pub fn instantiate_raw<M: FmuModel>(
-    sink: &LogSink,
+    sink: &LogSink2,
     name: Option<&CStr>,
     kind: fmi2Type,
     guid: Option<&CStr>,
 ) -> fmi2Component {
-    let cb = callbacks(sink);
+    let cb = callbacks2(sink);
     let p = |s: Option<&CStr>| s.map_or(std::ptr::null(), |s| s.as_ptr());
     // SAFETY: every string is NULL or NUL-terminated and outlives the call; `cb` is a valid
     // fmi2CallbackFunctions (the layer copies it).
@@ -120,7 +45,7 @@ pub fn instantiate_raw<M: FmuModel>(
 /// keeps as componentEnvironment, stays put when the `CInstance` moves.
 pub struct CInstance<M: FmuModel> {
     c: fmi2Component,
-    sink: Box<LogSink>,
+    sink: Box<LogSink2>,
     _model: PhantomData<M>,
 }
 
@@ -131,7 +56,7 @@ fn vrs(v: &[usize]) -> Vec<fmi2ValueReference> {
 impl<M: FmuModel> CInstance<M> {
     /// A new instance of the given kind (fmi2ModelExchange / fmi2CoSimulation).
     pub fn new(kind: fmi2Type) -> CInstance<M> {
-        let sink = Box::<LogSink>::default();
+        let sink = Box::<LogSink2>::default();
         let c = instantiate_raw::<M>(&sink, Some(c"inst"), kind, Some(&guid_of::<M>()));
         assert!(!c.is_null(), "fmi2Instantiate failed: {:?}", sink.take());
         CInstance {
@@ -154,7 +79,7 @@ impl<M: FmuModel> CInstance<M> {
     }
 
     /// Everything logged since the last call.
-    pub fn logs(&self) -> Vec<LogLine> {
+    pub fn logs(&self) -> Vec<LogLine2> {
         self.sink.take()
     }
 

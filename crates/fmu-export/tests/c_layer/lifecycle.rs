@@ -216,8 +216,8 @@ fn version_queries_answer_the_standard_strings() {
 
 #[test]
 fn logging_on_at_instantiation_logs_events_under_the_instance_name() {
-    let sink = crate::harness::LogSink::default();
-    let cb = crate::harness::callbacks(&sink);
+    let sink = crate::harness::LogSink2::default();
+    let cb = crate::harness::callbacks2(&sink);
     let guid = crate::harness::guid_of::<Oscillator>();
     // SAFETY: valid strings and callbacks; the sink outlives the instance, freed below.
     let c = unsafe {

@@ -3,7 +3,7 @@
 //! and leaves the instance as usable as FMI 2.0 section 2.1.3 says (fmi2Reset or
 //! fmi2SetFMUstate after an error; getters still answer).
 
-use crate::harness::{guid_of, instantiate_raw, CInstance, LogSink};
+use crate::harness::{guid_of, instantiate_raw, CInstance, LogSink2};
 use fmu_export::example::{self as osc, Oscillator};
 use fmu_export::tooling::fmi2::entry;
 use fmu_export::tooling::fmi2::ffi::*;
@@ -109,7 +109,7 @@ fn instantiate_refuses_bad_arguments_with_null_and_a_message() {
         (None, fmi2CoSimulation, Some(&guid), &["instanceName"]),
     ];
     for (name, kind, g, parts) in cases {
-        let sink = LogSink::default();
+        let sink = LogSink2::default();
         let c = instantiate_raw::<Oscillator>(&sink, name, kind, g);
         assert!(c.is_null(), "{name:?} {kind} {g:?} was accepted");
         let logs = sink.take();
@@ -129,8 +129,8 @@ fn instantiate_refuses_bad_arguments_with_null_and_a_message() {
 #[test]
 fn instantiate_without_callbacks_or_logger_is_null() {
     let guid = guid_of::<Oscillator>();
-    let sink = LogSink::default();
-    let mut cb = crate::harness::callbacks(&sink);
+    let sink = LogSink2::default();
+    let mut cb = crate::harness::callbacks2(&sink);
     cb.logger = None;
     // SAFETY: valid strings; NULL callbacks and a NULL logger are what is tested.
     unsafe {
@@ -160,8 +160,8 @@ fn instantiate_without_callbacks_or_logger_is_null() {
 #[test]
 fn a_resource_location_that_is_no_file_uri_is_refused() {
     let guid = guid_of::<Oscillator>();
-    let sink = LogSink::default();
-    let cb = crate::harness::callbacks(&sink);
+    let sink = LogSink2::default();
+    let cb = crate::harness::callbacks2(&sink);
     // SAFETY: valid strings and callbacks.
     let c = unsafe {
         entry::instantiate::<Oscillator>(

@@ -3,7 +3,7 @@
 //! declarations built from the public `Var`/`ModelInfo` API, which fmi2Instantiate then refuses
 //! too (docs/FMI.md).
 
-use crate::harness::{instantiate_raw, LogSink};
+use crate::harness::{instantiate_raw, LogSink2};
 use fmu_export::example::{self as osc, Oscillator};
 use fmu_export::tooling::check_model;
 use fmu_export::tooling::fmi2::ffi::*;
@@ -360,7 +360,7 @@ fn assert_broken<M: FmuModel>(parts: &[&str]) {
         e
     );
     assert_eq!(guid::<M>().unwrap_err().to_string(), e);
-    let sink = LogSink::default();
+    let sink = LogSink2::default();
     let c = instantiate_raw::<M>(&sink, Some(c"b"), fmi2CoSimulation, Some(c"{whatever}"));
     assert!(c.is_null());
     let logs = sink.take();

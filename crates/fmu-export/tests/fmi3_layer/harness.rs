@@ -9,57 +9,11 @@ use fmu_export::tooling::fmi2::ffi::*;
 use fmu_export::tooling::fmi3::entry as e3;
 use fmu_export::tooling::fmi3::ffi::*;
 use fmu_export::{tooling::fmi2::entry as e2, FmuModel};
-use std::ffi::{c_char, CStr, CString};
-use std::sync::Mutex;
+use std::ffi::{CStr, CString};
 
 pub type M = Oscillator;
 
-/// One logged message: status, category, text.
-#[derive(Clone, Debug)]
-pub struct Logged {
-    pub status: fmi3Status,
-    pub category: String,
-    pub message: String,
-}
-
-/// Where an instance's logger writes; passed as instanceEnvironment.
-#[derive(Default)]
-pub struct Sink(Mutex<Vec<Logged>>);
-
-impl Sink {
-    pub fn take(&self) -> Vec<Logged> {
-        std::mem::take(&mut *self.0.lock().unwrap_or_else(|p| p.into_inner()))
-    }
-}
-
-fn owned(p: *const c_char) -> String {
-    if p.is_null() {
-        return "<NULL>".into();
-    }
-    // SAFETY: the layer passes NUL-terminated strings that live for the call.
-    unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
-}
-
-/// The fmi3LogMessageCallback. Called from C-ABI code, so it must not panic: a poisoned lock
-/// is taken over.
-pub unsafe extern "C" fn record(
-    env: fmi3InstanceEnvironment,
-    status: fmi3Status,
-    category: fmi3String,
-    message: fmi3String,
-) {
-    if env.is_null() {
-        return;
-    }
-    // SAFETY: env is the `Sink` of the `Fmi3` that owns the instance and outlives it.
-    let sink = unsafe { &*(env as *const Sink) };
-    let line = Logged {
-        status,
-        category: owned(category),
-        message: owned(message),
-    };
-    sink.0.lock().unwrap_or_else(|p| p.into_inner()).push(line);
-}
+pub use fmi_test_harness::{logger3, LogSink3};
 
 /// The value reference of the Oscillator's variable `name`.
 pub fn vr(name: &str) -> u32 {
@@ -82,12 +36,12 @@ pub fn token_of<T: FmuModel>() -> CString {
 /// An FMI 3.0 instance (possibly NULL if instantiation was refused) and its log.
 pub struct Fmi3 {
     pub inst: fmi3Instance,
-    pub sink: Box<Sink>,
+    pub sink: Box<LogSink3>,
 }
 
 impl Fmi3 {
-    fn env(sink: &Sink) -> fmi3InstanceEnvironment {
-        sink as *const Sink as *mut _
+    fn env(sink: &LogSink3) -> fmi3InstanceEnvironment {
+        sink.env()
     }
 
     pub fn me() -> Fmi3 {
@@ -95,7 +49,7 @@ impl Fmi3 {
     }
 
     pub fn me_with(token: &CStr) -> Fmi3 {
-        let sink = Box::<Sink>::default();
+        let sink = Box::<LogSink3>::default();
         // SAFETY: valid strings and a logger that lives as long as the sink.
         let inst = unsafe {
             e3::instantiate_model_exchange::<M>(
@@ -105,7 +59,7 @@ impl Fmi3 {
                 false,
                 false,
                 Self::env(&sink),
-                Some(record),
+                Some(logger3()),
             )
         };
         Fmi3 { inst, sink }
@@ -116,7 +70,7 @@ impl Fmi3 {
     }
 
     pub fn cs_with(event_mode: bool, early_return: bool) -> Fmi3 {
-        let sink = Box::<Sink>::default();
+        let sink = Box::<LogSink3>::default();
         let t = token();
         // SAFETY: valid strings and a logger that lives as long as the sink.
         let inst = unsafe {
@@ -131,7 +85,7 @@ impl Fmi3 {
                 std::ptr::null(),
                 0,
                 Self::env(&sink),
-                Some(record),
+                Some(logger3()),
                 None,
             )
         };
@@ -139,7 +93,7 @@ impl Fmi3 {
     }
 
     pub fn se() -> Fmi3 {
-        let sink = Box::<Sink>::default();
+        let sink = Box::<LogSink3>::default();
         let t = token();
         // SAFETY: valid strings and a logger that lives as long as the sink.
         let inst = unsafe {
@@ -150,7 +104,7 @@ impl Fmi3 {
                 false,
                 false,
                 Self::env(&sink),
-                Some(record),
+                Some(logger3()),
                 None,
                 None,
                 None,

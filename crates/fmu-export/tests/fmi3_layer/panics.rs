@@ -1,7 +1,7 @@
 //! A panic inside the model never crosses into C: the call answers fmi3Fatal with the panic's
 //! text, and the instance then refuses everything but fmi3FreeInstance.
 
-use crate::harness::{record, token_of, Sink};
+use crate::harness::{logger3, token_of, LogSink3};
 use fmu_export::tooling::fmi3::entry as e3;
 use fmu_export::tooling::fmi3::ffi::fmi3Status::*;
 use fmu_export::{declare_variables, DefaultExperiment, FmuModel, ModelInfo, ModelResult};
@@ -62,7 +62,7 @@ impl FmuModel for Crash {
 
 #[test]
 fn a_panicking_step_is_fatal_and_the_instance_can_still_be_freed() {
-    let sink = Box::<Sink>::default();
+    let sink = Box::<LogSink3>::default();
     let t = token_of::<Crash>();
     // SAFETY: valid strings, a logger and its sink that outlive the instance.
     let inst = unsafe {
@@ -76,8 +76,8 @@ fn a_panicking_step_is_fatal_and_the_instance_can_still_be_freed() {
             false,
             std::ptr::null(),
             0,
-            &*sink as *const Sink as *mut _,
-            Some(record),
+            sink.env(),
+            Some(logger3()),
             None,
         )
     };
