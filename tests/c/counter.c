@@ -1,6 +1,6 @@
 /* Counter: a test FMU with Integer, Boolean and Real inputs and outputs, exporting the FMI 2.0 and
  * the FMI 3.0 Co-Simulation functions from one library (the test packages it under either model
- * description). Written for tests/cli_typed_connections.rs; nothing else of the project uses it.
+ * description). Written for tests/cli/cli_typed_connections.rs; nothing else of the project uses it.
  *
  * Variables (value references): n_in 0 (Integer), b_in 1 (Boolean), x_in 2 (Real) inputs;
  * n_out 3, b_out 4, x_out 5 outputs; offset 6 (Integer parameter, start 1). After k steps:

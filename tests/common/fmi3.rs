@@ -1,13 +1,13 @@
 //! The FMI 3.0 archive of an FMU (target/fmu/fmi3/<id>.fmu, packaged on first use from the library
 //! the shared helpers built) and its shared library, unzipped and called through its fmi3* C
 //! symbols (libloading), with a logger that records every message. For the tests that pass what no
-//! safe importer would. Included with `#[path]` beside `mod common;` (it uses `crate::common`).
+//! safe importer would.
 #![allow(dead_code, non_snake_case)]
 
 use fmu_build::registry::Fmu;
 use fmu_export::tooling::fmi3::ffi::*;
 use std::collections::HashMap;
-use std::ffi::{c_char, c_void, CStr, CString};
+use std::ffi::CString;
 use std::io::Read;
 use std::path::PathBuf;
 use std::sync::Mutex;
@@ -36,58 +36,7 @@ pub fn fmu3_path(f: &Fmu) -> Result<PathBuf, String> {
     r
 }
 
-/// One logged message.
-#[derive(Clone, Debug)]
-pub struct Logged3 {
-    pub status: fmi3Status,
-    pub category: String,
-    pub message: String,
-}
-
-/// Where an instance's logger writes (passed as instanceEnvironment).
-#[derive(Default)]
-pub struct Sink3(Mutex<Vec<Logged3>>);
-
-impl Sink3 {
-    pub fn take(&self) -> Vec<Logged3> {
-        std::mem::take(&mut *self.0.lock().unwrap_or_else(|p| p.into_inner()))
-    }
-}
-
-fn text(p: *const c_char) -> String {
-    if p.is_null() {
-        return "<NULL>".into();
-    }
-    // SAFETY: the FMU passes NUL-terminated strings that live for the call.
-    unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
-}
-
-/// The fmi3LogMessageCallback. Called from the FMU's C code, so it must not panic: a poisoned
-/// lock is taken over.
-unsafe extern "C" fn record(
-    env: fmi3InstanceEnvironment,
-    status: fmi3Status,
-    category: fmi3String,
-    message: fmi3String,
-) {
-    if env.is_null() {
-        return;
-    }
-    // SAFETY: env is the boxed `Sink3` of the `Raw3` that owns the instance and outlives it.
-    let sink = unsafe { &*(env as *const Sink3) };
-    let line = Logged3 {
-        status,
-        category: text(category),
-        message: text(message),
-    };
-    sink.0.lock().unwrap_or_else(|p| p.into_inner()).push(line);
-}
-
-/// The recording logger, for calls made without a [`Raw3`]: instanceEnvironment must be a
-/// `&Sink3` that outlives the instance.
-pub fn logger() -> fmi3LogMessageCallback {
-    record
-}
+pub use fmi_test_harness::{logger3, LogLine3, LogSink3};
 
 /// The all-zero value of an argument: NULL, 0, false, no callback.
 pub trait Zero {
@@ -267,7 +216,7 @@ pub fn token(f: &Fmu) -> String {
 pub struct Raw3<'a> {
     pub api: &'a Api3,
     pub inst: fmi3Instance,
-    pub sink: Box<Sink3>,
+    pub sink: Box<LogSink3>,
     pub fmu: &'a Fmu,
 }
 
@@ -287,8 +236,8 @@ impl<'a> Raw3<'a> {
         resources: Option<&std::path::Path>,
         logging_on: bool,
     ) -> Raw3<'a> {
-        let sink = Box::<Sink3>::default();
-        let env = &*sink as *const Sink3 as *mut c_void;
+        let sink = Box::<LogSink3>::default();
+        let env = sink.env();
         let name = c"test";
         let token = CString::new(token).unwrap();
         let resources = resources.map(|p| CString::new(p.to_string_lossy().into_owned()).unwrap());
@@ -308,7 +257,7 @@ impl<'a> Raw3<'a> {
                     std::ptr::null(),
                     0,
                     env,
-                    Some(record),
+                    Some(logger3()),
                     None,
                 )
             } else {
@@ -319,7 +268,7 @@ impl<'a> Raw3<'a> {
                     false,
                     logging_on,
                     env,
-                    Some(record),
+                    Some(logger3()),
                 )
             }
         };
@@ -345,7 +294,7 @@ impl<'a> Raw3<'a> {
     }
 
     /// The messages logged so far (and forget them).
-    pub fn log(&self) -> Vec<Logged3> {
+    pub fn log(&self) -> Vec<LogLine3> {
         self.sink.take()
     }
 

@@ -3,6 +3,7 @@
 #![allow(dead_code)]
 
 pub mod cli;
+pub mod fmi3;
 pub mod ident;
 pub mod md;
 pub mod raw;

@@ -4,85 +4,10 @@
 
 use fmu_build::registry::Fmu;
 use fmu_export::tooling::fmi2::ffi::*;
-use std::ffi::{c_char, CStr, CString};
+use std::ffi::{c_char, CString};
 use std::path::Path;
-use std::sync::Mutex;
 
-/// One logged message.
-#[derive(Clone, Debug)]
-pub struct Logged {
-    pub instance: String,
-    pub status: fmi2Status,
-    pub category: String,
-    pub message: String,
-}
-
-/// Where an instance's logger writes (passed as componentEnvironment).
-#[derive(Default)]
-pub struct Sink(pub Mutex<Vec<Logged>>);
-
-impl Sink {
-    pub fn take(&self) -> Vec<Logged> {
-        std::mem::take(&mut *self.0.lock().unwrap())
-    }
-    pub fn last(&self) -> Option<Logged> {
-        self.0.lock().unwrap().last().cloned()
-    }
-}
-
-fn text(p: *const c_char) -> String {
-    if p.is_null() {
-        return "<NULL>".into();
-    }
-    // SAFETY: the FMU passes NUL-terminated strings.
-    unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
-}
-
-/// Non-variadic receiver of the logger calls. The FMU passes no variadic arguments (it escapes
-/// '%'), and on x86_64 and aarch64 Linux a variadic call with only the fixed arguments reaches a
-/// function with the same fixed parameters correctly.
-unsafe extern "C" fn record(
-    env: fmi2ComponentEnvironment,
-    name: fmi2String,
-    status: fmi2Status,
-    cat: fmi2String,
-    msg: fmi2String,
-) {
-    if env.is_null() {
-        return;
-    }
-    // SAFETY: env is the &Sink the test passed as componentEnvironment; it outlives the instance.
-    let sink = unsafe { &*(env as *const Sink) };
-    sink.0.lock().unwrap().push(Logged {
-        instance: text(name),
-        status,
-        category: text(cat),
-        message: text(msg),
-    });
-}
-
-pub fn callbacks(sink: &Sink) -> fmi2CallbackFunctions {
-    // SAFETY: see `record`: same fixed parameters, the variadic part is always empty.
-    let logger: fmi2CallbackLogger = unsafe {
-        std::mem::transmute::<
-            unsafe extern "C" fn(
-                fmi2ComponentEnvironment,
-                fmi2String,
-                fmi2Status,
-                fmi2String,
-                fmi2String,
-            ),
-            fmi2CallbackLogger,
-        >(record)
-    };
-    fmi2CallbackFunctions {
-        logger: Some(logger),
-        allocateMemory: None,
-        freeMemory: None,
-        stepFinished: None,
-        componentEnvironment: sink as *const Sink as *mut _,
-    }
-}
+pub use fmi_test_harness::{callbacks2, LogLine2, LogSink2};
 
 macro_rules! api {
     ($($name:ident : $ty:ty;)*) => {
@@ -159,14 +84,14 @@ api! {
 pub struct Raw<'a> {
     pub api: &'a Api,
     pub c: fmi2Component,
-    pub sink: Box<Sink>,
+    pub sink: Box<LogSink2>,
     pub fmu: &'a Fmu,
 }
 
 impl<'a> Raw<'a> {
     /// Instantiate with the FMU's own GUID; panics with the log if that fails.
     pub fn new(api: &'a Api, fmu: &'a Fmu, cs: bool) -> Raw<'a> {
-        let sink = Box::new(Sink::default());
+        let sink = Box::new(LogSink2::default());
         let guid = fmu_export::tooling::fmi2::xml::guid(fmu.info).unwrap();
         let c = instantiate(
             api,
@@ -267,7 +192,7 @@ impl<'a> Raw<'a> {
     }
 
     /// The messages logged so far (and forget them).
-    pub fn log(&self) -> Vec<Logged> {
+    pub fn log(&self) -> Vec<LogLine2> {
         self.sink.take()
     }
 
@@ -293,12 +218,12 @@ pub fn instantiate(
     ty: fmi2Type,
     guid: &str,
     resources: Option<&str>,
-    sink: &Sink,
+    sink: &LogSink2,
 ) -> fmi2Component {
     let name = CString::new(name).unwrap();
     let guid = CString::new(guid).unwrap();
     let res = resources.map(|r| CString::new(r).unwrap());
-    let cb = callbacks(sink);
+    let cb = callbacks2(sink);
     // SAFETY: all strings are NUL-terminated and outlive the call; cb is copied by the FMU.
     unsafe {
         (api.fmi2Instantiate)(

@@ -12,7 +12,7 @@
 //!   speed profile's shape inside one sample, which the `held` input model ignores;
 //! - `psi_dot_ref_1..3`: the controller's wheel speed references computed at t_k, from which the
 //!   `speed-loops` input model (`ident::input`) re-runs the speed loops and recovers the 1 kHz
-//!   plant input exactly (tests/ident_fmus.rs).
+//!   plant input exactly (tests/master/ident_fmus.rs).
 
 use std::collections::BTreeMap;
 

@@ -1,5 +1,5 @@
 //! Parts of a [`Report`] as Markdown, for the documents that quote an identification's numbers:
-//! `ballbot identify --markdown SECTION` prints one, and `tests/doc_numbers.rs` checks every
+//! `ballbot identify --markdown SECTION` prints one, and `tests/docs/doc_numbers.rs` checks every
 //! block of README.md and docs/ that a `<!-- ballbot ... -->` line says it came from against what
 //! that command prints now (docs/IDENTIFICATION.md, "Numbers in the documents").
 

@@ -9,7 +9,7 @@
 //! virtual wheel acceleration gives a negative body acceleration (B[1] < 0 in eq. 25), so leaning
 //! forward (theta > 0) must produce a positive command: u = Kp theta + Kd omega (continuous
 //! limit) gives theta'' = (14.24 - 2.70 Kp) theta - 2.70 Kd omega + ..., stable for Kp = 23,
-//! Kd = 4; the opposite sign falls over (tests/control_pd.rs).
+//! Kd = 4; the opposite sign falls over (crates/ballbot-model/tests/planar/control_pd.rs).
 
 use super::{non_negative, positive, ControlError};
 use serde::{Deserialize, Serialize};

@@ -19,7 +19,7 @@
 //! A tight loop on the measured wheel speed would force the model's wheel to the commanded speed,
 //! i.e. divide the effective balance gain by ~19.5, and the robot falls. The correction gain
 //! k_meas is there for plants whose wheels do follow their commands; with the LQR of eq. 27 at
-//! 125 Hz the loop is unstable for k_meas above about 0.23 1/s (tests/control_speed_loop.rs finds
+//! 125 Hz the loop is unstable for k_meas above about 0.23 1/s (crates/ballbot-model/tests/planar/control_speed_loop.rs finds
 //! the bound by linear analysis and shows the fall in simulation), so the default is 0.
 //!
 //! Default limits (the paper gives none): 2000 rad/s2 lets a 10 rad/s step settle unlimited in

@@ -10,7 +10,7 @@
 //!
 //! Sign: theta_ref = +(Kp e + Kd e_dot). A positive position error must lean the body forward
 //! (positive theta), the same direction the plain LQR takes: its position gain -3.53 acts like a
-//! tilt reference of +0.195 rad per metre of error. tests/control_two_loop.rs checks that a
+//! tilt reference of +0.195 rad per metre of error. crates/ballbot-model/tests/planar/control_two_loop.rs checks that a
 //! positive step moves the robot forward to the target.
 //!
 //! The derivative: e_dot uses the measured ball velocity (from the encoders, eq. 10-11) instead of
