@@ -7,22 +7,26 @@
 //! - `output/`: the recording's CSV, plots, summaries and the checks on output paths.
 //! - [`ssp`]: SSP 1.0 files of the loop, written and read.
 //! - [`scenarios`]: the papers' experiments as named scenarios of the three-FMU loop.
+//! - `error.rs`: [`MasterError`], a refused FMU file versus a failed FMU call versus a bad input
+//!   versus an unwritable output.
 //! - [`compare`]: a scenario on the planar and on the 3-D plant, their summaries, table and plot.
 
 pub mod compare;
+mod error;
 mod import;
 mod output;
 mod run;
 pub mod scenarios;
 pub mod ssp;
 
+pub use ballbot_record::{plot_style, RecordError};
+pub use error::MasterError;
 pub use import::archive::{install_interrupt_cleanup, set_interrupt_note};
 pub use import::names;
 pub use import::{
     read_description, Booleans, Description, FmuImport, ImportedInstance, Kind, LoadedFmu, MeCalls,
     VarInfo,
 };
-pub use output::plot_style;
 pub use output::{
     check_writable, check_writable_dir, markdown_table, parent_exists, plot_scenario,
     refuse_overwrite, short_number, summarize, write_in_place, CsvStream, CsvWriterThread,

@@ -8,6 +8,7 @@ use crate::output::Recording;
 use crate::output::{summarize, Summary};
 use crate::run::Signal;
 use crate::run::{ComponentSpec, System, SystemSpec};
+use crate::MasterError;
 use ballbot_model::model::Params;
 
 const DEG: f64 = std::f64::consts::PI / 180.0;
@@ -191,7 +192,7 @@ const WHEEL_ACCELERATIONS: [&str; 3] = ["psi_ddot_1", "psi_ddot_2", "psi_ddot_3"
 
 /// Whether the controller FMU at `path` outputs psi_ddot_1..3 itself, so that it drives the plant
 /// without SpeedLoops (docs/INTEROP.md, "Your own controller"). Reads the model description only.
-pub fn drives_plant_directly(path: &Path) -> Result<bool, String> {
+pub fn drives_plant_directly(path: &Path) -> Result<bool, MasterError> {
     let (_, _, md) = crate::import::read_description(path)?;
     let vars = md.variables();
     Ok(WHEEL_ACCELERATIONS.iter().all(|n| {
@@ -497,11 +498,14 @@ const DIRECT_PATH: [(&str, &str, Source); 3] = [
 ];
 
 /// Looks a scenario up by name: the papers' ([`all`]) and the coupled study's ([`coupled`]).
-pub fn by_name(name: &str) -> Result<Scenario, String> {
+pub fn by_name(name: &str) -> Result<Scenario, MasterError> {
     let every = || all().into_iter().chain(coupled());
     every().find(|s| s.name == name).ok_or_else(|| {
         let names: Vec<&str> = every().map(|s| s.name).collect();
-        format!("unknown scenario {name:?}; known: {}", names.join(", "))
+        MasterError::Input(format!(
+            "unknown scenario {name:?}; known: {}",
+            names.join(", ")
+        ))
     })
 }
 
@@ -543,17 +547,21 @@ pub fn system_spec(s: &Scenario, fmus: &FmuSet, opts: &RunOptions) -> SystemSpec
 }
 
 /// Runs a scenario through the FMUs and summarizes it.
-pub fn run(s: &Scenario, fmus: &FmuSet, opts: &RunOptions) -> Result<(Recording, Summary), String> {
+pub fn run(
+    s: &Scenario,
+    fmus: &FmuSet,
+    opts: &RunOptions,
+) -> Result<(Recording, Summary), MasterError> {
     let rec = prepare(s, fmus, opts)?
         .run()
-        .map_err(|e| format!("scenario {}: {e}", s.name))?;
+        .map_err(|e| e.context(|e| format!("scenario {}: {e}", s.name)))?;
     let summary = summarize(s.name, &rec)?;
     Ok((rec, summary))
 }
 
 /// The loaded, wired and initialized system of a scenario, ready to run (what [`run`] runs; for
 /// a caller that wants the rows as they are made, [`System::run_also`]).
-pub fn prepare(s: &Scenario, fmus: &FmuSet, opts: &RunOptions) -> Result<System, String> {
+pub fn prepare(s: &Scenario, fmus: &FmuSet, opts: &RunOptions) -> Result<System, MasterError> {
     prepare_spec(s, fmus, opts, system_spec(s, fmus, opts))
 }
 
@@ -564,8 +572,8 @@ pub fn prepare_spec(
     fmus: &FmuSet,
     opts: &RunOptions,
     spec: SystemSpec,
-) -> Result<System, String> {
-    let sys = System::new(spec).map_err(|e| format!("scenario {}: {e}", s.name))?;
+) -> Result<System, MasterError> {
+    let sys = System::new(spec).map_err(|e| e.context(|e| format!("scenario {}: {e}", s.name)))?;
     // The loop's command path must be wired: a controller FMU of the user's that does not output
     // psi_dot_ref_1..3 would otherwise leave the speed loops at 0 and the robot falling, silently.
     let path: &[(&str, &str, Source)] = if opts.speed_loops {
@@ -580,12 +588,12 @@ pub fn prepare_spec(
             } else {
                 ""
             };
-            return Err(format!(
+            return Err(MasterError::Input(format!(
                 "scenario {}: {comp}.{input} is not connected; it needs an output {input} of \
                  {}{hint}",
                 s.name,
                 from(fmus).display()
-            ));
+            )));
         }
     }
     if opts.check_controller_inputs {
@@ -603,13 +611,13 @@ fn check_controller_inputs(
     fmus: &FmuSet,
     opts: &RunOptions,
     sys: &System,
-) -> Result<(), String> {
+) -> Result<(), MasterError> {
     for name in &opts.allow_unconnected {
         if !sys.inputs("controller").iter().any(|i| i == name) {
-            return Err(format!(
+            return Err(MasterError::Input(format!(
                 "--allow-unconnected {name}: {} has no input {name:?}",
                 fmus.controller.display()
-            ));
+            )));
         }
     }
     let known: Vec<String> = sys
@@ -632,13 +640,13 @@ fn check_controller_inputs(
                     Some(c) => (format!("; the closest is {c}"), format!("rename it {c}")),
                     None => (String::new(), "rename it after an output".to_string()),
                 };
-            Err(format!(
+            Err(MasterError::Input(format!(
                 "scenario {}: input {input} of {} is connected to nothing (no output or signal \
                  of that name{closest}) and would stay at its start value: {fix}, or give \
                  --allow-unconnected {input} if that is meant",
                 s.name,
                 fmus.controller.display()
-            ))
+            )))
         }
     }
 }

@@ -6,6 +6,7 @@ use std::path::Path;
 
 use crate::output::{summarize, write_in_place, Recording, Summary};
 use crate::scenarios::{self, FmuSet, Plant, RunOptions, Scenario};
+use crate::MasterError;
 
 mod plot;
 
@@ -41,14 +42,16 @@ pub fn run_on(
     plant: Plant,
     fmus: &FmuSet,
     opts: &RunOptions,
-) -> Result<Outcome, String> {
+) -> Result<Outcome, MasterError> {
     let mut sys = scenarios::prepare(s, fmus, opts)?;
     let cols = sys.columns();
     let at = |n: &str| {
         cols.iter()
             .position(|c| c == n)
             .map(|k| k + 1)
-            .ok_or_else(|| format!("scenario {}: the loop has no output {n}", s.name))
+            .ok_or_else(|| {
+                MasterError::Input(format!("scenario {}: the loop has no output {n}", s.name))
+            })
     };
     let (ix, iy) = (at("theta_x")?, at("theta_y")?);
     let limit = FALL_TILT_DEG.to_radians();
@@ -58,13 +61,15 @@ pub fn run_on(
         rec.push(row.to_vec());
         if row[ix].abs().max(row[iy].abs()) > limit {
             fell_at = Some(row[0]);
-            return Err(FELL.into());
+            return Err(MasterError::Stopped(FELL.into()));
         }
         Ok(())
     });
     match result {
         Err(_) if fell_at.is_some() => {}
-        Err(e) => return Err(format!("scenario {} on the {plant} plant: {e}", s.name)),
+        Err(e) => {
+            return Err(e.context(|e| format!("scenario {} on the {plant} plant: {e}", s.name)))
+        }
         Ok(()) => {}
     }
     let mut summary = summarize(s.name, &rec)?;
@@ -83,10 +88,10 @@ pub fn run_on(
 /// parameter file's values applied, [`Scenario::with_plant_params_for`]), `fmus(plant)` the
 /// loop with that plant's FMU.
 pub fn compare(
-    scenario: impl Fn(Plant) -> Result<Scenario, String>,
+    scenario: impl Fn(Plant) -> Result<Scenario, MasterError>,
     fmus: impl Fn(Plant) -> FmuSet,
     opts: &RunOptions,
-) -> Result<Comparison, String> {
+) -> Result<Comparison, MasterError> {
     let [a, b] = Plant::ALL;
     Ok(Comparison {
         scenario: scenario(a)?,
@@ -129,10 +134,10 @@ pub fn markdown_table(rows: &[Comparison]) -> String {
 }
 
 /// Writes the table to `path`.
-pub fn write_table(rows: &[Comparison], path: &Path) -> Result<(), String> {
+pub fn write_table(rows: &[Comparison], path: &Path) -> Result<(), MasterError> {
     if let Some(dir) = path.parent() {
         std::fs::create_dir_all(dir)
-            .map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+            .map_err(|e| MasterError::Output(format!("cannot create {}: {e}", dir.display())))?;
     }
-    write_in_place(path, markdown_table(rows).as_bytes())
+    Ok(write_in_place(path, markdown_table(rows).as_bytes())?)
 }

@@ -1,6 +1,7 @@
 //! The figure of one scenario on both plants (`ballbot compare`): tilt, ball position, heading
 //! and the ball's path seen from above, the planar plant wide and light, the 3-D plant thin.
 
+use crate::MasterError;
 use std::path::Path;
 
 use plotters::prelude::*;
@@ -62,7 +63,7 @@ fn points(rec: &Recording, c: &Curve) -> Vec<(f64, f64)> {
 }
 
 /// Writes `path` (SVG): the scenario on the planar plant and on the 3-D plant.
-pub fn plot_comparison(c: &Comparison, path: &Path) -> Result<(), String> {
+pub fn plot_comparison(c: &Comparison, path: &Path) -> Result<(), MasterError> {
     let (blue, red, green, grey) = (
         RGBColor(30, 80, 200),
         RGBColor(210, 40, 40),
@@ -111,9 +112,11 @@ pub fn plot_comparison(c: &Comparison, path: &Path) -> Result<(), String> {
     ];
     if let Some(dir) = path.parent() {
         std::fs::create_dir_all(dir)
-            .map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+            .map_err(|e| MasterError::Output(format!("cannot create {}: {e}", dir.display())))?;
     }
-    let err = |e: &dyn std::fmt::Display| format!("plotting {}: {e}", path.display());
+    let err = |e: &dyn std::fmt::Display| {
+        MasterError::Output(format!("plotting {}: {e}", path.display()))
+    };
     let mut doc = String::new();
     {
         let root = SVGBackend::with_string(&mut doc, SIZE).into_drawing_area();
@@ -132,7 +135,7 @@ pub fn plot_comparison(c: &Comparison, path: &Path) -> Result<(), String> {
         }
         root.present().map_err(|e| err(&e))?;
     }
-    write_in_place(path, doc.as_bytes())
+    Ok(write_in_place(path, doc.as_bytes())?)
 }
 
 fn draw_panel(

@@ -333,7 +333,7 @@ fn interrupt_line(signal: libc::c_int) -> Option<String> {
 /// Call it first thing in `main`, before any thread is started: it blocks the three signals in the
 /// calling thread (threads started later inherit that) and waits for them in a thread of its own.
 #[cfg(unix)]
-pub fn install_interrupt_cleanup() -> Result<(), String> {
+pub fn install_interrupt_cleanup() -> Result<(), crate::MasterError> {
     let signals = [libc::SIGINT, libc::SIGTERM, libc::SIGHUP];
     // SAFETY: sigset_t is plain data; sigemptyset initializes it before any other use.
     let mut set: libc::sigset_t = unsafe { std::mem::zeroed() };
@@ -347,7 +347,9 @@ pub fn install_interrupt_cleanup() -> Result<(), String> {
         libc::pthread_sigmask(libc::SIG_BLOCK, &set, std::ptr::null_mut())
     };
     if rc != 0 {
-        return Err(format!("cannot block the interrupt signals (error {rc})"));
+        return Err(crate::MasterError::Host(format!(
+            "cannot block the interrupt signals (error {rc})"
+        )));
     }
     std::thread::Builder::new()
         .name("interrupt-cleanup".into())
@@ -373,12 +375,14 @@ pub fn install_interrupt_cleanup() -> Result<(), String> {
             }
         })
         .map(|_| ())
-        .map_err(|e| format!("cannot start the interrupt handler thread: {e}"))
+        .map_err(|e| {
+            crate::MasterError::Host(format!("cannot start the interrupt handler thread: {e}"))
+        })
 }
 
 /// Without Unix signals there is nothing to install.
 #[cfg(not(unix))]
-pub fn install_interrupt_cleanup() -> Result<(), String> {
+pub fn install_interrupt_cleanup() -> Result<(), crate::MasterError> {
     Ok(())
 }
 

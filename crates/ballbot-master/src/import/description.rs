@@ -13,6 +13,7 @@ use super::archive::Archive;
 use super::fmi3_schema::for_fmi3_schema;
 use super::variables::{var_info3, Kind, VarInfo};
 use super::version::fmi_version;
+use crate::MasterError;
 
 /// A model description as the FMU's version has it.
 pub enum Description {
@@ -116,7 +117,12 @@ fn is_c_identifier(s: &str) -> bool {
 /// The model description of the FMU at `path` (read from the archive without unpacking it),
 /// after the checks that come before any of its code is loaded: a readable archive within the
 /// limits of [`Archive::open`], FMI 2.0 or 3.0, and C-identifier model identifiers.
-pub fn read_description(path: &Path) -> Result<(Archive, String, Description), String> {
+pub fn read_description(path: &Path) -> Result<(Archive, String, Description), MasterError> {
+    read_checked(path).map_err(MasterError::Fmu)
+}
+
+/// [`read_description`] with its message as text.
+fn read_checked(path: &Path) -> Result<(Archive, String, Description), String> {
     let mut zip = Archive::open(path)?;
     let mut xml = zip.read_text("modelDescription.xml", MAX_DESCRIPTION_BYTES)?;
     let at = |what: String| format!("{}: {what}", path.display());

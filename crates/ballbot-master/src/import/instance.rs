@@ -10,6 +10,7 @@ use fmi::traits::FmiInstance;
 use super::fmu_log;
 use super::model_exchange::MeCalls;
 use super::variables::Booleans;
+use crate::MasterError;
 
 /// A CS or ME instance, FMI 2.0 or 3.0, with the calls the master makes on any of them.
 pub enum ImportedInstance {
@@ -29,10 +30,13 @@ pub(super) fn check<T, E: std::fmt::Debug>(
     instance: &str,
     what: &str,
     r: Result<T, E>,
-) -> Result<T, String> {
-    r.map_err(|e| match fmu_log::take(instance) {
-        Some(said) => format!("{what} failed: {e:?}: {said}"),
-        None => format!("{what} failed: {e:?}"),
+) -> Result<T, MasterError> {
+    r.map_err(|e| {
+        let message = match fmu_log::take(instance) {
+            Some(said) => format!("{what} failed: {e:?}: {said}"),
+            None => format!("{what} failed: {e:?}"),
+        };
+        MasterError::call(what, format!("{e:?}"), message)
     })
 }
 
@@ -56,7 +60,7 @@ impl ImportedInstance {
         }
     }
 
-    fn is_v3(&self) -> bool {
+    pub(crate) fn is_v3(&self) -> bool {
         matches!(self, ImportedInstance::Cs3(_) | ImportedInstance::Me3(_))
     }
 
@@ -67,7 +71,7 @@ impl ImportedInstance {
         fmi2: &'static str,
         fmi3: &'static str,
         r: Result<T, String>,
-    ) -> Result<(), String> {
+    ) -> Result<(), MasterError> {
         match r {
             Ok(_) => Ok(()),
             Err(e) => Err(self.failed(fmi2, fmi3, e)),
@@ -77,15 +81,16 @@ impl ImportedInstance {
     /// The message of a failed call: which call, and what the FMU logged about it.
     #[cold]
     #[inline(never)]
-    fn failed(&self, fmi2: &'static str, fmi3: &'static str, e: String) -> String {
+    fn failed(&self, fmi2: &'static str, fmi3: &'static str, e: String) -> MasterError {
         let what = call(self.is_v3(), fmi2, fmi3);
-        match fmu_log::take(self.name()) {
+        let message = match fmu_log::take(self.name()) {
             Some(said) => format!("{what} failed: {e}: {said}"),
             None => format!("{what} failed: {e}"),
-        }
+        };
+        MasterError::call(what, e, message)
     }
 
-    pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), String> {
+    pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), MasterError> {
         let r = match self {
             ImportedInstance::Cs(i) => i.set_real(vrs, values).map(|_| ()).map_err(dbg),
             ImportedInstance::Me(i) => i.set_real(vrs, values).map(|_| ()).map_err(dbg),
@@ -95,7 +100,7 @@ impl ImportedInstance {
         self.checked("fmi2SetReal", "fmi3SetFloat64", r)
     }
 
-    pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Result<(), String> {
+    pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Result<(), MasterError> {
         let r = match self {
             ImportedInstance::Cs(i) => i.set_integer(vrs, values).map(|_| ()).map_err(dbg),
             ImportedInstance::Me(i) => i.set_integer(vrs, values).map(|_| ()).map_err(dbg),
@@ -106,7 +111,7 @@ impl ImportedInstance {
     }
 
     /// Sets Boolean variables; `values` are C booleans (0 false, anything else true).
-    pub fn set_boolean(&mut self, vrs: &[u32], values: &[i32]) -> Result<(), String> {
+    pub fn set_boolean(&mut self, vrs: &[u32], values: &[i32]) -> Result<(), MasterError> {
         let bools: Vec<bool> = values.iter().map(|&v| v != 0).collect();
         let r = match self {
             ImportedInstance::Cs(i) => i.set_boolean(vrs, values).map(|_| ()).map_err(dbg),
@@ -117,7 +122,7 @@ impl ImportedInstance {
         self.checked("fmi2SetBoolean", "fmi3SetBoolean", r)
     }
 
-    pub fn get_integer(&mut self, vrs: &[u32], values: &mut [i32]) -> Result<(), String> {
+    pub fn get_integer(&mut self, vrs: &[u32], values: &mut [i32]) -> Result<(), MasterError> {
         let r = match self {
             ImportedInstance::Cs(i) => i.get_integer(vrs, values).map(|_| ()).map_err(dbg),
             ImportedInstance::Me(i) => i.get_integer(vrs, values).map(|_| ()).map_err(dbg),
@@ -128,7 +133,7 @@ impl ImportedInstance {
     }
 
     /// Reads Boolean variables into `values.values` (0 false, 1 true).
-    pub fn get_booleans(&mut self, vrs: &[u32], values: &mut Booleans) -> Result<(), String> {
+    pub fn get_booleans(&mut self, vrs: &[u32], values: &mut Booleans) -> Result<(), MasterError> {
         let r = match self {
             ImportedInstance::Cs(i) => i
                 .get_boolean(vrs, &mut values.values)
@@ -159,7 +164,7 @@ impl ImportedInstance {
     }
 
     /// Sets Boolean variables from `values.values` (0 false, anything else true).
-    pub fn set_booleans(&mut self, vrs: &[u32], values: &mut Booleans) -> Result<(), String> {
+    pub fn set_booleans(&mut self, vrs: &[u32], values: &mut Booleans) -> Result<(), MasterError> {
         for (f, c) in values.flags.iter_mut().zip(&values.values) {
             *f = *c != 0;
         }
@@ -172,7 +177,7 @@ impl ImportedInstance {
         self.checked("fmi2SetBoolean", "fmi3SetBoolean", r)
     }
 
-    pub fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Result<(), String> {
+    pub fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> Result<(), MasterError> {
         let r = match self {
             ImportedInstance::Cs(i) => i.get_real(vrs, values).map(|_| ()).map_err(dbg),
             ImportedInstance::Me(i) => i.get_real(vrs, values).map(|_| ()).map_err(dbg),
@@ -182,7 +187,7 @@ impl ImportedInstance {
         self.checked("fmi2GetReal", "fmi3GetFloat64", r)
     }
 
-    pub fn enter_initialization(&mut self, start: f64, stop: f64) -> Result<(), String> {
+    pub fn enter_initialization(&mut self, start: f64, stop: f64) -> Result<(), MasterError> {
         let r = match self {
             ImportedInstance::Cs(i) => {
                 FmiInstance::enter_initialization_mode(i, None, start, Some(stop))
@@ -212,7 +217,7 @@ impl ImportedInstance {
         )
     }
 
-    pub fn exit_initialization(&mut self) -> Result<(), String> {
+    pub fn exit_initialization(&mut self) -> Result<(), MasterError> {
         let r = match self {
             ImportedInstance::Cs(i) => FmiInstance::exit_initialization_mode(i)
                 .map(|_| ())
@@ -234,7 +239,7 @@ impl ImportedInstance {
         )
     }
 
-    pub fn do_step(&mut self, t: f64, h: f64) -> Result<(), String> {
+    pub fn do_step(&mut self, t: f64, h: f64) -> Result<(), MasterError> {
         match self {
             ImportedInstance::Cs(i) => {
                 let r = i.do_step(t, h, true);
@@ -253,23 +258,31 @@ impl ImportedInstance {
                 );
                 check(FmiInstance::name(i), "fmi3DoStep", r)?;
                 if terminate {
-                    return Err(format!(
-                        "fmi3DoStep at t = {t}: the FMU requested termination"
+                    return Err(MasterError::call(
+                        "fmi3DoStep",
+                        "terminateSimulation",
+                        format!("fmi3DoStep at t = {t}: the FMU requested termination"),
                     ));
                 }
                 // Early return was not allowed at instantiation; an FMU that still stops short
                 // would desynchronize the loop, so it is an error, not a shorter step.
                 if early {
-                    return Err(format!(
-                        "fmi3DoStep at t = {t}: the FMU returned early at t = {reached}, which \
-                         the master did not allow"
+                    return Err(MasterError::call(
+                        "fmi3DoStep",
+                        "earlyReturn",
+                        format!(
+                            "fmi3DoStep at t = {t}: the FMU returned early at t = {reached}, \
+                             which the master did not allow"
+                        ),
                     ));
                 }
                 Ok(())
             }
-            ImportedInstance::Me(_) | ImportedInstance::Me3(_) => {
-                Err("DoStep called on a Model Exchange instance".into())
-            }
+            ImportedInstance::Me(_) | ImportedInstance::Me3(_) => Err(MasterError::call(
+                "DoStep",
+                "wrong interface",
+                "DoStep called on a Model Exchange instance".into(),
+            )),
         }
     }
 
@@ -282,7 +295,7 @@ impl ImportedInstance {
         }
     }
 
-    pub fn terminate(&mut self) -> Result<(), String> {
+    pub fn terminate(&mut self) -> Result<(), MasterError> {
         let r = match self {
             ImportedInstance::Cs(i) => FmiInstance::terminate(i).map(|_| ()).map_err(dbg),
             ImportedInstance::Me(i) => FmiInstance::terminate(i).map(|_| ()).map_err(dbg),

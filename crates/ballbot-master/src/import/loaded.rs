@@ -18,6 +18,7 @@ use super::symbols::{
     ME_SYMBOLS,
 };
 use super::variables::VarInfo;
+use crate::MasterError;
 
 /// An FMU archive, unpacked, with its variable table.
 pub struct LoadedFmu {
@@ -39,7 +40,12 @@ impl LoadedFmu {
     /// Unpacks and checks the FMU at `path`: the archive and its model description as
     /// [`read_description`] checks them, then the library of each interface it declares, which
     /// must export every function of that interface in the FMU's FMI version.
-    pub fn load(path: &Path) -> Result<LoadedFmu, String> {
+    pub fn load(path: &Path) -> Result<LoadedFmu, MasterError> {
+        Self::load_checked(path).map_err(MasterError::Fmu)
+    }
+
+    /// [`LoadedFmu::load`] with its message as text.
+    fn load_checked(path: &Path) -> Result<LoadedFmu, String> {
         fmu_log::install();
         let (mut zip, xml, md) = read_description(path)?;
         let dir = zip.extract("ballbot-fmu")?;
@@ -90,10 +96,13 @@ impl LoadedFmu {
         })
     }
 
-    pub fn var(&self, name: &str) -> Result<&VarInfo, String> {
-        self.variables
-            .get(name)
-            .ok_or_else(|| format!("{} has no variable named {name:?}", self.model_name))
+    pub fn var(&self, name: &str) -> Result<&VarInfo, MasterError> {
+        self.variables.get(name).ok_or_else(|| {
+            MasterError::Input(format!(
+                "{} has no variable named {name:?}",
+                self.model_name
+            ))
+        })
     }
 
     pub fn names_with(&self, causality: Causality) -> Vec<String> {
@@ -160,10 +169,16 @@ impl LoadedFmu {
         }
     }
 
-    pub fn instantiate(&self, name: &str, me: bool) -> Result<ImportedInstance, String> {
+    pub fn instantiate(&self, name: &str, me: bool) -> Result<ImportedInstance, MasterError> {
+        let function = match (&self.import, me) {
+            (FmuImport::V2(_), _) => "fmi2Instantiate",
+            (FmuImport::V3(_), true) => "fmi3InstantiateModelExchange",
+            (FmuImport::V3(_), false) => "fmi3InstantiateCoSimulation",
+        };
         let err = |e: fmi::Error| {
             let why = fmu_log::take(name).map_or(String::new(), |s| format!(" ({s})"));
-            format!("cannot instantiate {}: {e}{why}", self.model_name)
+            let message = format!("cannot instantiate {}: {e}{why}", self.model_name);
+            MasterError::call(function, e.to_string(), message)
         };
         // The library's symbols were checked in `load`; should the `fmi` crate still panic on
         // this FMU, the panic becomes an error naming it.
@@ -193,11 +208,11 @@ impl LoadedFmu {
                     .map(|s| s.to_string())
                     .or_else(|| panic.downcast_ref::<String>().cloned())
                     .unwrap_or_else(|| "unknown cause".into());
-                Err(format!(
+                Err(MasterError::Fmu(format!(
                     "cannot instantiate {} ({}): the FMU importer failed: {why}",
                     self.model_name,
                     self.path.display()
-                ))
+                )))
             }
         }
     }

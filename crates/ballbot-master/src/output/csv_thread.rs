@@ -7,9 +7,12 @@
 //! half a file, and releasing a previous file's blocks (several milliseconds for a long run's
 //! CSV) happens on the writer thread, not before the run.
 
-use super::record::CsvStream;
-use super::replace::{partial_path, put_in_place};
+use ballbot_record::replace::{partial_path, put_in_place};
+use ballbot_record::CsvStream;
 use std::path::Path;
+
+use crate::MasterError;
+use ballbot_record::RecordError;
 use std::sync::mpsc::{sync_channel, SyncSender};
 use std::thread::JoinHandle;
 
@@ -23,7 +26,7 @@ pub struct CsvWriterThread {
     cells: usize,
     chunk: Vec<f64>,
     to_writer: Option<SyncSender<Message>>,
-    writer: Option<JoinHandle<Result<(), String>>>,
+    writer: Option<JoinHandle<Result<(), MasterError>>>,
 }
 
 enum Message {
@@ -35,11 +38,12 @@ enum Message {
 impl CsvWriterThread {
     /// Creates the temporary file and writes its header here (so a path that cannot be written
     /// is reported before the run starts), then starts the writer.
-    pub fn create(path: &Path, columns: &[String]) -> Result<CsvWriterThread, String> {
+    pub fn create(path: &Path, columns: &[String]) -> Result<CsvWriterThread, MasterError> {
         let partial = partial_path(path);
         let mut out = CsvStream::create(&partial, columns).map_err(|e| {
             // The message names the file the user asked for.
-            e.replace(&partial.display().to_string(), &path.display().to_string())
+            MasterError::from(e)
+                .context(|m| m.replace(&partial.display().to_string(), &path.display().to_string()))
         })?;
         let cells = columns.len() + 1;
         let (to_writer, messages) = sync_channel::<Message>(CHUNKS_IN_FLIGHT);
@@ -47,7 +51,7 @@ impl CsvWriterThread {
         let writer = std::thread::Builder::new()
             .name("csv writer".into())
             .spawn(move || {
-                let written = (|| {
+                let written = (|| -> Result<(), RecordError> {
                     for m in messages {
                         match m {
                             Message::Rows(chunk) => {
@@ -62,14 +66,20 @@ impl CsvWriterThread {
                         }
                     }
                     // No commit: the run failed, the previous file stays.
-                    Err(String::new())
-                })();
+                    Err(RecordError::Write(String::new()))
+                })()
+                .map_err(MasterError::from);
                 if written.is_err() {
                     let _ = std::fs::remove_file(&partial);
                 }
                 written
             })
-            .map_err(|e| format!("cannot start the CSV writer for {}: {e}", path.display()))?;
+            .map_err(|e| {
+                MasterError::Host(format!(
+                    "cannot start the CSV writer for {}: {e}",
+                    path.display()
+                ))
+            })?;
         Ok(CsvWriterThread {
             cells,
             chunk: Vec::with_capacity(cells * ROWS_PER_CHUNK),
@@ -80,13 +90,13 @@ impl CsvWriterThread {
 
     /// Queues one row `[time, columns...]`. A writer that has stopped (a write failed) keeps
     /// its error for [`CsvWriterThread::finish`]; rows after that are dropped.
-    pub fn row(&mut self, r: &[f64]) -> Result<(), String> {
+    pub fn row(&mut self, r: &[f64]) -> Result<(), MasterError> {
         if r.len() != self.cells {
-            return Err(format!(
+            return Err(MasterError::Output(format!(
                 "a CSV row of {} values, expected {}",
                 r.len(),
                 self.cells
-            ));
+            )));
         }
         self.chunk.extend_from_slice(r);
         if self.chunk.len() >= self.cells * ROWS_PER_CHUNK {
@@ -116,18 +126,20 @@ impl CsvWriterThread {
     }
 
     /// Hands over the last rows, puts the file in place, and returns the writer's result.
-    pub fn finish(mut self) -> Result<(), String> {
+    pub fn finish(mut self) -> Result<(), MasterError> {
         self.hand_over();
         self.send(Message::Commit);
         self.close()
     }
 
-    fn close(&mut self) -> Result<(), String> {
+    fn close(&mut self) -> Result<(), MasterError> {
         self.to_writer = None;
         match self.writer.take() {
-            Some(w) => w
-                .join()
-                .unwrap_or_else(|_| Err("the CSV writer stopped unexpectedly".into())),
+            Some(w) => w.join().unwrap_or_else(|_| {
+                Err(MasterError::Output(
+                    "the CSV writer stopped unexpectedly".into(),
+                ))
+            }),
             None => Ok(()),
         }
     }
@@ -144,7 +156,7 @@ impl Drop for CsvWriterThread {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::output::record::Recording;
+    use ballbot_record::Recording;
 
     #[test]
     fn writes_what_write_csv_writes() {
@@ -195,7 +207,10 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let mut w = CsvWriterThread::create(&dir.path().join("c.csv"), &["a".into()]).unwrap();
         let e = w.row(&[0.0, 1.0, 2.0]).unwrap_err();
-        assert!(e.contains("3 values, expected 2"), "{e}");
+        assert!(
+            matches!(&e, MasterError::Output(m) if m.contains("3 values, expected 2")),
+            "{e}"
+        );
     }
 
     #[test]
@@ -207,6 +222,9 @@ mod tests {
         let e = CsvWriterThread::create(&file.join("x.csv"), &["a".into()])
             .err()
             .unwrap();
-        assert!(e.contains("cannot write"), "{e}");
+        assert!(
+            matches!(&e, MasterError::Output(m) if m.contains("cannot write")),
+            "{e}"
+        );
     }
 }

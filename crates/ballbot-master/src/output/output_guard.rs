@@ -8,35 +8,37 @@ use std::io::ErrorKind;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
 
+use crate::MasterError;
+
 /// The file's canonical path if it exists (symlinks and `..` resolved), else `None`.
 fn existing(p: &Path) -> Option<PathBuf> {
     std::fs::canonicalize(p).ok()
 }
 
 /// Errors if writing `output` (`what` names the option) would overwrite one of `inputs`.
-pub fn refuse_overwrite(what: &str, output: &Path, inputs: &[&Path]) -> Result<(), String> {
+pub fn refuse_overwrite(what: &str, output: &Path, inputs: &[&Path]) -> Result<(), MasterError> {
     let Some(out) = existing(output) else {
         return Ok(());
     };
     match inputs.iter().find(|i| existing(i).as_ref() == Some(&out)) {
-        Some(i) => Err(format!(
+        Some(i) => Err(MasterError::Output(format!(
             "{what} {} is the input {}; refusing to overwrite it",
             output.display(),
             i.display()
-        )),
+        ))),
         None => Ok(()),
     }
 }
 
 /// Errors if the directory of `output` does not exist (checked before a long computation, so
 /// that its result is not lost at the end).
-pub fn parent_exists(what: &str, output: &Path) -> Result<(), String> {
+pub fn parent_exists(what: &str, output: &Path) -> Result<(), MasterError> {
     match output.parent().filter(|d| !d.as_os_str().is_empty()) {
-        Some(d) if !d.exists() => Err(format!(
+        Some(d) if !d.exists() => Err(MasterError::Output(format!(
             "{what} {}: directory {} does not exist",
             output.display(),
             d.display()
-        )),
+        ))),
         _ => Ok(()),
     }
 }
@@ -47,8 +49,8 @@ fn missing(e: &std::io::Error) -> bool {
     matches!(e.kind(), ErrorKind::NotFound | ErrorKind::NotADirectory)
 }
 
-fn cannot(path: &Path, why: impl Display) -> String {
-    format!("cannot write {}: {why}", path.display())
+fn cannot(path: &Path, why: impl Display) -> MasterError {
+    MasterError::Output(format!("cannot write {}: {why}", path.display()))
 }
 
 /// The directory `dir` (`""` is the current one) or, where it does not exist yet (the command
@@ -90,7 +92,7 @@ fn can_create_in(dir: &Path) -> Result<(), String> {
 /// a directory, an existing file there can be opened for writing (without changing it), and its
 /// directory (or the nearest existing ancestor, for a directory the command creates) lets a file
 /// be created.
-pub fn check_writable(output: &Path) -> Result<(), String> {
+pub fn check_writable(output: &Path) -> Result<(), MasterError> {
     match std::fs::metadata(output) {
         Ok(m) if m.is_dir() => return Err(cannot(output, "it is a directory")),
         Ok(_) => {
@@ -107,7 +109,7 @@ pub fn check_writable(output: &Path) -> Result<(), String> {
 
 /// Errors ("cannot write <dir>: <reason>") unless files can be written into the directory `dir`,
 /// which the command creates if it does not exist.
-pub fn check_writable_dir(dir: &Path) -> Result<(), String> {
+pub fn check_writable_dir(dir: &Path) -> Result<(), MasterError> {
     can_create_in(dir).map_err(|why| cannot(dir, why))
 }
 
@@ -122,7 +124,9 @@ mod tests {
         let input = dir.join("in.csv");
         std::fs::write(&input, "keep").unwrap();
         let alias = dir.join("sub").join("..").join("in.csv");
-        let e = refuse_overwrite("-o", &alias, &[Path::new("/nonexistent"), &input]).unwrap_err();
+        let e = refuse_overwrite("-o", &alias, &[Path::new("/nonexistent"), &input])
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("-o") && e.contains("in.csv"), "{e}");
         // A new file, or another existing one, is fine.
         refuse_overwrite("-o", &dir.join("new.toml"), &[&input]).unwrap();
@@ -151,7 +155,7 @@ mod tests {
             (d.join("sub"), "it is a directory"),
             (d.join("file/x.csv"), "is not a directory"),
         ] {
-            let e = check_writable(&bad).unwrap_err();
+            let e = check_writable(&bad).unwrap_err().to_string();
             assert!(
                 e.starts_with(&format!("cannot write {}", bad.display())) && e.contains(why),
                 "{e}"
@@ -159,6 +163,7 @@ mod tests {
         }
         assert!(check_writable_dir(&d.join("file/out"))
             .unwrap_err()
+            .to_string()
             .contains("is not a directory"));
         let mut left: Vec<_> = std::fs::read_dir(d)
             .unwrap()

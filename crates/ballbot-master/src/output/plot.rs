@@ -4,9 +4,10 @@ use std::path::Path;
 
 use plotters::prelude::*;
 
-use super::plot_style::{place_legend, same_as_earlier, tick_label, ChartResult};
-use super::record::Recording;
 use super::replace;
+use crate::MasterError;
+use ballbot_record::plot_style::{place_legend, same_as_earlier, tick_label, ChartResult};
+use ballbot_record::Recording;
 
 /// One panel: a title, a y label and (column, scale, legend) curves.
 struct Panel<'a> {
@@ -64,7 +65,7 @@ const TITLE_HEIGHT: u32 = 30;
 /// Writes `path` (SVG) with the standard panels; curves whose column is missing are skipped.
 /// The panels are drawn as separate SVG documents on two threads (drawing is most of a short
 /// run's plot) and nested into one document.
-pub fn plot_scenario(rec: &Recording, title: &str, path: &Path) -> Result<(), String> {
+pub fn plot_scenario(rec: &Recording, title: &str, path: &Path) -> Result<(), MasterError> {
     let panels = [
         Panel {
             title: "tilt",
@@ -101,9 +102,9 @@ pub fn plot_scenario(rec: &Recording, title: &str, path: &Path) -> Result<(), St
     ];
     if let Some(dir) = path.parent() {
         std::fs::create_dir_all(dir)
-            .map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+            .map_err(|e| MasterError::Output(format!("cannot create {}: {e}", dir.display())))?;
     }
-    let err = |e: String| format!("plotting {}: {e}", path.display());
+    let err = |e: String| MasterError::Output(format!("plotting {}: {e}", path.display()));
     let time = rec.time();
     let t_end = time.last().copied().unwrap_or(1.0).max(1e-9);
     let panel_size = (SIZE.0 / 2, (SIZE.1 - TITLE_HEIGHT) / 2);
@@ -135,7 +136,7 @@ pub fn plot_scenario(rec: &Recording, title: &str, path: &Path) -> Result<(), St
         ));
     }
     doc.push_str("</svg>\n");
-    replace::write_in_place(path, doc.as_bytes())
+    Ok(replace::write_in_place(path, doc.as_bytes())?)
 }
 
 /// A whole SVG document (as plotters writes it: no XML declaration) placed at (x, y) inside

@@ -1,6 +1,8 @@
 //! Scenario summaries: peak tilt, settling time, final position and heading errors.
 
-use super::record::Recording;
+use ballbot_record::Recording;
+
+use crate::MasterError;
 
 const DEG: f64 = 180.0 / std::f64::consts::PI;
 
@@ -51,7 +53,7 @@ fn col_or_zero(rec: &Recording, name: &str) -> Vec<f64> {
 
 /// Computes the summary. The position target is the final value of x_ref/y_ref (0 if absent), the
 /// heading target that of theta_z_ref.
-pub fn summarize(scenario: &str, rec: &Recording) -> Result<Summary, String> {
+pub fn summarize(scenario: &str, rec: &Recording) -> Result<Summary, MasterError> {
     let t = rec.time();
     let th_x = rec.column("theta_x")?;
     let th_y = rec.column("theta_y")?;
@@ -63,7 +65,7 @@ pub fn summarize(scenario: &str, rec: &Recording) -> Result<Summary, String> {
     let z_ref = col_or_zero(rec, "theta_z_ref");
     let n = t.len();
     if n == 0 {
-        return Err("empty recording".into());
+        return Err(MasterError::Input("empty recording".into()));
     }
     let (xt, yt, zt) = (x_ref[n - 1], y_ref[n - 1], z_ref[n - 1]);
     let peak_tilt_deg = th_x

@@ -21,6 +21,7 @@ use fmi::schema::traits::FmiInterfaceType;
 use fmi::traits::FmiImport;
 
 use crate::import::{FmuImport, LoadedFmu};
+use crate::MasterError;
 
 /// What identifies a file's content for the cache: its canonical path, length and mtime.
 type FileStamp = (PathBuf, u64, Option<SystemTime>);
@@ -61,7 +62,7 @@ fn shareable(fmu: &LoadedFmu) -> bool {
 
 /// The FMU at `path`, loaded ([`LoadedFmu::load`]) or, if a live system already loaded this
 /// unchanged file, shared with it.
-pub fn shared(path: &Path) -> Result<Arc<LoadedFmu>, String> {
+pub fn shared(path: &Path) -> Result<Arc<LoadedFmu>, MasterError> {
     let Some(key) = stamp(path) else {
         // Unreadable: let the loader say why.
         return LoadedFmu::load(path).map(Arc::new);
@@ -88,7 +89,7 @@ pub fn shared(path: &Path) -> Result<Arc<LoadedFmu>, String> {
 /// [`shared`] for each of `paths`, on as many threads as there are cores (at most one per path):
 /// unpacking an FMU and reading its description take a few milliseconds each, much of a short
 /// run. The answers are in the order of `paths`.
-pub fn shared_all(paths: &[&Path]) -> Vec<Result<Arc<LoadedFmu>, String>> {
+pub fn shared_all(paths: &[&Path]) -> Vec<Result<Arc<LoadedFmu>, MasterError>> {
     let workers = std::thread::available_parallelism()
         .map_or(1, |n| n.get())
         .min(paths.len());
@@ -104,7 +105,7 @@ pub fn shared_all(paths: &[&Path]) -> Vec<Result<Arc<LoadedFmu>, String>> {
             done.push((k, shared(p)));
         }
     };
-    let mut answers: Vec<Option<Result<Arc<LoadedFmu>, String>>> =
+    let mut answers: Vec<Option<Result<Arc<LoadedFmu>, MasterError>>> =
         std::iter::repeat_with(|| None).take(paths.len()).collect();
     std::thread::scope(|scope| {
         let others: Vec<_> = (1..workers).map(|_| scope.spawn(work)).collect();
@@ -121,7 +122,12 @@ pub fn shared_all(paths: &[&Path]) -> Vec<Result<Arc<LoadedFmu>, String>> {
         .into_iter()
         .zip(paths)
         .map(|(a, p)| {
-            a.unwrap_or_else(|| Err(format!("loading {} stopped unexpectedly", p.display())))
+            a.unwrap_or_else(|| {
+                Err(MasterError::Fmu(format!(
+                    "loading {} stopped unexpectedly",
+                    p.display()
+                )))
+            })
         })
         .collect()
 }

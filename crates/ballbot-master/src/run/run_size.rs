@@ -12,6 +12,7 @@
 use super::system::SystemSpec;
 use crate::import::read_description;
 use crate::output::short_number;
+use crate::MasterError;
 
 /// Most base steps in one run: 10^8 (a day of simulated time at the default 1 ms step).
 pub const MAX_BASE_STEPS: f64 = 1e8;
@@ -27,26 +28,26 @@ pub const DEFAULT_OUTPUT_INTERVAL: f64 = 0.008;
 /// Base steps per recorded row for a recording interval of `interval` seconds (FMPy's
 /// `output_interval`) at base step `base_step`: the interval must be a positive whole multiple of
 /// the base step.
-pub fn record_every(interval: f64, base_step: f64) -> Result<usize, String> {
+pub fn record_every(interval: f64, base_step: f64) -> Result<usize, MasterError> {
     if !(interval.is_finite() && interval > 0.0) {
-        return Err(format!(
+        return Err(MasterError::Input(format!(
             "--output-interval {}: must be a positive number of seconds",
             short_number(interval)
-        ));
+        )));
     }
     let k = (interval / base_step).round();
     if k < 1.0 || (k * base_step - interval).abs() > 1e-9 * interval.max(1.0) {
-        return Err(format!(
+        return Err(MasterError::Input(format!(
             "--output-interval {} s is not a whole multiple of the base step (--step) {} s",
             short_number(interval),
             short_number(base_step)
-        ));
+        )));
     }
     if k > MAX_BASE_STEPS {
-        return Err(format!(
+        return Err(MasterError::Input(format!(
             "--output-interval {} s: more than {MAX_BASE_STEPS:.0e} base steps",
             short_number(interval)
-        ));
+        )));
     }
     Ok(k as usize)
 }
@@ -65,7 +66,7 @@ pub struct RunSize {
 
 /// Estimates the run of `spec` (stop time, base step, recording interval, the components' Real
 /// outputs and the signals), or says what is wrong with the first three.
-pub fn estimate(spec: &SystemSpec) -> Result<RunSize, String> {
+pub fn estimate(spec: &SystemSpec) -> Result<RunSize, MasterError> {
     let base_steps = base_steps(spec)?;
     let mut columns = spec.signals.len();
     for c in &spec.components {
@@ -77,31 +78,33 @@ pub fn estimate(spec: &SystemSpec) -> Result<RunSize, String> {
 
 /// The base steps of `spec`, or what is wrong with its stop time, base step or recording
 /// interval.
-pub fn base_steps(spec: &SystemSpec) -> Result<u64, String> {
+pub fn base_steps(spec: &SystemSpec) -> Result<u64, MasterError> {
     let (h, stop) = (spec.base_step, spec.stop_time);
     if !(h.is_finite() && h > 0.0) {
-        return Err(format!(
+        return Err(MasterError::Input(format!(
             "--step {}: must be a positive number of seconds",
             short_number(h)
-        ));
+        )));
     }
     if !(stop.is_finite() && stop > 0.0) {
-        return Err(format!(
+        return Err(MasterError::Input(format!(
             "stop time {}: must be a positive number of seconds",
             short_number(stop)
-        ));
+        )));
     }
     if spec.record_every == 0 {
-        return Err("--output-interval: record at least every base step".into());
+        return Err(MasterError::Input(
+            "--output-interval: record at least every base step".into(),
+        ));
     }
     let steps = (stop / h).round();
     if steps > MAX_BASE_STEPS {
-        return Err(format!(
+        return Err(MasterError::Input(format!(
             "a run of {} s at a base step of {} s takes {steps:.3e} base steps, more than the \
              limit of {MAX_BASE_STEPS:.0e}: use a larger --step or a shorter --stop",
             short_number(stop),
             short_number(h)
-        ));
+        )));
     }
     Ok(steps as u64)
 }
@@ -119,19 +122,19 @@ fn sized(spec: &SystemSpec, base_steps: u64, columns: usize) -> RunSize {
 }
 
 /// [`estimate`], refusing a run beyond the limits of this module.
-pub fn check(spec: &SystemSpec) -> Result<RunSize, String> {
+pub fn check(spec: &SystemSpec) -> Result<RunSize, MasterError> {
     refuse_beyond_limits(spec, estimate(spec)?)
 }
 
 /// [`check`] for a system already loaded, whose recording has `columns` columns besides time
 /// (`System::columns`): no model description is read again.
-pub fn check_columns(spec: &SystemSpec, columns: usize) -> Result<RunSize, String> {
+pub fn check_columns(spec: &SystemSpec, columns: usize) -> Result<RunSize, MasterError> {
     refuse_beyond_limits(spec, sized(spec, base_steps(spec)?, columns))
 }
 
-fn refuse_beyond_limits(spec: &SystemSpec, size: RunSize) -> Result<RunSize, String> {
+fn refuse_beyond_limits(spec: &SystemSpec, size: RunSize) -> Result<RunSize, MasterError> {
     if size.bytes > MAX_RECORDING_BYTES {
-        return Err(format!(
+        return Err(MasterError::Input(format!(
             "the recording would hold {} rows x {} values (about {} MiB), more than the limit of \
              {} MiB: record less often with --output-interval SECONDS (now {} s), or use a \
              shorter --stop or a larger --step",
@@ -140,7 +143,7 @@ fn refuse_beyond_limits(spec: &SystemSpec, size: RunSize) -> Result<RunSize, Str
             size.bytes >> 20,
             MAX_RECORDING_BYTES >> 20,
             short_number(spec.record_every as f64 * spec.base_step)
-        ));
+        )));
     }
     Ok(size)
 }

@@ -13,6 +13,7 @@ use std::collections::BTreeMap;
 use fmi::schema::fmi2::Causality;
 
 use crate::import::{Kind, VarInfo};
+use crate::MasterError;
 
 /// Errors unless `name = value` may be set on component `component` (an instance of `model`,
 /// whose variables are `vars`); `what` says where the value comes from ("parameter binding",
@@ -24,10 +25,12 @@ pub fn check_start(
     vars: &BTreeMap<String, VarInfo>,
     name: &str,
     value: f64,
-) -> Result<(), String> {
+) -> Result<(), MasterError> {
     let at = format!("{what} {name} = {value} of component {component}");
     let Some(v) = vars.get(name) else {
-        return Err(format!("{at}: {model} has no variable of that name"));
+        return Err(MasterError::Input(format!(
+            "{at}: {model} has no variable of that name"
+        )));
     };
     let why = match (&v.causality, v.start) {
         (Causality::Parameter | Causality::Input, _) => None,
@@ -44,20 +47,20 @@ pub fn check_start(
         (_, Some(_)) => None,
     };
     if let Some(why) = why {
-        return Err(format!(
+        return Err(MasterError::Input(format!(
             "{at}: {why}; only parameters, inputs and variables declared with a start value can \
              be set"
-        ));
+        )));
     }
     match v.kind {
         Kind::Real | Kind::Boolean => Ok(()),
         Kind::Integer if value.fract() == 0.0 && value.abs() <= i32::MAX as f64 => Ok(()),
-        Kind::Integer => Err(format!(
+        Kind::Integer => Err(MasterError::Input(format!(
             "{at}: {value} is not a value of this Integer variable"
-        )),
-        Kind::Other => Err(format!(
+        ))),
+        Kind::Other => Err(MasterError::Input(format!(
             "{at}: {name} has a type the master cannot set (it sets Real, Integer and Boolean)"
-        )),
+        ))),
     }
 }
 
@@ -68,7 +71,7 @@ pub fn check_starts(
     model: &str,
     vars: &BTreeMap<String, VarInfo>,
     start: &BTreeMap<String, f64>,
-) -> Result<(), String> {
+) -> Result<(), MasterError> {
     start
         .iter()
         .try_for_each(|(name, &value)| check_start(what, component, model, vars, name, value))

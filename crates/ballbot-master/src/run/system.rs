@@ -23,6 +23,7 @@ use super::settable;
 use super::signal::Signal;
 use crate::import::{Booleans, ImportedInstance, Kind, LoadedFmu};
 use crate::output::Recording;
+use crate::MasterError;
 
 /// How one component of the system is set up.
 #[derive(Clone, Debug)]
@@ -192,7 +193,7 @@ impl DiscreteOutputs {
         }
     }
 
-    fn read(&mut self, inst: &mut ImportedInstance) -> Result<(), String> {
+    fn read(&mut self, inst: &mut ImportedInstance) -> Result<(), MasterError> {
         if !self.int_vrs.is_empty() {
             inst.get_integer(&self.int_vrs, &mut self.ints)?;
         }
@@ -272,12 +273,18 @@ fn sample_period(fmu: &LoadedFmu, spec: &ComponentSpec) -> Option<f64> {
 
 impl System {
     /// Loads, wires and initializes every component.
-    pub fn new(spec: SystemSpec) -> Result<System, String> {
+    pub fn new(spec: SystemSpec) -> Result<System, MasterError> {
         if !(spec.base_step > 0.0 && spec.base_step.is_finite()) {
-            return Err(format!("base step {} must be positive", spec.base_step));
+            return Err(MasterError::Input(format!(
+                "base step {} must be positive",
+                spec.base_step
+            )));
         }
         if !(spec.stop_time > 0.0 && spec.stop_time.is_finite()) {
-            return Err(format!("stop time {} must be positive", spec.stop_time));
+            return Err(MasterError::Input(format!(
+                "stop time {} must be positive",
+                spec.stop_time
+            )));
         }
         let mut comps = Vec::new();
         let paths: Vec<&Path> = spec.components.iter().map(|c| c.fmu.as_path()).collect();
@@ -292,25 +299,25 @@ impl System {
                 &cs.start,
             )?;
             if cs.model_exchange && !fmu.supports_me() {
-                return Err(format!(
+                return Err(MasterError::Input(format!(
                     "{} ({}) does not support Model Exchange",
                     cs.name, fmu.model_name
-                ));
+                )));
             }
             if !cs.model_exchange && !fmu.supports_cs() {
-                return Err(format!(
+                return Err(MasterError::Input(format!(
                     "{} ({}) does not support Co-Simulation",
                     cs.name, fmu.model_name
-                ));
+                )));
             }
             let every = match sample_period(&fmu, cs) {
                 Some(p) if !cs.model_exchange && !spec.ordering.is_jacobi() => {
                     let n = (p / spec.base_step).round();
                     if n < 1.0 || ((n * spec.base_step - p).abs() > 1e-9 * p.max(1.0)) {
-                        return Err(format!(
+                        return Err(MasterError::Input(format!(
                             "{}: sample_period {p} s is not a whole multiple of the base step {} s",
                             cs.name, spec.base_step
-                        ));
+                        )));
                     }
                     n as usize
                 }
@@ -408,50 +415,57 @@ impl System {
             .collect()
     }
 
-    fn find(&self, name: &str) -> Result<usize, String> {
+    fn find(&self, name: &str) -> Result<usize, MasterError> {
         self.comps
             .iter()
             .position(|c| c.name == name)
-            .ok_or_else(|| format!("no component named {name:?}"))
+            .ok_or_else(|| MasterError::Input(format!("no component named {name:?}")))
     }
 
     /// Explicit connections must end on an input, one connection per input.
-    fn check_connections(&self, conns: &[Connection]) -> Result<(), String> {
+    fn check_connections(&self, conns: &[Connection]) -> Result<(), MasterError> {
         for (n, k) in conns.iter().enumerate() {
             let what = format!(
                 "connection {}.{} -> {}.{}",
                 k.from.0, k.from.1, k.to.0, k.to.1
             );
-            let to = self.find(&k.to.0).map_err(|e| format!("{what}: {e}"))?;
+            let to = self
+                .find(&k.to.0)
+                .map_err(|e| e.context(|e| format!("{what}: {e}")))?;
             let v = self.comps[to]
                 .fmu
                 .var(&k.to.1)
-                .map_err(|e| format!("{what}: {e}"))?;
+                .map_err(|e| e.context(|e| format!("{what}: {e}")))?;
             if v.causality != Causality::Input {
-                return Err(format!("{what}: {}.{} is not an input", k.to.0, k.to.1));
+                return Err(MasterError::Input(format!(
+                    "{what}: {}.{} is not an input",
+                    k.to.0, k.to.1
+                )));
             }
-            let from = self.find(&k.from.0).map_err(|e| format!("{what}: {e}"))?;
+            let from = self
+                .find(&k.from.0)
+                .map_err(|e| e.context(|e| format!("{what}: {e}")))?;
             let src = self.comps[from]
                 .fmu
                 .var(&k.from.1)
-                .map_err(|e| format!("{what}: {e}"))?;
+                .map_err(|e| e.context(|e| format!("{what}: {e}")))?;
             if src.causality != Causality::Output {
-                return Err(format!(
+                return Err(MasterError::Input(format!(
                     "{what}: {}.{} is not an output",
                     k.from.0, k.from.1
-                ));
+                )));
             }
             if conns[..n].iter().any(|j| j.to == k.to) {
-                return Err(format!(
+                return Err(MasterError::Input(format!(
                     "{what}: {}.{} already has a connection",
                     k.to.0, k.to.1
-                ));
+                )));
             }
         }
         Ok(())
     }
 
-    fn wire(&mut self) -> Result<(), String> {
+    fn wire(&mut self) -> Result<(), MasterError> {
         if let Some(conns) = &self.spec.connections {
             self.check_connections(conns)?;
         }
@@ -485,11 +499,11 @@ impl System {
                             many => {
                                 let names: Vec<&str> =
                                     many.iter().map(|&o| self.comps[o].name.as_str()).collect();
-                                return Err(format!(
+                                return Err(MasterError::Input(format!(
                                     "input {}.{input} is ambiguous: outputs of that name in {}",
                                     c.name,
                                     names.join(", ")
-                                ));
+                                )));
                             }
                         }
                     }
@@ -498,33 +512,36 @@ impl System {
                     Some((from, from_vr, from_name)) => {
                         let src = &self.comps[from];
                         if self.spec.signals.contains_key(&input) {
-                            return Err(format!(
+                            return Err(MasterError::Input(format!(
                                 "signal {input}: the connection {}.{from_name} -> {}.{input} \
                                  drives that input; a signal sets only inputs that no \
                                  connection drives",
                                 src.name, c.name
-                            ));
+                            )));
                         }
                         let what =
                             format!("connection {}.{from_name} -> {}.{input}", src.name, c.name);
                         let (out_kind, in_kind) =
                             (src.fmu.var(from_name)?.kind, c.fmu.var(&input)?.kind);
                         if out_kind != in_kind || in_kind == Kind::Other {
-                            return Err(format!(
+                            return Err(MasterError::Input(format!(
                                 "{what}: {}.{from_name} is {}, {}.{input} is {}; a connection \
                                  joins two variables of one type (Real, Integer or Boolean)",
                                 src.name,
                                 out_kind.name(),
                                 c.name,
                                 in_kind.name()
-                            ));
+                            )));
                         }
                         let from_idx = match in_kind {
                             Kind::Real => src.out_vrs.iter().position(|&vr| vr == from_vr),
                             kind => src.discrete.position(kind, from_vr),
                         }
                         .ok_or_else(|| {
-                            format!("{what}: {}.{from_name} is not an output", src.name)
+                            MasterError::Input(format!(
+                                "{what}: {}.{from_name} is not an output",
+                                src.name
+                            ))
                         })?;
                         let link = Link {
                             from,
@@ -540,12 +557,12 @@ impl System {
                         if let Some(s) = self.spec.signals.get(&input) {
                             let kind = c.fmu.var(&input)?.kind;
                             if kind != Kind::Real {
-                                return Err(format!(
+                                return Err(MasterError::Input(format!(
                                     "signal {input}: {}.{input} is {}; signals set Real inputs \
                                      only",
                                     c.name,
                                     kind.name()
-                                ));
+                                )));
                             }
                             externals.push((ci, to_vr, s.clone()));
                         }
@@ -561,7 +578,9 @@ impl System {
                     .is_some_and(|v| v.causality == Causality::Input)
             });
             if !used {
-                return Err(format!("signal {k:?} names no input of any component"));
+                return Err(MasterError::Input(format!(
+                    "signal {k:?} names no input of any component"
+                )));
             }
         }
         let feeds: Vec<Feed> = links
@@ -629,12 +648,12 @@ impl System {
         Ok(())
     }
 
-    fn initialize(&mut self) -> Result<(), String> {
+    fn initialize(&mut self) -> Result<(), MasterError> {
         let stop = self.spec.stop_time;
         for (c, cs) in self.comps.iter_mut().zip(&self.spec.components) {
             c.inst
                 .enter_initialization(0.0, stop)
-                .map_err(|e| format!("{}: {e}", c.name))?;
+                .map_err(|e| e.context(|e| format!("{}: {e}", c.name)))?;
             for (name, &value) in &cs.start {
                 let v = c.fmu.var(name)?;
                 let r = match v.kind {
@@ -642,11 +661,15 @@ impl System {
                     Kind::Integer if value.fract() == 0.0 && value.abs() <= i32::MAX as f64 => {
                         c.inst.set_integer(&[v.vr], &[value as i32])
                     }
-                    Kind::Integer => Err("not a value of this Integer variable".into()),
+                    Kind::Integer => Err(MasterError::Input(
+                        "not a value of this Integer variable".into(),
+                    )),
                     Kind::Boolean => c.inst.set_boolean(&[v.vr], &[(value != 0.0) as i32]),
-                    Kind::Other => Err(format!("{name} has a type the master cannot set")),
+                    Kind::Other => Err(MasterError::Input(format!(
+                        "{name} has a type the master cannot set"
+                    ))),
                 };
-                r.map_err(|e| format!("{}: setting {name} = {value}: {e}", c.name))?;
+                r.map_err(|e| e.context(|e| format!("{}: setting {name} = {value}: {e}", c.name)))?;
             }
         }
         // Inputs at t = 0 before leaving initialization: externals first, then one pass of links in
@@ -656,7 +679,7 @@ impl System {
             let c = &mut self.comps[i];
             c.inst
                 .exit_initialization()
-                .map_err(|e| format!("{}: {e}", c.name))?;
+                .map_err(|e| e.context(|e| format!("{}: {e}", c.name)))?;
             Self::read_outputs(c, None)?;
         }
         // ME components are now in Event Mode. Their event iteration at t = 0 (a sampled FMU's
@@ -669,9 +692,11 @@ impl System {
             self.apply_inputs(i, 0.0)?;
             let c = &mut self.comps[i];
             let me = c.inst.me().expect("checked");
-            c.next_event = me.settle_events().map_err(|e| format!("{}: {e}", c.name))?;
+            c.next_event = me
+                .settle_events()
+                .map_err(|e| e.context(|e| format!("{}: {e}", c.name)))?;
             me.get_states(&mut c.states)
-                .map_err(|e| format!("{}: {e}", c.name))?;
+                .map_err(|e| e.context(|e| format!("{}: {e}", c.name)))?;
             Self::read_outputs(c, None)?;
         }
         Ok(())
@@ -680,10 +705,10 @@ impl System {
     /// Reads the outputs after a step: all of them (`planned` None), or, when no row is
     /// recorded before the component's next step, those that an input takes before then
     /// (`planned`: the phase of the base step, read_plan.rs).
-    fn read_outputs(c: &mut Component, planned: Option<usize>) -> Result<(), String> {
+    fn read_outputs(c: &mut Component, planned: Option<usize>) -> Result<(), MasterError> {
         c.discrete
             .read(&mut c.inst)
-            .map_err(|e| format!("{}: {e}", c.name))?;
+            .map_err(|e| e.context(|e| format!("{}: {e}", c.name)))?;
         let r = &mut c.reads[c.read_at[planned.unwrap_or(0)]];
         let subset = planned.is_some() && r.at.len() < c.out_vrs.len();
         if subset && r.at.is_empty() {
@@ -696,13 +721,16 @@ impl System {
         };
         c.inst
             .get_real(vrs, values)
-            .map_err(|e| format!("{}: {e}", c.name))?;
+            .map_err(|e| e.context(|e| format!("{}: {e}", c.name)))?;
         if let Some(k) = values.iter().position(|v| !v.is_finite()) {
             let name = &c.out_names[if subset { r.at[k] } else { k }];
-            return Err(format!(
-                "{}: output {name} is not finite ({})",
-                c.name, values[k]
-            ));
+            let function = if c.inst.is_v3() {
+                "fmi3GetFloat64"
+            } else {
+                "fmi2GetReal"
+            };
+            let message = format!("{}: output {name} is not finite ({})", c.name, values[k]);
+            return Err(MasterError::call(function, "non-finite value", message));
         }
         if subset {
             for (&k, &x) in r.at.iter().zip(&r.values) {
@@ -712,7 +740,7 @@ impl System {
         Ok(())
     }
 
-    fn apply_inputs(&mut self, i: usize, t: f64) -> Result<(), String> {
+    fn apply_inputs(&mut self, i: usize, t: f64) -> Result<(), MasterError> {
         let mut vals = std::mem::take(&mut self.comps[i].in_vals);
         let c = &self.comps[i];
         for (v, l) in vals.iter_mut().zip(&c.links) {
@@ -734,7 +762,7 @@ impl System {
             c.inst.set_real(&c.in_vrs, &vals)
         };
         c.in_vals = vals;
-        r.map_err(|e| format!("{} at t = {t}: {e}", c.name))?;
+        r.map_err(|e| e.context(|e| format!("{} at t = {t}: {e}", c.name)))?;
         if self.comps[i].discrete_links.is_empty() {
             return Ok(());
         }
@@ -764,13 +792,13 @@ impl System {
             }
         });
         c.discrete_in = d;
-        r.map_err(|e| format!("{} at t = {t}: {e}", c.name))
+        r.map_err(|e| e.context(|e| format!("{} at t = {t}: {e}", c.name)))
     }
 
     /// Handles an ME component's time event due at `t` (its inputs are those of `t`), then
     /// integrates it from `t` over `h` with RK4 sub-steps (inputs held). Time events of the
     /// sampled FMUs fall on communication points, where the master handles them.
-    fn me_step(c: &mut Component, t: f64, h: f64, substeps: usize) -> Result<(), String> {
+    fn me_step(c: &mut Component, t: f64, h: f64, substeps: usize) -> Result<(), MasterError> {
         let n = c.states.len();
         let me = c.inst.me().expect("ME component");
         if c.next_event.is_some_and(|te| te <= t + 1e-9 * h) {
@@ -781,11 +809,15 @@ impl System {
                 me.get_states(&mut c.states)?;
             }
             if let Some(te) = c.next_event.filter(|&te| te <= t + 1e-9 * h) {
-                return Err(format!("time event at {te} did not advance past t = {t}"));
+                return Err(MasterError::call(
+                    "UpdateDiscreteStates",
+                    "nextEventTime not advanced",
+                    format!("time event at {te} did not advance past t = {t}"),
+                ));
             }
         }
         if let Some(te) = c.next_event.filter(|&te| te < t + h - 1e-9 * h) {
-            return Err(format!("time event at {te} falls inside the communication step [{t}, {}]: use a base step that divides the sample period", t + h));
+            return Err(MasterError::Input(format!("time event at {te} falls inside the communication step [{t}, {}]: use a base step that divides the sample period", t + h)));
         }
         if n == 0 {
             me.set_time(t + h)?;
@@ -795,7 +827,7 @@ impl System {
         let dt = h / substeps as f64;
         let mut x = c.states.clone();
         let mut rk = Rk4::new(n);
-        let mut f = |tt: f64, x: &[f64], dx: &mut [f64]| -> Result<(), String> {
+        let mut f = |tt: f64, x: &[f64], dx: &mut [f64]| -> Result<(), MasterError> {
             me.set_time(tt)?;
             me.set_states(x)?;
             me.derivatives(dx)
@@ -856,7 +888,7 @@ impl System {
     }
 
     /// Runs to the stop time and returns the recording.
-    pub fn run(&mut self) -> Result<Recording, String> {
+    pub fn run(&mut self) -> Result<Recording, MasterError> {
         self.run_also(|_| Ok(()))
     }
 
@@ -864,8 +896,8 @@ impl System {
     /// (to write it while the run goes on).
     pub fn run_also(
         &mut self,
-        mut also: impl FnMut(&[f64]) -> Result<(), String>,
-    ) -> Result<Recording, String> {
+        mut also: impl FnMut(&[f64]) -> Result<(), MasterError>,
+    ) -> Result<Recording, MasterError> {
         let mut rec = Recording::new(self.columns());
         self.run_with(|row| {
             rec.push(row.to_vec());
@@ -879,8 +911,8 @@ impl System {
     /// holding its results. The loop allocates nothing per step.
     pub fn run_with(
         &mut self,
-        mut sink: impl FnMut(&[f64]) -> Result<(), String>,
-    ) -> Result<(), String> {
+        mut sink: impl FnMut(&[f64]) -> Result<(), MasterError>,
+    ) -> Result<(), MasterError> {
         let h = self.spec.base_step;
         let steps = (self.spec.stop_time / h).round() as usize;
         let mut row = Vec::with_capacity(self.columns().len() + 1);
@@ -921,11 +953,11 @@ impl System {
                 let hi = (every as f64 * h).min((steps - n) as f64 * h);
                 if c.inst.me().is_some() {
                     Self::me_step(c, t, hi, substeps)
-                        .map_err(|e| format!("{} at t = {t}: {e}", c.name))?;
+                        .map_err(|e| e.context(|e| format!("{} at t = {t}: {e}", c.name)))?;
                 } else {
                     c.inst
                         .do_step(t, hi)
-                        .map_err(|e| format!("{} at t = {t}: {e}", c.name))?;
+                        .map_err(|e| e.context(|e| format!("{} at t = {t}: {e}", c.name)))?;
                 }
                 // Every output is read when a row is recorded before the component's next step
                 // (the next row follows base step n + to_row - 1); otherwise those an input
@@ -962,7 +994,9 @@ impl System {
             }
         }
         for c in &mut self.comps {
-            c.inst.terminate().map_err(|e| format!("{}: {e}", c.name))?;
+            c.inst
+                .terminate()
+                .map_err(|e| e.context(|e| format!("{}: {e}", c.name)))?;
         }
         Ok(())
     }

@@ -1,5 +1,6 @@
 //! Reading an `.ssp` into a system for our master.
 
+use crate::MasterError;
 use std::collections::BTreeMap;
 use std::path::{Component, Path, PathBuf};
 
@@ -25,7 +26,12 @@ pub struct Ssd {
 }
 
 /// Parses the text of a SystemStructure.ssd.
-pub fn parse_ssd(xml: &str) -> Result<Ssd, String> {
+pub fn parse_ssd(xml: &str) -> Result<Ssd, MasterError> {
+    parse_ssd_text(xml).map_err(MasterError::Input)
+}
+
+/// [`parse_ssd`] with its message as text.
+fn parse_ssd_text(xml: &str) -> Result<Ssd, String> {
     let mut r = Reader::from_str(xml);
     let mut ssd = Ssd::default();
     let mut param: Option<String> = None;
@@ -154,7 +160,12 @@ pub struct Recorded {
 /// DefaultExperiment (else 10 s), and the base step and recording interval of its master
 /// annotation (else 1 ms and [`run_size::DEFAULT_OUTPUT_INTERVAL`], or every step where that
 /// is no multiple of the step). [`SspSystem::recorded`] says which of these the file gave.
-pub fn read_ssp(path: &Path) -> Result<SspSystem, String> {
+pub fn read_ssp(path: &Path) -> Result<SspSystem, MasterError> {
+    read_ssp_text(path).map_err(MasterError::Input)
+}
+
+/// [`read_ssp`] with its message as text.
+fn read_ssp_text(path: &Path) -> Result<SspSystem, String> {
     // Size limits, unique names, paths inside the archive; removed on SIGINT/SIGTERM.
     let mut zip = crate::import::archive::Archive::open(path)?;
     let dir = zip.extract("ballbot-ssp")?;

@@ -1,5 +1,6 @@
 //! Writing an `.ssp` of a system (see the module documentation of [`super`]).
 
+use crate::MasterError;
 use std::collections::BTreeMap;
 use std::io::Write;
 use std::path::Path;
@@ -336,7 +337,16 @@ fn archive_entries(
 /// `resources/start_values.ssv` and as `start` in its modelDescription.xml (GUID unchanged):
 /// `resources/<model>.fmu` if it is the only component of that model, else
 /// `resources/<model>_<component>.fmu`. The same input gives the same bytes.
-pub fn write_ssp(spec: &SystemSpec, system_inputs: &[&str], path: &Path) -> Result<(), String> {
+pub fn write_ssp(
+    spec: &SystemSpec,
+    system_inputs: &[&str],
+    path: &Path,
+) -> Result<(), MasterError> {
+    write_ssp_text(spec, system_inputs, path).map_err(MasterError::Output)
+}
+
+/// [`write_ssp`] with its message as text.
+fn write_ssp_text(spec: &SystemSpec, system_inputs: &[&str], path: &Path) -> Result<(), String> {
     let mut fmus = Vec::new();
     for c in &spec.components {
         fmus.push((c.name.clone(), LoadedFmu::load(&c.fmu)?));

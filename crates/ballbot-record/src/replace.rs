@@ -12,6 +12,8 @@
 use std::io::ErrorKind;
 use std::path::{Path, PathBuf};
 
+use crate::RecordError;
+
 /// The temporary file for `path`: in the same directory (so the rename is atomic), hidden,
 /// named after the target and this process.
 pub fn partial_path(path: &Path) -> PathBuf {
@@ -23,26 +25,28 @@ pub fn partial_path(path: &Path) -> PathBuf {
 
 /// Removes the file at `path` if there is one, so that what is written there next is a new
 /// file and not a truncated old one (see the module documentation).
-pub fn remove_earlier(path: &Path) -> Result<(), String> {
+pub fn remove_earlier(path: &Path) -> Result<(), RecordError> {
     match std::fs::remove_file(path) {
-        Err(e) if e.kind() != ErrorKind::NotFound => {
-            Err(format!("cannot replace {}: {e}", path.display()))
-        }
+        Err(e) if e.kind() != ErrorKind::NotFound => Err(RecordError::Write(format!(
+            "cannot replace {}: {e}",
+            path.display()
+        ))),
         _ => Ok(()),
     }
 }
 
 /// Moves the finished `partial` onto `target`, removing an earlier `target` first.
-pub fn put_in_place(partial: &Path, target: &Path) -> Result<(), String> {
+pub fn put_in_place(partial: &Path, target: &Path) -> Result<(), RecordError> {
     remove_earlier(target)?;
-    std::fs::rename(partial, target).map_err(|e| format!("cannot write {}: {e}", target.display()))
+    std::fs::rename(partial, target)
+        .map_err(|e| RecordError::Write(format!("cannot write {}: {e}", target.display())))
 }
 
 /// Writes `bytes` to `target` through a temporary file (see the module documentation).
-pub fn write_in_place(target: &Path, bytes: &[u8]) -> Result<(), String> {
+pub fn write_in_place(target: &Path, bytes: &[u8]) -> Result<(), RecordError> {
     let partial = partial_path(target);
     let written = std::fs::write(&partial, bytes)
-        .map_err(|e| format!("cannot write {}: {e}", target.display()))
+        .map_err(|e| RecordError::Write(format!("cannot write {}: {e}", target.display())))
         .and_then(|()| put_in_place(&partial, target));
     if written.is_err() {
         let _ = std::fs::remove_file(&partial);
@@ -87,7 +91,10 @@ mod tests {
         // A directory where the temporary file would go makes the write fail.
         std::fs::create_dir(partial_path(&target)).unwrap();
         let e = write_in_place(&target, b"new").unwrap_err();
-        assert!(e.contains("out.csv"), "{e}");
+        assert!(
+            matches!(&e, RecordError::Write(m) if m.contains("out.csv")),
+            "{e}"
+        );
         assert_eq!(std::fs::read_to_string(&target).unwrap(), "earlier");
         std::fs::remove_dir_all(&d).unwrap();
     }
@@ -97,7 +104,10 @@ mod tests {
         let d = scratch("absent");
         remove_earlier(&d.join("none.csv")).unwrap();
         let e = remove_earlier(&d).unwrap_err();
-        assert!(e.contains("cannot replace"), "{e}");
+        assert!(
+            matches!(&e, RecordError::Write(m) if m.contains("cannot replace")),
+            "{e}"
+        );
         std::fs::remove_dir_all(&d).unwrap();
     }
 }

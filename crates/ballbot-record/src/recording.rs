@@ -3,6 +3,8 @@
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
+use crate::RecordError;
+
 /// `x` as a person would write it: the shorter of `{x}` and `{x:e}` (`1e-12`, not
 /// `0.000000000001`; `0.5`, not `5e-1`), for messages that quote a number.
 pub fn short_number(x: f64) -> String {
@@ -43,12 +45,13 @@ fn number_cell(digits: &mut zmij::Buffer, v: f64) -> &str {
 
 impl CsvStream {
     /// Creates `path` (and its directory) and writes the header `"time","a","b",...`.
-    pub fn create(path: &Path, columns: &[String]) -> Result<CsvStream, String> {
-        let err = |e: std::io::Error| format!("cannot write {}: {e}", path.display());
+    pub fn create(path: &Path, columns: &[String]) -> Result<CsvStream, RecordError> {
+        let err =
+            |e: std::io::Error| RecordError::Write(format!("cannot write {}: {e}", path.display()));
         if let Some(dir) = path.parent() {
             std::fs::create_dir_all(dir).map_err(err)?;
         }
-        super::replace::remove_earlier(path)?;
+        crate::replace::remove_earlier(path)?;
         let mut w = std::io::BufWriter::new(std::fs::File::create(path).map_err(err)?);
         let header: Vec<String> = std::iter::once("time")
             .chain(columns.iter().map(String::as_str))
@@ -64,14 +67,14 @@ impl CsvStream {
     }
 
     /// Appends one row `[time, columns...]`.
-    pub fn row(&mut self, r: &[f64]) -> Result<(), String> {
+    pub fn row(&mut self, r: &[f64]) -> Result<(), RecordError> {
         if r.len() != self.cells {
-            return Err(format!(
+            return Err(RecordError::Write(format!(
                 "{}: a row of {} values, expected {}",
                 self.path.display(),
                 r.len(),
                 self.cells
-            ));
+            )));
         }
         // Shortest round-trip digits (zmij), so a value read back is the value recorded; the
         // standard formatter gives the same digits at several times the cost.
@@ -87,14 +90,15 @@ impl CsvStream {
         line.push('\n');
         let written = self.w.write_all(line.as_bytes());
         self.line = line;
-        written.map_err(|e| format!("cannot write {}: {e}", self.path.display()))
+        written
+            .map_err(|e| RecordError::Write(format!("cannot write {}: {e}", self.path.display())))
     }
 
     /// Flushes the file.
-    pub fn finish(mut self) -> Result<(), String> {
+    pub fn finish(mut self) -> Result<(), RecordError> {
         self.w
             .flush()
-            .map_err(|e| format!("cannot write {}: {e}", self.path.display()))
+            .map_err(|e| RecordError::Write(format!("cannot write {}: {e}", self.path.display())))
     }
 }
 
@@ -123,26 +127,26 @@ impl Recording {
     }
 
     /// The column of that name, or an error naming it and what there is.
-    pub fn column(&self, name: &str) -> Result<Vec<f64>, String> {
+    pub fn column(&self, name: &str) -> Result<Vec<f64>, RecordError> {
         let k = self.columns.iter().position(|c| c == name).ok_or_else(|| {
-            format!(
+            RecordError::Column(format!(
                 "no column {name:?} in the recording (have: {})",
                 self.columns.join(", ")
-            )
+            ))
         })?;
         Ok(self.rows.iter().map(|r| r[k + 1]).collect())
     }
 
     /// Value of a column at the last row.
-    pub fn last(&self, name: &str) -> Result<f64, String> {
+    pub fn last(&self, name: &str) -> Result<f64, RecordError> {
         self.column(name)?
             .last()
             .copied()
-            .ok_or_else(|| "empty recording".to_string())
+            .ok_or_else(|| RecordError::Column("empty recording".to_string()))
     }
 
     /// Writes `"time","a","b",...` then one row per sample (the header FMPy writes and reads).
-    pub fn write_csv(&self, path: &Path) -> Result<(), String> {
+    pub fn write_csv(&self, path: &Path) -> Result<(), RecordError> {
         let mut w = CsvStream::create(path, &self.columns)?;
         for r in &self.rows {
             w.row(r)?;
@@ -151,7 +155,12 @@ impl Recording {
     }
 
     /// Reads a CSV written by [`Recording::write_csv`] (or by FMPy).
-    pub fn read_csv(path: &Path) -> Result<Recording, String> {
+    pub fn read_csv(path: &Path) -> Result<Recording, RecordError> {
+        Self::read_csv_text(path).map_err(RecordError::Read)
+    }
+
+    /// [`Recording::read_csv`] with its message as text.
+    fn read_csv_text(path: &Path) -> Result<Recording, String> {
         let mut r = csv::Reader::from_path(path)
             .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
         let headers = r
@@ -199,5 +208,42 @@ impl Recording {
             rec.push(vals);
         }
         Ok(rec)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_missing_column_and_a_bad_file_are_told_apart() {
+        let mut rec = Recording::new(vec!["x".into()]);
+        rec.push(vec![0.0, 1.5]);
+        assert_eq!(rec.last("x"), Ok(1.5));
+        let e = rec.column("y").unwrap_err();
+        assert!(
+            matches!(&e, RecordError::Column(m) if m.contains("\"y\"")),
+            "{e:?}"
+        );
+        assert_eq!(e.to_string(), "no column \"y\" in the recording (have: x)");
+
+        let dir = std::env::temp_dir().join(format!("ballbot-record-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let bad = dir.join("bad.csv");
+        std::fs::write(&bad, "\"time\",\"x\"\n0,one\n").unwrap();
+        let e = Recording::read_csv(&bad).unwrap_err();
+        assert!(
+            matches!(&e, RecordError::Read(m) if m.contains("row 2")),
+            "{e:?}"
+        );
+        let e = Recording::read_csv(&dir.join("absent.csv")).unwrap_err();
+        assert!(
+            matches!(&e, RecordError::Read(m) if m.starts_with("cannot read")),
+            "{e:?}"
+        );
+        // A directory where the CSV should go cannot be written.
+        let e = rec.write_csv(&dir).unwrap_err();
+        assert!(matches!(e, RecordError::Write(_)), "{e:?}");
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 }
