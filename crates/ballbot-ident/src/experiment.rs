@@ -21,7 +21,6 @@ use std::convert::Infallible;
 
 use crate::multisine::{Multisine, Phases};
 use crate::plane::PlaneModel;
-use ballbot_master::Recording;
 use ballbot_model::control::estimator::Measurements;
 use ballbot_model::control::heading::HeadingController;
 use ballbot_model::control::pd::PdController;
@@ -31,6 +30,7 @@ use ballbot_model::model::kinematics::{wheel_angles, wheel_jacobian_inv, wheel_s
 use ballbot_model::model::state::idx;
 use ballbot_model::model::{Inputs, Params, StateVector, N_STATES};
 use ballbot_model::sim::Rk4;
+use ballbot_record::Recording;
 use nalgebra::Vector3;
 
 /// Sensor imperfections of a simulated experiment.

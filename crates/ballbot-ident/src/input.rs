@@ -16,8 +16,8 @@
 //! sample instead moved J_w and G_x by about -30 % (they lie close to the vertical planes' scaling
 //! null direction, so a small timing error in the input moves them far), while A and B moved 3 %.
 
-use ballbot_master::Recording;
 use ballbot_model::control::speed_loop::SpeedLoop;
+use ballbot_record::Recording;
 
 /// The column prefix of the wheel speed references.
 pub const SPEED_REF_PREFIX: &str = "psi_dot_ref";

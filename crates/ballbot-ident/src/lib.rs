@@ -7,6 +7,8 @@
 //! - [`metrics`]: BFR (eq. 18) and RMSE (eq. 19).
 //! - [`experiment`]: the closed-loop experiments (Fig. 16, 18) as Rust simulations, behind
 //!   [`experiment::ExperimentSource`].
+//! - `fmu_experiment` (feature `fmus`, on by default): the same experiment through the three
+//!   FMUs and the co-simulation master; without the feature the crate needs no FMU importer.
 //! - [`input`]: how the recorded controller output reached the plant (held, or through the speed
 //!   loops).
 //! - [`param`]: the parameters identification can estimate.
@@ -24,6 +26,7 @@
 pub mod experiment;
 pub mod filter;
 pub mod fit;
+#[cfg(feature = "fmus")]
 pub mod fmu_experiment;
 pub mod identifiability;
 pub mod input;

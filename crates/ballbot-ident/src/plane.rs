@@ -18,9 +18,9 @@
 use crate::input::InputModel;
 use crate::param::Param;
 use crate::plane_simulation::InputSteps;
-use ballbot_master::Recording;
 use ballbot_model::model::kinematics::wheel_jacobian;
 use ballbot_model::model::Params;
+use ballbot_record::Recording;
 
 /// One of the three planar sub-models.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]

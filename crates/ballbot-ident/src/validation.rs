@@ -19,10 +19,10 @@ use crate::input::{CommandPath, InputModel};
 use crate::metrics::{fits, ChannelFit};
 use crate::plane::{PlaneData, PlaneModel, CHANNELS};
 use crate::plane_simulation::{outputs, step};
-use ballbot_master::Recording;
 use ballbot_model::control::pd::PdController;
 use ballbot_model::model::dynamics::Plant;
 use ballbot_model::model::Params;
+use ballbot_record::Recording;
 
 /// How a validation simulation was run.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

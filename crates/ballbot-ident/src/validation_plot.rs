@@ -4,7 +4,7 @@
 
 use crate::plane::CHANNELS;
 use crate::validation::PlaneValidation;
-use ballbot_master::plot_style::{place_legend, tick_label, ChartResult};
+use ballbot_record::plot_style::{place_legend, tick_label, ChartResult};
 use plotters::prelude::*;
 
 /// The SVG of three panels (tilt or heading, rate, wheel angle), measured in blue, simulated in red.

@@ -1,6 +1,7 @@
 //! A sweep (or one chunk of it) from start to table and summary: resume from the finished rows,
 //! run the rest, sort the table; and the merge of chunk tables into the table of the whole sweep.
 
+use crate::SweepError;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::str::FromStr;
@@ -104,13 +105,14 @@ pub fn execute(
     jobs: usize,
     resume: bool,
     progress: &mut dyn FnMut(Progress),
-) -> Result<SweepResult, String> {
-    std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+) -> Result<SweepResult, SweepError> {
+    std::fs::create_dir_all(out)
+        .map_err(|e| SweepError::output(format!("cannot create {}: {e}", out.display())))?;
     let range = chunk.map_or(0..plan.design.runs(), |c| c.range(plan.design.runs()));
     let head = header(&plan.design.names);
     let path = out.join(TABLE_FILE);
-    let (mut table, old) = TableAppender::open(&path, &head, resume)?;
-    check_rows(plan, &old, &range, &path)?;
+    let (mut table, old) = TableAppender::open(&path, &head, resume).map_err(SweepError::Input)?;
+    check_rows(plan, &old, &range, &path).map_err(SweepError::Input)?;
     let mut by_run: BTreeMap<usize, SweepRow> = BTreeMap::new();
     for r in old {
         by_run.entry(r.run).or_insert(r);
@@ -125,7 +127,7 @@ pub fn execute(
     });
     let mut done = kept;
     run_parallel(plan, &pending, jobs, |row| {
-        table.append(&row)?;
+        table.append(&row).map_err(SweepError::output)?;
         by_run.insert(row.run, row);
         done += 1;
         progress(Progress { done, total, kept });
@@ -133,8 +135,8 @@ pub fn execute(
     })?;
     drop(table);
     let mut rows: Vec<SweepRow> = by_run.into_values().collect();
-    write_sorted(&path, &head, &mut rows)?;
-    write_outputs(plan, &rows, out)?;
+    write_sorted(&path, &head, &mut rows).map_err(SweepError::output)?;
+    write_outputs(plan, &rows, out).map_err(SweepError::output)?;
     Ok(SweepResult {
         rows,
         ran: pending.len(),
@@ -146,9 +148,11 @@ pub fn execute(
 /// Combines chunk tables (each a directory holding runs.csv, or the file itself) into the table
 /// of the whole sweep in `out`, with its summary and plots. Every run must be there exactly once
 /// (a run in two tables must be the same row).
-pub fn merge(plan: &Plan, inputs: &[PathBuf], out: &Path) -> Result<SweepResult, String> {
+pub fn merge(plan: &Plan, inputs: &[PathBuf], out: &Path) -> Result<SweepResult, SweepError> {
     if inputs.is_empty() {
-        return Err("--merge needs the chunk tables (directories or runs.csv files)".into());
+        return Err(SweepError::Input(
+            "--merge needs the chunk tables (directories or runs.csv files)".into(),
+        ));
     }
     let head = header(&plan.design.names);
     let all = 0..plan.design.runs();
@@ -159,16 +163,16 @@ pub fn merge(plan: &Plan, inputs: &[PathBuf], out: &Path) -> Result<SweepResult,
         } else {
             input.clone()
         };
-        let rows = read_rows(&file, &head, false)?;
-        check_rows(plan, &rows, &all, &file)?;
+        let rows = read_rows(&file, &head, false).map_err(SweepError::Input)?;
+        check_rows(plan, &rows, &all, &file).map_err(SweepError::Input)?;
         for r in rows {
             if let Some(prev) = by_run.get(&r.run) {
                 if prev.line() != r.line() {
-                    return Err(format!(
+                    return Err(SweepError::Input(format!(
                         "{}: run {} differs from the same run in an earlier table",
                         file.display(),
                         r.run
-                    ));
+                    )));
                 }
             }
             by_run.insert(r.run, r);
@@ -176,18 +180,19 @@ pub fn merge(plan: &Plan, inputs: &[PathBuf], out: &Path) -> Result<SweepResult,
     }
     let missing: Vec<usize> = all.clone().filter(|i| !by_run.contains_key(i)).collect();
     if let Some(first) = missing.first() {
-        return Err(format!(
+        return Err(SweepError::Input(format!(
             "the tables hold {} of {} runs: {} missing (the first is run {first}); finish those chunks (--resume) first",
             by_run.len(),
             all.len(),
             missing.len()
-        ));
+        )));
     }
-    std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+    std::fs::create_dir_all(out)
+        .map_err(|e| SweepError::output(format!("cannot create {}: {e}", out.display())))?;
     let path = out.join(TABLE_FILE);
     let mut rows: Vec<SweepRow> = by_run.into_values().collect();
-    write_sorted(&path, &head, &mut rows)?;
-    write_outputs(plan, &rows, out)?;
+    write_sorted(&path, &head, &mut rows).map_err(SweepError::output)?;
+    write_outputs(plan, &rows, out).map_err(SweepError::output)?;
     Ok(SweepResult {
         rows,
         ran: 0,

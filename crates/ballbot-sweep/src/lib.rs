@@ -13,10 +13,13 @@
 //! - [`row`], [`table`]: a row of the table and the table file (append, resume, sort).
 //! - [`execute`]: a sweep or one chunk of it from start to table; the merge of chunk tables.
 //! - [`statistics`], [`plots`], [`outputs`]: the summary and the figures.
+//! - `error.rs`: [`SweepError`], a bad SWEEP.toml (naming the key) versus an unreadable input
+//!   versus a failed run (the master's error as its source) versus an unwritable output.
 //! - [`compare`]: a sweep on both plants, where they disagree about success.
 
 pub mod compare;
 pub mod design;
+mod error;
 pub mod execute;
 pub mod outputs;
 pub mod plan;
@@ -29,6 +32,7 @@ pub mod table;
 pub mod target;
 pub mod uncertainty;
 
+pub use error::SweepError;
 pub use execute::{execute, merge, Chunk, Progress, SweepResult};
 pub use plan::Plan;
 pub use spec::{PlantChoice, SweepSpec};

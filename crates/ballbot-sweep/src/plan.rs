@@ -1,6 +1,8 @@
 //! A sweep ready to run: the checked file with its names matched to the FMUs, the scenario as
 //! every run starts from, and one run through the three FMUs with its metrics.
 
+use crate::SweepError;
+use ballbot_master::MasterError;
 use std::collections::BTreeMap;
 
 use ballbot_master::scenarios::{self, FmuSet, Plant, RunOptions, Scenario};
@@ -46,24 +48,27 @@ impl Plan {
     /// must be a parameter of the plant or controller FMU (or `added_mass`), an identification's
     /// files must load and match the plant. Nothing runs before all of this holds. A sweep on
     /// both plants has a plan per plant ([`Plan::for_plant`]).
-    pub fn new(spec: &SweepSpec, fmus: &FmuSet) -> Result<Plan, String> {
+    pub fn new(spec: &SweepSpec, fmus: &FmuSet) -> Result<Plan, SweepError> {
         match spec.plant {
             PlantChoice::One(plant) => Plan::for_plant(spec, fmus, plant),
-            PlantChoice::Both => {
-                Err("plant = \"both\" runs the sweep once per plant: one plan for each".into())
-            }
+            PlantChoice::Both => Err(SweepError::config(
+                "plant = \"both\" runs the sweep once per plant: one plan for each",
+            )),
         }
     }
 
     /// [`Plan::new`] on `plant`, whose FMU is `fmus.plant`.
-    pub fn for_plant(spec: &SweepSpec, fmus: &FmuSet, plant: Plant) -> Result<Plan, String> {
-        let mut scenario =
-            scenarios::by_name(&spec.scenario).map_err(|e| format!("scenario: {e}"))?;
+    pub fn for_plant(spec: &SweepSpec, fmus: &FmuSet, plant: Plant) -> Result<Plan, SweepError> {
+        let mut scenario = scenarios::by_name(&spec.scenario)
+            .map_err(|e| SweepError::config(format!("scenario: {e}")))?;
         let mut fmus = fmus.clone();
         let mut opts = RunOptions::default();
         if let Some(c) = &spec.controller {
             if !c.is_file() {
-                return Err(format!("controller {}: no such file", c.display()));
+                return Err(SweepError::config(format!(
+                    "controller {}: no such file",
+                    c.display()
+                )));
             }
             fmus.controller = c.clone();
             // The scenario's controller settings (mode, gains) are BalanceController's.
@@ -72,7 +77,9 @@ impl Plan {
             opts.check_controller_inputs = true;
             opts.allow_unconnected = spec.allow_unconnected.clone();
         } else if !spec.allow_unconnected.is_empty() {
-            return Err("allow_unconnected applies to the inputs of a controller = FMU".into());
+            return Err(SweepError::config(
+                "allow_unconnected applies to the inputs of a controller = FMU",
+            ));
         }
         let fmus = &fmus;
         let known = FmuParameters::read(fmus)?;
@@ -86,31 +93,32 @@ impl Plan {
                 params,
                 uncertainty,
             } => {
-                let p = Params::load(params)
-                    .map_err(|e| format!("identification.params {}: {e}", params.display()))?;
+                let p = Params::load(params).map_err(|e| {
+                    SweepError::Input(format!("identification.params {}: {e}", params.display()))
+                })?;
                 let at = format!("identification.uncertainty {}", uncertainty.display());
                 // The planar heading's G_z and Q_z have no counterpart on the 3-D plant: their
                 // values and their share of the uncertainty (the marginal of the rest) drop out.
                 let u = ParamUncertainty::load(uncertainty)
-                    .map_err(|e| format!("identification.uncertainty: {e}"))?
+                    .map_err(|e| SweepError::Input(format!("identification.uncertainty: {e}")))?
                     .without(plant.lacks());
                 for name in &u.parameters {
                     if !known.plant.contains(name) {
-                        return Err(format!(
+                        return Err(SweepError::config(format!(
                             "{at}: {name:?} is not a parameter of the plant FMU"
-                        ));
+                        )));
                     }
                 }
                 for (name, _) in p.fields() {
                     if !known.plant.contains(name) && !plant.lacks().contains(&name) {
-                        return Err(format!(
+                        return Err(SweepError::config(format!(
                             "identification.params {}: {name:?} is not a parameter of the plant FMU",
                             params.display()
-                        ));
+                        )));
                     }
                 }
                 scenario = scenario.with_plant_params_for(&p, plant);
-                Design::identification(*runs, spec.seed, &p, &u, &at)?
+                Design::identification(*runs, spec.seed, &p, &u, &at).map_err(SweepError::config)?
             }
         };
         let what = match &spec.design {
@@ -132,12 +140,15 @@ impl Plan {
             .iter()
             .enumerate()
             .map(|(k, n)| resolve(&format!("{what}[{k}] ({n})"), n))
-            .collect::<Result<Vec<_>, _>>()?;
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(SweepError::config)?;
         let mut fixed = Vec::new();
         for (k, v) in &spec.fixed {
-            let t = resolve(&format!("fixed.{k}"), k)?;
+            let t = resolve(&format!("fixed.{k}"), k).map_err(SweepError::config)?;
             if targets.contains(&t) {
-                return Err(format!("fixed.{k}: the design already varies it"));
+                return Err(SweepError::config(format!(
+                    "fixed.{k}: the design already varies it"
+                )));
             }
             fixed.push((t, *v));
         }
@@ -151,7 +162,7 @@ impl Plan {
             if known.controller.contains(*k) {
                 continue;
             }
-            return Err(if *k == "mode" && spec.mode.is_some() {
+            return Err(SweepError::config(if *k == "mode" && spec.mode.is_some() {
                 format!(
                     "mode: the controller {} has no parameter \"mode\"; mode = sets \
                      BalanceController's controller law: leave it out for a controller of your own",
@@ -165,7 +176,7 @@ impl Plan {
                     scenario.name,
                     fmus.controller.display()
                 )
-            });
+            }));
         }
         if let Some(t) = spec.stop_time {
             scenario.stop_time = t;
@@ -272,14 +283,14 @@ impl Plan {
             rec.push(row.to_vec());
             if tilted {
                 fall = Some(t);
-                Err(FELL.into())
+                Err(MasterError::Stopped(FELL.into()))
             } else {
                 Ok(())
             }
         });
         match result {
             Err(_) if fall.is_some() => {}
-            Err(e) => return Err(e),
+            Err(e) => return Err(e.to_string()),
             Ok(()) => {}
         }
         let s = summarize(self.scenario.name, &rec)?;

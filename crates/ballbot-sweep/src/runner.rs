@@ -2,6 +2,8 @@
 //! per-instance thread-safe) of FMUs loaded once for the whole sweep; the rows come back to the
 //! calling thread in the order they finish.
 
+use crate::SweepError;
+use ballbot_master::MasterError;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::mpsc;
 
@@ -17,8 +19,8 @@ pub fn run_parallel(
     plan: &Plan,
     pending: &[usize],
     jobs: usize,
-    mut on_row: impl FnMut(SweepRow) -> Result<(), String>,
-) -> Result<(), String> {
+    mut on_row: impl FnMut(SweepRow) -> Result<(), SweepError>,
+) -> Result<(), SweepError> {
     // Held for the whole sweep, so that the runs share one unpacked and loaded copy of each FMU
     // (ballbot_master::fmu_cache) instead of loading it again whenever no run happens to hold it.
     let _loaded = [
@@ -28,7 +30,7 @@ pub fn run_parallel(
     ]
     .into_iter()
     .map(|path| fmu_cache::shared(path))
-    .collect::<Result<Vec<_>, String>>()?;
+    .collect::<Result<Vec<_>, MasterError>>()?;
     let next = AtomicUsize::new(0);
     let stop = AtomicBool::new(false);
     let (tx, rx) = mpsc::channel::<SweepRow>();
@@ -47,7 +49,7 @@ pub fn run_parallel(
                         break;
                     }
                 })
-                .map_err(|e| format!("cannot start a sweep worker: {e}"))?;
+                .map_err(|e| SweepError::output(format!("cannot start a sweep worker: {e}")))?;
         }
         drop(tx);
         let mut result = Ok(());

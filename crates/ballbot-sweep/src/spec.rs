@@ -1,6 +1,7 @@
 //! The SWEEP.toml format (docs/SWEEPS.md): what the file may say, read with serde, and the checks
 //! that need no FMU (ranges, standard deviations, one design). Every refusal names its field.
 
+use crate::SweepError;
 use std::path::{Path, PathBuf};
 
 use ballbot_master::scenarios::Plant;
@@ -414,15 +415,20 @@ fn unique<'a>(names: impl Iterator<Item = (String, &'a str)>) -> Result<(), Stri
 
 impl SweepSpec {
     /// Reads and checks `path`; relative paths inside it are taken from its directory.
-    pub fn load(path: &Path) -> Result<SweepSpec, String> {
+    pub fn load(path: &Path) -> Result<SweepSpec, SweepError> {
         let text = std::fs::read_to_string(path)
-            .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+            .map_err(|e| SweepError::Input(format!("cannot read {}: {e}", path.display())))?;
         let dir = path.parent().unwrap_or(Path::new(""));
-        SweepSpec::parse(&text, dir).map_err(|e| format!("{}: {e}", path.display()))
+        SweepSpec::parse(&text, dir).map_err(|e| e.context(|e| format!("{}: {e}", path.display())))
     }
 
     /// Checks the text of a SWEEP.toml; `dir` resolves its relative paths.
-    pub fn parse(text: &str, dir: &Path) -> Result<SweepSpec, String> {
+    pub fn parse(text: &str, dir: &Path) -> Result<SweepSpec, SweepError> {
+        SweepSpec::parse_text(text, dir).map_err(SweepError::config)
+    }
+
+    /// [`SweepSpec::parse`] with its message as text.
+    fn parse_text(text: &str, dir: &Path) -> Result<SweepSpec, String> {
         let f: SweepFile = toml::from_str(text).map_err(|e| e.to_string())?;
         let plant =
             match f.plant.as_deref() {
@@ -575,7 +581,9 @@ mod tests {
     use super::*;
 
     fn err(text: &str) -> String {
-        SweepSpec::parse(text, Path::new(".")).expect_err("refused")
+        SweepSpec::parse(text, Path::new("."))
+            .expect_err("refused")
+            .to_string()
     }
 
     #[test]
@@ -607,7 +615,8 @@ mod tests {
         let s = SweepSpec::parse(&text.replace("\"3d\"", "\"both\""), Path::new(".")).unwrap();
         assert_eq!(s.plant.plants(), Plant::ALL);
         let e = SweepSpec::parse(&text.replace("\"3d\"", "\"3-d\""), Path::new(".")).unwrap_err();
-        assert!(e.contains("plant = \"3-d\""), "{e}");
+        assert!(e.to_string().contains("plant = \"3-d\""), "{e}");
+        assert_eq!(e.key(), Some("plant"), "{e:?}");
     }
 
     #[test]

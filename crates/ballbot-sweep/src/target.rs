@@ -1,6 +1,7 @@
 //! What a sweep's parameter name sets: a plant or controller parameter of the FMUs (checked
 //! against their model descriptions), or the derived `added_mass` of section VI-C.
 
+use ballbot_master::MasterError;
 use std::collections::{BTreeMap, BTreeSet};
 
 use ballbot_master::scenarios::FmuSet;
@@ -109,8 +110,8 @@ pub struct FmuParameters {
 
 impl FmuParameters {
     /// Loads the two FMUs once to read their parameters (and so checks they load at all).
-    pub fn read(fmus: &FmuSet) -> Result<FmuParameters, String> {
-        let names = |path| -> Result<BTreeSet<String>, String> {
+    pub fn read(fmus: &FmuSet) -> Result<FmuParameters, MasterError> {
+        let names = |path| -> Result<BTreeSet<String>, MasterError> {
             let f = LoadedFmu::load(path)?;
             Ok(f.variables
                 .values()
