@@ -15,7 +15,7 @@ use crate::master::scenarios::{self, FmuSet, Plant, RunOptions, Scenario};
 use crate::master::{
     check_writable, markdown_table, parent_exists, plot_scenario, read_description,
     refuse_overwrite, run_size, set_interrupt_note, ssp, summarize, write_in_place, CsvStream,
-    CsvWriterThread, Description, JacobiStart, Ordering, Signal, Summary, System,
+    CsvWriterThread, Description, JacobiStart, MasterError, Ordering, Signal, Summary, System,
 };
 use crate::model::Params;
 use crate::view::{self, Geometry, PageInfo, ViewError};
@@ -241,7 +241,7 @@ fn run_options(args: &LoopArgs) -> Result<RunOptions, String> {
 /// whole multiple of the base step, else every step.
 fn recording_steps(args: &LoopArgs, base_step: f64) -> Result<usize, String> {
     match args.output_interval {
-        Some(interval) => run_size::record_every(interval, base_step),
+        Some(interval) => Ok(run_size::record_every(interval, base_step)?),
         None => {
             Ok(run_size::record_every(run_size::DEFAULT_OUTPUT_INTERVAL, base_step).unwrap_or(1))
         }
@@ -302,8 +302,14 @@ fn run_one(s: &Scenario, args: &LoopArgs) -> Result<Summary, String> {
         );
         plotted
             .join()
-            .unwrap_or_else(|_| Err(format!("plotting {} failed", svg.display())))
-            .and(written)
+            .unwrap_or_else(|_| {
+                Err(MasterError::Output(format!(
+                    "plotting {} failed",
+                    svg.display()
+                )))
+            })
+            .map_err(String::from)
+            .and(written.map_err(String::from))
             .and(paged)
     })?;
     say!(
@@ -405,7 +411,11 @@ fn run_compare(names: &[String], args: &LoopArgs) -> Result<(), String> {
             Plant::Planar => planar.clone(),
             Plant::ThreeD => coupled.clone(),
         };
-        let c = compare::compare(|plant| prepared_for(s, args, plant), fmus, &opts)?;
+        let c = compare::compare(
+            |plant| prepared_for(s, args, plant).map_err(MasterError::Input),
+            fmus,
+            &opts,
+        )?;
         let svg = args.out.join("compare").join(format!("{}.svg", s.name));
         refuse_overwrite("comparison figure", &svg, &inputs)?;
         plot_comparison(&c, &svg)?;
@@ -607,7 +617,7 @@ fn run_ssp(
         "{} holds the rows up to the interrupt (the last one may be cut off)",
         csv.display()
     ));
-    system.run_with(|row| out.row(row))?;
+    system.run_with(|row| Ok(out.row(row)?))?;
     out.finish()?;
     say!("written: {}", csv.display());
     let mut info = PageInfo::titled(&stem, &format!("{} in our master", file.display()));
@@ -631,7 +641,7 @@ fn run_ssp(
 /// Puts the replay page at `path` (through a temporary file, as the CSV and SVG files).
 fn write_page(path: &Path, page: Result<String, ViewError>) -> Result<(), String> {
     let html = page.map_err(|e| format!("replay page {}: {e}", path.display()))?;
-    write_in_place(path, html.as_bytes())
+    Ok(write_in_place(path, html.as_bytes())?)
 }
 
 /// `ballbot view`: the replay page of a CSV recording.
@@ -697,7 +707,9 @@ where
             let list = if name == "all" {
                 Ok(scenarios::all())
             } else {
-                scenarios::by_name(&name).map(|s| vec![s])
+                scenarios::by_name(&name)
+                    .map(|s| vec![s])
+                    .map_err(String::from)
             };
             let summary = args.out.join(SUMMARY_FILE);
             list.and_then(|l| run_many(&l, &args, (l.len() > 1).then_some(summary.as_path())))

@@ -77,12 +77,16 @@ fn several_fmus_load_at_once_in_order_and_the_same_file_once() {
         .take(2)
         .map(|r| {
             r.as_ref()
-                .map_or_else(|e| e.clone(), |f| f.model_name.clone())
+                .map_or_else(|e| e.to_string(), |f| f.model_name.clone())
         })
         .collect();
     assert_eq!(names, ["BallbotPlant", "SpeedLoops"]);
     match &got[2] {
-        Err(e) => assert!(e.contains("Missing.fmu"), "{e}"),
+        // A file that does not load is the loader's error.
+        Err(e) => assert!(
+            matches!(e, ballbot_fmu::master::MasterError::Fmu(m) if m.contains("Missing.fmu")),
+            "{e:?}"
+        ),
         Ok(_) => panic!("a missing file loaded"),
     }
     let (Ok(a), Ok(b)) = (&got[0], &got[3]) else {

@@ -9,6 +9,7 @@ use std::sync::OnceLock;
 use ballbot_fmu::master::scenarios::{self, FmuSet, RunOptions};
 use ballbot_fmu::master::ssp;
 use ballbot_fmu::master::LoadedFmu;
+use ballbot_fmu::master::MasterError;
 use ballbot_fmu::master::Recording;
 use ballbot_fmu::master::Signal;
 use ballbot_fmu::master::Summary;
@@ -241,14 +242,16 @@ fn wiring_errors_name_the_culprit() {
     sig.insert("no_such_input".to_string(), Signal::Constant(1.0));
     let e = System::new(base(sig))
         .err()
-        .expect("unknown signal rejected");
+        .expect("unknown signal rejected")
+        .to_string();
     assert!(e.contains("no_such_input"), "{e}");
 
     let mut spec = base(BTreeMap::new());
     spec.components[0] = spec.components[0].clone().with("sample_period", 0.0085);
     let e = System::new(spec)
         .err()
-        .expect("sample period off the base grid rejected");
+        .expect("sample period off the base grid rejected")
+        .to_string();
     assert!(
         e.contains("sample_period") && e.contains("controller"),
         "{e}"
@@ -259,13 +262,19 @@ fn wiring_errors_name_the_culprit() {
         .push(ComponentSpec::new("plant2", fmus().plant.clone()));
     let e = System::new(spec)
         .err()
-        .expect("two sources for one input rejected");
+        .expect("two sources for one input rejected")
+        .to_string();
     assert!(e.contains("ambiguous"), "{e}");
 
     let mut spec = base(BTreeMap::new());
     spec.components[2] = spec.components[2].clone().with("r_k", -1.0);
     let e = System::new(spec).err().expect("bad parameter rejected");
-    // The FMU's own reason, from its log, comes with the failed call.
+    // A failed FMU call, and the FMU's own reason, from its log, comes with it.
+    assert!(
+        matches!(&e, MasterError::Call { function, .. } if function.starts_with("fmi2")),
+        "{e:?}"
+    );
+    let e = e.to_string();
     assert!(e.contains("plant") && e.contains("r_k = -1"), "{e}");
 
     // An Integer start value must be an integer (an SSP file may say 2.5), not rounded silently.
@@ -273,7 +282,8 @@ fn wiring_errors_name_the_culprit() {
     spec.components[0] = spec.components[0].clone().with("mode", 2.5);
     let e = System::new(spec)
         .err()
-        .expect("fractional Integer rejected");
+        .expect("fractional Integer rejected")
+        .to_string();
     assert!(e.contains("mode = 2.5") && e.contains("Integer"), "{e}");
 
     // A controller FMU that does not command the speed loops is refused, naming the input.
@@ -282,7 +292,8 @@ fn wiring_errors_name_the_culprit() {
     let mut s = scenarios::by_name("balance").unwrap();
     s.controller.clear(); // as `ballbot scenario --controller` does
     let e = scenarios::run(&s, &wrong, &RunOptions::default())
-        .expect_err("a loop without a command path rejected");
+        .expect_err("a loop without a command path rejected")
+        .to_string();
     assert!(
         e.contains("psi_dot_ref_1") && e.contains("Oscillator"),
         "{e}"
@@ -312,7 +323,10 @@ fn wiring_errors_name_the_culprit() {
     ] {
         let mut spec = base(BTreeMap::new());
         spec.connections = Some(conns);
-        let e = System::new(spec).err().expect("bad connection rejected");
+        let e = System::new(spec)
+            .err()
+            .expect("bad connection rejected")
+            .to_string();
         assert!(e.contains(culprit) && e.contains("controller"), "{e}");
     }
 }
@@ -466,8 +480,9 @@ fn exported_ssp_binds_the_initial_state_and_names_every_connection() {
         ssp::parse_ssd(&xml).unwrap().connections,
         parsed.connections
     );
-    let e =
-        ssp::write_ssp(&spec, &["no_such_input"], &dir.path().join("x.ssp")).expect_err("refused");
+    let e = ssp::write_ssp(&spec, &["no_such_input"], &dir.path().join("x.ssp"))
+        .expect_err("refused")
+        .to_string();
     assert!(e.contains("no_such_input"), "{e}");
 
     // A start value given on both routes must agree.
@@ -479,7 +494,9 @@ fn exported_ssp_binds_the_initial_state_and_names_every_connection() {
         .unwrap();
     if plant.variables.contains_key("theta_x_0") {
         plant_spec.start.insert("theta_x_0".into(), 1.0 * DEG);
-        let e = ssp::write_ssp(&both, &[], &dir.path().join("both.ssp")).expect_err("refused");
+        let e = ssp::write_ssp(&both, &[], &dir.path().join("both.ssp"))
+            .expect_err("refused")
+            .to_string();
         assert!(e.contains("theta_x") && e.contains("theta_x_0"), "{e}");
     }
 }
@@ -617,7 +634,10 @@ fn a_signal_on_a_connected_input_is_refused() {
     let s = scenarios::by_name("balance").unwrap();
     let mut spec = scenarios::system_spec(&s, fmus(), &RunOptions::default());
     spec.signals.insert("theta_x".into(), Signal::Constant(0.1));
-    let e = System::new(spec.clone()).err().expect("refused");
+    let e = System::new(spec.clone())
+        .err()
+        .expect("refused")
+        .to_string();
     assert!(
         e.contains("signal theta_x") && e.contains("plant.theta_x -> controller.theta_x"),
         "{e}"
@@ -626,6 +646,6 @@ fn a_signal_on_a_connected_input_is_refused() {
         from: ("plant".into(), "theta_x".into()),
         to: ("controller".into(), "theta_x".into()),
     }]);
-    let e = System::new(spec).err().expect("refused");
+    let e = System::new(spec).err().expect("refused").to_string();
     assert!(e.contains("plant.theta_x -> controller.theta_x"), "{e}");
 }

@@ -111,7 +111,9 @@ fn a_planar_parameter_file_runs_the_3d_plant() {
     assert!(summary.settling_time_s.is_some(), "{summary:?}");
     // The planar file as it is would name parameters the 3-D plant lacks.
     let raw = scenarios::by_name("balance").unwrap().with_plant_params(&p);
-    let e = scenarios::run(&raw, &fmus(Plant::ThreeD), &RunOptions::default()).unwrap_err();
+    let e = scenarios::run(&raw, &fmus(Plant::ThreeD), &RunOptions::default())
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("G_z"), "{e}");
 }
 

@@ -54,7 +54,10 @@ max = 5.0
 "#;
 
 fn plan(text: &str) -> Result<Plan, String> {
-    Plan::new(&SweepSpec::parse(text, Path::new("."))?, &fmus())
+    Ok(Plan::new(
+        &SweepSpec::parse(text, Path::new("."))?,
+        &fmus(),
+    )?)
 }
 
 fn table(dir: &Path) -> String {
@@ -102,10 +105,14 @@ fn same_seed_same_table_for_any_chunking_and_any_jobs() {
     execute(&other, &d, None, 2, false, &mut |_| {}).unwrap();
     assert_ne!(table(&d), reference);
     // ... which a merge into the first sweep refuses.
-    let e = merge(&p, &[d], &temp_dir("bad-merge")).unwrap_err();
+    let e = merge(&p, &[d], &temp_dir("bad-merge"))
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("other parameter values"), "{e}");
     // An incomplete set of chunks is refused, saying how many runs are missing.
-    let e = merge(&p, &dirs[..4], &temp_dir("short-merge")).unwrap_err();
+    let e = merge(&p, &dirs[..4], &temp_dir("short-merge"))
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("missing"), "{e}");
 }
 
@@ -199,7 +206,9 @@ fn bad_names_and_values_are_refused_naming_the_field() {
     assert!(r.rows[0].note.contains("M_b"), "{}", r.rows[0].note);
     assert_eq!(r.rows[1].status, Status::Ok);
     // The table exists: rerunning into it without --resume is refused.
-    let e = execute(&p, &d, None, 1, false, &mut |_| {}).unwrap_err();
+    let e = execute(&p, &d, None, 1, false, &mut |_| {})
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("--resume"), "{e}");
 }
 

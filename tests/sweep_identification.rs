@@ -74,7 +74,9 @@ fn identify_writes_the_uncertainty_and_a_sweep_draws_from_it() {
     let mut bad = u.clone();
     bad.parameters[0] = "J_q".into();
     bad.save(&beside(&params)).unwrap();
-    let e = Plan::new(&SweepSpec::parse(SWEEP, &dir).unwrap(), &fmus()).unwrap_err();
+    let e = Plan::new(&SweepSpec::parse(SWEEP, &dir).unwrap(), &fmus())
+        .unwrap_err()
+        .to_string();
     assert!(
         e.contains("identification.uncertainty") && e.contains("\"J_q\""),
         "{e}"
@@ -83,11 +85,15 @@ fn identify_writes_the_uncertainty_and_a_sweep_draws_from_it() {
     let mut bad = u;
     bad.std_errors[1] = -1.0;
     std::fs::write(beside(&params), toml_of(&bad)).unwrap();
-    let e = Plan::new(&SweepSpec::parse(SWEEP, &dir).unwrap(), &fmus()).unwrap_err();
+    let e = Plan::new(&SweepSpec::parse(SWEEP, &dir).unwrap(), &fmus())
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("std_errors of") && e.contains("= -1"), "{e}");
     // And a parameter file with a key the plant does not have.
     std::fs::write(&params, "J_w = 0.4\nJ_x = 1.0\n").unwrap();
-    let e = Plan::new(&SweepSpec::parse(SWEEP, &dir).unwrap(), &fmus()).unwrap_err();
+    let e = Plan::new(&SweepSpec::parse(SWEEP, &dir).unwrap(), &fmus())
+        .unwrap_err()
+        .to_string();
     assert!(
         e.contains("identification.params") && e.contains("J_x"),
         "{e}"

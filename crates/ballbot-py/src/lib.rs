@@ -42,7 +42,7 @@ fn cli(py: Python<'_>, argv: Vec<String>) -> u8 {
 /// only the command line. Call it before any other thread starts.
 #[pyfunction]
 fn install_interrupt_cleanup() -> PyResult<()> {
-    ballbot_fmu::master::install_interrupt_cleanup().map_err(error)
+    ballbot_fmu::master::install_interrupt_cleanup().map_err(|e| error(e.into()))
 }
 
 /// The directory of the package's FMUs, the default after `$FMU_DIR` for every call.

@@ -134,6 +134,7 @@ mod tests {
         refuse_overwrite("-o", &dir.join("other.csv"), &[&input]).unwrap();
         assert!(parent_exists("-o", &dir.join("missing").join("p.toml"))
             .unwrap_err()
+            .to_string()
             .contains("missing"));
         parent_exists("-o", Path::new("p.toml")).unwrap();
         assert_eq!(std::fs::read_to_string(&input).unwrap(), "keep");

@@ -123,6 +123,8 @@ mod tests {
             ("f32", 1.0, "a type the master cannot set"),
         ] {
             let e = check(n, v).unwrap_err();
+            assert!(matches!(e, MasterError::Input(_)), "{e:?}");
+            let e = e.to_string();
             assert!(
                 e.contains(why) && e.contains(&format!("start value {n} = {v} of component c")),
                 "{e}"

@@ -81,6 +81,8 @@ mod tests {
             .unwrap();
             zip.finish().unwrap();
             let e = read_ssp(&path).err().expect("refused");
+            assert!(matches!(e, crate::MasterError::Input(_)), "{e:?}");
+            let e = e.to_string();
             assert!(
                 e.contains("outside the archive") && e.contains(source),
                 "{e}"
@@ -121,7 +123,10 @@ mod tests {
             "implementation=\"ModelExchange\"",
             "implementation=\"Both\"",
         );
-        assert!(parse_ssd(&bad).unwrap_err().contains("\"Both\""));
+        assert!(parse_ssd(&bad)
+            .unwrap_err()
+            .to_string()
+            .contains("\"Both\""));
     }
 
     #[test]
@@ -129,6 +134,7 @@ mod tests {
         let xml = r#"<a:SystemStructureDescription xmlns:a="x"><a:Component name="c" source="s"/><a:Parameter name="k"><a:Real/></a:Parameter></a:SystemStructureDescription>"#;
         assert!(parse_ssd(xml)
             .unwrap_err()
+            .to_string()
             .contains("parameter k without value"));
     }
 
