@@ -28,7 +28,10 @@ fn a_bad_range_is_a_configuration_error_naming_its_key() {
     ));
     assert!(matches!(e, SweepError::Config { .. }), "{e:?}");
     assert_eq!(e.key(), Some("grid[0] (B_vk)"), "{e}");
-    let e = refused(&format!("{HEAD}[monte_carlo]\nruns = 0\n"));
+    let e = refused(&format!(
+        "{HEAD}[monte_carlo]\nruns = 0\n[[monte_carlo.parameter]]\nname = \"J_w\"\n\
+         distribution = \"normal\"\nmean = 0.4\nstd = 0.01\n"
+    ));
     assert_eq!(e.key(), Some("monte_carlo.runs"), "{e}");
 }
 
