@@ -57,6 +57,7 @@ pub fn load_records(
         None => synthetic_data(&RustClosedLoop, t, args.seed, args.periods, Some(noise))?,
         Some(dir) => fmu_source(dir).and_then(|src| {
             synthetic_data(src.as_ref(), t, args.seed, args.periods, Some(noise))
+                .map_err(String::from)
         })?,
     };
     if let Some(dir) = &args.out_dir {

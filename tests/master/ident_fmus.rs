@@ -16,8 +16,10 @@ use ballbot_fmu::ident::input::InputChoice;
 use ballbot_fmu::ident::input::InputModel;
 use ballbot_fmu::ident::param::Param;
 use ballbot_fmu::ident::plane::{PlaneData, PlaneModel};
+use ballbot_fmu::ident::IdentError;
 use ballbot_fmu::identify::{run, IdentifyArgs};
 use ballbot_fmu::master::scenarios::FmuSet;
+use ballbot_fmu::master::MasterError;
 use ballbot_fmu::model::Params;
 use common::ident::{assert_table4_recovered, rel};
 
@@ -25,6 +27,32 @@ use common::packaged as fmu;
 
 fn fmus() -> FmuSet {
     common::packaged_set()
+}
+
+/// An experiment whose plant file is not an FMU fails in the master: the identification's error
+/// says so and carries the master's refusal of the file as its source.
+#[test]
+fn a_refused_fmu_is_the_masters_error_inside() {
+    let dir = common::scratch_dir("ident-not-an-fmu");
+    let bogus = dir.join("plant.fmu");
+    std::fs::write(&bogus, b"not a zip").unwrap();
+    let set = FmuSet {
+        plant: bogus,
+        ..fmus()
+    };
+    let cfg = ExperimentConfig::paper(PlaneModel::Yz, 1, 1, SensorNoise::none());
+    let e = FmuClosedLoop { fmus: set }
+        .run(&Params::default(), &cfg)
+        .unwrap_err();
+    match &e {
+        IdentError::Master { source, .. } => {
+            assert!(matches!(source, MasterError::Fmu(_)), "{source:?}")
+        }
+        other => panic!("expected the master's error, got {other:?}"),
+    }
+    let inner = std::error::Error::source(&e).expect("a source");
+    assert!(inner.downcast_ref::<MasterError>().is_some(), "{inner}");
+    assert!(e.to_string().contains("plant.fmu"), "{e}");
 }
 
 #[test]

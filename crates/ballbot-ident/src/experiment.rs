@@ -17,6 +17,7 @@
 //!
 //! [`ExperimentSource`] is the seam where the FMU co-simulation master can replace this simulation.
 
+use crate::IdentError;
 use std::convert::Infallible;
 
 use crate::multisine::{Multisine, Phases};
@@ -68,14 +69,18 @@ impl SensorNoise {
         }
     }
 
-    fn check(&self) -> Result<(), String> {
+    fn check(&self) -> Result<(), IdentError> {
         for (name, v) in [("angle_std", self.angle_std), ("rate_std", self.rate_std)] {
             if !(v.is_finite() && v >= 0.0) {
-                return Err(format!("sensor noise {name} = {v} must be finite and >= 0"));
+                return Err(IdentError::Options(format!(
+                    "sensor noise {name} = {v} must be finite and >= 0"
+                )));
             }
         }
         if self.encoder_counts == Some(0) {
-            return Err("sensor noise encoder_counts must be > 0".into());
+            return Err(IdentError::Options(
+                "sensor noise encoder_counts must be > 0".into(),
+            ));
         }
         Ok(())
     }
@@ -114,13 +119,13 @@ pub const HEADING_AMPLITUDE: f64 = 1.0;
 impl ExperimentConfig {
     /// Samples of the record: whole excitation periods, at least one and at most an hour of
     /// 2 s periods (beyond any identification record; more is a typo, and would overflow).
-    pub fn samples(&self) -> Result<usize, String> {
+    pub fn samples(&self) -> Result<usize, IdentError> {
         const MAX_PERIODS: usize = 1800;
         if !(1..=MAX_PERIODS).contains(&self.periods) {
-            return Err(format!(
+            return Err(IdentError::Options(format!(
                 "experiment: periods = {} must be in 1..={MAX_PERIODS}",
                 self.periods
-            ));
+            )));
         }
         Ok(self.excitation.period * self.periods)
     }
@@ -156,7 +161,7 @@ impl ExperimentConfig {
 
 /// Anything that can run an identification experiment on a plant with parameters `truth`.
 pub trait ExperimentSource {
-    fn run(&self, truth: &Params, cfg: &ExperimentConfig) -> Result<Recording, String>;
+    fn run(&self, truth: &Params, cfg: &ExperimentConfig) -> Result<Recording, IdentError>;
 }
 
 /// The Rust closed-loop simulation of this module.
@@ -164,7 +169,7 @@ pub trait ExperimentSource {
 pub struct RustClosedLoop;
 
 impl ExperimentSource for RustClosedLoop {
-    fn run(&self, truth: &Params, cfg: &ExperimentConfig) -> Result<Recording, String> {
+    fn run(&self, truth: &Params, cfg: &ExperimentConfig) -> Result<Recording, IdentError> {
         closed_loop_experiment(truth, cfg)
     }
 }
@@ -197,16 +202,23 @@ pub fn record_columns() -> Vec<String> {
 }
 
 /// Runs the closed loop from rest at the origin and records it (see the module doc).
-pub fn closed_loop_experiment(truth: &Params, cfg: &ExperimentConfig) -> Result<Recording, String> {
-    truth.validate().map_err(|e| e.to_string())?;
+pub fn closed_loop_experiment(
+    truth: &Params,
+    cfg: &ExperimentConfig,
+) -> Result<Recording, IdentError> {
+    truth
+        .validate()
+        .map_err(|e| IdentError::Options(e.to_string()))?;
     cfg.noise.check()?;
     let samples = cfg.samples()?;
     if cfg.substeps == 0 {
-        return Err("experiment: substeps must be at least 1".into());
+        return Err(IdentError::Options(
+            "experiment: substeps must be at least 1".into(),
+        ));
     }
     let ts = cfg.ts();
     let [kp, kd, n] = cfg.pd;
-    let pd = PdController::new(kp, kd, n, ts).map_err(|e| e.to_string())?;
+    let pd = PdController::new(kp, kd, n, ts).map_err(|e| IdentError::Options(e.to_string()))?;
     let mut pd_x = pd.clone();
     let mut pd_y = pd;
     let heading = HeadingController::default();
@@ -223,7 +235,7 @@ pub fn closed_loop_experiment(truth: &Params, cfg: &ExperimentConfig) -> Result<
         },
         ts,
     )
-    .map_err(|e| e.to_string())?;
+    .map_err(|e| IdentError::Options(e.to_string()))?;
 
     let mut rec = Recording::new(record_columns());
     let x_start = StateVector::zeros();
@@ -272,12 +284,12 @@ pub fn closed_loop_experiment(truth: &Params, cfg: &ExperimentConfig) -> Result<
             || x[idx::THETA_X].abs() > 0.5
             || x[idx::THETA_Y].abs() > 0.5
         {
-            return Err(format!(
+            return Err(IdentError::Experiment(format!(
                 "experiment on the {}-plane: the robot fell at t = {t:.3} s (tilt over 0.5 rad); \
                  lower the excitation amplitude or check the PD gains {:?}",
                 cfg.plane.name(),
                 cfg.pd
-            ));
+            )));
         }
     }
     Ok(rec)
@@ -313,7 +325,7 @@ pub fn synthetic_data(
     seed: u64,
     periods: usize,
     noise: Option<SensorNoise>,
-) -> Result<SyntheticData, String> {
+) -> Result<SyntheticData, IdentError> {
     let mut out = SyntheticData {
         identification: Vec::new(),
         validation: Vec::new(),
@@ -350,7 +362,8 @@ mod tests {
         assert_eq!(cfg(3).samples().unwrap(), 750);
         for bad in [0, 1801, usize::MAX / 2 + 3] {
             let e = closed_loop_experiment(&Params::default(), &cfg(bad)).unwrap_err();
-            assert!(e.contains(&format!("periods = {bad}")), "{e}");
+            assert!(matches!(e, IdentError::Options(_)), "{e:?}");
+            assert!(e.to_string().contains(&format!("periods = {bad}")), "{e}");
         }
     }
 
@@ -421,10 +434,12 @@ mod tests {
         let mut cfg = ExperimentConfig::paper(PlaneModel::Yz, 2, 1, SensorNoise::none());
         cfg.pd = [1.0, 0.0, 300.0];
         let e = closed_loop_experiment(&p, &cfg).unwrap_err();
-        assert!(e.contains("fell"), "{e}");
+        assert!(matches!(e, IdentError::Experiment(_)), "{e:?}");
+        assert!(e.to_string().contains("fell"), "{e}");
         cfg.periods = 0;
         assert!(closed_loop_experiment(&p, &cfg)
             .unwrap_err()
+            .to_string()
             .contains("periods"));
     }
 }

@@ -14,6 +14,7 @@
 //!   `speed-loops` input model (`ident::input`) re-runs the speed loops and recovers the 1 kHz
 //!   plant input exactly (tests/master/ident_fmus.rs).
 
+use crate::IdentError;
 use std::collections::BTreeMap;
 
 use nalgebra::Vector3;
@@ -38,13 +39,23 @@ pub struct FmuClosedLoop {
 }
 
 impl ExperimentSource for FmuClosedLoop {
-    fn run(&self, truth: &Params, cfg: &ExperimentConfig) -> Result<Recording, String> {
+    fn run(&self, truth: &Params, cfg: &ExperimentConfig) -> Result<Recording, IdentError> {
+        self.run_through_fmus(truth, cfg)
+    }
+}
+
+impl FmuClosedLoop {
+    fn run_through_fmus(
+        &self,
+        truth: &Params,
+        cfg: &ExperimentConfig,
+    ) -> Result<Recording, IdentError> {
         let ts = cfg.ts();
         let every = (ts / BASE_STEP).round() as usize;
         if every == 0 || ((every as f64) * BASE_STEP - ts).abs() > 1e-12 {
-            return Err(format!(
+            return Err(IdentError::Options(format!(
                 "experiment sample period {ts} s is not a multiple of {BASE_STEP} s"
-            ));
+            )));
         }
         let samples = cfg.samples()?;
         let values: Vec<f64> = (0..samples).map(|k| cfg.excitation.value(k)).collect();
@@ -103,7 +114,7 @@ impl ExperimentSource for FmuClosedLoop {
             &fine,
             every,
             samples,
-            SensorModel::new(sensors, ts).map_err(|e| e.to_string())?,
+            SensorModel::new(sensors, ts).map_err(|e| IdentError::Options(e.to_string()))?,
         )
     }
 }
@@ -115,7 +126,7 @@ fn to_record(
     every: usize,
     samples: usize,
     mut sensors: SensorModel,
-) -> Result<Recording, String> {
+) -> Result<Recording, IdentError> {
     let col = |name: &str| fine.column(name);
     let t = fine.time();
     let ddot = [col("psi_ddot_1")?, col("psi_ddot_2")?, col("psi_ddot_3")?];
@@ -124,7 +135,7 @@ fn to_record(
         col("excitation_y").ok(),
         col("excitation_z").ok(),
     ];
-    let meas = |names: [&str; 3]| -> Result<[Vec<f64>; 3], String> {
+    let meas = |names: [&str; 3]| -> Result<[Vec<f64>; 3], IdentError> {
         Ok([col(names[0])?, col(names[1])?, col(names[2])?])
     };
     let theta = meas(["theta_x", "theta_y", "theta_z"])?;
@@ -133,10 +144,10 @@ fn to_record(
     let psi_dot = meas(["psi_dot_1", "psi_dot_2", "psi_dot_3"])?;
     let refs = meas(["psi_dot_ref_1", "psi_dot_ref_2", "psi_dot_ref_3"])?;
     if fine.rows.len() < samples * every + 1 {
-        return Err(format!(
+        return Err(IdentError::Experiment(format!(
             "the FMU run stopped early: {} rows for {samples} samples",
             fine.rows.len()
-        ));
+        )));
     }
     let mut columns = record_columns();
     columns.extend((1..=3).map(|w| format!("{SPEED_REF_PREFIX}_{w}")));

@@ -16,6 +16,7 @@
 //! sample instead moved J_w and G_x by about -30 % (they lie close to the vertical planes' scaling
 //! null direction, so a small timing error in the input moves them far), while A and B moved 3 %.
 
+use crate::IdentError;
 use ballbot_model::control::speed_loop::SpeedLoop;
 use ballbot_record::Recording;
 
@@ -47,20 +48,24 @@ impl InputChoice {
         }
     }
 
-    pub fn parse(s: &str) -> Result<InputChoice, String> {
+    pub fn parse(s: &str) -> Result<InputChoice, IdentError> {
         InputChoice::ALL
             .into_iter()
             .find(|c| c.name() == s)
-            .ok_or_else(|| format!("unknown input model {s:?}; expected auto, held or speed-loops"))
+            .ok_or_else(|| {
+                IdentError::Options(format!(
+                    "unknown input model {s:?}; expected auto, held or speed-loops"
+                ))
+            })
     }
 
     /// The input model of `rec`; `speed_loop` is asked only when the speed loops are chosen, so
-    /// that its settings are checked only then.
-    pub fn model_for(
+    /// that its settings are checked only then (its error is the caller's, passed through).
+    pub fn model_for<E>(
         self,
         rec: &Recording,
-        speed_loop: impl FnOnce() -> Result<SpeedLoop, String>,
-    ) -> Result<InputModel, String> {
+        speed_loop: impl FnOnce() -> Result<SpeedLoop, E>,
+    ) -> Result<InputModel, E> {
         let speed_loops = || speed_loop().map(InputModel::SpeedLoops);
         match self {
             InputChoice::Held => Ok(InputModel::Held),
@@ -110,25 +115,26 @@ impl InputModel {
     }
 
     /// Input steps per sample interval of period `dt`: 1 when held, dt / Ts through speed loops.
-    pub fn steps_per_sample(&self, dt: f64) -> Result<usize, String> {
+    pub fn steps_per_sample(&self, dt: f64) -> Result<usize, IdentError> {
         match self {
             InputModel::Held => Ok(1),
             InputModel::SpeedLoops(l) => {
-                l.validate().map_err(|e| e.to_string())?;
+                l.validate()
+                    .map_err(|e| IdentError::Options(e.to_string()))?;
                 if l.k_meas != 0.0 {
-                    return Err(format!(
+                    return Err(IdentError::Options(format!(
                         "speed-loop input model: k_meas = {} is not modelled (the record holds no \
                          1 kHz wheel speeds); it must be 0",
                         l.k_meas
-                    ));
+                    )));
                 }
                 let n = (dt / l.ts).round();
                 if n < 1.0 || (n * l.ts - dt).abs() > 1e-9 * dt {
-                    return Err(format!(
+                    return Err(IdentError::Options(format!(
                         "speed-loop input model: the record's sample period {dt} s is not a \
                          multiple of the speed loops' period {} s",
                         l.ts
-                    ));
+                    )));
                 }
                 Ok(n as usize)
             }
@@ -137,7 +143,11 @@ impl InputModel {
 
     /// The wheel accelerations the plant received, per wheel, `steps_per_sample(dt)` values per
     /// record row; each value acts over dt / steps.
-    pub fn wheel_accelerations(&self, rec: &Recording, dt: f64) -> Result<[Vec<f64>; 3], String> {
+    pub fn wheel_accelerations(
+        &self,
+        rec: &Recording,
+        dt: f64,
+    ) -> Result<[Vec<f64>; 3], IdentError> {
         let steps = self.steps_per_sample(dt)?;
         match self {
             InputModel::Held => columns(rec, "psi_ddot"),
@@ -174,7 +184,7 @@ pub struct CommandPath {
 }
 
 impl CommandPath {
-    pub fn new(model: &InputModel, dt: f64) -> Result<Self, String> {
+    pub fn new(model: &InputModel, dt: f64) -> Result<Self, IdentError> {
         let steps = model.steps_per_sample(dt)?;
         let speed = match model {
             InputModel::Held => None,
@@ -214,7 +224,7 @@ fn has_speed_refs(rec: &Recording) -> bool {
     })
 }
 
-fn columns(rec: &Recording, prefix: &str) -> Result<[Vec<f64>; 3], String> {
+fn columns(rec: &Recording, prefix: &str) -> Result<[Vec<f64>; 3], IdentError> {
     Ok([
         rec.column(&format!("{prefix}_1"))?,
         rec.column(&format!("{prefix}_2"))?,
@@ -250,7 +260,9 @@ mod tests {
         for c in InputChoice::ALL {
             assert_eq!(InputChoice::parse(c.name()), Ok(c));
         }
-        assert!(InputChoice::parse("hold").unwrap_err().contains("\"hold\""));
+        let e = InputChoice::parse("hold").unwrap_err();
+        assert!(matches!(e, IdentError::Options(_)), "{e:?}");
+        assert!(e.to_string().contains("\"hold\""));
         let held = record(&["psi_ddot_1", "psi_ddot_2", "psi_ddot_3"], &[]);
         let refs = record(&["psi_dot_ref_1", "psi_dot_ref_2", "psi_dot_ref_3"], &[]);
         let refused = || Err::<SpeedLoop, _>("bad loop".to_string());
@@ -265,7 +277,8 @@ mod tests {
         for c in [InputChoice::Auto, InputChoice::SpeedLoops] {
             assert_eq!(c.model_for(&refs, refused), Err("bad loop".to_string()));
         }
-        let model = InputChoice::SpeedLoops.model_for(&held, || Ok(SpeedLoop::default()));
+        let model =
+            InputChoice::SpeedLoops.model_for(&held, || Ok::<_, String>(SpeedLoop::default()));
         assert_eq!(model, Ok(InputModel::SpeedLoops(SpeedLoop::default())));
     }
 
@@ -295,14 +308,18 @@ mod tests {
     fn bad_periods_and_k_meas_are_refused() {
         let m = InputModel::SpeedLoops(SpeedLoop::default());
         let e = m.steps_per_sample(0.0085).unwrap_err();
-        assert!(e.contains("not a multiple"), "{e}");
+        assert!(e.to_string().contains("not a multiple"), "{e}");
         let m = InputModel::SpeedLoops(SpeedLoop::new(0.001, 0.005, 2000.0, 100.0, 1.0).unwrap());
-        assert!(m.steps_per_sample(0.008).unwrap_err().contains("k_meas"));
+        assert!(m
+            .steps_per_sample(0.008)
+            .unwrap_err()
+            .to_string()
+            .contains("k_meas"));
         let rec = record(&["psi_ddot_1"], &[vec![0.0, 1.0]]);
         let e = InputModel::detect(&rec)
             .wheel_accelerations(&rec, 0.008)
             .unwrap_err();
-        assert!(e.contains("psi_ddot_2"), "{e}");
+        assert!(e.to_string().contains("psi_ddot_2"), "{e}");
     }
 
     #[test]

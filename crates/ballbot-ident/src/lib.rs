@@ -22,7 +22,10 @@
 //! - [`validation`], [`validation_plot`]: BFR/RMSE on separate data, Fig. 20/21-style curves and
 //!   SVG.
 //! - [`report`]: the tables and the identified parameter set.
+//! - [`IdentError`]: what failed: a record, a setting, an experiment (through the FMUs: the
+//!   master's error as its source), the fit or a figure.
 
+mod error;
 pub mod experiment;
 pub mod filter;
 pub mod fit;
@@ -42,4 +45,5 @@ pub mod report_markdown;
 pub mod validation;
 pub mod validation_plot;
 
+pub use error::IdentError;
 pub use report::Report;

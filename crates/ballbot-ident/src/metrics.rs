@@ -1,6 +1,8 @@
 //! Fit measures of section IV-C: the best fit rate (eq. 18) and the root mean square error (eq. 19),
 //! for one output and for several outputs at once.
 
+use crate::IdentError;
+
 /// Eq. 18: BFR = max(0, 1 - ||y - y_hat|| / ||y - mean(y)||) * 100 [%].
 ///
 /// `None` when the lengths differ, the signals are empty, or y is constant (the ratio is undefined).
@@ -33,25 +35,29 @@ pub struct ChannelFit {
 }
 
 /// Eq. 18 and 19 for each output channel (`y[c]` against `y_hat[c]`).
-pub fn fits(names: &[&str], y: &[Vec<f64>], y_hat: &[Vec<f64>]) -> Result<Vec<ChannelFit>, String> {
+pub fn fits(
+    names: &[&str],
+    y: &[Vec<f64>],
+    y_hat: &[Vec<f64>],
+) -> Result<Vec<ChannelFit>, IdentError> {
     if names.len() != y.len() || y.len() != y_hat.len() {
-        return Err(format!(
+        return Err(IdentError::Record(format!(
             "fit metrics: {} names, {} measured and {} simulated channels",
             names.len(),
             y.len(),
             y_hat.len()
-        ));
+        )));
     }
     names
         .iter()
         .zip(y.iter().zip(y_hat))
         .map(|(name, (a, b))| {
             let rmse = rmse(a, b).ok_or_else(|| {
-                format!(
+                IdentError::record(format!(
                     "fit metrics: channel {name} has {} measured and {} simulated samples",
                     a.len(),
                     b.len()
-                )
+                ))
             })?;
             Ok(ChannelFit {
                 name: name.to_string(),
@@ -116,6 +122,7 @@ mod tests {
         assert_eq!(rmse(&[], &[]), None);
         assert!(fits(&["a"], &[vec![1.0]], &[vec![1.0, 2.0]])
             .unwrap_err()
+            .to_string()
             .contains("channel a"));
         assert!(fits(&["a", "b"], &[vec![1.0]], &[vec![1.0]]).is_err());
     }

@@ -9,6 +9,7 @@
 //! spectrum) or drawn uniformly from [0, 2 pi) with a seeded ChaCha8 generator, which gives
 //! independent realisations for the identification and validation data sets.
 
+use crate::IdentError;
 use rand::Rng;
 use rand_chacha::rand_core::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -53,28 +54,32 @@ impl Multisine {
         fs: f64,
         amplitude: f64,
         phases: Phases,
-    ) -> Result<Self, String> {
+    ) -> Result<Self, IdentError> {
         if !(fs.is_finite() && fs > 0.0) {
-            return Err(format!(
+            return Err(IdentError::Options(format!(
                 "multisine: sampling frequency {fs} Hz must be positive"
-            ));
+            )));
         }
         if count == 0 {
-            return Err("multisine: need at least one component".into());
+            return Err(IdentError::Options(
+                "multisine: need at least one component".into(),
+            ));
         }
         if !(f_lo.is_finite() && f_hi.is_finite() && f_lo > 0.0 && f_hi >= f_lo) {
-            return Err(format!(
+            return Err(IdentError::Options(format!(
                 "multisine: band [{f_lo}, {f_hi}] Hz must satisfy 0 < f_lo <= f_hi"
-            ));
+            )));
         }
         if f_hi >= fs / 2.0 {
-            return Err(format!(
+            return Err(IdentError::Options(format!(
                 "multisine: f_hi = {f_hi} Hz is not below the Nyquist frequency {} Hz",
                 fs / 2.0
-            ));
+            )));
         }
         if count > 1 && f_hi == f_lo {
-            return Err("multisine: several components need f_hi > f_lo".into());
+            return Err(IdentError::Options(
+                "multisine: several components need f_hi > f_lo".into(),
+            ));
         }
         let freqs: Vec<f64> = (0..count)
             .map(|k| {
@@ -94,10 +99,10 @@ impl Multisine {
                 })
             })
             .ok_or_else(|| {
-                format!(
+                IdentError::options(format!(
                     "multisine: no period up to {MAX_PERIOD} samples puts {freqs:?} Hz on one \
                      harmonic grid at f_s = {fs} Hz"
-                )
+                ))
             })?;
         let harmonics = freqs
             .iter()
@@ -119,22 +124,24 @@ impl Multisine {
         harmonics: Vec<usize>,
         amplitudes: Vec<f64>,
         phases: Phases,
-    ) -> Result<Self, String> {
+    ) -> Result<Self, IdentError> {
         if harmonics.len() != amplitudes.len() || harmonics.is_empty() {
-            return Err(format!(
+            return Err(IdentError::Options(format!(
                 "multisine: {} harmonics but {} amplitudes",
                 harmonics.len(),
                 amplitudes.len()
-            ));
+            )));
         }
         if let Some(h) = harmonics.iter().find(|&&h| h == 0 || 2 * h >= period) {
-            return Err(format!(
+            return Err(IdentError::Options(format!(
                 "multisine: harmonic {h} is not in 1..{} for a period of {period} samples",
                 period.div_ceil(2)
-            ));
+            )));
         }
         if let Some(a) = amplitudes.iter().find(|a| !a.is_finite()) {
-            return Err(format!("multisine: amplitude {a} is not finite"));
+            return Err(IdentError::Options(format!(
+                "multisine: amplitude {a} is not finite"
+            )));
         }
         let f = harmonics.len();
         let phases = match phases {
@@ -283,18 +290,18 @@ mod tests {
     #[test]
     fn bad_designs_are_refused_with_the_culprit() {
         let e = Multisine::band(0.5, 80.0, 4, 125.0, 1.0, Phases::Zero).unwrap_err();
-        assert!(e.contains("Nyquist"), "{e}");
+        assert!(e.to_string().contains("Nyquist"), "{e}");
         let e = Multisine::band(0.0, 2.0, 4, 125.0, 1.0, Phases::Zero).unwrap_err();
-        assert!(e.contains("band"), "{e}");
+        assert!(e.to_string().contains("band"), "{e}");
         let e = Multisine::band(0.5, 2.0, 0, 125.0, 1.0, Phases::Zero).unwrap_err();
-        assert!(e.contains("component"), "{e}");
+        assert!(e.to_string().contains("component"), "{e}");
         let e = Multisine::band(0.5, 2.0, 4, -1.0, 1.0, Phases::Zero).unwrap_err();
-        assert!(e.contains("sampling"), "{e}");
+        assert!(e.to_string().contains("sampling"), "{e}");
         let e = Multisine::new(125.0, 250, vec![1, 200], vec![1.0, 1.0], Phases::Zero).unwrap_err();
-        assert!(e.contains("200"), "{e}");
+        assert!(e.to_string().contains("200"), "{e}");
         // Irrational ratio: 1 and sqrt 2 Hz share no grid.
         let e = Multisine::band(1.0, 2f64.sqrt(), 2, 125.0, 1.0, Phases::Zero).unwrap_err();
-        assert!(e.contains("harmonic grid"), "{e}");
+        assert!(e.to_string().contains("harmonic grid"), "{e}");
         assert_eq!(crest_factor(&[]), None);
         assert_eq!(crest_factor(&[0.0, 0.0]), None);
     }

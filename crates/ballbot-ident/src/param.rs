@@ -1,6 +1,7 @@
 //! The parameters identification can estimate, by their interface names, read from and written
 //! into a parameter set.
 
+use crate::IdentError;
 use ballbot_model::model::Params;
 
 /// The parameters identification can estimate (section IV: J_k, J_b, J_w, G_x, G_y, G_z, B_vk, l;
@@ -56,17 +57,17 @@ impl Param {
     }
 
     /// Accepts the name in any case ("J_w", "j_w").
-    pub fn parse(s: &str) -> Result<Param, String> {
+    pub fn parse(s: &str) -> Result<Param, IdentError> {
         let low = s.trim().to_ascii_lowercase();
         Param::ALL
             .into_iter()
             .find(|p| p.name().to_ascii_lowercase() == low)
             .ok_or_else(|| {
                 let names: Vec<&str> = Param::ALL.iter().map(|p| p.name()).collect();
-                format!(
+                IdentError::options(format!(
                     "unknown parameter {s:?}; expected one of {}",
                     names.join(", ")
-                )
+                ))
             })
     }
 
@@ -109,7 +110,10 @@ mod tests {
             assert_eq!(Param::parse(q.name()).unwrap(), q);
             assert_eq!(Param::parse(&q.name().to_uppercase()).unwrap(), q);
         }
-        assert!(Param::parse("mass").unwrap_err().contains("J_w"));
+        assert!(Param::parse("mass")
+            .unwrap_err()
+            .to_string()
+            .contains("J_w"));
         let mut p = Params::default();
         for (i, q) in Param::ALL.into_iter().enumerate() {
             q.set(&mut p, i as f64 + 0.5);

@@ -18,6 +18,7 @@
 use crate::input::InputModel;
 use crate::param::Param;
 use crate::plane_simulation::InputSteps;
+use crate::IdentError;
 use ballbot_model::model::kinematics::wheel_jacobian;
 use ballbot_model::model::Params;
 use ballbot_record::Recording;
@@ -47,14 +48,14 @@ impl PlaneModel {
         }
     }
 
-    pub fn parse(s: &str) -> Result<PlaneModel, String> {
+    pub fn parse(s: &str) -> Result<PlaneModel, IdentError> {
         match s.trim().to_ascii_lowercase().as_str() {
             "yz" => Ok(PlaneModel::Yz),
             "xz" => Ok(PlaneModel::Xz),
             "xy" | "heading" => Ok(PlaneModel::Heading),
-            _ => Err(format!(
+            _ => Err(IdentError::Options(format!(
                 "unknown plane {s:?}; expected yz, xz or xy (heading)"
-            )),
+            ))),
         }
     }
 
@@ -135,18 +136,18 @@ impl PlaneData {
         plane: PlaneModel,
         known: &Params,
         input: &InputModel,
-    ) -> Result<Self, String> {
+    ) -> Result<Self, IdentError> {
         let time = rec.time();
         let dt = uniform_step(&time)?;
         let j = wheel_jacobian(known.alpha, known.beta);
         if j.iter().any(|v| !v.is_finite()) {
-            return Err(format!(
+            return Err(IdentError::Record(format!(
                 "wheel geometry alpha = {}, beta = {} gives a singular J",
                 known.alpha, known.beta
-            ));
+            )));
         }
         let i = plane.virtual_index();
-        let virt = |prefix: &str| -> Result<Vec<f64>, String> {
+        let virt = |prefix: &str| -> Result<Vec<f64>, IdentError> {
             let c: Vec<Vec<f64>> = (1..=3)
                 .map(|w| rec.column(&format!("{prefix}_{w}")))
                 .collect::<Result<_, _>>()?;
@@ -199,31 +200,31 @@ impl PlaneData {
     }
 
     /// Rejects non-finite or absurdly large samples and mismatched lengths, naming the channel and row.
-    pub fn check(&self) -> Result<(), String> {
+    pub fn check(&self) -> Result<(), IdentError> {
         let n = self.len();
         if self.steps == 0 || self.u.len() != n * self.steps {
-            return Err(format!(
+            return Err(IdentError::Record(format!(
                 "{}-plane data: {} input values for {n} samples at {} steps per sample",
                 self.plane.name(),
                 self.u.len(),
                 self.steps
-            ));
+            )));
         }
         if n < 10 {
-            return Err(format!(
+            return Err(IdentError::Record(format!(
                 "{}-plane data: {n} samples, need at least 10",
                 self.plane.name()
-            ));
+            )));
         }
         let names = self.plane.channel_names();
         for (c, y) in self.y.iter().enumerate() {
             if y.len() != n {
-                return Err(format!(
+                return Err(IdentError::Record(format!(
                     "{}-plane data: channel {} has {} samples, the tilt {n}",
                     self.plane.name(),
                     names[c],
                     y.len()
-                ));
+                )));
             }
         }
         let all = std::iter::once(("input", &self.u)).chain(names.iter().copied().zip(&self.y));
@@ -238,11 +239,11 @@ impl PlaneData {
                 } else {
                     (i, String::new())
                 };
-                return Err(format!(
+                return Err(IdentError::Record(format!(
                     "{}-plane data: {name} = {x:e} at sample {k}{step} is not a plausible value \
                      (finite, within +-{PLAUSIBLE:e})",
                     self.plane.name(),
-                ));
+                )));
             }
         }
         Ok(())
@@ -250,22 +251,27 @@ impl PlaneData {
 }
 
 /// The sample period of a time grid, checked to be uniform to 1e-6 relative (two rows at least).
-pub fn uniform_step(t: &[f64]) -> Result<f64, String> {
+pub fn uniform_step(t: &[f64]) -> Result<f64, IdentError> {
     if t.len() < 2 {
-        return Err(format!("recording has {} rows, need at least 2", t.len()));
+        return Err(IdentError::Record(format!(
+            "recording has {} rows, need at least 2",
+            t.len()
+        )));
     }
     let dt = (t[t.len() - 1] - t[0]) / (t.len() - 1) as f64;
     if !(dt > 0.0 && dt.is_finite()) {
-        return Err("recording: time does not increase".into());
+        return Err(IdentError::Record(
+            "recording: time does not increase".into(),
+        ));
     }
     for (k, w) in t.windows(2).enumerate() {
         if ((w[1] - w[0]) - dt).abs() > 1e-6 * dt {
-            return Err(format!(
+            return Err(IdentError::Record(format!(
                 "recording: time step {} s at row {} differs from the mean step {dt} s; \
                  resample to a uniform grid first",
                 w[1] - w[0],
                 k + 1
-            ));
+            )));
         }
     }
     Ok(dt)
@@ -280,7 +286,26 @@ mod tests {
         for pl in PlaneModel::ALL {
             assert_eq!(PlaneModel::parse(pl.name()).unwrap(), pl);
         }
-        assert!(PlaneModel::parse("zz").is_err());
+        assert!(matches!(
+            PlaneModel::parse("zz"),
+            Err(IdentError::Options(_))
+        ));
+    }
+
+    #[test]
+    fn unusable_records_are_record_errors() {
+        let mut rec = Recording::new(vec!["theta_x".into()]);
+        for k in 0..20 {
+            rec.push(vec![k as f64 * 0.008, 0.0]);
+        }
+        let e =
+            PlaneData::from_recording(&rec, PlaneModel::Yz, &Params::default(), &InputModel::Held)
+                .unwrap_err();
+        assert!(matches!(e, IdentError::Record(_)), "{e:?}");
+        assert!(e.to_string().contains("psi_"), "{e}");
+        let e = uniform_step(&[0.0, 0.008, 0.024]).unwrap_err();
+        assert!(matches!(e, IdentError::Record(_)), "{e:?}");
+        assert!(e.to_string().contains("at row 1"), "{e}");
     }
 
     #[test]

@@ -25,6 +25,7 @@ use crate::identifiability::{
 };
 use crate::param::Param;
 use crate::plane::{PlaneData, PlaneModel};
+use crate::IdentError;
 use ballbot_model::model::Params;
 use nalgebra::DVector;
 
@@ -139,15 +140,15 @@ pub fn identify(
     data: &[PlaneData],
     cfg: &IdentifyConfig,
     progress: &mut dyn FnMut(FitProgress),
-) -> Result<Identification, String> {
+) -> Result<Identification, IdentError> {
     cfg.initial
         .validate()
-        .map_err(|e| format!("initial guess: {e}"))?;
+        .map_err(|e| IdentError::options(format!("initial guess: {e}")))?;
     if !(cfg.bounds_factor.is_finite() && cfg.bounds_factor > 1.0) {
-        return Err(format!(
+        return Err(IdentError::Options(format!(
             "identification: bounds factor {} must be above 1",
             cfg.bounds_factor
-        ));
+        )));
     }
     let ev = Evaluator::new(data, &cfg.fit)?;
     let raw = ev.unfiltered();
@@ -163,7 +164,9 @@ pub fn identify(
         .filter(|q| !cfg.fixed.contains(q))
         .collect();
     if free.is_empty() {
-        return Err("identification: every parameter the data depend on is fixed".into());
+        return Err(IdentError::Fit(
+            "identification: every parameter the data depend on is fixed".into(),
+        ));
     }
     let bounds_for = |free: &[Param]| -> Vec<Bound> {
         free.iter()
@@ -196,7 +199,7 @@ pub fn identify(
         for (q, b) in free.iter().zip(&bounds) {
             let v = q.get(&start);
             if !(v > b.lo && v < b.hi) {
-                return Err(format!(
+                return Err(IdentError::Fit(format!(
                     "identification: the warm-up fit ({seg} s segments) drove {} to its bound \
                      {v} (bounds [{}, {}], initial {}): the records do not fit the model near \
                      the initial guess; check each record's plane and sample time, the initial \
@@ -205,7 +208,7 @@ pub fn identify(
                     b.lo,
                     b.hi,
                     q.get(&cfg.initial)
-                ));
+                )));
             }
         }
     }
@@ -287,7 +290,7 @@ fn check_free_set(
     p: &Params,
     free: &[Param],
     cfg: &IdentifyConfig,
-) -> Result<(), String> {
+) -> Result<(), IdentError> {
     let planes = ev.planes();
     let mut family: Vec<Param> = Vec::new();
     if planes.iter().any(|pl| *pl != PlaneModel::Heading) {
@@ -319,7 +322,7 @@ fn check_free_set(
     }
     match directions.first() {
         None => Ok(()),
-        Some(d) => Err(format!(
+        Some(d) => Err(IdentError::Fit(format!(
             "identification: with {} fixed the data leave {d} undetermined; fix one of its \
              parameters (--fix)",
             if cfg.fixed.is_empty() {
@@ -331,7 +334,7 @@ fn check_free_set(
                     .collect::<Vec<_>>()
                     .join(", ")
             },
-        )),
+        ))),
     }
 }
 
@@ -405,16 +408,17 @@ mod tests {
             ..IdentifyConfig::default()
         };
         let e = identify(&heading_data(&truth), &cfg, &mut |_| {}).unwrap_err();
+        assert!(matches!(e, IdentError::Fit(_)), "{e:?}");
         assert!(
-            e.contains("ln G_z - 0.71 ln Q_z") && e.contains("nothing"),
+            e.to_string().contains("ln G_z - 0.71 ln Q_z") && e.to_string().contains("nothing"),
             "{e}"
         );
         let cfg = IdentifyConfig {
             bounds_factor: 1.0,
             ..IdentifyConfig::default()
         };
-        assert!(identify(&heading_data(&truth), &cfg, &mut |_| {})
-            .unwrap_err()
-            .contains("bounds factor"));
+        let e = identify(&heading_data(&truth), &cfg, &mut |_| {}).unwrap_err();
+        assert!(matches!(e, IdentError::Options(_)), "{e:?}");
+        assert!(e.to_string().contains("bounds factor"));
     }
 }

@@ -19,6 +19,7 @@ use crate::input::{CommandPath, InputModel};
 use crate::metrics::{fits, ChannelFit};
 use crate::plane::{PlaneData, PlaneModel, CHANNELS};
 use crate::plane_simulation::{outputs, step};
+use crate::IdentError;
 use ballbot_model::control::pd::PdController;
 use ballbot_model::model::dynamics::Plant;
 use ballbot_model::model::Params;
@@ -68,7 +69,7 @@ fn build(
     time: Vec<f64>,
     meas: [Vec<f64>; CHANNELS],
     sim: [Vec<f64>; CHANNELS],
-) -> Result<PlaneValidation, String> {
+) -> Result<PlaneValidation, IdentError> {
     let names = plane.channel_names();
     let f = fits(&names, &meas, &sim)?;
     Ok(PlaneValidation {
@@ -86,7 +87,7 @@ pub fn segment_validation(
     data: &[PlaneData],
     p: &Params,
     opts: &FitOptions,
-) -> Result<Vec<PlaneValidation>, String> {
+) -> Result<Vec<PlaneValidation>, IdentError> {
     let ev = Evaluator::new(data, opts)?;
     ev.simulated(p)
         .into_iter()
@@ -108,8 +109,9 @@ pub fn free_run_validation(
     pd: [f64; 3],
     input: &InputModel,
     filter_window: usize,
-) -> Result<PlaneValidation, String> {
-    p.validate().map_err(|e| e.to_string())?;
+) -> Result<PlaneValidation, IdentError> {
+    p.validate()
+        .map_err(|e| IdentError::Record(e.to_string()))?;
     let data = PlaneData::from_recording(rec, plane, p, input)?;
     let n = data.len();
     let plant = Plant::new(p);
@@ -133,13 +135,13 @@ pub fn free_run_validation(
                 "excitation_y"
             };
             let exc = rec.column(col).map_err(|e| {
-                format!(
+                IdentError::record(format!(
                     "free-run validation of the {}-plane needs the excitation: {e}",
                     plane.name()
-                )
+                ))
             })?;
-            let mut pd =
-                PdController::new(pd[0], pd[1], pd[2], data.dt).map_err(|e| e.to_string())?;
+            let mut pd = PdController::new(pd[0], pd[1], pd[2], data.dt)
+                .map_err(|e| IdentError::Record(e.to_string()))?;
             let mut path = CommandPath::new(input, data.dt)?;
             let mut u = Vec::with_capacity(path.steps());
             for (k, e) in exc.iter().enumerate().take(n) {
@@ -150,11 +152,11 @@ pub fn free_run_validation(
                 path.apply(pd.update(0.0, x[0]) + e, &mut u);
                 step(&plant, plane, &mut x, &u, data.dt, substeps);
                 if !x.iter().all(|v| v.is_finite()) || x[0].abs() > 1.5 {
-                    return Err(format!(
+                    return Err(IdentError::Record(format!(
                         "free-run validation of the {}-plane: the identified model falls over at t = {:.3} s",
                         plane.name(),
                         data.t0 + k as f64 * data.dt
-                    ));
+                    )));
                 }
             }
         }

@@ -4,24 +4,25 @@
 
 use crate::plane::CHANNELS;
 use crate::validation::PlaneValidation;
+use crate::IdentError;
 use ballbot_record::plot_style::{place_legend, tick_label, ChartResult};
 use plotters::prelude::*;
 
 /// The SVG of three panels (tilt or heading, rate, wheel angle), measured in blue, simulated in red.
-pub fn validation_svg(v: &PlaneValidation) -> Result<String, String> {
+pub fn validation_svg(v: &PlaneValidation) -> Result<String, IdentError> {
     let mut svg = String::new();
     draw_validation(&mut svg, v)?;
     Ok(svg)
 }
 
 /// Draws `v` into `svg`; the backend holds the string until it is dropped at the end.
-fn draw_validation(svg: &mut String, v: &PlaneValidation) -> Result<(), String> {
+fn draw_validation(svg: &mut String, v: &PlaneValidation) -> Result<(), IdentError> {
     let err = |e: &dyn std::fmt::Display| {
-        format!(
+        IdentError::Output(format!(
             "plotting the {}-plane validation ({}): {e}",
             v.plane.name(),
             v.kind.label()
-        )
+        ))
     };
     let names = v.plane.channel_names();
     let deg = 180.0 / std::f64::consts::PI;

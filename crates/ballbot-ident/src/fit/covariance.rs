@@ -8,6 +8,7 @@
 
 use super::variable_projection::Evaluator;
 use crate::param::Param;
+use crate::IdentError;
 use ballbot_model::model::Params;
 use nalgebra::DMatrix;
 
@@ -18,12 +19,14 @@ pub fn covariance(
     ev: &Evaluator,
     p: &Params,
     free: &[Param],
-) -> Result<(DMatrix<f64>, f64), String> {
+) -> Result<(DMatrix<f64>, f64), IdentError> {
     let raw = ev.unfiltered();
     let (r, states) = raw.residuals_with_states(p);
     let dof = r.len() as f64 - (free.len() + raw.n_nuisance()) as f64;
     if dof <= 0.0 {
-        return Err("identification: fewer residuals than parameters".into());
+        return Err(IdentError::Fit(
+            "identification: fewer residuals than parameters".into(),
+        ));
     }
     let sigma2 = r.iter().map(|v| v * v).sum::<f64>() / dof;
     let mut jl = raw.jacobian_at_states(p, &states, free);

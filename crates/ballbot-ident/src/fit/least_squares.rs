@@ -8,6 +8,7 @@ use super::options::FitOptions;
 use super::progress::FitProgress;
 use super::variable_projection::{Evaluator, SegmentStates};
 use crate::param::Param;
+use crate::IdentError;
 use ballbot_model::model::Params;
 use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt};
 use nalgebra::{DMatrix, DVector, Dyn, Owned};
@@ -127,44 +128,48 @@ fn check_arguments(
     start: &Params,
     free: &[Param],
     bounds: &[Bound],
-) -> Result<(), String> {
+) -> Result<(), IdentError> {
     if free.is_empty() {
-        return Err("identification: no free parameters".into());
+        return Err(IdentError::Options(
+            "identification: no free parameters".into(),
+        ));
     }
     if free.len() != bounds.len() {
-        return Err(format!(
+        return Err(IdentError::Options(format!(
             "identification: {} free parameters but {} bounds",
             free.len(),
             bounds.len()
-        ));
+        )));
     }
     for (&q, b) in free.iter().zip(bounds) {
         let v = q.get(start);
         if !(b.lo.is_finite() && b.hi.is_finite() && b.lo < b.hi) {
-            return Err(format!(
+            return Err(IdentError::Options(format!(
                 "identification: bounds [{}, {}] of {} are not an interval",
                 b.lo,
                 b.hi,
                 q.name()
-            ));
+            )));
         }
         if !(v > b.lo && v < b.hi) {
-            return Err(format!(
+            return Err(IdentError::Options(format!(
                 "identification: initial {} = {v} is not inside its bounds [{}, {}]",
                 q.name(),
                 b.lo,
                 b.hi
-            ));
+            )));
         }
         if !ev.depends_on(q) {
-            return Err(format!(
+            return Err(IdentError::Options(format!(
                 "identification: no data set depends on {} (planes: {:?})",
                 q.name(),
                 ev.planes()
-            ));
+            )));
         }
     }
-    start.validate().map_err(|e| e.to_string())
+    start
+        .validate()
+        .map_err(|e| IdentError::Options(e.to_string()))
 }
 
 /// Where LM ended, before the statistics.
@@ -186,7 +191,7 @@ fn minimize(
     bounds: &[Bound],
     opts: &FitOptions,
     progress: &mut dyn FnMut(FitProgress),
-) -> Result<Minimum, String> {
+) -> Result<Minimum, IdentError> {
     check_arguments(ev, start, free, bounds)?;
     progress(FitProgress::Started);
     let z0 = DVector::from_iterator(
@@ -232,7 +237,7 @@ pub(crate) fn estimate(
     bounds: &[Bound],
     opts: &FitOptions,
     progress: &mut dyn FnMut(FitProgress),
-) -> Result<Params, String> {
+) -> Result<Params, IdentError> {
     Ok(minimize(ev, start, free, bounds, opts, progress)?.params)
 }
 
@@ -245,7 +250,7 @@ pub fn fit(
     bounds: &[Bound],
     opts: &FitOptions,
     progress: &mut dyn FnMut(FitProgress),
-) -> Result<FitResult, String> {
+) -> Result<FitResult, IdentError> {
     let m = minimize(ev, start, free, bounds, opts, progress)?;
     let params = m.params;
     let estimates: Vec<f64> = free.iter().map(|q| q.get(&params)).collect();

@@ -13,6 +13,7 @@
 use super::options::{FitOptions, Weighting};
 use crate::filter::zero_phase_moving_average;
 use crate::plane::{PlaneData, CHANNELS};
+use crate::IdentError;
 
 /// One signal per output channel.
 pub type Channels = [Vec<f64>; CHANNELS];
@@ -43,17 +44,17 @@ pub(crate) struct SegmentedRecord {
 impl SegmentedRecord {
     /// Cuts `d` into segments of `opts.segment_seconds` (a remainder shorter than half a segment
     /// joins the last one), filters the measurements and weighs the channels.
-    pub(crate) fn new(d: &PlaneData, opts: &FitOptions) -> Result<Self, String> {
+    pub(crate) fn new(d: &PlaneData, opts: &FitOptions) -> Result<Self, IdentError> {
         d.check()?;
         let seg_len = ((opts.segment_seconds / d.dt).round() as usize).max(10);
         let n = d.len();
         if n < seg_len {
-            return Err(format!(
+            return Err(IdentError::Record(format!(
                 "{}-plane data: {n} samples ({:.2} s) are shorter than one segment of {} s",
                 d.plane.name(),
                 n as f64 * d.dt,
                 opts.segment_seconds
-            ));
+            )));
         }
         let mut bounds = Vec::new();
         let mut s = 0;
@@ -70,11 +71,11 @@ impl SegmentedRecord {
             let mean = y.iter().sum::<f64>() / n as f64;
             let sd = (y.iter().map(|v| (v - mean) * (v - mean)).sum::<f64>() / n as f64).sqrt();
             if sd.is_nan() || sd <= 0.0 {
-                return Err(format!(
+                return Err(IdentError::Record(format!(
                     "{}-plane data: channel {} is constant; the experiment did not excite it",
                     d.plane.name(),
                     d.plane.channel_names()[c]
-                ));
+                )));
             }
             scale[c] = match opts.weighting {
                 Weighting::Signal => sd,

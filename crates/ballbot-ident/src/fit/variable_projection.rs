@@ -27,6 +27,7 @@ use crate::param::Param;
 use crate::plane::{PlaneData, PlaneModel, CHANNELS};
 use crate::plane_sensitivity::{simulate_with_sensitivities, Direction, OutputSensitivities};
 use crate::plane_simulation::{simulate, simulate_shifted_position};
+use crate::IdentError;
 use ballbot_model::model::dynamics::Plant;
 use ballbot_model::model::Params;
 use nalgebra::{DMatrix, DVector};
@@ -70,18 +71,20 @@ pub(crate) struct SegmentStates(Vec<[f64; 4]>);
 impl Evaluator {
     /// Cuts every data set into segments of `opts.segment_seconds` (a remainder shorter than half a
     /// segment joins the last one) and filters the measurements.
-    pub fn new(data: &[PlaneData], opts: &FitOptions) -> Result<Self, String> {
+    pub fn new(data: &[PlaneData], opts: &FitOptions) -> Result<Self, IdentError> {
         if data.is_empty() {
-            return Err("identification: no data sets".into());
+            return Err(IdentError::Options("identification: no data sets".into()));
         }
         if !(opts.segment_seconds.is_finite() && opts.segment_seconds > 0.0) {
-            return Err(format!(
+            return Err(IdentError::Options(format!(
                 "identification: segment length {} s must be positive",
                 opts.segment_seconds
-            ));
+            )));
         }
         if opts.substeps == 0 {
-            return Err("identification: substeps must be at least 1".into());
+            return Err(IdentError::Options(
+                "identification: substeps must be at least 1".into(),
+            ));
         }
         let sets = data
             .iter()
