@@ -13,7 +13,7 @@ use std::ffi::{CStr, CString};
 
 pub type M = Oscillator;
 
-pub use fmi_test_harness::{logger3, LogSink3};
+pub use fmi_test_harness::{callbacks2, logger3, LogSink2, LogSink3};
 
 /// The value reference of the Oscillator's variable `name`.
 pub fn vr(name: &str) -> u32 {
@@ -333,40 +333,14 @@ impl Drop for Fmi3 {
     }
 }
 
-/// The FMI 2.0 logger with its fixed parameters only (stable Rust cannot define a variadic
-/// function): the layer escapes every '%' and passes no variadic argument, and on the C ABIs of
-/// x86_64 and aarch64 such a call reaches a function with the same fixed parameters unchanged.
-/// The FMI 2.0 side of a comparison logs nothing the tests read.
-unsafe extern "C" fn ignore2(
-    _env: fmi2ComponentEnvironment,
-    _name: fmi2String,
-    _status: fmi2Status,
-    _category: fmi2String,
-    _message: fmi2String,
-) {
-}
-
-/// An FMI 2.0 instance of the same model, for comparisons.
-pub struct Fmi2(fmi2Component);
+/// An FMI 2.0 instance of the same model, for comparisons; its log (kept in the boxed sink, whose
+/// address the layer holds) is not read.
+pub struct Fmi2(fmi2Component, Box<LogSink2>);
 
 impl Fmi2 {
     pub fn new(co_simulation: bool) -> Fmi2 {
-        type Fixed = unsafe extern "C" fn(
-            fmi2ComponentEnvironment,
-            fmi2String,
-            fmi2Status,
-            fmi2String,
-            fmi2String,
-        );
-        // SAFETY: same fixed parameters and return type; the variadic part is always empty.
-        let logger = unsafe { std::mem::transmute::<Fixed, fmi2CallbackLogger>(ignore2) };
-        let cb = fmi2CallbackFunctions {
-            logger: Some(logger),
-            allocateMemory: None,
-            freeMemory: None,
-            stepFinished: None,
-            componentEnvironment: std::ptr::null_mut(),
-        };
+        let sink = Box::<LogSink2>::default();
+        let cb = callbacks2(&sink);
         let guid = CString::new(fmu_export::tooling::guid::<M>().unwrap()).unwrap();
         // SAFETY: valid strings and callbacks (copied by the layer).
         let c = unsafe {
@@ -384,8 +358,12 @@ impl Fmi2 {
                 fmi2False,
             )
         };
-        assert!(!c.is_null(), "FMI 2.0 instantiation failed");
-        Fmi2(c)
+        assert!(
+            !c.is_null(),
+            "FMI 2.0 instantiation failed: {:?}",
+            sink.take()
+        );
+        Fmi2(c, sink)
     }
 
     pub fn init(&self, t0: f64, stop: Option<f64>) {
