@@ -9,6 +9,7 @@ use crate::plan::Plan;
 use crate::plots::disagreement_map;
 use crate::row::{Status, SweepRow};
 use crate::target::label;
+use crate::SweepError;
 
 pub const COMPARISON_FILE: &str = "comparison.md";
 pub const COMPARISON_FIGURE: &str = "comparison.svg";
@@ -49,7 +50,7 @@ pub fn write_comparison(
     plans: [&Plan; 2],
     rows: [&[SweepRow]; 2],
     out: &Path,
-) -> Result<Agreement, String> {
+) -> Result<Agreement, SweepError> {
     let a = Agreement::of(rows[0], rows[1]);
     let (p0, p1) = (plans[0].plant.name(), plans[1].plant.name());
     let names = &plans[0].design.names;
@@ -93,7 +94,8 @@ pub fn write_comparison(
         }
     }
     let path = out.join(COMPARISON_FILE);
-    std::fs::write(&path, md).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+    std::fs::write(&path, md)
+        .map_err(|e| SweepError::Output(format!("cannot write {}: {e}", path.display())))?;
     if let Some([xs, ys]) = plans[0].design.grid_axes() {
         disagreement_map(
             &out.join(COMPARISON_FIGURE),
@@ -105,7 +107,8 @@ pub fn write_comparison(
                 "{}: where the {p0} and the {p1} plant disagree about success",
                 plans[0].scenario.name
             ),
-        )?;
+        )
+        .map_err(SweepError::Output)?;
     }
     Ok(a)
 }

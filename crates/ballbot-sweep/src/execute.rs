@@ -163,7 +163,7 @@ pub fn merge(plan: &Plan, inputs: &[PathBuf], out: &Path) -> Result<SweepResult,
         } else {
             input.clone()
         };
-        let rows = read_rows(&file, &head, false).map_err(SweepError::Input)?;
+        let rows = read_rows(&file, &head, false)?;
         check_rows(plan, &rows, &all, &file).map_err(SweepError::Input)?;
         for r in rows {
             if let Some(prev) = by_run.get(&r.run) {

@@ -100,7 +100,7 @@ impl Plan {
                 // The planar heading's G_z and Q_z have no counterpart on the 3-D plant: their
                 // values and their share of the uncertainty (the marginal of the rest) drop out.
                 let u = ParamUncertainty::load(uncertainty)
-                    .map_err(|e| SweepError::Input(format!("identification.uncertainty: {e}")))?
+                    .map_err(|e| e.context(|m| format!("identification.uncertainty: {m}")))?
                     .without(plant.lacks());
                 for name in &u.parameters {
                     if !known.plant.contains(name) {

@@ -6,6 +6,7 @@ use std::io::Write;
 use std::path::Path;
 
 use crate::row::{csv_line, SweepRow};
+use crate::SweepError;
 
 /// The table's file name in the output directory.
 pub const TABLE_FILE: &str = "runs.csv";
@@ -19,7 +20,15 @@ pub struct TableAppender {
 
 /// Reads the complete lines of a table whose header must be `header`. A last line without its
 /// newline (the process was killed while writing it) is not a row; `cut` removes it from the file.
-pub fn read_rows(path: &Path, header: &[String], cut: bool) -> Result<Vec<SweepRow>, String> {
+pub fn read_rows(path: &Path, header: &[String], cut: bool) -> Result<Vec<SweepRow>, SweepError> {
+    read_rows_text(path, header, cut).map_err(SweepError::Input)
+}
+
+pub(crate) fn read_rows_text(
+    path: &Path,
+    header: &[String],
+    cut: bool,
+) -> Result<Vec<SweepRow>, String> {
     let at = path.display().to_string();
     let bytes = std::fs::read(path).map_err(|e| format!("cannot read {at}: {e}"))?;
     let complete = bytes.iter().rposition(|b| *b == b'\n').map_or(0, |k| k + 1);
@@ -73,7 +82,7 @@ impl TableAppender {
             ));
         }
         let rows = if exists {
-            read_rows(path, header, true)?
+            read_rows_text(path, header, true)?
         } else {
             Vec::new()
         };
@@ -154,8 +163,8 @@ mod tests {
             vec![1, 2, 3]
         );
         let other = header(&["b".into()]);
-        assert!(read_rows(&p, &other, false)
-            .unwrap_err()
-            .contains("another sweep"));
+        let e = read_rows(&p, &other, false).unwrap_err();
+        assert!(matches!(e, SweepError::Input(_)), "{e:?}");
+        assert!(e.to_string().contains("another sweep"), "{e}");
     }
 }

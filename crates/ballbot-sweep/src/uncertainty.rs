@@ -4,6 +4,7 @@
 
 use std::path::{Path, PathBuf};
 
+use crate::SweepError;
 use serde::{Deserialize, Serialize};
 
 /// Standard errors and correlation of the identified parameters, by their plant names.
@@ -27,51 +28,57 @@ pub fn beside(params: &Path) -> PathBuf {
 
 impl ParamUncertainty {
     /// Checks shapes and values; `at` names the file in messages.
-    pub fn check(&self, at: &str) -> Result<(), String> {
+    pub fn check(&self, at: &str) -> Result<(), SweepError> {
         let n = self.parameters.len();
         if n == 0 {
-            return Err(format!("{at}: parameters is empty"));
+            return Err(SweepError::Input(format!("{at}: parameters is empty")));
         }
         if self.std_errors.len() != n {
-            return Err(format!(
+            return Err(SweepError::Input(format!(
                 "{at}: std_errors has {} values for {n} parameters",
                 self.std_errors.len()
-            ));
+            )));
         }
         for (name, s) in self.parameters.iter().zip(&self.std_errors) {
             if !(s.is_finite() && *s >= 0.0) {
-                return Err(format!(
+                return Err(SweepError::Input(format!(
                     "{at}: std_errors of {name} = {s}: a standard error must be finite and not negative"
-                ));
+                )));
             }
         }
         if self.correlation.len() != n || self.correlation.iter().any(|r| r.len() != n) {
-            return Err(format!("{at}: correlation must be {n} x {n}"));
+            return Err(SweepError::Input(format!(
+                "{at}: correlation must be {n} x {n}"
+            )));
         }
         for i in 0..n {
             for j in 0..n {
                 let c = self.correlation[i][j];
                 let (a, b) = (&self.parameters[i], &self.parameters[j]);
                 if !(c.is_finite() && c.abs() <= 1.0 + 1e-9) {
-                    return Err(format!(
+                    return Err(SweepError::Input(format!(
                         "{at}: correlation of {a} and {b} = {c}: must be in [-1, 1]"
-                    ));
+                    )));
                 }
                 if (c - self.correlation[j][i]).abs() > 1e-9 {
-                    return Err(format!("{at}: correlation is not symmetric at {a}, {b}"));
+                    return Err(SweepError::Input(format!(
+                        "{at}: correlation is not symmetric at {a}, {b}"
+                    )));
                 }
             }
             if (self.correlation[i][i] - 1.0).abs() > 1e-9 {
-                return Err(format!(
+                return Err(SweepError::Input(format!(
                     "{at}: correlation of {} with itself must be 1",
                     self.parameters[i]
-                ));
+                )));
             }
         }
         let mut seen = std::collections::BTreeSet::new();
         for p in &self.parameters {
             if !seen.insert(p) {
-                return Err(format!("{at}: parameter {p:?} is listed twice"));
+                return Err(SweepError::Input(format!(
+                    "{at}: parameter {p:?} is listed twice"
+                )));
             }
         }
         Ok(())
@@ -93,21 +100,25 @@ impl ParamUncertainty {
         }
     }
 
-    pub fn load(path: &Path) -> Result<ParamUncertainty, String> {
+    pub fn load(path: &Path) -> Result<ParamUncertainty, SweepError> {
         let at = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read {at}: {e}"))?;
-        let u: ParamUncertainty = toml::from_str(&text).map_err(|e| format!("{at}: {e}"))?;
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| SweepError::Input(format!("cannot read {at}: {e}")))?;
+        let u: ParamUncertainty =
+            toml::from_str(&text).map_err(|e| SweepError::Input(format!("{at}: {e}")))?;
         u.check(&at)?;
         Ok(u)
     }
 
-    pub fn save(&self, path: &Path) -> Result<(), String> {
-        let body = toml::to_string(self).map_err(|e| format!("{}: {e}", path.display()))?;
+    pub fn save(&self, path: &Path) -> Result<(), SweepError> {
+        let body = toml::to_string(self)
+            .map_err(|e| SweepError::Output(format!("{}: {e}", path.display())))?;
         let text = format!(
             "# Standard errors and correlation of the identified parameters (ballbot identify);\n\
              # a sweep's [identification] design draws from them (docs/SWEEPS.md).\n{body}"
         );
-        std::fs::write(path, text).map_err(|e| format!("cannot write {}: {e}", path.display()))
+        std::fs::write(path, text)
+            .map_err(|e| SweepError::Output(format!("cannot write {}: {e}", path.display())))
     }
 }
 
@@ -142,12 +153,15 @@ mod tests {
         assert_eq!(three.without(&["G_z", "Q_z"]), u);
         let mut bad = u.clone();
         bad.std_errors[1] = -1.0;
+        let e = bad.check("f").unwrap_err();
+        assert!(matches!(e, SweepError::Input(_)), "{e:?}");
+        assert!(e.to_string().contains("std_errors of B_vk = -1"), "{e}");
+        let mut bad = u;
+        bad.correlation[0][1] = 0.5;
         assert!(bad
             .check("f")
             .unwrap_err()
-            .contains("std_errors of B_vk = -1"));
-        let mut bad = u;
-        bad.correlation[0][1] = 0.5;
-        assert!(bad.check("f").unwrap_err().contains("not symmetric"));
+            .to_string()
+            .contains("not symmetric"));
     }
 }
