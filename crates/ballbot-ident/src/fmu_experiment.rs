@@ -40,16 +40,6 @@ pub struct FmuClosedLoop {
 
 impl ExperimentSource for FmuClosedLoop {
     fn run(&self, truth: &Params, cfg: &ExperimentConfig) -> Result<Recording, IdentError> {
-        self.run_through_fmus(truth, cfg)
-    }
-}
-
-impl FmuClosedLoop {
-    fn run_through_fmus(
-        &self,
-        truth: &Params,
-        cfg: &ExperimentConfig,
-    ) -> Result<Recording, IdentError> {
         let ts = cfg.ts();
         let every = (ts / BASE_STEP).round() as usize;
         if every == 0 || ((every as f64) * BASE_STEP - ts).abs() > 1e-12 {
